@@ -1,0 +1,114 @@
+"""Types shared by the 2D and 3D PNCAG laws.
+
+Frame: local ENU, right-handed, x east, y north, z up; SI units and radians.
+Angles in the horizontal plane are mathematical angles measured from x (east)
+toward y (north), as in the paper: ``x_dot = v cos(psi)``, ``y_dot = v sin(psi)``.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass
+
+Vec3 = tuple[float, float, float]
+
+
+@dataclass(frozen=True, slots=True)
+class AircraftState:
+    """Position and velocity of one aircraft in the local ENU frame.
+
+    Attributes
+    ----------
+    position_m:
+        (east, north, up) position, m.
+    velocity_mps:
+        (east, north, up) inertial velocity, m/s.
+    """
+
+    position_m: Vec3
+    velocity_mps: Vec3
+
+    def __post_init__(self) -> None:
+        if len(self.position_m) != 3 or len(self.velocity_mps) != 3:
+            raise ValueError("AircraftState needs 3-component position and velocity")
+
+
+class Mode(enum.IntEnum):
+    """Guidance mode of Table 1."""
+
+    NAVIGATION = 0  #: fly toward the goal
+    AVOIDANCE = 1  #: steer the relative velocity to the collision avoidance vector
+
+
+class Plane(enum.IntEnum):
+    """Plane of a 3D avoidance (Eq. 73); 2D avoidance is always horizontal."""
+
+    NONE = 0
+    HORIZONTAL = 1
+    VERTICAL = 2
+
+
+@dataclass(frozen=True, slots=True)
+class GuidanceCommand:
+    """One guidance output: two acceleration components normal to a reference velocity.
+
+    The reference velocity ``u`` is the relative velocity ``v - v_T`` of the threat in
+    avoidance mode, and the ownship's own velocity in navigation mode. The command
+    acts normal to ``u`` so that ``|u|`` is unchanged by it:
+
+    * ``a_h_mps2`` along the horizontal normal ``n_h = (-u_y, u_x, 0) / |u_xy|``,
+      positive to the left of ``u`` (counter-clockwise seen from above); it turns the
+      horizontal direction of ``u`` at ``a_h / |u_xy|`` rad/s.
+    * ``a_v_mps2`` along the vertical normal
+      ``n_v = (-u_x u_z, -u_y u_z, |u_xy|^2) / (|u| |u_xy|)``, positive up; it turns
+      the elevation of ``u`` at ``a_v / |u|`` rad/s.
+
+    Attributes
+    ----------
+    mode:
+        Navigation or avoidance.
+    threat:
+        Index of the intruder being avoided, or ``None`` in navigation mode.
+    a_h_mps2, a_v_mps2:
+        The two components, m/s^2.
+    reference_velocity_mps:
+        The velocity ``u`` the components are normal to, m/s (ENU).
+    plane:
+        The plane the avoidance acts in (``Plane.NONE`` in navigation mode).
+    side:
+        +1 for an avoidance to the left of the line of sight, -1 to the right,
+        0 when no horizontal side applies.
+    """
+
+    mode: Mode
+    threat: int | None
+    a_h_mps2: float
+    a_v_mps2: float
+    reference_velocity_mps: Vec3
+    plane: Plane = Plane.NONE
+    side: int = 0
+
+    def accel_enu(self) -> Vec3:
+        """The command as an ENU acceleration vector, m/s^2."""
+        return normal_accel_enu(self.reference_velocity_mps, self.a_h_mps2, self.a_v_mps2)
+
+
+def normal_accel_enu(u: Vec3, a_h: float, a_v: float) -> Vec3:
+    """ENU vector of the components ``a_h``, ``a_v`` normal to ``u`` (see :class:`GuidanceCommand`).
+
+    A vertical ``u`` has no horizontal direction; its horizontal normal is taken
+    as east and its vertical normal as north, so the result stays finite.
+    """
+    ux, uy, uz = u
+    uxy = math.hypot(ux, uy)
+    un = math.sqrt(uxy * uxy + uz * uz)
+    if uxy <= 1e-12 * max(un, 1e-300):
+        return (a_h, a_v, 0.0)
+    hx = -uy / uxy
+    hy = ux / uxy
+    k = 1.0 / (un * uxy)
+    vx = -ux * uz * k
+    vy = -uy * uz * k
+    vz = uxy * uxy * k
+    return (a_h * hx + a_v * vx, a_h * hy + a_v * vy, a_v * vz)
