@@ -1,0 +1,209 @@
+"""The PNCAG law as a strategy object: mode switching, threat ranking, memory.
+
+:class:`PNCAG` combines the avoidance laws (2D: :mod:`.pncag2d`, 3D: :mod:`.pncag3d`)
+with navigation mode (:mod:`.navigation`) as in Table 1. It is pure: the memory of
+one encounter (mode, threat, side, plane) is an explicit :class:`GuidanceMemory`
+passed in and returned, so the same law object serves any number of encounters.
+
+Switching rule (documented here because the paper has none beyond Table 1):
+
+* **Entering avoidance.** An intruder is a *candidate* when it is in conflict: in
+  2D the relative velocity points into its obstacle cone and the range is closing
+  (Table 1); in 3D the straight relative motion enters its safety cylinder ahead
+  (:func:`.pncag3d.in_conflict_3d`). Optionally only conflicts whose time to
+  closest approach is within ``lookahead_s`` count (default: no limit, as in the
+  paper).
+* **Staying in avoidance.** Once a threat is chosen the law keeps steering to its
+  avoidance vector, on the side chosen at the start, until the threat is *past*:
+  the horizontal range is opening and the ownship is horizontally outside the
+  safety radius. Staying until then, rather than leaving as soon as ``v_rel``
+  touches the cone's edge (where PN puts it), is what keeps the modes from
+  chattering; in 3D it keeps a vertical avoidance over or under the cylinder until
+  the ownship is horizontally clear.
+* **Several intruders.** Candidates are ranked by their time to closest approach
+  in straight relative motion; the most urgent is the threat. A candidate
+  pre-empts the current threat only when its time to closest approach is below
+  ``preempt_ratio`` (default 0.8) times the current threat's, a hysteresis that
+  stops two similar threats from trading places at every update.
+* **Navigation.** With no threat the ownship homes on its goal (:mod:`.navigation`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+from . import pncag2d
+from .navigation import navigation_accel
+from .types import AircraftState, GuidanceCommand, Mode, Plane, Vec3
+
+LAWS = ("2d", "3d")
+
+
+@dataclass(frozen=True, slots=True)
+class PNCAGParams:
+    """Parameters of the PNCAG law.
+
+    Attributes
+    ----------
+    law:
+        ``"2d"`` (Section 2) or ``"3d"`` (Section 6).
+    navigation_constant:
+        ``N`` of Eqs. (1), (39), (40); the stability analysis asks ``N > 2`` (Eq. 13).
+    safety_radius_m:
+        ``R_p``, radius of the safety circle / cylinder, m.
+    safety_half_height_m:
+        ``R_h``, half height of the safety cylinder, m (3D).
+    altitude_min_m, altitude_max_m:
+        Operating altitude band of the vertical weights (63)-(64), m (3D).
+    navigation_gain:
+        PN gain on the goal's line of sight in navigation mode.
+    tie_tolerance_rad:
+        Relative bearings within this of zero are a head-on tie, broken to the right.
+    lookahead_s:
+        Conflicts whose time to closest approach exceeds this are ignored, s.
+    preempt_ratio:
+        Hysteresis of the threat ranking (see module docstring), in (0, 1].
+    latch_plane:
+        3D: keep the plane chosen by Eq. (73) for the rest of one avoidance.
+    """
+
+    law: str = "2d"
+    navigation_constant: float = 3.0
+    safety_radius_m: float = 1000.0
+    safety_half_height_m: float = 304.8
+    altitude_min_m: float = -math.inf
+    altitude_max_m: float = math.inf
+    navigation_gain: float = 3.0
+    tie_tolerance_rad: float = pncag2d.DEFAULT_TIE_TOLERANCE_RAD
+    lookahead_s: float = math.inf
+    preempt_ratio: float = 0.8
+    latch_plane: bool = True
+
+    def __post_init__(self) -> None:
+        if self.law not in LAWS:
+            raise ValueError(f"law must be one of {LAWS}, got {self.law!r}")
+        for name in ("navigation_constant", "safety_radius_m", "safety_half_height_m", "navigation_gain"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0.0):
+                raise ValueError(f"{name} must be a positive finite number, got {value!r}")
+        if not self.altitude_min_m < self.altitude_max_m:
+            raise ValueError("altitude_min_m must be below altitude_max_m")
+        if not (self.tie_tolerance_rad >= 0.0 and self.lookahead_s > 0.0 and 0.0 < self.preempt_ratio <= 1.0):
+            raise ValueError("tie_tolerance_rad >= 0, lookahead_s > 0 and 0 < preempt_ratio <= 1 are required")
+
+
+@dataclass(frozen=True, slots=True)
+class GuidanceMemory:
+    """What the law remembers between updates of one encounter."""
+
+    mode: Mode = Mode.NAVIGATION
+    threat: int | None = None
+    side: int = 0
+    plane: Plane = Plane.NONE
+
+
+@dataclass(frozen=True)
+class PNCAG:
+    """The PNCAG law with its mode logic. Call :meth:`step` at each guidance update."""
+
+    params: PNCAGParams
+    goal_m: Vec3
+    _p3d: object = field(default=None, init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if self.params.law == "3d":
+            from . import pncag3d
+
+            p = self.params
+            object.__setattr__(
+                self,
+                "_p3d",
+                pncag3d.PNCAG3DParams(
+                    navigation_constant=p.navigation_constant,
+                    safety_radius_m=p.safety_radius_m,
+                    safety_half_height_m=p.safety_half_height_m,
+                    altitude_min_m=p.altitude_min_m,
+                    altitude_max_m=p.altitude_max_m,
+                    tie_tolerance_rad=p.tie_tolerance_rad,
+                ),
+            )
+
+    # -- threat assessment ---------------------------------------------------------------
+    def _in_conflict(self, own: AircraftState, intruder: AircraftState, geom: pncag2d.Geometry2D) -> bool:
+        if self.params.law == "2d":
+            hit = pncag2d.in_obstacle_cone(geom, self.params.safety_radius_m)
+        else:
+            from . import pncag3d
+
+            hit = pncag3d.in_conflict_3d(own, intruder, self._p3d)
+        return hit and _time_to_cpa(own, intruder) <= self.params.lookahead_s
+
+    def _is_past(self, geom: pncag2d.Geometry2D) -> bool:
+        return geom.range_rate_mps >= 0.0 and geom.range_m >= self.params.safety_radius_m
+
+    def step(
+        self, own: AircraftState, intruders: Sequence[AircraftState], memory: GuidanceMemory
+    ) -> tuple[GuidanceCommand, GuidanceMemory]:
+        """One guidance update: the command and the memory for the next update."""
+        p = self.params
+        geoms = []
+        for intr in intruders:
+            try:
+                geoms.append(pncag2d.geometry_2d(own, intr))
+            except ValueError:
+                geoms.append(None)
+        threat, side, plane = memory.threat, memory.side, memory.plane
+        if threat is not None and (threat >= len(intruders) or geoms[threat] is None or self._is_past(geoms[threat])):
+            threat, side, plane = None, 0, Plane.NONE
+        best, best_t = None, math.inf
+        for i, (intr, g) in enumerate(zip(intruders, geoms, strict=True)):
+            if i == threat or g is None or not self._in_conflict(own, intr, g):
+                continue
+            t = _time_to_cpa(own, intr)
+            if t < best_t:
+                best, best_t = i, t
+        if best is not None and (
+            threat is None or best_t < p.preempt_ratio * _time_to_cpa(own, intruders[threat])
+        ):
+            threat, side, plane = best, 0, Plane.NONE
+        if threat is None:
+            a_h, a_v = navigation_accel(own, self.goal_m, p.navigation_gain, vertical=p.law == "3d")
+            cmd = GuidanceCommand(Mode.NAVIGATION, None, a_h, a_v, own.velocity_mps)
+            return cmd, GuidanceMemory()
+        intr = intruders[threat]
+        u = (
+            own.velocity_mps[0] - intr.velocity_mps[0],
+            own.velocity_mps[1] - intr.velocity_mps[1],
+            own.velocity_mps[2] - intr.velocity_mps[2],
+        )
+        if p.law == "2d":
+            g = geoms[threat]
+            if side == 0:
+                side = pncag2d.choose_side(g, p.tie_tolerance_rad)
+            a_h = pncag2d.avoidance_accel(g, p.navigation_constant, p.safety_radius_m, side)
+            cmd = GuidanceCommand(Mode.AVOIDANCE, threat, a_h, 0.0, u, Plane.HORIZONTAL, side)
+            return cmd, GuidanceMemory(Mode.AVOIDANCE, threat, side, Plane.HORIZONTAL)
+        from . import pncag3d
+
+        a_h, a_v, plane, side, _ = pncag3d.avoidance_command_3d(
+            own, intr, self._p3d, side=side, plane=plane if p.latch_plane and plane != Plane.NONE else None
+        )
+        cmd = GuidanceCommand(Mode.AVOIDANCE, threat, a_h, a_v, u, plane, side)
+        return cmd, GuidanceMemory(Mode.AVOIDANCE, threat, side, plane)
+
+
+def _time_to_cpa(own: AircraftState, intruder: AircraftState) -> float:
+    """Time to the 3D closest point of approach in straight relative motion (inf if opening)."""
+    rx = intruder.position_m[0] - own.position_m[0]
+    ry = intruder.position_m[1] - own.position_m[1]
+    rz = intruder.position_m[2] - own.position_m[2]
+    ux = own.velocity_mps[0] - intruder.velocity_mps[0]
+    uy = own.velocity_mps[1] - intruder.velocity_mps[1]
+    uz = own.velocity_mps[2] - intruder.velocity_mps[2]
+    u2 = ux * ux + uy * uy + uz * uz
+    closing = rx * ux + ry * uy + rz * uz
+    if u2 == 0.0 or closing <= 0.0:
+        return math.inf
+    return closing / u2

@@ -1,0 +1,210 @@
+r"""The 2D PNCAG law of Section 2 (Eqs. 1-2, Table 1, Appendix A).
+
+Geometry (Fig. 1), in the horizontal plane of the local ENU frame:
+
+* ``r = p_T - p`` is the line of sight (LOS) from the ownship to the intruder,
+  ``R_T = |r|`` and ``phi = atan2(r_y, r_x)`` its angle;
+* ``v_rel = v - v_T`` the relative velocity, ``psi_rel`` its direction;
+* ``lambda = asin(R_p / R_T)`` the half angle of the obstacle cone, the cone of
+  directions from the ownship that meet the safety circle of radius ``R_p``;
+* the collision avoidance vector points to the tangent of the safety circle:
+  ``theta = phi + s lambda``, with side ``s = +1`` (left, counter-clockwise of
+  the LOS) or ``s = -1`` (right).
+
+The command is Eq. (1), :math:`a = N v_{rel} \dot\theta`, acting normal to
+``v_rel`` (positive turns ``v_rel`` counter-clockwise, so that
+:math:`\dot\psi_{rel} = a / v_{rel}`). With
+:math:`\dot\theta = \dot\phi + s\dot\lambda` (Appendix A):
+
+.. math::
+
+    \dot\phi = \frac{(\mathbf r \times \dot{\mathbf r})_z}{|\mathbf r|^2},\qquad
+    \dot\lambda = -\frac{\dot R_T}{R_T}\tan\lambda,\qquad \dot{\mathbf r} = -\mathbf v_{rel}.
+
+The LOS rate is computed in this singularity-free form; Eq. (2) as printed divides
+by ``R_T cos(phi)`` and is singular whenever the LOS lies along the y axis, which
+is the paper's own geometry. :func:`theta_rate_eq2` keeps the printed form for the
+tests that check the two agree wherever Eq. (2) is defined. Eq. (2) is the left
+side, ``s = +1``.
+
+Side (Section 6.5): if ``psi_rel > phi`` (the relative velocity already points to
+the left of the LOS) the avoidance goes left, else right. The comparison uses the
+wrapped difference ``wrap(psi_rel - phi)``. A near-tie, ``|wrap(psi_rel - phi)|``
+within ``tie_tolerance_rad``, turns right, as the right-of-way rule for aircraft
+approaching head-on says (14 CFR 91.113(e)). The caller keeps the side for the rest
+of one avoidance.
+
+Inside the safety circle (``R_T <= R_p``) the cone is undefined. The law then
+escapes: it turns ``v_rel`` toward the direction straight away from the intruder,
+``theta_esc = phi + pi``, through the kept side, with
+:math:`a = N v_{rel}^2\, \mathrm{wrap}(\theta_{esc} - \psi_{rel}) / R_p`, i.e. a
+heading-error law whose time constant is the time ``R_p / v_rel`` to cross the
+safety radius. This is not in the paper.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..frames import wrap_pi
+from .types import AircraftState
+
+#: Default near-tie tolerance of the side choice, rad (relative bearing).
+DEFAULT_TIE_TOLERANCE_RAD = 1e-6
+
+
+@dataclass(frozen=True, slots=True)
+class Geometry2D:
+    """Horizontal relative geometry of one intruder (Fig. 1).
+
+    Attributes
+    ----------
+    rx_m, ry_m:
+        Line of sight ``r = p_T - p`` (horizontal), m.
+    vrx_mps, vry_mps:
+        Relative velocity ``v_rel = v - v_T`` (horizontal), m/s.
+    range_m:
+        ``R_T = |r|``, m.
+    range_rate_mps:
+        ``R_T_dot = r . r_dot / R_T`` with ``r_dot = -v_rel``, m/s (negative when closing).
+    los_angle_rad:
+        ``phi = atan2(r_y, r_x)``.
+    v_rel_mps:
+        ``|v_rel|``, m/s.
+    psi_rel_rad:
+        Direction of ``v_rel``.
+    los_rate_radps:
+        ``phi_dot = (r x r_dot)_z / R_T^2``, rad/s.
+    """
+
+    rx_m: float
+    ry_m: float
+    vrx_mps: float
+    vry_mps: float
+    range_m: float
+    range_rate_mps: float
+    los_angle_rad: float
+    v_rel_mps: float
+    psi_rel_rad: float
+    los_rate_radps: float
+
+    @property
+    def relative_bearing_rad(self) -> float:
+        """``wrap(psi_rel - phi)``: angle of ``v_rel`` from the LOS, positive to the left."""
+        return wrap_pi(self.psi_rel_rad - self.los_angle_rad)
+
+    def cone_half_angle(self, safety_radius_m: float) -> float:
+        """``lambda = asin(R_p / R_T)`` (pi/2 on or inside the safety circle)."""
+        if self.range_m <= safety_radius_m:
+            return 0.5 * math.pi
+        return math.asin(safety_radius_m / self.range_m)
+
+    def time_to_cpa_s(self) -> float:
+        """Time to the closest point of approach in straight relative motion (inf if not closing)."""
+        v2 = self.vrx_mps * self.vrx_mps + self.vry_mps * self.vry_mps
+        closing = self.rx_m * self.vrx_mps + self.ry_m * self.vry_mps
+        if v2 <= 0.0 or closing <= 0.0:
+            return math.inf
+        return closing / v2
+
+
+def los_rate(rx: float, ry: float, rdx: float, rdy: float) -> float:
+    """Singularity-free LOS rate ``(r x r_dot)_z / |r|^2`` (Appendix A, Eq. A4 in vector form)."""
+    return (rx * rdy - ry * rdx) / (rx * rx + ry * ry)
+
+
+def geometry_2d(own: AircraftState, intruder: AircraftState) -> Geometry2D:
+    """Horizontal relative geometry of ``intruder`` seen from ``own``.
+
+    Raises ``ValueError`` when the two positions coincide horizontally (no line of sight).
+    """
+    rx = intruder.position_m[0] - own.position_m[0]
+    ry = intruder.position_m[1] - own.position_m[1]
+    vrx = own.velocity_mps[0] - intruder.velocity_mps[0]
+    vry = own.velocity_mps[1] - intruder.velocity_mps[1]
+    rng = math.hypot(rx, ry)
+    if rng == 0.0:
+        raise ValueError("ownship and intruder coincide horizontally: no line of sight")
+    return Geometry2D(
+        rx_m=rx,
+        ry_m=ry,
+        vrx_mps=vrx,
+        vry_mps=vry,
+        range_m=rng,
+        range_rate_mps=-(rx * vrx + ry * vry) / rng,
+        los_angle_rad=math.atan2(ry, rx),
+        v_rel_mps=math.hypot(vrx, vry),
+        psi_rel_rad=math.atan2(vry, vrx),
+        los_rate_radps=los_rate(rx, ry, -vrx, -vry),
+    )
+
+
+def in_obstacle_cone(geom: Geometry2D, safety_radius_m: float) -> bool:
+    """Table 1's test: ``v_rel`` points into the obstacle cone and the range is closing.
+
+    Inside the safety circle the test is true while the range is closing.
+    """
+    if geom.range_rate_mps >= 0.0:
+        return False
+    if geom.range_m <= safety_radius_m:
+        return True
+    return abs(geom.relative_bearing_rad) < math.asin(safety_radius_m / geom.range_m)
+
+
+def choose_side(geom: Geometry2D, tie_tolerance_rad: float = DEFAULT_TIE_TOLERANCE_RAD) -> int:
+    """Avoidance side of Section 6.5: +1 left if ``psi_rel > phi``, -1 right; a near-tie turns right."""
+    rb = geom.relative_bearing_rad
+    if abs(rb) <= tie_tolerance_rad:
+        return -1
+    return 1 if rb > 0.0 else -1
+
+
+def avoidance_rate(geom: Geometry2D, safety_radius_m: float, side: int) -> float:
+    """``theta_dot = phi_dot + s lambda_dot`` of Eq. (2), singularity-free (outside the circle)."""
+    tan_lam = safety_radius_m / math.sqrt(geom.range_m * geom.range_m - safety_radius_m * safety_radius_m)
+    lam_dot = -(geom.range_rate_mps / geom.range_m) * tan_lam
+    return geom.los_rate_radps + side * lam_dot
+
+
+def theta_rate_eq2(geom: Geometry2D, safety_radius_m: float) -> float:
+    """Eq. (2) exactly as printed (left side), singular where ``cos(phi) = 0``.
+
+    .. math:: \\dot\\theta = -\\left(\\frac{v_{rel}\\sin\\psi_{rel}}{R_T\\cos\\phi}
+              + \\frac{\\dot R_T}{R_T}(\\tan\\phi + \\tan\\lambda)\\right)
+
+    Kept for tests; the law uses :func:`avoidance_rate`.
+    """
+    phi = geom.los_angle_rad
+    tan_lam = safety_radius_m / math.sqrt(geom.range_m**2 - safety_radius_m**2)
+    return -(
+        geom.v_rel_mps * math.sin(geom.psi_rel_rad) / (geom.range_m * math.cos(phi))
+        + geom.range_rate_mps / geom.range_m * (math.tan(phi) + tan_lam)
+    )
+
+
+def avoidance_accel(geom: Geometry2D, navigation_constant: float, safety_radius_m: float, side: int) -> float:
+    """Eq. (1), ``a = N v_rel theta_dot`` normal to ``v_rel``; the escape law inside the circle.
+
+    Parameters
+    ----------
+    geom:
+        Relative geometry of the threat.
+    navigation_constant:
+        ``N``.
+    safety_radius_m:
+        ``R_p``, m.
+    side:
+        +1 left, -1 right.
+
+    Returns
+    -------
+    float
+        Acceleration normal to ``v_rel``, m/s^2, positive turning ``v_rel`` counter-clockwise.
+    """
+    if geom.range_m > safety_radius_m:
+        return navigation_constant * geom.v_rel_mps * avoidance_rate(geom, safety_radius_m, side)
+    err = wrap_pi(geom.los_angle_rad + math.pi - geom.psi_rel_rad)
+    if abs(abs(err) - math.pi) < 1e-9:
+        err = side * math.pi
+    return navigation_constant * geom.v_rel_mps * geom.v_rel_mps * err / safety_radius_m

@@ -1,0 +1,296 @@
+"""Load and validate scenario files (TOML).
+
+A scenario is named by a path or by the name of a shipped scenario
+(:func:`shipped_scenarios`). Every error is a :class:`~pncag_fdm.errors.ScenarioError`
+with a one-line message naming the file, the key and what was expected.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+from ..errors import ScenarioError
+from ..frames import heading_deg_to_psi, velocity_from_angles
+from ..guidance.law import PNCAGParams
+from ..guidance.types import AircraftState, Vec3
+from ..units import DEG
+from .schema import KEYS, REQUIRED, SECTIONS, Key
+
+_DATA = "data"
+
+
+@dataclass(frozen=True)
+class Ownship:
+    """Ownship initial state and goal (SI, radians; psi from east, counter-clockwise)."""
+
+    position_m: Vec3
+    speed_mps: float
+    psi_rad: float
+    gamma_rad: float
+    goal_m: Vec3
+    airframe: str
+
+    def initial_state(self) -> AircraftState:
+        return AircraftState(self.position_m, velocity_from_angles(self.speed_mps, self.psi_rad, self.gamma_rad))
+
+
+@dataclass(frozen=True)
+class Intruder:
+    """A constant-velocity intruder (SI, radians)."""
+
+    name: str
+    position_m: Vec3
+    speed_mps: float
+    psi_rad: float
+    gamma_rad: float
+
+    @property
+    def velocity_mps(self) -> Vec3:
+        return velocity_from_angles(self.speed_mps, self.psi_rad, self.gamma_rad)
+
+    def state_at(self, t_s: float) -> AircraftState:
+        """Truth state at time ``t_s``."""
+        v = self.velocity_mps
+        p = self.position_m
+        return AircraftState((p[0] + v[0] * t_s, p[1] + v[1] * t_s, p[2] + v[2] * t_s), v)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A validated encounter scenario.
+
+    Attributes
+    ----------
+    name, source, description:
+        Identification and provenance.
+    path:
+        The file it was loaded from.
+    origin_lat_deg, origin_lon_deg:
+        Origin of the local frame (geodetic output).
+    guidance:
+        Parameters of the law.
+    rate_hz:
+        Guidance update rate, Hz.
+    goal_radius_m:
+        Goal-reached distance, m.
+    ownship, intruders:
+        Initial conditions.
+    duration_s, dt_s:
+        Longest flight time and integration step, s.
+    """
+
+    name: str
+    source: str
+    description: str
+    path: str
+    origin_lat_deg: float
+    origin_lon_deg: float
+    guidance: PNCAGParams
+    rate_hz: float
+    goal_radius_m: float
+    ownship: Ownship
+    intruders: tuple[Intruder, ...]
+    duration_s: float
+    dt_s: float
+
+    @property
+    def steps_per_update(self) -> int:
+        """Integration steps per guidance update."""
+        return round(1.0 / (self.rate_hz * self.dt_s))
+
+
+def shipped_scenarios() -> list[str]:
+    """Names of the scenarios shipped with the package, sorted."""
+    folder = resources.files(__package__).joinpath(_DATA)
+    return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
+
+
+def resolve(name_or_path: str | Path) -> Path:
+    """The file of a scenario given by path or shipped name."""
+    p = Path(name_or_path)
+    if p.is_file():
+        return p
+    name = str(name_or_path)
+    if name in shipped_scenarios():
+        return Path(str(resources.files(__package__).joinpath(_DATA, name + ".toml")))
+    if p.exists():
+        raise ScenarioError(f"{p}: not a regular file")
+    raise ScenarioError(
+        f"{name}: unknown scenario: not a file and not a shipped scenario (see 'pncag scenarios')"
+    )
+
+
+def load_scenario(name_or_path: str | Path) -> Scenario:
+    """Load, validate and convert a scenario file."""
+    path = resolve(name_or_path)
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ScenarioError(f"{path}: cannot read the file: {exc}") from None
+    if not text.strip():
+        raise ScenarioError(f"{path}: the file is empty: expected a TOML scenario")
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
+    return from_mapping(data, where=str(path))
+
+
+def _fail(where: str, key: str, expected: str, got: object = REQUIRED) -> ScenarioError:
+    tail = "" if got is REQUIRED else f", got {got!r}"
+    return ScenarioError(f"{where}: key '{key}': expected {expected}{tail}")
+
+
+def _value(where: str, dotted: str, key: Key, raw: object) -> object:
+    if key.kind == "str":
+        if not isinstance(raw, str):
+            raise _fail(where, dotted, "a string", raw)
+        return raw
+    if key.kind == "bool":
+        if not isinstance(raw, bool):
+            raise _fail(where, dotted, "true or false", raw)
+        return raw
+    if key.kind == "choice":
+        if raw not in key.choices:
+            raise _fail(where, dotted, "one of " + ", ".join(repr(c) for c in key.choices), raw)
+        return raw
+    if key.kind == "vec3":
+        if not (isinstance(raw, list) and len(raw) == 3):
+            raise _fail(where, dotted, "an array of 3 numbers [east, north, up]", raw)
+        return tuple(_number(where, dotted, key, x, "an array of 3 finite numbers") for x in raw)
+    return _number(where, dotted, key, raw, None)
+
+
+def _number(where: str, dotted: str, key: Key, raw: object, what: str | None) -> float:
+    if isinstance(raw, bool) or not isinstance(raw, int | float):
+        raise _fail(where, dotted, what or "a number", raw)
+    x = float(raw)
+    if not math.isfinite(x):
+        raise _fail(where, dotted, what or "a finite number", raw)
+    if key.check == "positive" and not x > 0.0:
+        raise _fail(where, dotted, "a positive number", raw)
+    if key.check == "nonnegative" and not x >= 0.0:
+        raise _fail(where, dotted, "a number >= 0", raw)
+    if key.check == "fraction" and not 0.0 < x <= 1.0:
+        raise _fail(where, dotted, "a number in (0, 1]", raw)
+    return x
+
+
+def _table(where: str, label: str, section: str, table: object) -> dict[str, object]:
+    if not isinstance(table, dict):
+        raise _fail(where, label, "a table")
+    keys = {k.name: k for k in KEYS if k.section == section}
+    out: dict[str, object] = {}
+    for name, raw in table.items():
+        dotted = f"{label}.{name}" if label else name
+        if name not in keys:
+            raise ScenarioError(f"{where}: unknown key '{dotted}'")
+        out[name] = _value(where, dotted, keys[name], raw)
+    for name, key in keys.items():
+        if name not in out:
+            if key.required:
+                raise ScenarioError(f"{where}: missing key '{label + '.' if label else ''}{name}'")
+            out[name] = key.default
+    return out
+
+
+def from_mapping(data: dict, *, where: str) -> Scenario:
+    """Validate a parsed scenario mapping; ``where`` names it in error messages."""
+    top_raw = {k: v for k, v in data.items() if k not in SECTIONS}
+    for k, v in data.items():
+        if k in SECTIONS and k != "intruder" and not isinstance(v, dict):
+            raise _fail(where, k, "a table [" + k + "]")
+    top = _table(where, "", "", top_raw)
+    for sec in ("guidance", "ownship", "simulation"):
+        if sec not in data:
+            raise ScenarioError(f"{where}: missing table '[{sec}]'")
+    g = _table(where, "guidance", "guidance", data["guidance"])
+    o = _table(where, "ownship", "ownship", data["ownship"])
+    s = _table(where, "simulation", "simulation", data["simulation"])
+    raw_intruders = data.get("intruder", [])
+    if not isinstance(raw_intruders, list):
+        raise _fail(where, "intruder", "an array of tables [[intruder]]")
+    intruders = []
+    for i, t in enumerate(raw_intruders):
+        it = _table(where, f"intruder[{i}]", "intruder", t)
+        intruders.append(
+            Intruder(
+                name=it["name"] or f"intruder{i}",
+                position_m=it["position_m"],
+                speed_mps=it["speed_mps"],
+                psi_rad=heading_deg_to_psi(it["heading_deg"]),
+                gamma_rad=it["flight_path_deg"] * DEG,
+            )
+        )
+    for name in ("origin_lat_deg",):
+        if not -90.0 <= top[name] <= 90.0:
+            raise _fail(where, name, "a latitude in [-90, 90]", top[name])
+    if not -180.0 <= top["origin_lon_deg"] <= 360.0:
+        raise _fail(where, "origin_lon_deg", "a longitude in [-180, 360]", top["origin_lon_deg"])
+    law = g["law"]
+    alt_min, alt_max = g["altitude_min_m"], g["altitude_max_m"]
+    if law == "3d":
+        for k, v in (("altitude_min_m", alt_min), ("altitude_max_m", alt_max)):
+            if v is None:
+                raise ScenarioError(f"{where}: missing key 'guidance.{k}' (required by law = '3d')")
+        if not alt_min < alt_max:
+            raise _fail(where, "guidance.altitude_max_m", f"a value above guidance.altitude_min_m = {alt_min}",
+                        alt_max)
+    params = PNCAGParams(
+        law=law,
+        navigation_constant=g["navigation_constant"],
+        safety_radius_m=g["safety_radius_m"],
+        safety_half_height_m=g["safety_half_height_m"],
+        altitude_min_m=-math.inf if alt_min is None else alt_min,
+        altitude_max_m=math.inf if alt_max is None else alt_max,
+        navigation_gain=g["navigation_gain"],
+        tie_tolerance_rad=g["tie_tolerance_deg"] * DEG,
+        lookahead_s=math.inf if g["lookahead_s"] is None else g["lookahead_s"],
+        preempt_ratio=g["preempt_ratio"],
+        latch_plane=g["latch_plane"],
+    )
+    dt, rate = s["dt_s"], g["rate_hz"]
+    ratio = 1.0 / (rate * dt)
+    if round(ratio) < 1 or abs(ratio - round(ratio)) > 1e-6 * ratio:
+        raise _fail(where, "guidance.rate_hz",
+                    f"a rate whose period 1/rate_hz is a whole number of simulation.dt_s = {dt} s steps", rate)
+    if dt > s["duration_s"]:
+        raise _fail(where, "simulation.dt_s", f"a step no longer than simulation.duration_s = {s['duration_s']}", dt)
+    own = Ownship(
+        position_m=o["position_m"],
+        speed_mps=o["speed_mps"],
+        psi_rad=heading_deg_to_psi(o["heading_deg"]),
+        gamma_rad=o["flight_path_deg"] * DEG,
+        goal_m=o["goal_m"],
+        airframe=o["airframe"],
+    )
+    if abs(own.gamma_rad) >= 0.5 * math.pi:
+        raise _fail(where, "ownship.flight_path_deg", "an angle strictly between -90 and 90", o["flight_path_deg"])
+    for i, intr in enumerate(intruders):
+        dx = intr.position_m[0] - own.position_m[0]
+        dy = intr.position_m[1] - own.position_m[1]
+        dz = intr.position_m[2] - own.position_m[2]
+        inside_h = math.hypot(dx, dy) <= params.safety_radius_m
+        if inside_h and (law == "2d" or abs(dz) <= params.safety_half_height_m):
+            raise _fail(where, f"intruder[{i}].position_m",
+                        "a start outside the ownship's safety region (guidance.safety_radius_m"
+                        + (")" if law == "2d" else ", guidance.safety_half_height_m)"), list(intr.position_m))
+    return Scenario(
+        name=top["name"],
+        source=top["source"],
+        description=top["description"],
+        path=where,
+        origin_lat_deg=top["origin_lat_deg"],
+        origin_lon_deg=top["origin_lon_deg"],
+        guidance=params,
+        rate_hz=rate,
+        goal_radius_m=g["goal_radius_m"],
+        ownship=own,
+        intruders=tuple(intruders),
+        duration_s=s["duration_s"],
+        dt_s=dt,
+    )

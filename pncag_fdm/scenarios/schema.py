@@ -1,0 +1,103 @@
+"""The scenario format: every key, its type, unit, default and meaning.
+
+This table is the single source of truth: the loader validates against it and the
+README's table of keys is checked against it by a test. A key's unit is in its name
+(``_m``, ``_mps``, ``_deg``, ``_s``, ``_hz``); values are converted to SI and radians
+when the scenario is loaded.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+REQUIRED = object()  #: marker of a key without a default
+
+
+@dataclass(frozen=True)
+class Key:
+    """One scenario key.
+
+    Attributes
+    ----------
+    section:
+        ``""`` for the top level, else the table name (``intruder`` is an array of tables).
+    name:
+        The key.
+    kind:
+        ``str``, ``float``, ``int``, ``bool``, ``vec3`` or ``choice``.
+    default:
+        The default value, or :data:`REQUIRED`.
+    doc:
+        Meaning, for the README.
+    check:
+        ``""``, ``"positive"``, ``"nonnegative"`` or ``"fraction"`` (``(0, 1]``).
+    choices:
+        Allowed values of a ``choice`` key.
+    """
+
+    section: str
+    name: str
+    kind: str
+    default: object
+    doc: str
+    check: str = ""
+    choices: tuple[str, ...] = ()
+
+    @property
+    def dotted(self) -> str:
+        return f"{self.section}.{self.name}" if self.section else self.name
+
+    @property
+    def required(self) -> bool:
+        return self.default is REQUIRED
+
+
+KEYS: tuple[Key, ...] = (
+    Key("", "name", "str", REQUIRED, "Scenario name (shipped scenarios: the file's stem)."),
+    Key("", "source", "str", REQUIRED, "Where the numbers come from: what is from the paper, what is reconstructed."),
+    Key("", "description", "str", "", "Free text."),
+    Key("", "origin_lat_deg", "float", REQUIRED, "Geodetic latitude of the local frame's origin, deg."),
+    Key("", "origin_lon_deg", "float", REQUIRED, "Geodetic longitude of the local frame's origin, deg."),
+    Key("guidance", "law", "choice", REQUIRED, "PNCAG law: `2d` (Section 2) or `3d` (Section 6).",
+        choices=("2d", "3d")),
+    Key("guidance", "navigation_constant", "float", 3.0, "N of Eqs. (1), (39), (40); stable for N > 2 (Eq. 13).",
+        "positive"),
+    Key("guidance", "safety_radius_m", "float", REQUIRED, "R_p, radius of the safety circle or cylinder, m.",
+        "positive"),
+    Key("guidance", "safety_half_height_m", "float", 304.8, "R_h, half height of the safety cylinder (3D), m.",
+        "positive"),
+    Key("guidance", "altitude_min_m", "float", None,
+        "Lower operating altitude of the vertical weights, Eq. (63), m; required by the 3D law."),
+    Key("guidance", "altitude_max_m", "float", None,
+        "Upper operating altitude of the vertical weights, Eq. (64), m; required by the 3D law."),
+    Key("guidance", "rate_hz", "float", 20.0,
+        "Guidance update rate, Hz; commands are held in between (zero-order hold). Its period must be a "
+        "whole number of `simulation.dt_s` steps.", "positive"),
+    Key("guidance", "navigation_gain", "float", 3.0, "PN gain on the goal's line of sight in navigation mode.",
+        "positive"),
+    Key("guidance", "tie_tolerance_deg", "float", 1e-4,
+        "Relative bearings within this of zero are a head-on tie, broken to the right, deg.", "nonnegative"),
+    Key("guidance", "lookahead_s", "float", None,
+        "Ignore conflicts whose closest approach is further ahead than this, s (default: no limit).", "positive"),
+    Key("guidance", "preempt_ratio", "float", 0.8,
+        "A new conflict pre-empts the current threat when its time to closest approach is below this "
+        "fraction of the threat's.", "fraction"),
+    Key("guidance", "latch_plane", "bool", True, "3D: keep the plane chosen by Eq. (73) for the rest of an avoidance."),
+    Key("guidance", "goal_radius_m", "float", 100.0, "The goal is reached within this distance, m.", "positive"),
+    Key("ownship", "position_m", "vec3", REQUIRED, "Start (east, north, altitude), m."),
+    Key("ownship", "speed_mps", "float", REQUIRED, "Start speed (true airspeed in still air), m/s.", "positive"),
+    Key("ownship", "heading_deg", "float", REQUIRED, "Start heading, from north, clockwise, deg."),
+    Key("ownship", "flight_path_deg", "float", 0.0, "Start flight-path angle, positive climbing, deg."),
+    Key("ownship", "goal_m", "vec3", REQUIRED, "Goal (east, north, altitude), m."),
+    Key("ownship", "airframe", "str", "f16", "Airframe profile flown by the JSBSim model (a file in `aircraft/`)."),
+    Key("intruder", "name", "str", "", "Label of the intruder (default: `intruder<i>`)."),
+    Key("intruder", "position_m", "vec3", REQUIRED, "Start (east, north, altitude), m."),
+    Key("intruder", "speed_mps", "float", REQUIRED, "Constant ground speed, m/s.", "nonnegative"),
+    Key("intruder", "heading_deg", "float", REQUIRED, "Constant heading, from north, clockwise, deg."),
+    Key("intruder", "flight_path_deg", "float", 0.0, "Constant flight-path angle, deg."),
+    Key("simulation", "duration_s", "float", REQUIRED, "Longest flight time; the run ends earlier at the goal, s.",
+        "positive"),
+    Key("simulation", "dt_s", "float", 0.01, "Integration step of the point-mass model, s.", "positive"),
+)
+
+SECTIONS = ("", "guidance", "ownship", "intruder", "simulation")

@@ -1,0 +1,184 @@
+"""One simulation loop for every ownship model.
+
+Data flow: scenario -> (intruder information -> guidance -> ownship model) -> result.
+The loop never prints, plots or writes files: it returns a :class:`SimulationResult`,
+which the metrics, the CLI and the exporters consume.
+
+An ownship model (the point-mass model, or the JSBSim aircraft in :mod:`pncag_fdm.fdm`)
+provides ``dt_s``, ``reset(...)``, ``state()``, ``set_command(command)`` and
+``advance(n_steps)``, which integrates ``n_steps`` steps and returns one row
+``(t, x, y, z, vx, vy, vz)`` per step; a model that leaves its flight envelope raises
+:class:`~pncag_fdm.errors.EnvelopeExit` carrying the rows flown so far as ``rows``.
+Models may add telemetry columns through ``telemetry_columns()``.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .errors import EnvelopeExit
+from .guidance.law import PNCAG, GuidanceMemory
+from .guidance.types import AircraftState
+from .scenarios.loader import Scenario
+
+#: Information source: ``(t_s, ownship) -> intruder states`` seen by the law.
+IntruderSource = Callable[[float, AircraftState], Sequence[AircraftState]]
+
+OWN_COLUMNS = ("t_s", "own_x_m", "own_y_m", "own_z_m", "own_vx_mps", "own_vy_mps", "own_vz_mps")
+COMMAND_COLUMNS = (
+    "mode", "threat", "plane", "side", "a_h_cmd_mps2", "a_v_cmd_mps2",
+    "a_cmd_x_mps2", "a_cmd_y_mps2", "a_cmd_z_mps2",
+)
+END_REASONS = ("goal", "duration", "stall", "overspeed", "ground", "non-finite", "trim-failure")
+
+
+@dataclass
+class SimulationResult:
+    """The time histories of one encounter.
+
+    Attributes
+    ----------
+    scenario:
+        The scenario flown.
+    model:
+        ``"point-mass"``, ``"point-mass-continuous"`` or ``"jsbsim"``.
+    columns:
+        Column name -> array over the samples (one per integration step, the
+        initial state first). Command columns hold the command in force over the
+        step that ends at the sample.
+    end_reason:
+        One of :data:`END_REASONS`.
+    info:
+        Extra facts about the run (airframe, seeds, ...).
+    """
+
+    scenario: Scenario
+    model: str
+    columns: dict[str, np.ndarray]
+    end_reason: str
+    info: dict = field(default_factory=dict)
+
+    @property
+    def t(self) -> np.ndarray:
+        return self.columns["t_s"]
+
+    def to_csv(self, path: str | Path) -> None:
+        """Write the columns as CSV, one row per sample."""
+        names = list(self.columns)
+        data = np.column_stack([np.asarray(self.columns[n], dtype=float) for n in names])
+        with open(path, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(names)
+            for row in data:
+                w.writerow([repr(float(x)) if not float(x).is_integer() else str(int(x)) for x in row])
+
+
+def truth_source(scenario: Scenario) -> IntruderSource:
+    """Perfect information: the intruders' true states."""
+    intruders = scenario.intruders
+
+    def source(t_s: float, own: AircraftState) -> list[AircraftState]:
+        return [i.state_at(t_s) for i in intruders]
+
+    return source
+
+
+def simulate(
+    scenario: Scenario,
+    model,
+    *,
+    model_name: str,
+    intruder_source: IntruderSource | None = None,
+) -> SimulationResult:
+    """Fly ``scenario`` with ``model`` and the PNCAG law; see the module docstring."""
+    law = PNCAG(scenario.guidance, scenario.ownship.goal_m)
+    source = intruder_source or truth_source(scenario)
+    own0 = scenario.ownship
+    own = model.reset(position_m=own0.position_m, speed_mps=own0.speed_mps, psi_rad=own0.psi_rad,
+                      gamma_rad=own0.gamma_rad)
+    dt = model.dt_s
+    per_update = max(1, round(1.0 / (scenario.rate_hz * dt)))
+    total = math.ceil(scenario.duration_s / dt - 1e-9)
+    gx, gy, gz = own0.goal_m
+    goal_r2 = scenario.goal_radius_m**2
+    rows = [(0.0, *own.position_m, *own.velocity_mps)]
+    cmds: list[tuple] = []
+    memory = GuidanceMemory()
+    end_reason = "duration"
+    k = 0
+    while k < total:
+        t = rows[-1][0]
+        command, memory = law.step(own, source(t, own), memory)
+        a = command.accel_enu()
+        crow = (int(command.mode), -1 if command.threat is None else command.threat, int(command.plane),
+                command.side, command.a_h_mps2, command.a_v_mps2, a[0], a[1], a[2])
+        model.set_command(command)
+        n = min(per_update, total - k)
+        try:
+            block = model.advance(n)
+        except EnvelopeExit as exc:
+            block = list(getattr(exc, "rows", []))
+            end_reason = exc.reason
+        reached = None
+        # the goal can only be reached in this block if it is within the distance flown
+        r0 = rows[-1]
+        reach = scenario.goal_radius_m + n * dt * (abs(r0[4]) + abs(r0[5]) + abs(r0[6])) * 2.0
+        dx, dy, dz = r0[1] - gx, r0[2] - gy, r0[3] - gz
+        for j, r in enumerate(block if dx * dx + dy * dy + dz * dz <= reach * reach else ()):
+            dx, dy, dz = r[1] - gx, r[2] - gy, r[3] - gz
+            if dx * dx + dy * dy + dz * dz <= goal_r2:
+                reached = j
+                break
+        if reached is not None:
+            block = block[: reached + 1]
+            end_reason = "goal"
+        rows.extend(block)
+        cmds.extend([crow] * len(block))
+        k += len(block)
+        if end_reason != "duration" or len(block) < n:
+            break
+        own = model.state()
+    return _result(scenario, model, model_name, rows, cmds, end_reason)
+
+
+def _result(scenario, model, model_name, rows, cmds, end_reason) -> SimulationResult:
+    arr = np.asarray(rows, dtype=float)
+    cols = {name: arr[:, i] for i, name in enumerate(OWN_COLUMNS)}
+    if cmds:
+        carr = np.asarray(cmds, dtype=float)
+        carr = np.vstack([carr[:1], carr])  # the initial sample carries the first command
+    else:
+        carr = np.zeros((len(rows), len(COMMAND_COLUMNS)))
+    for i, name in enumerate(COMMAND_COLUMNS):
+        cols[name] = carr[:, i]
+    t = cols["t_s"]
+    for i, intr in enumerate(scenario.intruders):
+        v = intr.velocity_mps
+        for c, axis in enumerate("xyz"):
+            cols[f"int{i}_{axis}_m"] = intr.position_m[c] + v[c] * t
+        for c, axis in enumerate("xyz"):
+            cols[f"int{i}_v{axis}_mps"] = np.full_like(t, v[c])
+    extra = getattr(model, "telemetry_columns", None)
+    if extra is not None:
+        for name, values in extra().items():
+            cols[name] = np.asarray(values, dtype=float)[: len(t)]
+    return SimulationResult(scenario=scenario, model=model_name, columns=cols, end_reason=end_reason)
+
+
+def run(scenario: Scenario, *, model: str = "point-mass", **options) -> SimulationResult:
+    """Fly ``scenario`` on the named model (``point-mass``, ``point-mass-continuous`` or ``jsbsim``)."""
+    if model == "point-mass":
+        from .dynamics.point_mass import PointMass
+
+        return simulate(scenario, PointMass(scenario.dt_s), model_name=model, **options)
+    if model == "point-mass-continuous":
+        from .continuous import simulate_continuous
+
+        return simulate_continuous(scenario, **options)
+    raise ValueError(f"unknown model {model!r}")
