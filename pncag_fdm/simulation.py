@@ -14,7 +14,6 @@ Models may add telemetry columns through ``telemetry_columns()``.
 
 from __future__ import annotations
 
-import csv
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -69,14 +68,11 @@ class SimulationResult:
         return self.columns["t_s"]
 
     def to_csv(self, path: str | Path) -> None:
-        """Write the columns as CSV, one row per sample."""
+        """Write the columns as CSV, one row per sample, with a header of column names."""
         names = list(self.columns)
         data = np.column_stack([np.asarray(self.columns[n], dtype=float) for n in names])
         with open(path, "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(names)
-            for row in data:
-                w.writerow([repr(float(x)) if not float(x).is_integer() else str(int(x)) for x in row])
+            np.savetxt(fh, data, delimiter=",", fmt="%.12g", header=",".join(names), comments="")
 
 
 def truth_source(scenario: Scenario) -> IntruderSource:

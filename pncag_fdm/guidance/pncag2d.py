@@ -111,7 +111,9 @@ class Geometry2D:
 
 def los_rate(rx: float, ry: float, rdx: float, rdy: float) -> float:
     """Singularity-free LOS rate ``(r x r_dot)_z / |r|^2`` (Appendix A, Eq. A4 in vector form)."""
-    return (rx * rdy - ry * rdx) / (rx * rx + ry * ry)
+    rng = math.hypot(rx, ry)
+    ux, uy = rx / rng, ry / rng  # unit LOS first, so that a tiny range cannot underflow to 0 / 0
+    return (ux * rdy - uy * rdx) / rng
 
 
 def geometry_2d(own: AircraftState, intruder: AircraftState) -> Geometry2D:

@@ -1,0 +1,119 @@
+"""Figures of one encounter, computed from a :class:`~pncag_fdm.simulation.SimulationResult`.
+
+Separation (REFERENCE: a single figure that works for a cylinder): the normalized
+separation is ``max(d_h / R_p, |d_z| / R_h)`` for the 3D law and ``d_h / R_p`` for the
+2D law; its minimum over time is at least 1 exactly when the ownship never entered
+the safety region. NMAC: horizontal < 500 ft and vertical < 100 ft at the same time.
+
+Deviations are measured from the straight course from the start to the goal: the
+lateral one horizontally, normal to that course; the vertical one from the straight
+altitude profile between start and goal altitudes along the course.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .guidance.types import Mode, Plane
+from .units import FT
+
+NMAC_HORIZONTAL_M = 500.0 * FT
+NMAC_VERTICAL_M = 100.0 * FT
+
+
+def _step_weights(t: np.ndarray) -> np.ndarray:
+    """Duration each sample's command was in force (the step ending at the sample)."""
+    w = np.zeros_like(t)
+    w[1:] = np.diff(t)
+    return w
+
+
+def intruder_figures(result, i: int) -> dict:
+    """Figures of intruder ``i``: minimum ranges, time of closest approach, separation."""
+    c = result.columns
+    p = result.scenario.guidance
+    dx = c[f"int{i}_x_m"] - c["own_x_m"]
+    dy = c[f"int{i}_y_m"] - c["own_y_m"]
+    dz = c[f"int{i}_z_m"] - c["own_z_m"]
+    dh = np.hypot(dx, dy)
+    rng = np.hypot(dh, dz)
+    if p.law == "3d":
+        norm = np.maximum(dh / p.safety_radius_m, np.abs(dz) / p.safety_half_height_m)
+    else:
+        norm = dh / p.safety_radius_m
+    k = int(np.argmin(rng))
+    w = _step_weights(c["t_s"])
+    threat = (c["mode"] == Mode.AVOIDANCE) & (c["threat"] == i)
+    nmac = (dh < NMAC_HORIZONTAL_M) & (np.abs(dz) < NMAC_VERTICAL_M)
+    return {
+        "name": result.scenario.intruders[i].name,
+        "min_range_m": float(rng[k]),
+        "t_cpa_s": float(c["t_s"][k]),
+        "min_horizontal_range_m": float(dh.min()),
+        "vertical_separation_at_cpa_m": float(abs(dz[k])),
+        "min_normalized_separation": float(norm.min()),
+        "t_min_normalized_separation_s": float(c["t_s"][int(np.argmin(norm))]),
+        "time_as_threat_s": float(w[threat].sum()),
+        "nmac": bool(nmac.any()),
+    }
+
+
+def summarize(result) -> dict:
+    """The summary of one run, as written to ``summary.json``."""
+    c = result.columns
+    sc = result.scenario
+    t = c["t_s"]
+    w = _step_weights(t)
+    avoid = c["mode"] == Mode.AVOIDANCE
+    a_cmd = np.sqrt(c["a_cmd_x_mps2"] ** 2 + c["a_cmd_y_mps2"] ** 2 + c["a_cmd_z_mps2"] ** 2)
+    per = [intruder_figures(result, i) for i in range(len(sc.intruders))]
+    x0, y0, z0 = sc.ownship.position_m
+    gx, gy, gz = sc.ownship.goal_m
+    lx, ly = gx - x0, gy - y0
+    length = math.hypot(lx, ly)
+    ex, ey = c["own_x_m"] - x0, c["own_y_m"] - y0
+    if length > 0.0:
+        along = (ex * lx + ey * ly) / length
+        lateral = (lx * ey - ly * ex) / length
+        frac = np.clip(along / length, 0.0, 1.0)
+    else:
+        lateral = np.hypot(ex, ey)
+        frac = np.zeros_like(t)
+    vertical = c["own_z_m"] - (z0 + frac * (gz - z0))
+    modes = c["mode"][1:] if len(t) > 1 else c["mode"]
+    path = float(np.sum(np.sqrt(np.diff(c["own_x_m"]) ** 2 + np.diff(c["own_y_m"]) ** 2 + np.diff(c["own_z_m"]) ** 2)))
+    goal_miss = math.dist((c["own_x_m"][-1], c["own_y_m"][-1], c["own_z_m"][-1]), sc.ownship.goal_m)
+    summary = {
+        "scenario": sc.name,
+        "model": result.model,
+        "law": sc.guidance.law,
+        "end_reason": result.end_reason,
+        "flight_time_s": float(t[-1]),
+        "reached_goal": result.end_reason == "goal",
+        "goal_miss_m": goal_miss,
+        "min_range_m": None,
+        "min_horizontal_range_m": None,
+        "min_normalized_separation": None,
+        "t_cpa_s": None,
+        "nmac": any(p["nmac"] for p in per),
+        "max_accel_cmd_mps2": float(a_cmd.max()),
+        "max_accel_cmd_avoidance_mps2": float(a_cmd[avoid].max()) if avoid.any() else 0.0,
+        "mode_switches": int(np.count_nonzero(np.diff(modes))),
+        "time_in_avoidance_s": float(w[avoid].sum()),
+        "time_avoiding_horizontally_s": float(w[avoid & (c["plane"] == Plane.HORIZONTAL)].sum()),
+        "time_avoiding_vertically_s": float(w[avoid & (c["plane"] == Plane.VERTICAL)].sum()),
+        "max_lateral_deviation_m": float(np.abs(lateral).max()),
+        "max_vertical_deviation_m": float(np.abs(vertical).max()),
+        "path_length_m": path,
+        "intruders": per,
+    }
+    if per:
+        closest = min(per, key=lambda p: p["min_range_m"])
+        summary["min_range_m"] = closest["min_range_m"]
+        summary["t_cpa_s"] = closest["t_cpa_s"]
+        summary["min_horizontal_range_m"] = min(p["min_horizontal_range_m"] for p in per)
+        summary["min_normalized_separation"] = min(p["min_normalized_separation"] for p in per)
+    summary.update(result.info)
+    return summary
