@@ -95,11 +95,9 @@ def simulate_continuous(
             t += h
             new = law.step(_own(y), truth(t), mem)[1]
         memory = new
-    result = _result(scenario, None, "point-mass-continuous", rows, cmds[1:] if len(cmds) > 1 else cmds,
-                     end_reason)
-    # the first command row belongs to the initial sample itself (no step before it)
-    if cmds:
-        carr = np.asarray(cmds, dtype=float)
-        for i, name in enumerate(COMMAND_COLUMNS):
-            result.columns[name] = carr[:, i]
+    # one command row per sample: the law evaluated at the sample itself
+    result = _result(scenario, None, "point-mass-continuous", rows, [(cmds[0], len(cmds) - 1)], end_reason)
+    carr = np.asarray(cmds, dtype=float)
+    for i, name in enumerate(COMMAND_COLUMNS):
+        result.columns[name] = carr[:, i]
     return result

@@ -135,7 +135,7 @@ def simulate(
             block = block[: reached + 1]
             end_reason = "goal"
         rows.extend(block)
-        cmds.extend([crow] * len(block))
+        cmds.append((crow, len(block)))
         k += len(block)
         if end_reason != "duration" or len(block) < n:
             break
@@ -147,8 +147,10 @@ def _result(scenario, model, model_name, rows, cmds, end_reason) -> SimulationRe
     arr = np.asarray(rows, dtype=float)
     cols = {name: arr[:, i] for i, name in enumerate(OWN_COLUMNS)}
     if cmds:
-        carr = np.asarray(cmds, dtype=float)
-        carr = np.vstack([carr[:1], carr])  # the initial sample carries the first command
+        # one command per guidance update, held over its steps; the initial sample carries the first
+        counts = np.array([c for _, c in cmds])
+        counts[0] += 1
+        carr = np.repeat(np.asarray([c for c, _ in cmds], dtype=float), counts, axis=0)
     else:
         carr = np.zeros((len(rows), len(COMMAND_COLUMNS)))
     for i, name in enumerate(COMMAND_COLUMNS):
