@@ -49,6 +49,9 @@ def _write_outputs(out: Path, files: dict[str, callable]) -> None:
     try:
         parent.mkdir(parents=True, exist_ok=True)
         tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=parent))
+        umask = os.umask(0)
+        os.umask(umask)
+        tmp.chmod(0o777 & ~umask)  # mkdtemp makes it private; the output folder is an ordinary one
     except OSError as exc:
         raise PncagError(f"{out}: cannot create the output folder: {exc.strerror}") from None
     try:

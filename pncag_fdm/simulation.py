@@ -136,8 +136,8 @@ def simulate(
             end_reason = "goal"
         rows.extend(block)
         cmds.append((crow, len(block)))
-        k += len(block)
-        if end_reason != "duration" or len(block) < n:
+        k += n
+        if end_reason != "duration":
             break
         own = model.state()
     return _result(scenario, model, model_name, rows, cmds, end_reason)
@@ -169,14 +169,54 @@ def _result(scenario, model, model_name, rows, cmds, end_reason) -> SimulationRe
     return SimulationResult(scenario=scenario, model=model_name, columns=cols, end_reason=end_reason)
 
 
-def run(scenario: Scenario, *, model: str = "point-mass", **options) -> SimulationResult:
-    """Fly ``scenario`` on the named model (``point-mass``, ``point-mass-continuous`` or ``jsbsim``)."""
+def run(
+    scenario: Scenario,
+    *,
+    model: str = "point-mass",
+    airframe: str | None = None,
+    aircraft=None,
+    **options,
+) -> SimulationResult:
+    """Fly ``scenario`` on the named model.
+
+    Parameters
+    ----------
+    scenario:
+        The encounter.
+    model:
+        ``"point-mass"`` (fixed step, law sampled at ``rate_hz``), ``"point-mass-continuous"``
+        (the continuous law, ``solve_ivp``) or ``"jsbsim"``.
+    airframe:
+        JSBSim: the airframe profile, overriding the scenario's ``ownship.airframe``.
+    aircraft:
+        JSBSim: a :class:`~pncag_fdm.fdm.aircraft.JSBSimAircraft` to reuse (one FDM per worker);
+        it must have been built for the same airframe and the scenario's origin.
+    options:
+        Passed to :func:`simulate` (``intruder_source``).
+    """
     if model == "point-mass":
         from .dynamics.point_mass import PointMass
 
-        return simulate(scenario, PointMass(scenario.dt_s), model_name=model, **options)
+        pm = PointMass(scenario.dt_s, wind_enu_mps=scenario.wind_mps)
+        return simulate(scenario, pm, model_name=model, **options)
     if model == "point-mass-continuous":
         from .continuous import simulate_continuous
 
         return simulate_continuous(scenario, **options)
+    if model == "jsbsim":
+        from .fdm.ownship import JSBSimOwnship
+        from .fdm.profile import load_profile
+        from .geodesy import LocalFrame
+
+        name = airframe or scenario.ownship.airframe
+        profile = load_profile(name) if aircraft is None else aircraft.profile
+        frame = LocalFrame(scenario.origin_lat_deg, scenario.origin_lon_deg) if aircraft is None else aircraft.frame
+        own = JSBSimOwnship(
+            profile, frame=frame, dt_s=1.0 / scenario.jsbsim_rate_hz, along_track=scenario.along_track,
+            wind_enu_mps=scenario.wind_mps, turbulence_severity=scenario.turbulence_severity,
+            turbulence_seed=scenario.turbulence_seed, aircraft=aircraft,
+        )
+        result = simulate(scenario, own, model_name=model, **options)
+        result.info["airframe"] = profile.name
+        return result
     raise ValueError(f"unknown model {model!r}")

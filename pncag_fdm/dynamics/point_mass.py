@@ -64,12 +64,18 @@ class PointMass:
     ----------
     dt_s:
         Integration step, s.
+    wind_enu_mps:
+        Constant wind (velocity of the air, ENU), m/s. The ownship flies in the air mass:
+        the speed and angles given to :meth:`reset` are relative to the air, and its ground
+        velocity is that plus the wind. A constant wind adds no acceleration, so the
+        equations of motion are unchanged in ground terms.
     """
 
-    def __init__(self, dt_s: float):
+    def __init__(self, dt_s: float, wind_enu_mps: Vec3 = (0.0, 0.0, 0.0)):
         if not (math.isfinite(dt_s) and dt_s > 0.0):
             raise ValueError(f"dt_s must be a positive finite number, got {dt_s!r}")
         self.dt_s = float(dt_s)
+        self.wind_enu_mps = tuple(float(w) for w in wind_enu_mps)
         self.time_s = 0.0
         self._pos = [0.0, 0.0, 0.0]
         self._vt = (0.0, 0.0, 0.0)
@@ -80,10 +86,11 @@ class PointMass:
         self._a_v = 0.0
 
     def reset(self, *, position_m: Vec3, speed_mps: float, psi_rad: float, gamma_rad: float) -> AircraftState:
-        """Start a new flight at the given state, with no command."""
+        """Start a new flight at the given air-relative state, with no command."""
         self.time_s = 0.0
         self._pos = [float(c) for c in position_m]
-        self._vt = (0.0, 0.0, 0.0)
+        # the reference frame of the held command starts as the air mass
+        self._vt = self.wind_enu_mps
         self._u_speed = float(speed_mps)
         self._u_psi = float(psi_rad)
         self._u_gamma = float(gamma_rad)

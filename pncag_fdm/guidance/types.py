@@ -102,13 +102,9 @@ def normal_accel_enu(u: Vec3, a_h: float, a_v: float) -> Vec3:
     """
     ux, uy, uz = u
     uxy = math.hypot(ux, uy)
-    un = math.sqrt(uxy * uxy + uz * uz)
-    if uxy <= 1e-12 * max(un, 1e-300):
+    un = math.hypot(uxy, uz)
+    if uxy <= 1e-12 * un or uxy == 0.0:
         return (a_h, a_v, 0.0)
-    hx = -uy / uxy
-    hy = ux / uxy
-    k = 1.0 / (un * uxy)
-    vx = -ux * uz * k
-    vy = -uy * uz * k
-    vz = uxy * uxy * k
-    return (a_h * hx + a_v * vx, a_h * hy + a_v * vy, a_v * vz)
+    cx, cy = ux / uxy, uy / uxy  # unit horizontal direction of u
+    sg, cg = uz / un, uxy / un  # sine and cosine of its elevation
+    return (-a_h * cy - a_v * sg * cx, a_h * cx - a_v * sg * cy, a_v * cg)

@@ -80,7 +80,11 @@ class Scenario:
     ownship, intruders:
         Initial conditions.
     duration_s, dt_s:
-        Longest flight time and integration step, s.
+        Longest flight time and integration step (point-mass model), s.
+    jsbsim_rate_hz, along_track:
+        JSBSim frame rate and the autopilot's use of the along-track command.
+    wind_mps, turbulence_severity, turbulence_seed:
+        Environment: constant wind (ENU, m/s) and JSBSim turbulence.
     """
 
     name: str
@@ -96,6 +100,11 @@ class Scenario:
     intruders: tuple[Intruder, ...]
     duration_s: float
     dt_s: float
+    jsbsim_rate_hz: float = 120.0
+    along_track: str = "drop"
+    wind_mps: Vec3 = (0.0, 0.0, 0.0)
+    turbulence_severity: int = 0
+    turbulence_seed: int = 0
 
     @property
     def steps_per_update(self) -> int:
@@ -162,6 +171,14 @@ def _value(where: str, dotted: str, key: Key, raw: object) -> object:
         if not (isinstance(raw, list) and len(raw) == 3):
             raise _fail(where, dotted, "an array of 3 numbers [east, north, up]", raw)
         return tuple(_number(where, dotted, key, x, "an array of 3 finite numbers") for x in raw)
+    if key.kind == "int":
+        if isinstance(raw, bool) or not isinstance(raw, int):
+            raise _fail(where, dotted, "a whole number", raw)
+        if key.check == "nonnegative" and raw < 0:
+            raise _fail(where, dotted, "a whole number >= 0", raw)
+        if key.check == "severity" and not 0 <= raw <= 7:
+            raise _fail(where, dotted, "a whole number from 0 to 7", raw)
+        return raw
     return _number(where, dotted, key, raw, None)
 
 
@@ -211,6 +228,7 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
     g = _table(where, "guidance", "guidance", data["guidance"])
     o = _table(where, "ownship", "ownship", data["ownship"])
     s = _table(where, "simulation", "simulation", data["simulation"])
+    env = _table(where, "environment", "environment", data.get("environment", {}))
     raw_intruders = data.get("intruder", [])
     if not isinstance(raw_intruders, list):
         raise _fail(where, "intruder", "an array of tables [[intruder]]")
@@ -293,4 +311,9 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
         intruders=tuple(intruders),
         duration_s=s["duration_s"],
         dt_s=dt,
+        jsbsim_rate_hz=s["jsbsim_rate_hz"],
+        along_track=s["along_track"],
+        wind_mps=tuple(env["wind_mps"]),
+        turbulence_severity=env["turbulence_severity"],
+        turbulence_seed=env["turbulence_seed"],
     )

@@ -30,7 +30,7 @@ class Key:
     doc:
         Meaning, for the README.
     check:
-        ``""``, ``"positive"``, ``"nonnegative"`` or ``"fraction"`` (``(0, 1]``).
+        ``""``, ``"positive"``, ``"nonnegative"``, ``"fraction"`` (``(0, 1]``) or ``"severity"`` (0 to 7).
     choices:
         Allowed values of a ``choice`` key.
     """
@@ -98,6 +98,17 @@ KEYS: tuple[Key, ...] = (
     Key("simulation", "duration_s", "float", REQUIRED, "Longest flight time; the run ends earlier at the goal, s.",
         "positive"),
     Key("simulation", "dt_s", "float", 0.01, "Integration step of the point-mass model, s.", "positive"),
+    Key("simulation", "jsbsim_rate_hz", "float", 120.0,
+        "JSBSim frame rate, Hz; the guidance period is rounded to a whole number of frames.", "positive"),
+    Key("simulation", "along_track", "choice", "drop",
+        "JSBSim: the command's along-track part is `drop`ped (the autothrottle holds the airspeed) or flown "
+        "by the `autothrottle` as an airspeed change.", choices=("drop", "autothrottle")),
+    Key("environment", "wind_mps", "vec3", [0.0, 0.0, 0.0],
+        "Constant wind, the velocity of the air (east, north, up), m/s; both models fly in the air mass."),
+    Key("environment", "turbulence_severity", "int", 0,
+        "JSBSim turbulence (MIL-HDBK-1797 Tustin model), probability-of-exceedance index 0 (none) to 7.",
+        "severity"),
+    Key("environment", "turbulence_seed", "int", 0, "Seed of JSBSim's turbulence generator.", "nonnegative"),
 )
 
-SECTIONS = ("", "guidance", "ownship", "intruder", "simulation")
+SECTIONS = ("", "guidance", "ownship", "intruder", "simulation", "environment")

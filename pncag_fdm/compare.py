@@ -1,0 +1,157 @@
+"""Compare runs of one scenario on different models (JSBSim against the point-mass model).
+
+Every figure is computed the same way for every model, from the recorded time
+histories alone:
+
+* the achieved inertial acceleration is the time derivative of the recorded velocity
+  (central differences), so a point-mass run and a JSBSim run are measured alike;
+* load factor ``n = |a + g z_hat| / g`` and bank ``atan2(a_lat, a_up + g)`` follow from
+  the achieved acceleration, ``a_lat`` being its horizontal component normal to the
+  velocity (for a coordinated turn this is the bank angle);
+* the commanded acceleration is the ENU command in force; its tracking error is the
+  RMS of ``a_achieved - a_cmd`` over the avoidance, and its lag the time shift that
+  best aligns the achieved with the commanded horizontal-normal component
+  (cross-correlation over the avoidance);
+* the trajectories are aligned in time (the second run interpolated at the first
+  run's times over their common span) for the deviation between the two models.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .guidance.types import Mode
+from .units import G0
+
+
+def achieved_acceleration(columns: dict) -> np.ndarray:
+    """ENU acceleration from the recorded velocity, shape (n, 3), m/s^2."""
+    t = columns["t_s"]
+    v = np.column_stack([columns[f"own_v{a}_mps"] for a in "xyz"])
+    if len(t) < 3:
+        return np.zeros_like(v)
+    return np.gradient(v, t, axis=0)
+
+
+def _horizontal_normal_component(columns: dict, acc: np.ndarray) -> np.ndarray:
+    vx, vy = columns["own_vx_mps"], columns["own_vy_mps"]
+    vxy = np.hypot(vx, vy)
+    vxy = np.where(vxy > 0, vxy, 1.0)
+    return (-vy * acc[:, 0] + vx * acc[:, 1]) / vxy
+
+
+def load_factor_and_bank(columns: dict, acc: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Load factor (g) and bank angle (rad) implied by the achieved acceleration."""
+    if acc is None:
+        acc = achieved_acceleration(columns)
+    lateral = _horizontal_normal_component(columns, acc)
+    up = acc[:, 2] + G0
+    n = np.sqrt(acc[:, 0] ** 2 + acc[:, 1] ** 2 + up**2) / G0
+    return n, np.arctan2(lateral, up)
+
+
+def _lag_s(t: np.ndarray, cmd: np.ndarray, ach: np.ndarray, max_lag_s: float = 10.0) -> float:
+    """Shift of ``ach`` behind ``cmd`` maximising their correlation (uniform sampling assumed)."""
+    if len(t) < 10 or np.allclose(cmd, cmd[0]):
+        return 0.0
+    dt = float(np.median(np.diff(t)))
+    c = cmd - cmd.mean()
+    a = ach - ach.mean()
+    k_max = min(int(max_lag_s / dt), len(t) // 2)
+    best, best_k = -math.inf, 0
+    for k in range(0, k_max + 1, max(1, k_max // 400)):
+        num = float(np.dot(c[: len(c) - k], a[k:]))
+        if num > best:
+            best, best_k = num, k
+    return best_k * dt
+
+
+def model_figures(columns: dict, summary: dict) -> dict:
+    """Figures of one run that the comparison sets side by side."""
+    t = columns["t_s"]
+    acc = achieved_acceleration(columns)
+    n, bank = load_factor_and_bank(columns, acc)
+    cmd = np.column_stack([columns[f"a_cmd_{a}_mps2"] for a in "xyz"])
+    avoid = columns["mode"] == Mode.AVOIDANCE
+    # skip the first and last samples, where the difference quotient is one-sided
+    inner = np.zeros_like(avoid)
+    inner[1:-1] = True
+    sel = avoid & inner
+    err = np.linalg.norm(acc - cmd, axis=1)
+    start, goal = summary["start_m"], summary["goal_m"]
+    straight = math.dist(start, goal)
+    pos = np.column_stack([columns[f"own_{a}_m"] for a in "xyz"])
+    # closest approach: the intruder nearest overall
+    best = None
+    for i in range(len(summary.get("intruders", []))):
+        d = np.column_stack([columns[f"int{i}_{a}_m"] for a in "xyz"]) - pos
+        r = np.linalg.norm(d, axis=1)
+        k = int(np.argmin(r))
+        if best is None or r[k] < best[0]:
+            best = (float(r[k]), float(t[k]), float(np.hypot(d[k, 0], d[k, 1])), float(abs(d[k, 2])))
+    fig = {
+        "min_normalized_separation": summary.get("min_normalized_separation"),
+        "min_range_m": best[0] if best else None,
+        "t_min_range_s": best[1] if best else None,
+        "horizontal_miss_at_cpa_m": best[2] if best else None,
+        "vertical_miss_at_cpa_m": best[3] if best else None,
+        "time_in_avoidance_s": summary.get("time_in_avoidance_s"),
+        "mode_switches": summary.get("mode_switches"),
+        "reached_goal": summary.get("reached_goal"),
+        "flight_time_s": float(t[-1]),
+        "extra_path_length_m": float(np.sum(np.linalg.norm(np.diff(pos, axis=0), axis=1)) - straight),
+        "peak_load_factor_g": float(n[inner].max()) if inner.any() else 1.0,
+        "peak_bank_rad": float(np.abs(bank[inner]).max()) if inner.any() else 0.0,
+        "accel_tracking_rms_mps2": float(np.sqrt(np.mean(err[sel] ** 2))) if sel.any() else 0.0,
+        "accel_lag_s": _lag_s(t[sel], _horizontal_normal_component(columns, cmd)[sel],
+                              _horizontal_normal_component(columns, acc)[sel]) if sel.sum() > 10 else 0.0,
+    }
+    return fig
+
+
+def trajectory_deviation(a: dict, b: dict) -> dict:
+    """Horizontal and vertical distance between two runs at equal times (max and RMS), m."""
+    t = a["t_s"]
+    t_end = min(t[-1], b["t_s"][-1])
+    sel = t <= t_end
+    ta = t[sel]
+    dx = a["own_x_m"][sel] - np.interp(ta, b["t_s"], b["own_x_m"])
+    dy = a["own_y_m"][sel] - np.interp(ta, b["t_s"], b["own_y_m"])
+    dz = a["own_z_m"][sel] - np.interp(ta, b["t_s"], b["own_z_m"])
+    dh = np.hypot(dx, dy)
+    return {
+        "common_span_s": float(t_end),
+        "max_horizontal_deviation_m": float(dh.max()),
+        "rms_horizontal_deviation_m": float(np.sqrt(np.mean(dh**2))),
+        "max_vertical_deviation_m": float(np.abs(dz).max()),
+        "rms_vertical_deviation_m": float(np.sqrt(np.mean(dz**2))),
+    }
+
+
+def compare_runs(runs: dict[str, tuple[dict, dict]], reference: str | None = None) -> dict:
+    """Compare runs given as ``name -> (columns, summary)``.
+
+    Returns ``{"models": {name: figures}, "differences": {name: {figure: value - reference's}},
+    "deviation": {name: trajectory_deviation(reference, name)}, "reference": reference}``.
+    """
+    names = list(runs)
+    if not names:
+        raise ValueError("nothing to compare")
+    reference = reference or names[0]
+    figs = {name: model_figures(cols, summ) for name, (cols, summ) in runs.items()}
+    diffs, devs = {}, {}
+    for name in names:
+        if name == reference:
+            continue
+        d = {}
+        for k, v in figs[name].items():
+            r = figs[reference][k]
+            if isinstance(v, bool) or isinstance(r, bool) or v is None or r is None:
+                continue
+            d[k] = v - r
+        d["goal_delay_s"] = figs[name]["flight_time_s"] - figs[reference]["flight_time_s"]
+        diffs[name] = d
+        devs[name] = trajectory_deviation(runs[reference][0], runs[name][0])
+    return {"reference": reference, "models": figs, "differences": diffs, "deviation": devs}

@@ -1,0 +1,160 @@
+"""JSBSimAircraft: start-up checks, trim errors, determinism, silence, envelope, altitude hold."""
+
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+import pytest
+
+from pncag_fdm.errors import EnvelopeExit, TrimError
+from pncag_fdm.fdm.aircraft import JSBSimAircraft, MissingPropertyError
+from pncag_fdm.fdm.profile import load_profile
+from pncag_fdm.geodesy import LocalFrame
+
+FRAME = LocalFrame(37.0, 127.0)
+ALT_M = 5490.0
+
+
+def _make(name="f16", **kw):
+    return JSBSimAircraft(load_profile(name), frame=FRAME, **kw)
+
+
+def _reset(ac, speed=150.0, alt=ALT_M, **kw):
+    return ac.reset(position_m=(0.0, 0.0, alt), speed_mps=speed, psi_rad=math.pi / 2, gamma_rad=0.0, **kw)
+
+
+def test_typo_in_a_property_name_fails_loudly():
+    with pytest.raises(MissingPropertyError, match="velocities/vtrue-fsp"):
+        _make(extra_telemetry=("velocities/vtrue-fsp",))
+
+
+def test_extra_telemetry_property_is_reported():
+    ac = _make(extra_telemetry=("velocities/mach",))
+    _reset(ac)
+    assert 0.4 < ac.telemetry()["velocities/mach"] < 0.6
+
+
+def test_trim_failure_names_airframe_condition_and_envelope():
+    ac = _make()
+    with pytest.raises(TrimError) as info:
+        _reset(ac, speed=40.0)
+    msg = str(info.value)
+    assert "f16" in msg and "40.0 m/s" in msg and "5490 m" in msg and "85-250 m/s" in msg
+    # the object stays usable: the next reset trims
+    state = _reset(ac, speed=150.0)
+    assert state.velocity_mps[1] == pytest.approx(150.0, abs=0.1)
+
+
+def _fly(ac, seconds=8.0):
+    """A short manoeuvre: a turn, then a climb command, recorded at 10 Hz."""
+    out = []
+    for k in range(int(seconds * 10)):
+        ac.set_command(accel_enu_mps2=(-1.0, 0.0, 0.0) if k < 40 else (0.0, 0.0, 0.2))
+        ac.run(12)
+        s = ac.state()
+        out.append((*s.position_m, *s.velocity_mps))
+    return np.array(out)
+
+
+def test_reused_fdm_repeats_a_fresh_one_bit_for_bit():
+    fresh = _make()
+    _reset(fresh, speed=120.0)
+    ref = _fly(fresh)
+    reused = _make()
+    _reset(reused, speed=180.0, alt=4800.0)
+    _fly(reused, 3.0)
+    _reset(reused, speed=120.0)
+    again = _fly(reused)
+    assert np.array_equal(ref, again)
+    assert reused.time_s == pytest.approx(8.0)
+
+
+def test_nothing_printed_and_no_file_written(tmp_path, monkeypatch, capfd):
+    monkeypatch.chdir(tmp_path)
+    for name in ("f16", "A4"):
+        ac = _make(name)
+        _reset(ac)
+        ac.set_command(accel_enu_mps2=(0.5, 0.0, 0.0))
+        ac.run(240)
+        ac.telemetry()
+        with pytest.raises(TrimError):
+            _reset(ac, speed=40.0)
+    captured = capfd.readouterr()
+    assert captured.out == "" and captured.err == ""
+    assert os.listdir(tmp_path) == []
+
+
+def test_ground_contact_raises_envelope_exit():
+    ac = _make()
+    _reset(ac, speed=150.0, alt=300.0)
+    ac.set_command(accel_enu_mps2=(0.0, 0.0, -20.0))
+    with pytest.raises(EnvelopeExit) as info:
+        ac.run(120 * 60)
+    assert info.value.reason == "ground"
+    assert "f16" in str(info.value)
+
+
+def test_zero_command_holds_speed_and_autothrottle_follows_along_track():
+    ac = _make(along_track="autothrottle")
+    s = _reset(ac, speed=150.0)
+    ac.set_command(accel_enu_mps2=(0.0, 0.5, 0.0))  # along the northbound velocity
+    ac.run(120 * 10)
+    tel = ac.telemetry()
+    assert tel["speed_ref_mps"] == pytest.approx(155.0, abs=0.1)
+    assert tel["airspeed_mps"] > 152.0
+    assert ac.state().velocity_mps[1] > s.velocity_mps[1] + 2.0
+
+
+@pytest.mark.parametrize("name", ["f16", "A4"])
+@pytest.mark.parametrize("speed", [100.0, 150.0, 200.0])
+def test_altitude_held_after_upsets(name, speed):
+    """Within 5 m after a 2 deg pitch kick and after a 5 m/s vertical gust, back within 1 m."""
+    ac = _make(name)
+    _reset(ac, speed=speed)
+    ac.set_command()
+    theta0 = ac.telemetry()["theta_rad"]
+    # pitch kick: a nose-up elevator pulse until the pitch attitude is 2 deg above trim
+    ac.set_elevator_disturbance(-0.3)
+    kicked = False
+    for _ in range(240):
+        ac.step()
+        if ac.telemetry()["theta_rad"] - theta0 >= math.radians(2.0):
+            kicked = True
+            break
+    ac.set_elevator_disturbance(0.0)
+    assert kicked
+    dev = []
+    for _ in range(150):  # 15 s at 10 Hz
+        ac.run(12)
+        dev.append(ac.state().position_m[2] - ALT_M)
+    # a 5 m/s updraft for 2 s, then calm air
+    ac.set_wind((0.0, 0.0, 5.0))
+    for k in range(200):
+        if k == 20:
+            ac.set_wind((0.0, 0.0, 0.0))
+        ac.run(12)
+        dev.append(ac.state().position_m[2] - ALT_M)
+    dev = np.abs(np.array(dev))
+    print(f"{name} {speed:.0f} m/s: max altitude deviation {dev.max():.2f} m")
+    assert dev.max() <= 5.0
+    assert dev[-1] <= 1.0
+
+
+@pytest.mark.slow
+def test_straight_level_74km_holds_altitude():
+    """The 3D cases' 74 km leg flown level at 102.7 m/s on the aeqd frame: z within 3 m.
+
+    A tangent-plane frame would drop ~430 m over this leg (REFERENCE.md section 2).
+    """
+    ac = _make()
+    ac.reset(position_m=(0.0, 0.0, ALT_M), speed_mps=102.7, psi_rad=math.pi / 2, gamma_rad=0.0)
+    ac.set_command()
+    z = []
+    while ac.state().position_m[1] < 74030.0:
+        ac.run(120)
+        z.append(ac.state().position_m[2])
+    s = ac.state()
+    assert np.max(np.abs(np.array(z) - ALT_M)) < 3.0
+    assert abs(s.position_m[0]) < 500.0
