@@ -18,7 +18,7 @@ from pathlib import Path
 from .errors import PncagError
 
 MODELS = ("point-mass", "point-mass-continuous", "jsbsim")
-DEFAULT_MODEL = "point-mass"
+DEFAULT_MODEL = "jsbsim"
 
 
 class _Parser(argparse.ArgumentParser):
@@ -33,6 +33,8 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("scenario", help="a shipped scenario name (see 'pncag scenarios') or a TOML file")
     r.add_argument("--model", choices=MODELS, default=DEFAULT_MODEL,
                    help=f"ownship model (default: {DEFAULT_MODEL})")
+    r.add_argument("--airframe", metavar="NAME",
+                   help="JSBSim airframe profile (a file aircraft/NAME.toml; default: the scenario's, f16)")
     r.add_argument("--out", metavar="DIR", help="write DIR/summary.json and DIR/trajectory.csv")
     r.add_argument("--json", action="store_true", help="print the whole summary as JSON")
     s = sub.add_parser("scenarios", help="list the shipped scenarios, one per line, name first")
@@ -84,7 +86,10 @@ def _cmd_run(args) -> int:
     from .simulation import run
 
     scenario = load_scenario(args.scenario)
-    result = run(scenario, model=args.model)
+    if args.airframe and args.model != "jsbsim":
+        raise PncagError(f"--airframe {args.airframe}: only the jsbsim model flies an airframe")
+    result = run(scenario, model=args.model, airframe=args.airframe) if args.model == "jsbsim" else run(
+        scenario, model=args.model)
     summary = summarize(result)
     if args.out:
         def write_json(path):

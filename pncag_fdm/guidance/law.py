@@ -102,6 +102,7 @@ class GuidanceMemory:
     threat: int | None = None
     side: int = 0
     plane: Plane = Plane.NONE
+    vertical: int = 0  #: 3D: +1 over, -1 under the cylinder once chosen (Table 4), 0 not yet
 
 
 @dataclass(frozen=True)
@@ -154,9 +155,9 @@ class PNCAG:
                 geoms.append(pncag2d.geometry_2d(own, intr))
             except ValueError:
                 geoms.append(None)
-        threat, side, plane = memory.threat, memory.side, memory.plane
+        threat, side, plane, vertical = memory.threat, memory.side, memory.plane, memory.vertical
         if threat is not None and (threat >= len(intruders) or geoms[threat] is None or self._is_past(geoms[threat])):
-            threat, side, plane = None, 0, Plane.NONE
+            threat, side, plane, vertical = None, 0, Plane.NONE, 0
         best, best_t = None, math.inf
         for i, (intr, g) in enumerate(zip(intruders, geoms, strict=True)):
             if i == threat or g is None or not self._in_conflict(own, intr, g):
@@ -167,7 +168,7 @@ class PNCAG:
         if best is not None and (
             threat is None or best_t < p.preempt_ratio * _time_to_cpa(own, intruders[threat])
         ):
-            threat, side, plane = best, 0, Plane.NONE
+            threat, side, plane, vertical = best, 0, Plane.NONE, 0
         if threat is None:
             a_h, a_v = navigation_accel(own, self.goal_m, p.navigation_gain, vertical=p.law == "3d")
             cmd = GuidanceCommand(Mode.NAVIGATION, None, a_h, a_v, own.velocity_mps)
@@ -187,11 +188,12 @@ class PNCAG:
             return cmd, GuidanceMemory(Mode.AVOIDANCE, threat, side, Plane.HORIZONTAL)
         from . import pncag3d
 
-        a_h, a_v, plane, side, _ = pncag3d.avoidance_command_3d(
-            own, intr, self._p3d, side=side, plane=plane if p.latch_plane and plane != Plane.NONE else None
+        a_h, a_v, plane, side, rates = pncag3d.avoidance_command_3d(
+            own, intr, self._p3d, side=side, plane=plane if p.latch_plane and plane != Plane.NONE else None,
+            vertical_direction=vertical,
         )
         cmd = GuidanceCommand(Mode.AVOIDANCE, threat, a_h, a_v, u, plane, side)
-        return cmd, GuidanceMemory(Mode.AVOIDANCE, threat, side, plane)
+        return cmd, GuidanceMemory(Mode.AVOIDANCE, threat, side, plane, rates.vertical_direction)
 
 
 def _time_to_cpa(own: AircraftState, intruder: AircraftState) -> float:

@@ -1,0 +1,79 @@
+"""Closed-loop encounters on JSBSim: every paper case on both airframe profiles, perfect information."""
+
+import json
+import os
+
+import numpy as np
+import pytest
+
+from pncag_fdm.cli import main
+from pncag_fdm.metrics import summarize
+from pncag_fdm.scenarios.loader import load_scenario
+from pncag_fdm.simulation import run
+
+PAPER = [f"paper-2d-case{i}" for i in (1, 2, 3)] + [
+    "paper-3d-case1-fig16", "paper-3d-case1-fig17", "paper-3d-case2-fig18", "paper-3d-case2-fig19",
+]
+AIRFRAMES = ("f16", "A4")
+
+
+@pytest.fixture(scope="module")
+def aircraft():
+    """One FDM per airframe, reused (reset and re-trimmed) across the encounters."""
+    from pncag_fdm.fdm.aircraft import JSBSimAircraft
+    from pncag_fdm.fdm.profile import load_profile
+    from pncag_fdm.geodesy import LocalFrame
+
+    sc = load_scenario(PAPER[0])
+    frame = LocalFrame(sc.origin_lat_deg, sc.origin_lon_deg)
+    return {name: JSBSimAircraft(load_profile(name), frame=frame) for name in AIRFRAMES}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("airframe", AIRFRAMES)
+@pytest.mark.parametrize("name", PAPER)
+def test_paper_case_on_jsbsim(aircraft, name, airframe):
+    sc = load_scenario(name)
+    js = summarize(run(sc, model="jsbsim", aircraft=aircraft[airframe]))
+    pm = summarize(run(sc, model="point-mass"))
+    assert js["end_reason"] == "goal" and js["reached_goal"]
+    assert js["min_normalized_separation"] >= 0.95
+    assert not js["nmac"]
+    if sc.guidance.law == "3d":
+        # most of the avoidance in the same plane as on the point-mass model
+        for plane in ("horizontal", "vertical"):
+            if pm[f"time_avoiding_{plane}ly_s"] > 0.5 * pm["time_in_avoidance_s"]:
+                assert js[f"time_avoiding_{plane}ly_s"] > 0.5 * js["time_in_avoidance_s"]
+
+
+def test_trajectory_has_telemetry_and_is_finite(aircraft):
+    result = run(load_scenario("paper-2d-case3"), model="jsbsim", aircraft=aircraft["f16"])
+    c = result.columns
+    for col in ("phi_rad", "theta_rad", "alpha_rad", "elevator_rad", "aileron_rad", "rudder_rad", "throttle_cmd",
+                "accel_x_mps2", "sat_bank", "a_cmd_x_mps2"):
+        assert col in c and np.all(np.isfinite(c[col]))
+    # a right turn (the head-on tie of case III's geometry is not a tie: it converges from the left)
+    assert np.abs(c["phi_rad"]).max() > np.radians(2.0)
+    assert result.info["airframe"] == "f16"
+
+
+def test_cli_jsbsim_is_quiet_and_writes_only_out(tmp_path, capfd, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    out = tmp_path / "out"
+    assert main(["run", "paper-2d-case3", "--airframe", "A4", "--out", str(out), "--json"]) == 0
+    captured = capfd.readouterr()
+    summary = json.loads(captured.out)
+    assert summary["model"] == "jsbsim" and summary["airframe"] == "A4"
+    assert captured.err == ""
+    assert sorted(os.listdir(tmp_path)) == ["out"]
+    assert sorted(os.listdir(out)) == ["summary.json", "trajectory.csv"]
+
+
+def test_trim_failure_is_one_line_exit_2(tmp_path, capsys):
+    text = load_scenario("paper-2d-case1").path
+    bad = tmp_path / "slow.toml"
+    bad.write_text(open(text).read().replace("speed_mps = 100.0", "speed_mps = 40.0", 1))
+    assert main(["run", str(bad), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "cannot trim" in err and "f16" in err and "40.0 m/s" in err and err.count("\n") == 1
+    assert not (tmp_path / "o").exists()
