@@ -1,12 +1,17 @@
-"""Benchmark: bare JSBSim vs JSBSimAircraft with the pncag autopilot, same airframe and time.
+"""Benchmark: bare JSBSim against the full closed-loop encounter, same airframe, same simulated time.
 
-    python scripts/bench_jsbsim.py [--profile f16] [--seconds 120] [--profile-hot]
+    python scripts/bench_jsbsim.py [--profile f16] [--scenario paper-2d-case2] [--profile-hot]
 
-(a) the wheel's model, trimmed at 150 m/s / 5490 m, stepped by ``FGFDMExec.run()``;
-(b) :func:`run_closed_loop`: JSBSimAircraft with the autopilot active, a guidance command
-updated at 20 Hz from a simple function of time (a weave and a gentle climb/descent).
-When the simulation loop exists, ``run_closed_loop`` is the place to fly a full encounter.
-The last line is ``closed-loop/bare ratio: R``.
+In one process:
+(a) the wheel's model, trimmed at the scenario's speed and altitude, stepped by bare
+    ``FGFDMExec.run()`` for the encounter's simulated time;
+(b) the full closed-loop encounter (:func:`pncag_fdm.simulation.run`, model jsbsim: the
+    PNCAG law at the guidance rate, the autopilot inside JSBSim, the recording), on a
+    reused FDM, best of ``--repeat``;
+(c) the autopilot alone flying a scripted 20 Hz command for the same time
+    (:func:`run_autopilot_only`), which separates the autopilot's cost from the loop's.
+It prints the rates, the wall time of one 3D paper case end to end, and last
+``closed-loop/bare ratio: R`` (rate of (b) over rate of (a)).
 """
 
 from __future__ import annotations
@@ -56,11 +61,11 @@ def command_of_time(t: float) -> tuple[float, float, float]:
     return (1.0 * math.sin(2.0 * math.pi * t / 40.0), 0.0, 0.05 * math.sin(2.0 * math.pi * t / 60.0))
 
 
-def run_closed_loop(aircraft: JSBSimAircraft, seconds: float) -> float:
+def run_autopilot_only(aircraft: JSBSimAircraft, seconds: float) -> float:
     """Wall time of flying ``seconds`` with the 20 Hz command of :func:`command_of_time`.
 
     Each guidance update reads the state, sets the command and takes 6 ``step()`` calls,
-    as the simulation loop will.
+    as the simulation loop does.
     """
     aircraft.reset(position_m=(0.0, 0.0, ALT_M), speed_mps=SPEED_MPS, psi_rad=math.pi / 2, gamma_rad=0.0)
     n_updates = int(round(seconds / (GUIDANCE_STEPS * aircraft.dt_s)))
@@ -74,27 +79,59 @@ def run_closed_loop(aircraft: JSBSimAircraft, seconds: float) -> float:
     return time.perf_counter() - t0
 
 
+def run_bare_for(model: str, speed_mps: float, alt_m: float, seconds: float) -> float:
+    """Like :func:`run_bare` at a given trim speed and altitude."""
+    global SPEED_MPS, ALT_M
+    saved = SPEED_MPS, ALT_M
+    SPEED_MPS, ALT_M = speed_mps, alt_m
+    try:
+        return run_bare(model, seconds)
+    finally:
+        SPEED_MPS, ALT_M = saved
+
+
+def run_encounter(aircraft: JSBSimAircraft, name: str) -> tuple[float, float]:
+    """Wall time and simulated time of one full closed-loop encounter on ``aircraft``."""
+    from pncag_fdm.scenarios.loader import load_scenario
+    from pncag_fdm.simulation import run
+
+    sc = load_scenario(name)
+    t0 = time.perf_counter()
+    result = run(sc, model="jsbsim", aircraft=aircraft)
+    return time.perf_counter() - t0, float(result.t[-1])
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--profile", default="f16")
-    parser.add_argument("--seconds", type=float, default=120.0)
-    parser.add_argument("--profile-hot", action="store_true", help="cProfile the closed loop")
+    parser.add_argument("--profile", default="f16", help="airframe profile (default f16)")
+    parser.add_argument("--scenario", default="paper-2d-case2", help="encounter of (b) (default paper-2d-case2)")
+    parser.add_argument("--scenario-3d", default="paper-3d-case1-fig16", help="3D case timed end to end")
+    parser.add_argument("--repeat", type=int, default=3, help="runs of (a) and (b), best taken (default 3)")
+    parser.add_argument("--profile-hot", action="store_true", help="cProfile the closed-loop encounter")
     args = parser.parse_args(argv)
-    profile = load_profile(args.profile)
-    steps = int(round(args.seconds / DT_S))
+    from pncag_fdm.scenarios.loader import load_scenario
 
-    t_bare = run_bare(profile.jsbsim_model, args.seconds)
-    aircraft = JSBSimAircraft(profile, frame=LocalFrame(37.0, 127.0), dt_s=DT_S)
-    t_cl = run_closed_loop(aircraft, args.seconds)
+    profile = load_profile(args.profile)
+    sc = load_scenario(args.scenario)
+    aircraft = JSBSimAircraft(profile, frame=LocalFrame(sc.origin_lat_deg, sc.origin_lon_deg), dt_s=DT_S)
+    t_cl, sim_s = min(run_encounter(aircraft, args.scenario) for _ in range(args.repeat))
+    steps = int(round(sim_s / DT_S))
+    t_bare = min(run_bare_for(profile.jsbsim_model, sc.ownship.speed_mps, sc.ownship.position_m[2], sim_s)
+                 for _ in range(args.repeat))
+    t_ap = min(run_autopilot_only(aircraft, sim_s) for _ in range(args.repeat))
     if args.profile_hot:
         prof = cProfile.Profile()
         prof.enable()
-        run_closed_loop(aircraft, args.seconds)
+        run_encounter(aircraft, args.scenario)
         prof.disable()
-        pstats.Stats(prof, stream=sys.stdout).sort_stats("tottime").print_stats(8)
+        pstats.Stats(prof, stream=sys.stdout).sort_stats("tottime").print_stats(12)
+    t_3d, sim_3d = run_encounter(aircraft, args.scenario_3d)
 
-    for label, t in (("bare JSBSim", t_bare), ("closed loop", t_cl)):
-        print(f"{label:12s}: {steps / t:9.0f} steps/s, {args.seconds / t:7.0f} x real time ({profile.name})")
+    for label, t in (("(a) bare JSBSim", t_bare), ("(b) closed loop", t_cl), ("(c) autopilot only", t_ap)):
+        print(f"{label:20s}: {steps / t:9.0f} steps/s, {sim_s / t:7.0f} x real time "
+              f"({profile.name}, {args.scenario}, {sim_s:.1f} s simulated)")
+    print(f"autopilot-only/bare ratio: {t_bare / t_ap:.2f}")
+    print(f"3D case {args.scenario_3d} end to end: {t_3d:.2f} s wall for {sim_3d:.1f} s simulated")
     print(f"closed-loop/bare ratio: {t_bare / t_cl:.2f}")
     return 0
 

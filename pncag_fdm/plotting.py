@@ -1,0 +1,567 @@
+"""Figures of finished runs (PNG, matplotlib's Agg renderer, no display needed).
+
+This is the only module of the package that imports matplotlib, and it uses the
+object-oriented API only (``matplotlib.figure.Figure`` with a ``FigureCanvasAgg``):
+it never touches pyplot's global figure manager or the process-wide backend.
+Plotting consumes :class:`~pncag_fdm.runio.RunData` and never runs a simulation.
+
+Every figure is :data:`FIG_SIZE_PX` = 1200 x 800 pixels (12 x 8 in at
+:data:`DPI` = 100). Time series longer than :data:`MAX_POINTS` samples are drawn
+from a min/max decimation: in each of a few thousand buckets the samples holding
+the minimum and the maximum of every series of the figure are kept (with the first
+and last samples, and every change of a discrete signal), so the extremes a reader
+looks for (the minimum separation, the peak acceleration) are drawn exactly.
+
+Figures of one run (:func:`plot_run`, file names in :data:`RUN_FIGURES`)
+    ``top_view.png``
+        Ground track (east, north, km) of the ownship, with its avoidance segments
+        highlighted, the intruders' tracks, the safety circle of radius ``R_p`` about
+        each intruder at the ownship's closest approach to it, start and goal.
+    ``altitude.png``
+        Altitude of the ownship and the intruders vs time, with the intruders' safety
+        band ``z +- R_h`` (3D law), the goal altitude and the avoidance intervals.
+    ``separation.png``
+        Range, horizontal range (and vertical separation, 3D) vs time, with ``R_p``
+        (and ``R_h``), log scale from 1 m; below, the normalized separation with the
+        1.0 line and its minimum marked, log scale.
+    ``acceleration.png``
+        Commanded ``a_h``, ``a_v``; the commanded ENU vector and, when the run has
+        those columns (JSBSim), the achieved acceleration, per axis.
+    ``mode_timeline.png``
+        Mode, avoidance plane, threat index and side vs time.
+
+Figures comparing runs of one scenario (:func:`plot_comparison`, :data:`COMPARISON_FIGURES`)
+    ``comparison_top_view.png``, ``comparison_altitude.png``,
+    ``comparison_normalized_separation.png`` (the minimum over the intruders) and
+    ``comparison_acceleration.png`` (commanded solid, achieved dashed, per axis).
+
+Every plotted series carries a ``gid`` naming it (for instance ``normalized:int0``,
+``own_track``, ``a_cmd:x``), so a test or a caller can read back exactly what was
+drawn from the figures returned by :func:`make_run_figures` and
+:func:`make_comparison_figures`.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle
+
+from .errors import PncagError
+from .runio import RunData
+
+DPI = 100
+FIG_SIZE_IN = (12.0, 8.0)
+#: Size of every figure, pixels (width, height).
+FIG_SIZE_PX = (int(FIG_SIZE_IN[0] * DPI), int(FIG_SIZE_IN[1] * DPI))
+#: Longest time series drawn (about; see the module docstring).
+MAX_POINTS = 5000
+
+RUN_FIGURES = ("top_view", "altitude", "separation", "acceleration", "mode_timeline")
+COMPARISON_FIGURES = (
+    "comparison_top_view", "comparison_altitude", "comparison_normalized_separation", "comparison_acceleration",
+)
+
+#: Column triples holding an achieved (measured) ENU acceleration, m/s^2, in order of preference.
+ACHIEVED_ACCEL_COLUMNS = (
+    ("accel_x_mps2", "accel_y_mps2", "accel_z_mps2"),  # JSBSim runs (pncag_fdm.fdm.aircraft.SAMPLE_COLUMNS)
+)
+COMMAND_ACCEL_COLUMNS = ("a_cmd_x_mps2", "a_cmd_y_mps2", "a_cmd_z_mps2")
+
+_KM = 1e-3
+_AXES = ("x", "y", "z")
+_AXIS_LABEL = {"x": "east", "y": "north", "z": "up"}
+
+
+# ---------------------------------------------------------------------- helpers
+def _new_figure(title: str, nrows: int = 1, ncols: int = 1, **kw):
+    fig = Figure(figsize=FIG_SIZE_IN, dpi=DPI, layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(nrows, ncols, squeeze=False, **kw)
+    fig.suptitle(title)
+    return fig, axes
+
+
+def keep_indices(n: int, series=(), steps=(), max_points: int = MAX_POINTS) -> np.ndarray:
+    """Indices of the samples to draw: all when ``n <= max_points``, else a min/max decimation.
+
+    Parameters
+    ----------
+    n:
+        Number of samples.
+    series:
+        Continuous series (arrays of length ``n``) whose minimum and maximum in each
+        bucket are kept.
+    steps:
+        Discrete series (modes, flags) whose every change is kept (the sample before
+        and the sample at the change).
+    max_points:
+        Budget for the continuous series.
+
+    Returns
+    -------
+    numpy.ndarray
+        Sorted unique indices, including 0 and ``n - 1``.
+    """
+    if n <= max_points:
+        return np.arange(n)
+    series = [np.asarray(s, dtype=float) for s in series]
+    n_buckets = max(1, max_points // max(1, 2 * len(series)))
+    width = -(-n // n_buckets)  # ceil: every bucket but the last is full
+    offsets = np.arange(n_buckets) * width
+    offsets = offsets[offsets < n]
+    parts = [np.array([0, n - 1]), offsets]
+    pad = len(offsets) * width - n
+    for s in series:
+        grid = np.r_[s, np.full(pad, np.nan)].reshape(len(offsets), width)
+        nan = np.isnan(grid)
+        lo = np.where(nan, np.inf, grid).argmin(axis=1)
+        hi = np.where(nan, -np.inf, grid).argmax(axis=1)
+        parts += [offsets + lo, offsets + hi]
+    for s in steps:
+        ch = np.flatnonzero(np.diff(np.asarray(s)) != 0)
+        parts += [ch, ch + 1]
+    return np.unique(np.clip(np.concatenate(parts), 0, n - 1))
+
+
+def _avoidance_spans(t: np.ndarray, mode: np.ndarray) -> list[tuple[float, float]]:
+    """Time intervals in avoidance mode (a sample's mode holds over the step ending at it)."""
+    on = np.r_[False, np.asarray(mode) == 1, False].astype(np.int8)
+    d = np.diff(on)
+    starts = np.flatnonzero(d == 1)
+    ends = np.flatnonzero(d == -1) - 1
+    return [(float(t[max(a - 1, 0)]), float(t[b])) for a, b in zip(starts, ends, strict=True)]
+
+
+def _shade_avoidance(ax, run: RunData, label: bool = True) -> None:
+    for s, (a, b) in enumerate(_avoidance_spans(run.t, run.columns["mode"])):
+        ax.axvspan(a, b, color="tab:red", alpha=0.08, lw=0, label="avoidance" if (label and s == 0) else None)
+
+
+def _cpa_index(run: RunData, i: int) -> int:
+    return int(np.argmin(run.separation(i).range_m))
+
+
+def _achieved(run: RunData):
+    for names in ACHIEVED_ACCEL_COLUMNS:
+        if run.has(*names):
+            return [run.columns[n] for n in names]
+    return None
+
+
+def _title(run: RunData, what: str) -> str:
+    return f"{run.scenario} ({run.model}, {run.law} law): {what}"
+
+
+def _save(figures: dict[str, Figure], out_dir) -> list[Path]:
+    out = Path(out_dir)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise PncagError(f"{out}: cannot create the output folder: {exc.strerror}") from None
+    paths = []
+    for name, fig in figures.items():
+        path = out / f"{name}.png"
+        try:
+            fig.savefig(path, dpi=DPI, format="png")
+        except OSError as exc:
+            raise PncagError(f"{path}: cannot write: {exc.strerror}") from None
+        paths.append(path)
+    return paths
+
+
+# ---------------------------------------------------------------------- one run
+def _fig_top_view(run: RunData) -> Figure:
+    fig, axes = _new_figure(_title(run, "top view"))
+    ax = axes[0, 0]
+    c = run.columns
+    own = run.own_position()
+    idx = keep_indices(len(run.t), series=(own[:, 0], own[:, 1]), steps=(c["mode"],))
+    ax.plot(own[idx, 0] * _KM, own[idx, 1] * _KM, color="tab:blue", lw=1.5, label="ownship", gid="own_track")
+    avoid = np.where(c["mode"][idx] == 1, 1.0, np.nan)
+    if np.any(avoid == 1.0):
+        ax.plot(own[idx, 0] * _KM * avoid, own[idx, 1] * _KM * avoid, color="tab:red", lw=3.0, alpha=0.7,
+                label="ownship in avoidance", gid="own_avoidance")
+    for i in range(run.n_intruders):
+        p = run.intruder_position(i)
+        name = run.intruder_name(i)
+        ax.plot(p[idx, 0] * _KM, p[idx, 1] * _KM, ls="--", color=f"C{(i + 3) % 10}", lw=1.2,
+                label=f"{name}", gid=f"int{i}_track")
+        k = _cpa_index(run, i)
+        circle = Circle((p[k, 0] * _KM, p[k, 1] * _KM), run.safety_radius_m * _KM, fill=False,
+                        color=f"C{(i + 3) % 10}", lw=1.2, gid=f"int{i}_safety_circle",
+                        label=f"R_p = {run.safety_radius_m:g} m about {name} at closest approach, t = {run.t[k]:.1f} s")
+        ax.add_patch(circle)
+        ax.plot([p[k, 0] * _KM], [p[k, 1] * _KM], marker="x", color=f"C{(i + 3) % 10}", ls="none")
+        ax.plot([own[k, 0] * _KM], [own[k, 1] * _KM], marker="o", mfc="none", color="tab:blue", ls="none",
+                gid=f"own_at_cpa_int{i}")
+    start = run.summary.get("start_m") or own[0].tolist()
+    ax.plot([start[0] * _KM], [start[1] * _KM], marker="^", ms=9, color="k", ls="none", label="start", gid="start")
+    goal = run.summary.get("goal_m")
+    if goal is not None:
+        ax.plot([goal[0] * _KM], [goal[1] * _KM], marker="*", ms=13, color="tab:green", ls="none", label="goal",
+                gid="goal")
+    ax.set_xlabel("east x [km]")
+    ax.set_ylabel("north y [km]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    return fig
+
+
+def _fig_altitude(run: RunData) -> Figure:
+    fig, axes = _new_figure(_title(run, "altitude profile"))
+    ax = axes[0, 0]
+    t = run.t
+    own_z = run.columns["own_z_m"]
+    idx = keep_indices(len(t), series=(own_z, *[run.columns[f"int{i}_z_m"] for i in range(run.n_intruders)]))
+    _shade_avoidance(ax, run)
+    ax.plot(t[idx], own_z[idx], color="tab:blue", lw=1.5, label="ownship", gid="own_z")
+    r_h = run.safety_half_height_m
+    for i in range(run.n_intruders):
+        z = run.columns[f"int{i}_z_m"]
+        color = f"C{(i + 3) % 10}"
+        ax.plot(t[idx], z[idx], ls="--", color=color, lw=1.2, label=run.intruder_name(i), gid=f"int{i}_z")
+        if run.law == "3d" and r_h is not None:
+            ax.fill_between(t[idx], z[idx] - r_h, z[idx] + r_h, color=color, alpha=0.12,
+                            label=f"{run.intruder_name(i)} +- R_h = {r_h:g} m")
+    goal = run.summary.get("goal_m")
+    if goal is not None:
+        ax.axhline(goal[2], color="tab:green", ls=":", lw=1.0, label="goal altitude")
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel("altitude z [m]")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    return fig
+
+
+def _fig_separation(run: RunData) -> Figure:
+    fig, axes = _new_figure(_title(run, "separation"), 2, 1, sharex=True)
+    top, bottom = axes[0, 0], axes[1, 0]
+    t = run.t
+    seps = [run.separation(i) for i in range(run.n_intruders)]
+    series = [s for sep in seps for s in (sep.range_m, sep.horizontal_m, sep.normalized)]
+    idx = keep_indices(len(t), series=series)
+    for ax in (top, bottom):
+        _shade_avoidance(ax, run, label=ax is bottom)
+    for i, sep in enumerate(seps):
+        name = run.intruder_name(i)
+        color = f"C{(i + 3) % 10}"
+        top.plot(t[idx], sep.range_m[idx], color=color, lw=1.4, label=f"range to {name}", gid=f"range:int{i}")
+        top.plot(t[idx], sep.horizontal_m[idx], color=color, lw=1.0, ls="--", label=f"horizontal range to {name}",
+                 gid=f"horizontal:int{i}")
+        if run.law == "3d":
+            top.plot(t[idx], np.abs(sep.vertical_m[idx]), color=color, lw=1.0, ls=":",
+                     label=f"vertical separation from {name}", gid=f"vertical:int{i}")
+        bottom.plot(t[idx], sep.normalized[idx], color=color, lw=1.4, label=f"{name}", gid=f"normalized:int{i}")
+        k = int(np.argmin(sep.normalized))
+        bottom.plot([t[k]], [sep.normalized[k]], marker="o", color=color, ls="none",
+                    label=f"minimum {sep.normalized[k]:.4f} at t = {t[k]:.1f} s", gid=f"normalized_min:int{i}")
+    top.axhline(run.safety_radius_m, color="k", ls="-.", lw=1.0, label=f"R_p = {run.safety_radius_m:g} m")
+    if run.law == "3d" and run.safety_half_height_m is not None:
+        top.axhline(run.safety_half_height_m, color="grey", ls="-.", lw=1.0,
+                    label=f"R_h = {run.safety_half_height_m:g} m")
+    bottom.axhline(1.0, color="k", ls="-.", lw=1.0, label="1.0 (edge of the safety region)", gid="unit_line")
+    top.set_ylabel("separation [m]")
+    top.set_yscale("log", nonpositive="clip")
+    top.set_ylim(bottom=1.0)
+    bottom.set_yscale("log", nonpositive="clip")
+    lowest = min((float(np.min(sep.normalized)) for sep in seps), default=1.0)
+    bottom.set_ylim(bottom=min(0.5, 0.8 * lowest) if lowest > 0 else 1e-3)
+    definition = "max(d_h / R_p, |d_z| / R_h)" if run.law == "3d" else "d_h / R_p"
+    bottom.set_ylabel(f"normalized separation {definition} [-]")
+    bottom.set_xlabel("time t [s]")
+    for ax in (top, bottom):
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="best", fontsize=8)
+    return fig
+
+
+def _fig_acceleration(run: RunData) -> Figure:
+    fig, axes = _new_figure(_title(run, "accelerations"), 2, 2, sharex=True)
+    t = run.t
+    c = run.columns
+    achieved = _achieved(run)
+    cmd = [c[n] for n in COMMAND_ACCEL_COLUMNS] if run.has(*COMMAND_ACCEL_COLUMNS) else None
+    series = [c[n] for n in ("a_h_cmd_mps2", "a_v_cmd_mps2") if n in c]
+    series += (cmd or []) + (achieved or [])
+    idx = keep_indices(len(t), series=series)
+    ax = axes[0, 0]
+    _shade_avoidance(ax, run)
+    for name, label in (("a_h_cmd_mps2", "a_h commanded (horizontal normal, + left)"),
+                        ("a_v_cmd_mps2", "a_v commanded (vertical normal, + up)")):
+        if name in c:
+            ax.plot(t[idx], c[name][idx], lw=1.2, label=label, gid=name)
+    ax.set_ylabel("command [m/s^2]")
+    ax.set_title("PNCAG command components")
+    for ax, k in zip((axes[0, 1], axes[1, 0], axes[1, 1]), range(3), strict=True):
+        axis = _AXES[k]
+        _shade_avoidance(ax, run, label=False)
+        if cmd is not None:
+            ax.plot(t[idx], cmd[k][idx], lw=1.2, color="tab:blue", label="commanded", gid=f"a_cmd:{axis}")
+        if achieved is not None:
+            ax.plot(t[idx], achieved[k][idx], lw=1.0, ls="--", color="tab:orange", label="achieved",
+                    gid=f"a_achieved:{axis}")
+        if cmd is None and achieved is None:
+            ax.text(0.5, 0.5, "no ENU acceleration columns in this run", ha="center", va="center",
+                    transform=ax.transAxes)
+        ax.set_ylabel(f"{_AXIS_LABEL[axis]} acceleration [m/s^2]")
+        ax.set_title(f"{_AXIS_LABEL[axis]} component" + ("" if achieved is not None else " (commanded only)"))
+    for ax in axes[1, :]:
+        ax.set_xlabel("time t [s]")
+    for ax in axes.flat:
+        ax.grid(True, alpha=0.3)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(loc="best", fontsize=8)
+    return fig
+
+
+def _fig_mode_timeline(run: RunData) -> Figure:
+    rows = [("mode", "mode", {0: "navigation", 1: "avoidance"}),
+            ("plane", "plane", {0: "none", 1: "horizontal", 2: "vertical"}),
+            ("threat", "threat", {-1: "none"}),
+            ("side", "side", {-1: "right", 0: "none", 1: "left"})]
+    rows = [r for r in rows if r[0] in run.columns]
+    fig, axes = _new_figure(_title(run, "mode timeline"), len(rows), 1, sharex=True)
+    t = run.t
+    idx = keep_indices(len(t), steps=[run.columns[r[0]] for r in rows])
+    for ax, (name, label, ticks) in zip(axes[:, 0], rows, strict=True):
+        y = run.columns[name]
+        ax.plot(t[idx], y[idx], drawstyle="steps-pre", lw=1.5, gid=f"timeline:{name}", label=label)
+        values = sorted(set(ticks) | set(np.unique(y).astype(int).tolist()))
+        names = dict(ticks)
+        if name == "threat":
+            names.update({v: run.intruder_name(v) for v in values if v >= 0})
+        ax.set_yticks(values, [f"{names.get(v, v)}" for v in values])
+        ax.set_ylim(min(values) - 0.5, max(values) + 0.5)
+        ax.set_ylabel(f"{label} [-]")
+        ax.grid(True, alpha=0.3)
+    axes[-1, 0].set_xlabel("time t [s]")
+    return fig
+
+
+_RUN_BUILDERS = {
+    "top_view": _fig_top_view,
+    "altitude": _fig_altitude,
+    "separation": _fig_separation,
+    "acceleration": _fig_acceleration,
+    "mode_timeline": _fig_mode_timeline,
+}
+
+
+def make_run_figures(run: RunData) -> dict[str, Figure]:
+    """Build (without saving) the figures of one run, keyed by the names of :data:`RUN_FIGURES`.
+
+    Parameters
+    ----------
+    run:
+        The run to draw.
+
+    Returns
+    -------
+    dict of str to matplotlib.figure.Figure
+        Figures of :data:`FIG_SIZE_PX` pixels; plotted series carry ``gid`` names.
+    """
+    return {name: _RUN_BUILDERS[name](run) for name in RUN_FIGURES}
+
+
+def plot_run(run: RunData, out_dir) -> list[Path]:
+    """Draw the figures of one run (see the module docstring) as PNG files in ``out_dir``.
+
+    Parameters
+    ----------
+    run:
+        The run to draw.
+    out_dir:
+        Output folder, created if needed; files ``<name>.png`` for ``name`` in :data:`RUN_FIGURES`.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written, in the order of :data:`RUN_FIGURES`.
+
+    Raises
+    ------
+    PncagError
+        The folder or a file cannot be written.
+    """
+    return _save(make_run_figures(run), out_dir)
+
+
+# ---------------------------------------------------------------------- several runs
+def _check_runs(runs: dict[str, RunData]) -> None:
+    if not isinstance(runs, dict) or not runs:
+        raise PncagError("plot_comparison needs a non-empty dict of label -> RunData")
+    scenarios = {r.scenario for r in runs.values()}
+    if len(scenarios) != 1:
+        raise PncagError(f"plot_comparison compares runs of one scenario, got {', '.join(sorted(scenarios))}")
+    counts = {r.n_intruders for r in runs.values()}
+    if len(counts) != 1:
+        raise PncagError(f"plot_comparison: the runs of {scenarios.pop()} differ in their number of intruders")
+
+
+def _cmp_title(runs: dict[str, RunData], what: str) -> str:
+    first = next(iter(runs.values()))
+    return f"{first.scenario} ({first.law} law): {what}, " + " vs ".join(runs)
+
+
+def _fig_cmp_top_view(runs: dict[str, RunData]) -> Figure:
+    fig, axes = _new_figure(_cmp_title(runs, "top view"))
+    ax = axes[0, 0]
+    first = next(iter(runs.values()))
+    for j, (label, run) in enumerate(runs.items()):
+        own = run.own_position()
+        idx = keep_indices(len(run.t), series=(own[:, 0], own[:, 1]))
+        ax.plot(own[idx, 0] * _KM, own[idx, 1] * _KM, color=f"C{j}", lw=1.5, label=f"ownship, {label}",
+                gid=f"own_track:{label}")
+        for i in range(run.n_intruders):
+            k = _cpa_index(run, i)
+            p = run.intruder_position(i)
+            ax.add_patch(Circle((p[k, 0] * _KM, p[k, 1] * _KM), run.safety_radius_m * _KM, fill=False,
+                                color=f"C{j}", ls=":", lw=1.0,
+                                label=f"R_p about {run.intruder_name(i)} at closest approach, {label}"))
+    idx = keep_indices(len(first.t))
+    for i in range(first.n_intruders):
+        p = first.intruder_position(i)
+        ax.plot(p[idx, 0] * _KM, p[idx, 1] * _KM, ls="--", color="grey", lw=1.0, label=first.intruder_name(i),
+                gid=f"int{i}_track")
+    start = first.summary.get("start_m")
+    goal = first.summary.get("goal_m")
+    if start is not None:
+        ax.plot([start[0] * _KM], [start[1] * _KM], marker="^", ms=9, color="k", ls="none", label="start")
+    if goal is not None:
+        ax.plot([goal[0] * _KM], [goal[1] * _KM], marker="*", ms=13, color="tab:green", ls="none", label="goal")
+    ax.set_xlabel("east x [km]")
+    ax.set_ylabel("north y [km]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    return fig
+
+
+def _fig_cmp_altitude(runs: dict[str, RunData]) -> Figure:
+    fig, axes = _new_figure(_cmp_title(runs, "altitude"))
+    ax = axes[0, 0]
+    first = next(iter(runs.values()))
+    for j, (label, run) in enumerate(runs.items()):
+        z = run.columns["own_z_m"]
+        idx = keep_indices(len(run.t), series=(z,))
+        ax.plot(run.t[idx], z[idx], color=f"C{j}", lw=1.5, label=f"ownship, {label}", gid=f"own_z:{label}")
+    idx = keep_indices(len(first.t))
+    for i in range(first.n_intruders):
+        z = first.columns[f"int{i}_z_m"]
+        ax.plot(first.t[idx], z[idx], ls="--", color="grey", lw=1.0, label=first.intruder_name(i), gid=f"int{i}_z")
+        if first.law == "3d" and first.safety_half_height_m is not None:
+            r_h = first.safety_half_height_m
+            ax.fill_between(first.t[idx], z[idx] - r_h, z[idx] + r_h, color="grey", alpha=0.12,
+                            label=f"{first.intruder_name(i)} +- R_h = {r_h:g} m")
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel("altitude z [m]")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    return fig
+
+
+def _min_normalized(run: RunData) -> np.ndarray:
+    if run.n_intruders == 0:
+        return np.full(len(run.t), np.nan)
+    return np.min(np.vstack([run.separation(i).normalized for i in range(run.n_intruders)]), axis=0)
+
+
+def _fig_cmp_normalized(runs: dict[str, RunData]) -> Figure:
+    fig, axes = _new_figure(_cmp_title(runs, "normalized separation (minimum over the intruders)"))
+    ax = axes[0, 0]
+    for j, (label, run) in enumerate(runs.items()):
+        norm = _min_normalized(run)
+        idx = keep_indices(len(run.t), series=(norm,))
+        ax.plot(run.t[idx], norm[idx], color=f"C{j}", lw=1.4, label=label, gid=f"normalized:{label}")
+        if np.any(np.isfinite(norm)):
+            k = int(np.nanargmin(norm))
+            ax.plot([run.t[k]], [norm[k]], marker="o", color=f"C{j}", ls="none",
+                    label=f"minimum {norm[k]:.4f} at t = {run.t[k]:.1f} s, {label}")
+    ax.axhline(1.0, color="k", ls="-.", lw=1.0, label="1.0 (edge of the safety region)", gid="unit_line")
+    first = next(iter(runs.values()))
+    definition = "max(d_h / R_p, |d_z| / R_h)" if first.law == "3d" else "d_h / R_p"
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel(f"normalized separation {definition} [-]")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    return fig
+
+
+def _fig_cmp_acceleration(runs: dict[str, RunData]) -> Figure:
+    fig, axes = _new_figure(_cmp_title(runs, "commanded (solid) vs achieved (dashed) acceleration"), 3, 1,
+                            sharex=True)
+    for k, axis in enumerate(_AXES):
+        ax = axes[k, 0]
+        for j, (label, run) in enumerate(runs.items()):
+            cmd = [run.columns[n] for n in COMMAND_ACCEL_COLUMNS] if run.has(*COMMAND_ACCEL_COLUMNS) else None
+            ach = _achieved(run)
+            idx = keep_indices(len(run.t), series=[s[k] for s in (cmd, ach) if s is not None])
+            if cmd is not None:
+                ax.plot(run.t[idx], cmd[k][idx], color=f"C{j}", lw=1.2, label=f"commanded, {label}",
+                        gid=f"a_cmd:{axis}:{label}")
+            if ach is not None:
+                ax.plot(run.t[idx], ach[k][idx], color=f"C{j}", lw=1.0, ls="--", label=f"achieved, {label}",
+                        gid=f"a_achieved:{axis}:{label}")
+        ax.set_ylabel(f"{_AXIS_LABEL[axis]} [m/s^2]")
+        ax.grid(True, alpha=0.3)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(loc="best", fontsize=8)
+    axes[-1, 0].set_xlabel("time t [s]")
+    return fig
+
+
+_CMP_BUILDERS = {
+    "comparison_top_view": _fig_cmp_top_view,
+    "comparison_altitude": _fig_cmp_altitude,
+    "comparison_normalized_separation": _fig_cmp_normalized,
+    "comparison_acceleration": _fig_cmp_acceleration,
+}
+
+
+def make_comparison_figures(runs: dict[str, RunData]) -> dict[str, Figure]:
+    """Build (without saving) the comparison figures, keyed by the names of :data:`COMPARISON_FIGURES`.
+
+    Parameters
+    ----------
+    runs:
+        Label (e.g. ``"point-mass"``, ``"jsbsim"``) -> run; all of one scenario.
+
+    Returns
+    -------
+    dict of str to matplotlib.figure.Figure
+
+    Raises
+    ------
+    PncagError
+        No runs, or runs of different scenarios.
+    """
+    _check_runs(runs)
+    return {name: _CMP_BUILDERS[name](runs) for name in COMPARISON_FIGURES}
+
+
+def plot_comparison(runs: dict[str, RunData], out_dir) -> list[Path]:
+    """Overlay several runs of one scenario (see the module docstring) as PNG files in ``out_dir``.
+
+    Parameters
+    ----------
+    runs:
+        Label -> run; all of one scenario (for instance ``{"point-mass": a, "jsbsim": b}``).
+    out_dir:
+        Output folder, created if needed; files ``<name>.png`` for ``name`` in :data:`COMPARISON_FIGURES`.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written, in the order of :data:`COMPARISON_FIGURES`.
+
+    Raises
+    ------
+    PncagError
+        No runs, runs of different scenarios, or an output that cannot be written.
+    """
+    return _save(make_comparison_figures(runs), out_dir)
