@@ -13,6 +13,7 @@ import os
 import shutil
 import sys
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 from .errors import PncagError
@@ -37,13 +38,39 @@ def _parser() -> argparse.ArgumentParser:
                    help="JSBSim airframe profile (a file aircraft/NAME.toml; default: the scenario's, f16)")
     r.add_argument("--out", metavar="DIR", help="write DIR/summary.json and DIR/trajectory.csv")
     r.add_argument("--json", action="store_true", help="print the whole summary as JSON")
+    c = sub.add_parser("compare", help="fly a scenario on the point-mass model and on JSBSim, and compare")
+    c.add_argument("scenario", help="a shipped scenario name or a TOML file")
+    c.add_argument("--airframe", metavar="NAME", help="JSBSim airframe profile (default: the scenario's)")
+    c.add_argument("--out", metavar="DIR", required=True,
+                   help="write DIR/comparison.json, DIR/report.md, its figures and DIR/runs/<model>/")
+    pl = sub.add_parser("plot", help="make the figures of a finished run folder (no new flight)")
+    pl.add_argument("run_dir", help="a folder written by 'pncag run --out'")
+    pl.add_argument("--out", metavar="DIR", help="where to put the PNG files (default: RUN_DIR)")
+    ex = sub.add_parser("export", help="replay files of a finished run: Tacview ACMI, KML, geodetic CSV/Parquet")
+    ex.add_argument("run_dir", help="a folder written by 'pncag run --out'")
+    ex.add_argument("--formats", default="acmi,kml,csv",
+                    help="comma-separated list of acmi, kml, csv, parquet (default: acmi,kml,csv)")
+    ex.add_argument("--every", type=float, default=None, metavar="S",
+                    help="keep one sample every S seconds (default: all; ACMI at most 10 Hz)")
+    ex.add_argument("--out", metavar="DIR", help="where to put the files (default: RUN_DIR)")
+    pp = sub.add_parser("paper", help="every paper case on the point-mass model and on JSBSim: figures and a table")
+    pp.add_argument("--out", metavar="DIR", default="docs/paper", help="output folder (default: docs/paper)")
+    pp.add_argument("--airframe", action="append", metavar="NAME",
+                    help="JSBSim airframe profile; repeat for several (default: f16)")
+    pp.add_argument("--readme", metavar="FILE",
+                    help="replace the table between the paper-table markers of FILE (e.g. README.md)")
+    pp.add_argument("--quiet", action="store_true", help="no progress bar")
     s = sub.add_parser("scenarios", help="list the shipped scenarios, one per line, name first")
     s.add_argument("--long", action="store_true", help="add each scenario's source")
     return p
 
 
-def _write_outputs(out: Path, files: dict[str, callable]) -> None:
-    """Write every file into ``out`` all at once: into a temporary folder first, then moved."""
+def _write_outputs(out: Path, write: Callable[[Path], None]) -> None:
+    """Have ``write(folder)`` fill a temporary folder, then move it into place as ``out``.
+
+    Nothing is left behind if ``write`` fails. If ``out`` exists, its entries of the same
+    names are replaced and the others kept.
+    """
     out = out.resolve()
     parent = out.parent
     if out.exists() and not out.is_dir():
@@ -57,13 +84,15 @@ def _write_outputs(out: Path, files: dict[str, callable]) -> None:
     except OSError as exc:
         raise PncagError(f"{out}: cannot create the output folder: {exc.strerror}") from None
     try:
-        for name, write in files.items():
-            write(tmp / name)
+        write(tmp)
         if not out.exists():
             os.replace(tmp, out)
         else:
-            for name in files:
-                os.replace(tmp / name, out / name)
+            for entry in tmp.iterdir():
+                target = out / entry.name
+                if target.is_dir() and not target.is_symlink():
+                    shutil.rmtree(target)
+                os.replace(entry, target)
     except OSError as exc:
         raise PncagError(f"{out}: cannot write the output: {exc.strerror}") from None
     finally:
@@ -92,10 +121,11 @@ def _cmd_run(args) -> int:
         scenario, model=args.model)
     summary = summarize(result)
     if args.out:
-        def write_json(path):
-            path.write_text(json.dumps(summary, indent=2) + "\n")
+        def write(folder: Path) -> None:
+            (folder / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+            result.to_csv(folder / "trajectory.csv")
 
-        _write_outputs(Path(args.out), {"summary.json": write_json, "trajectory.csv": result.to_csv})
+        _write_outputs(Path(args.out), write)
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
@@ -113,13 +143,74 @@ def _cmd_scenarios(args) -> int:
     return 0
 
 
+def _cmd_compare(args) -> int:
+    from .compare import fly_models, write_comparison
+    from .scenarios.loader import load_scenario
+
+    scenario = load_scenario(args.scenario)
+    flown = fly_models(scenario, airframe=args.airframe)
+    holder = {}
+    _write_outputs(Path(args.out), lambda folder: holder.update(comp=write_comparison(flown, folder)))
+    comp = holder["comp"]
+    for label, fig in comp["models"].items():
+        print(f"{label:16s} min_normalized_separation {fig['min_normalized_separation']:.4f}  "
+              f"min_range_m {fig['min_range_m']:.1f}  time_in_avoidance_s {fig['time_in_avoidance_s']:.1f}")
+    print(f"report: {Path(args.out) / 'report.md'}")
+    return 0
+
+
+def _cmd_plot(args) -> int:
+    from .plotting import plot_run
+    from .runio import load_run
+
+    run = load_run(args.run_dir)
+    out = Path(args.out) if args.out else Path(args.run_dir)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise PncagError(f"{out}: cannot create the output folder: {exc.strerror}") from None
+    for p in plot_run(run, out):
+        print(p)
+    return 0
+
+
+def _cmd_export(args) -> int:
+    from .export import FORMATS, export_run
+    from .runio import load_run
+
+    formats = tuple(f.strip() for f in args.formats.split(",") if f.strip())
+    bad = [f for f in formats if f not in FORMATS]
+    if bad or not formats:
+        raise PncagError(f"--formats {args.formats}: expected a comma-separated list of {', '.join(FORMATS)}")
+    if args.every is not None and not args.every > 0:
+        raise PncagError(f"--every {args.every}: expected a positive number of seconds")
+    run = load_run(args.run_dir)
+    out = Path(args.out) if args.out else Path(args.run_dir)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise PncagError(f"{out}: cannot create the output folder: {exc.strerror}") from None
+    for p in export_run(run, out, formats=formats, every_s=args.every):
+        print(p)
+    return 0
+
+
+def _cmd_paper(args) -> int:
+    from .paper import reproduce_paper
+
+    reproduce_paper(Path(args.out), airframes=tuple(args.airframe or ("f16",)),
+                    readme=Path(args.readme) if args.readme else None, progress=not args.quiet,
+                    write_outputs=_write_outputs)
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status."""
     args = _parser().parse_args(argv)
     try:
-        if args.command == "run":
-            return _cmd_run(args)
-        return _cmd_scenarios(args)
+        commands = {"run": _cmd_run, "compare": _cmd_compare, "plot": _cmd_plot, "export": _cmd_export,
+                    "paper": _cmd_paper, "scenarios": _cmd_scenarios}
+        return commands[args.command](args)
     except PncagError as exc:
         print(f"pncag: error: {exc}", file=sys.stderr)
         return 2

@@ -155,3 +155,114 @@ def compare_runs(runs: dict[str, tuple[dict, dict]], reference: str | None = Non
         diffs[name] = d
         devs[name] = trajectory_deviation(runs[reference][0], runs[name][0])
     return {"reference": reference, "models": figs, "differences": diffs, "deviation": devs}
+
+
+# ----------------------------------------------------------------------------- flying and reporting
+
+#: Figures of the report's table, with their labels and units.
+REPORT_FIGURES = (
+    ("min_normalized_separation", "min normalized separation", ""),
+    ("min_range_m", "min range", "m"),
+    ("t_min_range_s", "time of min range", "s"),
+    ("horizontal_miss_at_cpa_m", "horizontal miss at CPA", "m"),
+    ("vertical_miss_at_cpa_m", "vertical miss at CPA", "m"),
+    ("time_in_avoidance_s", "time in avoidance", "s"),
+    ("mode_switches", "mode switches", ""),
+    ("flight_time_s", "flight time to the goal", "s"),
+    ("extra_path_length_m", "extra path length", "m"),
+    ("peak_load_factor_g", "peak load factor", "g"),
+    ("peak_bank_rad", "peak bank", "rad"),
+    ("accel_tracking_rms_mps2", "RMS acceleration tracking error in avoidance", "m/s^2"),
+    ("accel_lag_s", "lag of achieved behind commanded acceleration", "s"),
+)
+
+
+def fly_models(scenario, *, models=("point-mass", "jsbsim"), airframe=None, aircraft=None, **options):
+    """Fly ``scenario`` on each model; returns ``{label: (SimulationResult, summary)}``.
+
+    The JSBSim label carries the airframe (``jsbsim-f16``). ``options`` go to every run
+    (the information source, e.g. a tracker with its seed, so all models see the same draws).
+    """
+    from .metrics import summarize
+    from .simulation import run
+
+    out = {}
+    for model in models:
+        if model == "jsbsim":
+            result = run(scenario, model=model, airframe=airframe, aircraft=aircraft, **options)
+            label = f"jsbsim-{result.info['airframe']}"
+        else:
+            result = run(scenario, model=model, **options)
+            label = model
+        out[label] = (result, summarize(result))
+    return out
+
+
+def comparison_of(flown: dict) -> dict:
+    """:func:`compare_runs` of the output of :func:`fly_models`, with the scenario named."""
+    runs = {label: (res.columns, summ) for label, (res, summ) in flown.items()}
+    comp = compare_runs(runs)
+    first = next(iter(flown.values()))[1]
+    comp["scenario"] = first["scenario"]
+    comp["summaries"] = {label: summ for label, (_, summ) in flown.items()}
+    return comp
+
+
+def _fmt(v) -> str:
+    if v is None:
+        return "-"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, int):
+        return str(v)
+    return f"{v:.4g}"
+
+
+def report_markdown(comp: dict, figures: list[str]) -> str:
+    """The comparison as a Markdown report; ``figures`` are PNG names beside it."""
+    names = list(comp["models"])
+    ref = comp["reference"]
+    lines = [f"# {comp['scenario']}: {' vs '.join(names)}", "",
+             f"Differences are each model minus `{ref}`.", "",
+             "| figure | " + " | ".join(names) + " | " + " | ".join(f"{n} - {ref}" for n in names if n != ref) + " |",
+             "|---|" + "---|" * (len(names) + len(names) - 1)]
+    for key, label, unit in REPORT_FIGURES:
+        row = [comp["models"][n].get(key) for n in names]
+        diff = [comp["differences"][n].get(key) for n in names if n != ref]
+        lines.append(f"| {label}{' (' + unit + ')' if unit else ''} | " + " | ".join(_fmt(v) for v in row)
+                     + " | " + " | ".join(_fmt(v) for v in diff) + " |")
+    for n, dev in comp["deviation"].items():
+        lines += ["", f"Trajectory of `{n}` against `{ref}` at equal times, over {dev['common_span_s']:.1f} s: "
+                  f"horizontal max {dev['max_horizontal_deviation_m']:.1f} m, RMS {dev['rms_horizontal_deviation_m']:.1f} m; "
+                  f"vertical max {dev['max_vertical_deviation_m']:.1f} m, RMS {dev['rms_vertical_deviation_m']:.1f} m; "
+                  f"goal reached {comp['differences'][n]['goal_delay_s']:+.2f} s later."]
+    lines.append("")
+    for f in figures:
+        lines += [f"![{f}]({f})", ""]
+    return "\n".join(lines)
+
+
+def write_comparison(flown: dict, out_dir, *, trajectories: bool = True) -> dict:
+    """Write ``comparison.json``, ``report.md``, the comparison figures and each run's folder
+    (``runs/<label>/summary.json`` and, with ``trajectories``, ``trajectory.csv``) into
+    ``out_dir`` (which must exist)."""
+    import json
+    from pathlib import Path
+
+    from .plotting import plot_comparison
+    from .runio import RunData
+
+    out = Path(out_dir)
+    comp = comparison_of(flown)
+    data = {}
+    for label, (res, summ) in flown.items():
+        run_dir = out / "runs" / label
+        run_dir.mkdir(parents=True, exist_ok=True)
+        (run_dir / "summary.json").write_text(json.dumps(summ, indent=2) + "\n")
+        if trajectories:
+            res.to_csv(run_dir / "trajectory.csv")
+        data[label] = RunData.from_result(res, summ)
+    figs = [p.name for p in plot_comparison(data, out)]
+    (out / "comparison.json").write_text(json.dumps(comp, indent=2) + "\n")
+    (out / "report.md").write_text(report_markdown(comp, figs))
+    return comp

@@ -30,9 +30,7 @@ def _sym_cubic():
     d = sp.symbols("d0:4")
     x = d[3] * z**3 + d[2] * z**2 + d[1] * z + d[0]
     gam = sp.diff(x, z)  # Eq. (30)
-    sol = sp.solve(
-        [x.subs(z, 0), gam.subs(z, 0) - g0, x.subs(z, R), gam.subs(z, R) - gf], d, dict=True
-    )[0]
+    sol = sp.solve([x.subs(z, 0), gam.subs(z, 0) - g0, x.subs(z, R), gam.subs(z, R) - gf], d, dict=True)[0]
     return (g0, gf, R, z), sol, x.subs(sol), gam.subs(sol)
 
 
@@ -99,8 +97,12 @@ def test_gamma_closed_form_matches_sympy_derivation():
         assert an.approach_speed_factor(*args) == pytest.approx(f(*args), rel=1e-14)
     # the derived form, written out, is identically the sympy result
     derived = (
-        1 - (g0**2 + gf**2) / 15 + g0 * gf / 30 + (g0**4 + gf**4) / 420
-        - g0 * gf * (g0**2 - g0 * gf + gf**2) / 840 + rp / (R * (n - 1)) * (g0 - gf)
+        1
+        - (g0**2 + gf**2) / 15
+        + g0 * gf / 30
+        + (g0**4 + gf**4) / 420
+        - g0 * gf * (g0**2 - g0 * gf + gf**2) / 840
+        + rp / (R * (n - 1)) * (g0 - gf)
     )
     assert sp.simplify(gam_sym - derived) == 0
     # discrepancies 2 and 3 of the module docstring, exactly
@@ -211,8 +213,9 @@ def test_linear_solution_against_ode20(n):
         return [c - n * y[0] / (tf - t)]  # Eq. (20)
 
     t_eval = np.linspace(0.0, 0.9 * tf, 19)
-    sol = solve_ivp(rhs, (0.0, 0.9 * tf), [0.0], method="DOP853", rtol=1e-12, atol=1e-12,
-                    t_eval=t_eval, dense_output=True)
+    sol = solve_ivp(
+        rhs, (0.0, 0.9 * tf), [0.0], method="DOP853", rtol=1e-12, atol=1e-12, t_eval=t_eval, dense_output=True
+    )
     x, xd, a = an.linear_solution(sol.t, tf, c, n)
     # rtol 1e-12 integration: agreement to 1e-9 relative (error accumulated over ~1e2 steps)
     np.testing.assert_allclose(sol.y[0], x, rtol=1e-9, atol=1e-9)
@@ -274,8 +277,7 @@ def test_eq6_follows_from_eq31_with_the_derived_cubic():
     rp, n, v, vbar, tgo = sp.symbols("R_p N v_rel vbar t_go", positive=True)
     vc = v - rp / (n - 1) * v * sp.diff(gam, z)
     vc = vc.subs(z, R - vbar * tgo)
-    eq6 = (v * (1 - rp * (2 * g0 + 4 * gf) / (R * (n - 1)))
-           + 6 * v * rp * (g0 + gf) / (R**2 * (n - 1)) * vbar * tgo)
+    eq6 = v * (1 - rp * (2 * g0 + 4 * gf) / (R * (n - 1))) + 6 * v * rp * (g0 + gf) / (R**2 * (n - 1)) * vbar * tgo
     assert sp.simplify(vc - eq6) == 0
 
 
@@ -369,8 +371,9 @@ def test_command_bounded_only_for_n_above_2(n):
         a = an.pd_command(y[0], y[1], t, tf, n)
         return [y[1], -a]
 
-    sol = solve_ivp(rhs, (0.0, tf * (1 - 1e-3)), [0.0, c], method="DOP853", rtol=1e-13, atol=1e-12,
-                    t_eval=tf * (1 - t_go_frac))
+    sol = solve_ivp(
+        rhs, (0.0, tf * (1 - 1e-3)), [0.0, c], method="DOP853", rtol=1e-13, atol=1e-12, t_eval=tf * (1 - t_go_frac)
+    )
     assert sol.success
     a = np.abs(an.pd_command(sol.y[0], sol.y[1], sol.t, tf, n))
     ratio = a[2] / a[0]  # |a| at t_go = 1e-3 t_f over |a| at t_go = 1e-1 t_f
@@ -417,8 +420,7 @@ def _simulate_crossing(r0, v_rel0, n):
     closest.terminal = True
     closest.direction = 1.0
     rt0 = math.hypot(*r0)
-    sol = solve_ivp(rhs, (0.0, 5 * rt0 / v), y0, method="DOP853", rtol=1e-10, atol=1e-8,
-                    events=[on_circle, closest])
+    sol = solve_ivp(rhs, (0.0, 5 * rt0 / v), y0, method="DOP853", rtol=1e-10, atol=1e-8, events=[on_circle, closest])
     assert sol.status == 1  # an event ended it
     _, _, _, rt, rt_dot = geometry(sol.y[:, -1])
     return sol.t[-1], rt, rt_dot

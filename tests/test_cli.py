@@ -10,9 +10,20 @@ import pytest
 from pncag_fdm.cli import main
 
 REQUIRED_SUMMARY = (
-    "scenario", "model", "end_reason", "min_range_m", "min_horizontal_range_m", "min_normalized_separation",
-    "t_cpa_s", "max_accel_cmd_mps2", "mode_switches", "time_in_avoidance_s", "max_lateral_deviation_m",
-    "max_vertical_deviation_m", "reached_goal", "intruders",
+    "scenario",
+    "model",
+    "end_reason",
+    "min_range_m",
+    "min_horizontal_range_m",
+    "min_normalized_separation",
+    "t_cpa_s",
+    "max_accel_cmd_mps2",
+    "mode_switches",
+    "time_in_avoidance_s",
+    "max_lateral_deviation_m",
+    "max_vertical_deviation_m",
+    "reached_goal",
+    "intruders",
 )
 
 
@@ -66,8 +77,9 @@ def test_bad_scenario_leaves_nothing_behind(tmp_path, capsys):
 
 
 def test_module_entry_point(tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "pncag_fdm", "run", str(tmp_path / "missing.toml")],
-                          capture_output=True, text=True)
+    proc = subprocess.run(
+        [sys.executable, "-m", "pncag_fdm", "run", str(tmp_path / "missing.toml")], capture_output=True, text=True
+    )
     assert proc.returncode == 2 and "unknown scenario" in proc.stderr and "Traceback" not in proc.stderr
 
 

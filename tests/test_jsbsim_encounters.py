@@ -12,7 +12,10 @@ from pncag_fdm.scenarios.loader import load_scenario
 from pncag_fdm.simulation import run
 
 PAPER = [f"paper-2d-case{i}" for i in (1, 2, 3)] + [
-    "paper-3d-case1-fig16", "paper-3d-case1-fig17", "paper-3d-case2-fig18", "paper-3d-case2-fig19",
+    "paper-3d-case1-fig16",
+    "paper-3d-case1-fig17",
+    "paper-3d-case2-fig18",
+    "paper-3d-case2-fig19",
 ]
 AIRFRAMES = ("f16", "A4")
 
@@ -49,8 +52,18 @@ def test_paper_case_on_jsbsim(aircraft, name, airframe):
 def test_trajectory_has_telemetry_and_is_finite(aircraft):
     result = run(load_scenario("paper-2d-case3"), model="jsbsim", aircraft=aircraft["f16"])
     c = result.columns
-    for col in ("phi_rad", "theta_rad", "alpha_rad", "elevator_rad", "aileron_rad", "rudder_rad", "throttle_cmd",
-                "accel_x_mps2", "sat_bank", "a_cmd_x_mps2"):
+    for col in (
+        "phi_rad",
+        "theta_rad",
+        "alpha_rad",
+        "elevator_rad",
+        "aileron_rad",
+        "rudder_rad",
+        "throttle_cmd",
+        "accel_x_mps2",
+        "sat_bank",
+        "a_cmd_x_mps2",
+    ):
         assert col in c and np.all(np.isfinite(c[col]))
     # a right turn (the head-on tie of case III's geometry is not a tie: it converges from the left)
     assert np.abs(c["phi_rad"]).max() > np.radians(2.0)

@@ -50,8 +50,9 @@ def test_cone_test_and_range_rate():
     assert pncag2d.in_obstacle_cone(head_on, R_P)
     # relative velocity 10 deg off the LOS at 10 km: the cone half-angle is asin(0.1) = 5.74 deg
     v = 200.0
-    off = pncag2d.geometry_2d(_state(0, 0, v * math.cos(math.radians(80)), v * math.sin(math.radians(80))),
-                              _state(0, 10000, 0, 0))
+    off = pncag2d.geometry_2d(
+        _state(0, 0, v * math.cos(math.radians(80)), v * math.sin(math.radians(80))), _state(0, 10000, 0, 0)
+    )
     assert not pncag2d.in_obstacle_cone(off, R_P)
     opening = pncag2d.geometry_2d(_state(0, 0, 0, -150), _state(0, 16667, 0, -100))
     assert not pncag2d.in_obstacle_cone(opening, R_P)
@@ -92,8 +93,9 @@ def test_inside_the_circle_escapes_outward():
 law = PNCAG(PNCAGParams(law="2d", safety_radius_m=R_P), goal_m=(0.0, 20000.0, 5490.0))
 
 
-@given(x=finite, y=finite, vx=speed, vy=speed, xt=finite, yt=finite, vxt=speed, vyt=speed,
-       side=st.sampled_from([0, 1, -1]))
+@given(
+    x=finite, y=finite, vx=speed, vy=speed, xt=finite, yt=finite, vxt=speed, vyt=speed, side=st.sampled_from([0, 1, -1])
+)
 def test_commands_finite_for_random_geometries(x, y, vx, vy, xt, yt, vxt, vyt, side):
     """The law never raises and its commands are finite for finite geometries (coincident
     positions excepted: no line of sight; the law then ignores that intruder)."""
@@ -111,8 +113,19 @@ def _avoid_vector(own, intr, side):
     return a, normal_accel_enu(u, a, 0.0)
 
 
-@given(x=finite, y=finite, vx=speed, vy=speed, xt=finite, yt=finite, vxt=speed, vyt=speed,
-       dx=finite, dy=finite, rot=st.floats(-math.pi, math.pi))
+@given(
+    x=finite,
+    y=finite,
+    vx=speed,
+    vy=speed,
+    xt=finite,
+    yt=finite,
+    vxt=speed,
+    vyt=speed,
+    dx=finite,
+    dy=finite,
+    rot=st.floats(-math.pi, math.pi),
+)
 def test_translation_and_rotation_invariance(x, y, vx, vy, xt, yt, vxt, vyt, dx, dy, rot):
     """The avoidance command depends only on the relative geometry: translating both aircraft
     horizontally leaves it unchanged, rotating both about the vertical rotates its ENU vector."""

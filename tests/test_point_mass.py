@@ -31,8 +31,7 @@ def _reference(a_h, a_v, v_t, t_end, gamma0=0.0):
         u = tuple(vi - ti for vi, ti in zip(v, v_t, strict=True))
         return rhs_continuous(y, normal_accel_enu(u, a_h, a_v))
 
-    sol = solve_ivp(f, (0, t_end), [0.0, 0.0, 1000.0, 150.0, 0.3, gamma0], method="DOP853", rtol=1e-12,
-                    atol=1e-9)
+    sol = solve_ivp(f, (0, t_end), [0.0, 0.0, 1000.0, 150.0, 0.3, gamma0], method="DOP853", rtol=1e-12, atol=1e-9)
     return sol.y[:, -1]
 
 

@@ -67,8 +67,11 @@ def test_units_converted_at_the_seam():
         ("rate_hz = 20.0", "rate_hz = 30.0", ("guidance.rate_hz", "whole number")),
         ('law = "2d"', 'law = "4d"', ("guidance.law", "'2d'")),
         ('law = "2d"', 'law = "3d"', ("guidance.altitude_min_m",)),
-        ("position_m = [5000.0, 10000.0, 5490.0]", "position_m = [500.0, 300.0, 5490.0]",
-         ("intruder[0].position_m", "outside")),
+        (
+            "position_m = [5000.0, 10000.0, 5490.0]",
+            "position_m = [500.0, 300.0, 5490.0]",
+            ("intruder[0].position_m", "outside"),
+        ),
         ("position_m = [5000.0, 10000.0, 5490.0]", "position_m = [1.0, 2.0]", ("intruder[0].position_m", "3")),
         ("goal_m = [0.0, 20000.0, 5490.0]", "goal_m = [0.0, nan, 5490.0]", ("ownship.goal_m", "finite")),
         ("origin_lat_deg = 36.0", "origin_lat_deg = 100.0", ("origin_lat_deg", "latitude")),
@@ -112,7 +115,7 @@ def test_readme_documents_every_key():
     text = (ROOT / "README.md").read_text()
     rows = dict(
         (m.group(1), (m.group(2), m.group(3)))
-        for m in re.finditer(r"^\| `([a-z_\[\].]+)` \| (\w+) \| ([^|]+) \|", text, flags=re.M)
+        for m in re.finditer(r"^\| `([a-z0-9_\[\].]+)` \| (\w+) \| ([^|]+) \|", text, flags=re.M)
     )
     expected = {
         (k.dotted if k.section != "intruder" else f"intruder[].{k.name}"): (k.kind, _default_cell(k)) for k in KEYS

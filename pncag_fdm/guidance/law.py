@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from . import pncag2d
 from .navigation import navigation_accel
@@ -67,6 +67,11 @@ class PNCAGParams:
         Hysteresis of the threat ranking (see module docstring), in (0, 1].
     latch_plane:
         3D: keep the plane chosen by Eq. (73) for the rest of one avoidance.
+    max_accel_mps2:
+        Bound on the magnitude of every command, m/s^2 (direction kept); ``inf`` (the default,
+        as in the paper) leaves the law unbounded. The law is singular on the safety
+        boundary (``tan(lambda)`` of Eq. 2 as ``R_T -> R_p``): an airframe that lags the
+        command reaches the boundary still closing and is asked for an unbounded turn there.
     """
 
     law: str = "2d"
@@ -80,6 +85,7 @@ class PNCAGParams:
     lookahead_s: float = math.inf
     preempt_ratio: float = 0.8
     latch_plane: bool = True
+    max_accel_mps2: float = math.inf
 
     def __post_init__(self) -> None:
         if self.law not in LAWS:
@@ -90,6 +96,8 @@ class PNCAGParams:
                 raise ValueError(f"{name} must be a positive finite number, got {value!r}")
         if not self.altitude_min_m < self.altitude_max_m:
             raise ValueError("altitude_min_m must be below altitude_max_m")
+        if not self.max_accel_mps2 > 0.0:
+            raise ValueError(f"max_accel_mps2 must be positive, got {self.max_accel_mps2!r}")
         if not (self.tie_tolerance_rad >= 0.0 and self.lookahead_s > 0.0 and 0.0 < self.preempt_ratio <= 1.0):
             raise ValueError("tie_tolerance_rad >= 0, lookahead_s > 0 and 0 < preempt_ratio <= 1 are required")
 
@@ -148,6 +156,17 @@ class PNCAG:
         self, own: AircraftState, intruders: Sequence[AircraftState], memory: GuidanceMemory
     ) -> tuple[GuidanceCommand, GuidanceMemory]:
         """One guidance update: the command and the memory for the next update."""
+        cmd, mem = self._step(own, intruders, memory)
+        limit = self.params.max_accel_mps2
+        mag = math.hypot(cmd.a_h_mps2, cmd.a_v_mps2)
+        if mag > limit:
+            k = limit / mag
+            cmd = replace(cmd, a_h_mps2=cmd.a_h_mps2 * k, a_v_mps2=cmd.a_v_mps2 * k)
+        return cmd, mem
+
+    def _step(
+        self, own: AircraftState, intruders: Sequence[AircraftState], memory: GuidanceMemory
+    ) -> tuple[GuidanceCommand, GuidanceMemory]:
         p = self.params
         geoms = []
         for intr in intruders:

@@ -270,6 +270,7 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
         lookahead_s=math.inf if g["lookahead_s"] is None else g["lookahead_s"],
         preempt_ratio=g["preempt_ratio"],
         latch_plane=g["latch_plane"],
+        max_accel_mps2=math.inf if g["max_accel_mps2"] is None else g["max_accel_mps2"],
     )
     dt, rate = s["dt_s"], g["rate_hz"]
     ratio = 1.0 / (rate * dt)

@@ -84,6 +84,9 @@ KEYS: tuple[Key, ...] = (
         "fraction of the threat's.", "fraction"),
     Key("guidance", "latch_plane", "bool", True, "3D: keep the plane chosen by Eq. (73) for the rest of an avoidance."),
     Key("guidance", "goal_radius_m", "float", 100.0, "The goal is reached within this distance, m.", "positive"),
+    Key("guidance", "max_accel_mps2", "float", None,
+        "Bound on the command's magnitude, m/s^2 (default: none, as in the paper; the law is singular on the "
+        "safety boundary).", "positive"),
     Key("ownship", "position_m", "vec3", REQUIRED, "Start (east, north, altitude), m."),
     Key("ownship", "speed_mps", "float", REQUIRED, "Start speed (true airspeed in still air), m/s.", "positive"),
     Key("ownship", "heading_deg", "float", REQUIRED, "Start heading, from north, clockwise, deg."),
