@@ -5,9 +5,10 @@ histories alone:
 
 * the achieved inertial acceleration is the time derivative of the recorded velocity
   (central differences), so a point-mass run and a JSBSim run are measured alike;
-* load factor ``n = |a + g z_hat| / g`` and bank ``atan2(a_lat, a_up + g)`` follow from
-  the achieved acceleration, ``a_lat`` being its horizontal component normal to the
-  velocity (for a coordinated turn this is the bank angle);
+* peak bank and load factor are the JSBSim attitude and body load factor where the run
+  has them; for the point-mass model, load factor ``n = |a + g z_hat| / g`` and bank
+  ``atan2(a_lat, a_up + g)`` follow from the achieved acceleration, ``a_lat`` being its
+  horizontal component normal to the velocity (the bank of a coordinated turn);
 * the commanded acceleration is the ENU command in force; its tracking error is the
   RMS of ``a_achieved - a_cmd`` over the avoidance, and its lag the time shift that
   best aligns the achieved with the commanded horizontal-normal component
@@ -68,6 +69,17 @@ def _lag_s(t: np.ndarray, cmd: np.ndarray, ach: np.ndarray, max_lag_s: float = 1
     return best_k * dt
 
 
+def _time_saturated(columns: dict) -> float | None:
+    """Time with any autopilot limit active (JSBSim runs), s; None without saturation flags."""
+    flags = [k for k in columns if k.startswith("sat_")]
+    if not flags:
+        return None
+    t = columns["t_s"]
+    w = np.zeros_like(t)
+    w[1:] = np.diff(t)
+    return float(w[np.any([columns[k] > 0.5 for k in flags], axis=0)].sum())
+
+
 def model_figures(columns: dict, summary: dict) -> dict:
     """Figures of one run that the comparison sets side by side."""
     t = columns["t_s"]
@@ -102,8 +114,11 @@ def model_figures(columns: dict, summary: dict) -> dict:
         "reached_goal": summary.get("reached_goal"),
         "flight_time_s": float(t[-1]),
         "extra_path_length_m": float(np.sum(np.linalg.norm(np.diff(pos, axis=0), axis=1)) - straight),
-        "peak_load_factor_g": float(n[inner].max()) if inner.any() else 1.0,
-        "peak_bank_rad": float(np.abs(bank[inner]).max()) if inner.any() else 0.0,
+        "peak_load_factor_g": float(np.max(columns["load_factor"])) if "load_factor" in columns else (
+            float(n[inner].max()) if inner.any() else 1.0),
+        "peak_bank_rad": float(np.abs(columns["phi_rad"]).max()) if "phi_rad" in columns else (
+            float(np.abs(bank[inner]).max()) if inner.any() else 0.0),
+        "time_saturated_s": _time_saturated(columns),
         "accel_tracking_rms_mps2": float(np.sqrt(np.mean(err[sel] ** 2))) if sel.any() else 0.0,
         "accel_lag_s": _lag_s(t[sel], _horizontal_normal_component(columns, cmd)[sel],
                               _horizontal_normal_component(columns, acc)[sel]) if sel.sum() > 10 else 0.0,
@@ -174,6 +189,7 @@ REPORT_FIGURES = (
     ("peak_bank_rad", "peak bank", "rad"),
     ("accel_tracking_rms_mps2", "RMS acceleration tracking error in avoidance", "m/s^2"),
     ("accel_lag_s", "lag of achieved behind commanded acceleration", "s"),
+    ("time_saturated_s", "time with an autopilot limit active", "s"),
 )
 
 
