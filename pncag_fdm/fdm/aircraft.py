@@ -113,6 +113,9 @@ _WRITE = (
     "ic/gamma-rad",
     "ic/phi-rad",
     "ic/beta-rad",
+    "ic/vn-fps",
+    "ic/ve-fps",
+    "ic/vd-fps",
     "ic/lat-geod-rad",
     "ic/long-gc-rad",
     "ic/h-sl-ft",
@@ -444,14 +447,20 @@ class JSBSimAircraft:
         self._set("ic/long-gc-rad", lon)
         self._set("ic/h-sl-ft", h / FT)
         self._set("ic/terrain-elevation-ft", 0.0)
-        self._set("ic/vt-fps", speed / FT)
-        self._set("ic/psi-true-rad", heading)
-        self._set("ic/gamma-rad", float(gamma_rad))
-        self._set("ic/phi-rad", 0.0)
-        self._set("ic/beta-rad", 0.0)
+        # Initial velocity given over the ground: the air velocity (true airspeed, true heading,
+        # flight-path angle in the air mass) plus the horizontal wind. JSBSim's initial conditions
+        # couple heading, sideslip and wind (setting the true airspeed or sideslip with a wind set
+        # turns the heading); the ground velocity with the wind and the heading set first gives
+        # zero sideslip, the airspeed asked for and the heading asked for.
         w_h = math.hypot(we, wn)
         self._set("ic/vw-mag-fps", w_h / FT)
         self._set("ic/vw-dir-deg", math.degrees(math.atan2(we, wn)) if w_h > 0.0 else 0.0)
+        self._set("ic/psi-true-rad", heading)
+        self._set("ic/phi-rad", 0.0)
+        cg = math.cos(float(gamma_rad))
+        self._set("ic/vn-fps", (speed * cg * math.cos(heading) + wn) / FT)
+        self._set("ic/ve-fps", (speed * cg * math.sin(heading) + we) / FT)
+        self._set("ic/vd-fps", -speed * math.sin(float(gamma_rad)) / FT)
 
         envelope = self.profile.trim_envelope
         where = (
