@@ -36,11 +36,18 @@ def _parser() -> argparse.ArgumentParser:
                    help=f"ownship model (default: {DEFAULT_MODEL})")
     r.add_argument("--airframe", metavar="NAME",
                    help="JSBSim airframe profile (a file aircraft/NAME.toml; default: the scenario's, f16)")
+    r.add_argument("--sensor", choices=("truth", "radar", "adsb", "radar+adsb"),
+                   help="what the law knows of the intruders: the truth, or tracks from these sensors "
+                        "(default: the scenario's [sensors] table, else truth)")
+    r.add_argument("--seed", type=int, default=0, help="seed of the sensor noise and biases (default 0)")
     r.add_argument("--out", metavar="DIR", help="write DIR/summary.json and DIR/trajectory.csv")
     r.add_argument("--json", action="store_true", help="print the whole summary as JSON")
     c = sub.add_parser("compare", help="fly a scenario on the point-mass model and on JSBSim, and compare")
     c.add_argument("scenario", help="a shipped scenario name or a TOML file")
     c.add_argument("--airframe", metavar="NAME", help="JSBSim airframe profile (default: the scenario's)")
+    c.add_argument("--sensor", choices=("truth", "radar", "adsb", "radar+adsb"),
+                   help="information source of both models, same seed (default: the scenario's, else truth)")
+    c.add_argument("--seed", type=int, default=0, help="seed of the sensor noise and biases (default 0)")
     c.add_argument("--out", metavar="DIR", required=True,
                    help="write DIR/comparison.json, DIR/report.md, its figures and DIR/runs/<model>/")
     pl = sub.add_parser("plot", help="make the figures of a finished run folder (no new flight)")
@@ -117,8 +124,9 @@ def _cmd_run(args) -> int:
     scenario = load_scenario(args.scenario)
     if args.airframe and args.model != "jsbsim":
         raise PncagError(f"--airframe {args.airframe}: only the jsbsim model flies an airframe")
-    result = run(scenario, model=args.model, airframe=args.airframe) if args.model == "jsbsim" else run(
-        scenario, model=args.model)
+    if args.model == "point-mass-continuous" and args.sensor not in (None, "truth"):
+        raise PncagError(f"--sensor {args.sensor}: the continuous law flies on perfect information only")
+    result = run(scenario, model=args.model, airframe=args.airframe, sensor=args.sensor, seed=args.seed)
     summary = summarize(result)
     if args.out:
         def write(folder: Path) -> None:
@@ -148,7 +156,7 @@ def _cmd_compare(args) -> int:
     from .scenarios.loader import load_scenario
 
     scenario = load_scenario(args.scenario)
-    flown = fly_models(scenario, airframe=args.airframe)
+    flown = fly_models(scenario, airframe=args.airframe, sensor=args.sensor, seed=args.seed)
     holder = {}
     _write_outputs(Path(args.out), lambda folder: holder.update(comp=write_comparison(flown, folder)))
     comp = holder["comp"]

@@ -47,8 +47,13 @@ def intruder_figures(result, i: int) -> dict:
     w = _step_weights(c["t_s"])
     threat = (c["mode"] == Mode.AVOIDANCE) & (c["threat"] == i)
     nmac = (dh < NMAC_HORIZONTAL_M) & (np.abs(dz) < NMAC_VERTICAL_M)
+    from .information import track_errors_at
+
+    pos_err, vel_err = track_errors_at(result, i, k)
     return {
         "name": result.scenario.intruders[i].name,
+        "track_position_error_at_cpa_m": pos_err,
+        "track_velocity_error_at_cpa_mps": vel_err,
         "min_range_m": float(rng[k]),
         "t_cpa_s": float(c["t_s"][k]),
         "min_horizontal_range_m": float(dh.min()),

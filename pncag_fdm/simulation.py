@@ -105,12 +105,23 @@ def simulate(
     goal_r2 = scenario.goal_radius_m**2
     rows = [(0.0, *own.position_m, *own.velocity_mps)]
     cmds: list[tuple] = []
+    record = getattr(source, "records_estimates", False)
+    n_int = len(scenario.intruders)
+    nan6 = (math.nan,) * 6
+    seen_rows: list[tuple] = []
     memory = GuidanceMemory()
     end_reason = "duration"
     k = 0
     while k < total:
         t = rows[-1][0]
-        command, memory = law.step(own, source(t, own), memory)
+        seen = source(t, own)
+        command, memory = law.step(own, seen, memory)
+        if record:
+            est = []
+            for i in range(n_int):
+                e = seen[i] if i < len(seen) else None
+                est.extend(nan6 if e is None else (*e.position_m, *e.velocity_mps))
+            seen_rows.append(tuple(est))
         a = command.accel_enu()
         crow = (int(command.mode), -1 if command.threat is None else command.threat, int(command.plane),
                 command.side, command.a_h_mps2, command.a_v_mps2, a[0], a[1], a[2])
@@ -140,7 +151,16 @@ def simulate(
         if end_reason != "duration":
             break
         own = model.state()
-    return _result(scenario, model, model_name, rows, cmds, end_reason)
+    result = _result(scenario, model, model_name, rows, cmds, end_reason)
+    if record and seen_rows:
+        counts = np.array([c for _, c in cmds])
+        counts[0] += 1
+        est = np.repeat(np.asarray(seen_rows, dtype=float), counts, axis=0)
+        names = [f"int{i}_est_{q}" for i in range(n_int)
+                 for q in ("x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps")]
+        for j, name in enumerate(names):
+            result.columns[name] = est[:, j]
+    return result
 
 
 def _result(scenario, model, model_name, rows, cmds, end_reason) -> SimulationResult:
@@ -157,11 +177,11 @@ def _result(scenario, model, model_name, rows, cmds, end_reason) -> SimulationRe
         cols[name] = carr[:, i]
     t = cols["t_s"]
     for i, intr in enumerate(scenario.intruders):
-        v = intr.velocity_mps
+        pos, vel = intr.track(t)
         for c, axis in enumerate("xyz"):
-            cols[f"int{i}_{axis}_m"] = intr.position_m[c] + v[c] * t
+            cols[f"int{i}_{axis}_m"] = pos[:, c]
         for c, axis in enumerate("xyz"):
-            cols[f"int{i}_v{axis}_mps"] = np.full_like(t, v[c])
+            cols[f"int{i}_v{axis}_mps"] = vel[:, c]
     extra = getattr(model, "telemetry_columns", None)
     if extra is not None:
         for name, values in extra().items():
@@ -175,6 +195,8 @@ def run(
     model: str = "point-mass",
     airframe: str | None = None,
     aircraft=None,
+    sensor: str | None = None,
+    seed: int = 0,
     **options,
 ) -> SimulationResult:
     """Fly ``scenario`` on the named model.
@@ -191,18 +213,36 @@ def run(
     aircraft:
         JSBSim: a :class:`~pncag_fdm.fdm.aircraft.JSBSimAircraft` to reuse (one FDM per worker);
         it must have been built for the same airframe and the scenario's origin.
+    sensor:
+        Information source: ``truth``, ``radar``, ``adsb`` or ``radar+adsb``; ``None`` takes the
+        scenario's ``[sensors]`` table, or perfect information without one
+        (:func:`pncag_fdm.information.information_source`).
+    seed:
+        Seed of the run's random generator (sensor noise and biases).
     options:
-        Passed to :func:`simulate` (``intruder_source``).
+        Passed to :func:`simulate` (``intruder_source``, which overrides ``sensor``).
     """
+    if "intruder_source" not in options:
+        from .information import information_source
+
+        options["intruder_source"] = information_source(scenario, sensor, seed)
+    info = {"information": (sensor or (scenario.sensors.source if scenario.sensors else "truth")),
+            "seed": int(seed)}
     if model == "point-mass":
         from .dynamics.point_mass import PointMass
 
         pm = PointMass(scenario.dt_s, wind_enu_mps=scenario.wind_mps)
-        return simulate(scenario, pm, model_name=model, **options)
+        result = simulate(scenario, pm, model_name=model, **options)
+        result.info.update(info)
+        return result
     if model == "point-mass-continuous":
         from .continuous import simulate_continuous
 
-        return simulate_continuous(scenario, **options)
+        if options.pop("intruder_source") is not None:
+            raise ValueError("the continuous law flies on perfect information only")
+        result = simulate_continuous(scenario, **options)
+        result.info.update(info)
+        return result
     if model == "jsbsim":
         from .fdm.ownship import JSBSimOwnship
         from .fdm.profile import load_profile
@@ -217,6 +257,6 @@ def run(
             turbulence_seed=scenario.turbulence_seed, aircraft=aircraft,
         )
         result = simulate(scenario, own, model_name=model, **options)
-        result.info["airframe"] = profile.name
+        result.info.update(info, airframe=profile.name)
         return result
     raise ValueError(f"unknown model {model!r}")

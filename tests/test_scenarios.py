@@ -116,8 +116,28 @@ def test_readme_documents_every_key():
     rows = dict(
         (m.group(1), (m.group(2), m.group(3)))
         for m in re.finditer(r"^\| `([a-z0-9_\[\].]+)` \| (\w+) \| ([^|]+) \|", text, flags=re.M)
+        if not m.group(1).startswith(("sensors.", "tracker."))
     )
     expected = {
         (k.dotted if k.section != "intruder" else f"intruder[].{k.name}"): (k.kind, _default_cell(k)) for k in KEYS
     }
     assert {k: (t, d.strip()) for k, (t, d) in rows.items()} == expected
+
+
+def test_readme_documents_every_sensor_and_tracker_key():
+    from pncag_fdm.sensors import SENSOR_KEYS
+    from pncag_fdm.tracking import TRACKER_KEYS
+
+    text = (ROOT / "README.md").read_text()
+    rows = set(re.findall(r"^\| `((?:sensors|tracker)\.[a-z0-9_.]+)` \|", text, flags=re.M))
+    assert rows == {k.key for k in SENSOR_KEYS + TRACKER_KEYS}
+
+
+def test_bad_sensor_parameters_in_a_scenario(tmp_path):
+    base = BASE + "\n[sensors]\nsource = \"radar\"\n\n[sensors.radar]\n"
+    _expect(tmp_path, base + "range_sigma_m = -1.0\n", "sensors.radar.range_sigma_m", "positive")
+    _expect(tmp_path, base + "detection_probability = 1.5\n", "sensors.radar.detection_probability")
+    _expect(tmp_path, base + "update_rate_hz = 0.0\n", "sensors.radar.update_rate_hz")
+    _expect(tmp_path, BASE + "\n[tracker]\nfilter = \"pf\"\n", "tracker.filter")
+    sc = load_scenario(_write(tmp_path, base + "range_sigma_m = 30.0\n", "ok.toml"))
+    assert sc.sensors.source == "radar" and sc.sensors.radar.range_sigma_m == 30.0

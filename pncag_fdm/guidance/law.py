@@ -155,7 +155,11 @@ class PNCAG:
     def step(
         self, own: AircraftState, intruders: Sequence[AircraftState], memory: GuidanceMemory
     ) -> tuple[GuidanceCommand, GuidanceMemory]:
-        """One guidance update: the command and the memory for the next update."""
+        """One guidance update: the command and the memory for the next update.
+
+        ``intruders`` may hold ``None`` where an intruder is not known (no track); the law
+        then ignores that entry, and releases a threat that has lost its track.
+        """
         cmd, mem = self._step(own, intruders, memory)
         limit = self.params.max_accel_mps2
         mag = math.hypot(cmd.a_h_mps2, cmd.a_v_mps2)
@@ -171,7 +175,7 @@ class PNCAG:
         geoms = []
         for intr in intruders:
             try:
-                geoms.append(pncag2d.geometry_2d(own, intr))
+                geoms.append(None if intr is None else pncag2d.geometry_2d(own, intr))
             except ValueError:
                 geoms.append(None)
         threat, side, plane, vertical = memory.threat, memory.side, memory.plane, memory.vertical

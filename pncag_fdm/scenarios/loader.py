@@ -18,7 +18,7 @@ from ..frames import heading_deg_to_psi, velocity_from_angles
 from ..guidance.law import PNCAGParams
 from ..guidance.types import AircraftState, Vec3
 from ..units import DEG
-from .schema import KEYS, REQUIRED, SECTIONS, Key
+from .schema import INFORMATION_SECTIONS, KEYS, REQUIRED, SECTIONS, Key
 
 _DATA = "data"
 
@@ -47,16 +47,47 @@ class Intruder:
     speed_mps: float
     psi_rad: float
     gamma_rad: float
+    cooperative: bool = True
+    turn_rate_rad_s: float = 0.0
 
     @property
     def velocity_mps(self) -> Vec3:
+        """Initial velocity (the velocity throughout, without a turn)."""
         return velocity_from_angles(self.speed_mps, self.psi_rad, self.gamma_rad)
 
     def state_at(self, t_s: float) -> AircraftState:
-        """Truth state at time ``t_s``."""
-        v = self.velocity_mps
+        """Truth state at time ``t_s``: straight, or a steady turn at ``turn_rate_rad_s`` (positive left)."""
         p = self.position_m
-        return AircraftState((p[0] + v[0] * t_s, p[1] + v[1] * t_s, p[2] + v[2] * t_s), v)
+        w = self.turn_rate_rad_s
+        if w == 0.0:
+            v = self.velocity_mps
+            return AircraftState((p[0] + v[0] * t_s, p[1] + v[1] * t_s, p[2] + v[2] * t_s), v)
+        vh = self.speed_mps * math.cos(self.gamma_rad)
+        vz = self.speed_mps * math.sin(self.gamma_rad)
+        psi = self.psi_rad + w * t_s
+        r = vh / w
+        pos = (p[0] + r * (math.sin(psi) - math.sin(self.psi_rad)),
+               p[1] - r * (math.cos(psi) - math.cos(self.psi_rad)), p[2] + vz * t_s)
+        return AircraftState(pos, (vh * math.cos(psi), vh * math.sin(psi), vz))
+
+    def track(self, t_s):
+        """Positions and velocities at the times ``t_s`` (array): two arrays of shape (n, 3)."""
+        import numpy as np
+
+        t = np.asarray(t_s, dtype=float)
+        p = np.asarray(self.position_m)
+        w = self.turn_rate_rad_s
+        vh = self.speed_mps * math.cos(self.gamma_rad)
+        vz = self.speed_mps * math.sin(self.gamma_rad)
+        if w == 0.0:
+            v = np.asarray(self.velocity_mps)
+            return p + np.outer(t, v), np.tile(v, (len(t), 1))
+        psi = self.psi_rad + w * t
+        r = vh / w
+        pos = np.column_stack([p[0] + r * (np.sin(psi) - math.sin(self.psi_rad)),
+                               p[1] - r * (np.cos(psi) - math.cos(self.psi_rad)), p[2] + vz * t])
+        vel = np.column_stack([vh * np.cos(psi), vh * np.sin(psi), np.full_like(t, vz)])
+        return pos, vel
 
 
 @dataclass(frozen=True)
@@ -85,6 +116,11 @@ class Scenario:
         JSBSim frame rate and the autopilot's use of the along-track command.
     wind_mps, turbulence_severity, turbulence_seed:
         Environment: constant wind (ENU, m/s) and JSBSim turbulence.
+    sensors:
+        The ``[sensors]`` table as a :class:`~pncag_fdm.sensors.SensorSuiteConfig`, or ``None``
+        without one (perfect information unless the caller asks for a sensor).
+    tracker:
+        The ``[tracker]`` table as a :class:`~pncag_fdm.tracking.TrackerConfig` (defaults without one).
     """
 
     name: str
@@ -105,6 +141,8 @@ class Scenario:
     wind_mps: Vec3 = (0.0, 0.0, 0.0)
     turbulence_severity: int = 0
     turbulence_seed: int = 0
+    sensors: object = None
+    tracker: object = None
 
     @property
     def steps_per_update(self) -> int:
@@ -217,7 +255,7 @@ def _table(where: str, label: str, section: str, table: object) -> dict[str, obj
 
 def from_mapping(data: dict, *, where: str) -> Scenario:
     """Validate a parsed scenario mapping; ``where`` names it in error messages."""
-    top_raw = {k: v for k, v in data.items() if k not in SECTIONS}
+    top_raw = {k: v for k, v in data.items() if k not in SECTIONS + INFORMATION_SECTIONS}
     for k, v in data.items():
         if k in SECTIONS and k != "intruder" and not isinstance(v, dict):
             raise _fail(where, k, "a table [" + k + "]")
@@ -242,6 +280,8 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
                 speed_mps=it["speed_mps"],
                 psi_rad=heading_deg_to_psi(it["heading_deg"]),
                 gamma_rad=it["flight_path_deg"] * DEG,
+                cooperative=it["cooperative"],
+                turn_rate_rad_s=-it["turn_rate_deg_s"] * DEG,
             )
         )
     for name in ("origin_lat_deg",):
@@ -298,6 +338,11 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
             raise _fail(where, f"intruder[{i}].position_m",
                         "a start outside the ownship's safety region (guidance.safety_radius_m"
                         + (")" if law == "2d" else ", guidance.safety_half_height_m)"), list(intr.position_m))
+    from ..sensors import sensor_suite_from_mapping
+    from ..tracking import tracker_config_from_mapping
+
+    sensors = sensor_suite_from_mapping(data["sensors"], where=where) if "sensors" in data else None
+    tracker = tracker_config_from_mapping(data.get("tracker", {}), where=where)
     return Scenario(
         name=top["name"],
         source=top["source"],
@@ -317,4 +362,6 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
         wind_mps=tuple(env["wind_mps"]),
         turbulence_severity=env["turbulence_severity"],
         turbulence_seed=env["turbulence_seed"],
+        sensors=sensors,
+        tracker=tracker,
     )

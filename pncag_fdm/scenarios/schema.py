@@ -98,6 +98,9 @@ KEYS: tuple[Key, ...] = (
     Key("intruder", "speed_mps", "float", REQUIRED, "Constant ground speed, m/s.", "nonnegative"),
     Key("intruder", "heading_deg", "float", REQUIRED, "Constant heading, from north, clockwise, deg."),
     Key("intruder", "flight_path_deg", "float", 0.0, "Constant flight-path angle, deg."),
+    Key("intruder", "cooperative", "bool", True, "Broadcasts ADS-B (seen by an ADS-B receiver)."),
+    Key("intruder", "turn_rate_deg_s", "float", 0.0,
+        "Constant rate of turn, deg/s, positive to the right (clockwise, as the heading); 0 flies straight."),
     Key("simulation", "duration_s", "float", REQUIRED, "Longest flight time; the run ends earlier at the goal, s.",
         "positive"),
     Key("simulation", "dt_s", "float", 0.01, "Integration step of the point-mass model, s.", "positive"),
@@ -115,3 +118,6 @@ KEYS: tuple[Key, ...] = (
 )
 
 SECTIONS = ("", "guidance", "ownship", "intruder", "simulation", "environment")
+#: Tables validated by the sensor and tracker configurations (their keys: ``pncag_fdm.sensors.SENSOR_KEYS``,
+#: ``pncag_fdm.tracking.TRACKER_KEYS``).
+INFORMATION_SECTIONS = ("sensors", "tracker")

@@ -1,0 +1,128 @@
+"""What the law knows of the intruders: the truth, or tracks from noisy sensors.
+
+An information source is called by the simulation loop at every guidance update with
+the time and the ownship's state, and returns one entry per *slot*: the estimated
+state of an intruder, or ``None`` where there is no confirmed track. Slots keep a
+track's place in the list from one update to the next, which is what the law's memory
+of its threat refers to. A track scored against intruder ``i`` (its ``truth_id``, which
+the tracker itself never uses for radar association) takes slot ``i``, so that the
+result's threat column and the per-intruder figures line up with the truth; other
+tracks (false alarms, a second track of one intruder) take the slots after them.
+
+:class:`TrackedSource` runs the sensors (:mod:`pncag_fdm.sensors`) on the true states
+and the tracker (:mod:`pncag_fdm.tracking`) on their measurements. Its random draws
+come from the generator it is given; the radar's field of regard is taken about the
+ownship's velocity (heading and flight-path angle, no bank), the attitude the
+point-mass model has.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .guidance.types import AircraftState
+
+SENSOR_CHOICES = ("truth", "radar", "adsb", "radar+adsb")
+
+
+class TrackedSource:
+    """Sensors and tracker of one run, as an information source of the simulation loop.
+
+    Parameters
+    ----------
+    scenario:
+        The encounter (its intruders are the truth the sensors observe).
+    sensors:
+        :class:`~pncag_fdm.sensors.SensorSuiteConfig`, with a source other than ``truth``.
+    tracker:
+        :class:`~pncag_fdm.tracking.TrackerConfig`.
+    rng:
+        The run's random generator.
+    """
+
+    records_estimates = True
+
+    def __init__(self, scenario, sensors, tracker, rng: np.random.Generator):
+        from .sensors import IntruderTruth, build_sensors
+        from .tracking import Tracker
+
+        self._truth_type = IntruderTruth
+        self.intruders = scenario.intruders
+        self.radar, self.adsb = build_sensors(sensors, rng)
+        self.tracker = Tracker(tracker, dimension=3 if scenario.guidance.law == "3d" else 2)
+        self.n = len(self.intruders)
+        self._slot_of: dict[int, int] = {}
+        self._next_extra = self.n
+
+    def _slot(self, estimate) -> int:
+        tid = estimate.track_id
+        slot = self._slot_of.get(tid)
+        if slot is None:
+            used = set(self._slot_of.values())
+            if estimate.truth_id is not None and 0 <= estimate.truth_id < self.n and estimate.truth_id not in used:
+                slot = estimate.truth_id
+            else:
+                slot = self._next_extra
+                self._next_extra += 1
+            self._slot_of[tid] = slot
+        return slot
+
+    def __call__(self, t_s: float, own: AircraftState) -> list[AircraftState | None]:
+        truths = [self._truth_type(i, intr.state_at(t_s), intr.cooperative) for i, intr in enumerate(self.intruders)]
+        measurements = []
+        if self.radar is not None:
+            scan = self.radar.scan(t_s, own, truths)
+            if scan is not None:
+                measurements.append(scan)
+        if self.adsb is not None:
+            measurements.extend(self.adsb.receive(t_s, truths))
+        if measurements:
+            self.tracker.process(t_s, own, measurements)
+        seen: list[AircraftState | None] = [None] * self._next_extra
+        for e in self.tracker.estimates(t_s):
+            slot = self._slot(e)
+            if slot >= len(seen):
+                seen.extend([None] * (slot + 1 - len(seen)))
+            seen[slot] = e.to_aircraft_state()
+        return seen
+
+
+def information_source(scenario, sensor: str | None = None, seed: int = 0):
+    """The information source of a run: ``None`` for perfect information, else a :class:`TrackedSource`.
+
+    ``sensor`` overrides the scenario's ``sensors.source``; a scenario without a ``[sensors]``
+    table flies on perfect information unless ``sensor`` asks otherwise.
+    """
+    from .sensors import SensorSuiteConfig, sensor_suite_from_mapping
+
+    if sensor is not None and sensor not in SENSOR_CHOICES:
+        raise ValueError(f"sensor must be one of {SENSOR_CHOICES}, got {sensor!r}")
+    suite = scenario.sensors
+    if suite is None:
+        if sensor in (None, "truth"):
+            return None
+        suite = sensor_suite_from_mapping({"source": sensor}, where=scenario.path)
+    elif sensor is not None:
+        from dataclasses import replace
+
+        suite = replace(suite, source=sensor)
+    if suite.source == "truth":
+        return None
+    rng = np.random.default_rng(np.random.SeedSequence(int(seed)))
+    return TrackedSource(scenario, suite, scenario.tracker, rng)
+
+
+def track_errors_at(result, i: int, k: int) -> tuple[float | None, float | None]:
+    """Position and velocity error of the estimate of intruder ``i`` at sample ``k`` (None: no track)."""
+    c = result.columns
+    if f"int{i}_est_x_m" not in c:
+        return None, None
+    ep = [c[f"int{i}_est_{a}_m"][k] - c[f"int{i}_{a}_m"][k] for a in "xyz"]
+    ev = [c[f"int{i}_est_v{a}_mps"][k] - c[f"int{i}_v{a}_mps"][k] for a in "xyz"]
+    if not all(math.isfinite(v) for v in ep + ev):
+        return None, None
+    if result.scenario.guidance.law == "2d":
+        ep[2] = ev[2] = 0.0
+    return math.sqrt(sum(e * e for e in ep)), math.sqrt(sum(e * e for e in ev))

@@ -1,0 +1,28 @@
+"""Build the sensors of one run from a :class:`~pncag_fdm.sensors.config.SensorSuiteConfig`."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from pncag_fdm.sensors.adsb import AdsbReceiver
+from pncag_fdm.sensors.config import SensorSuiteConfig
+from pncag_fdm.sensors.radar import Radar
+
+__all__ = ["build_sensors"]
+
+
+def build_sensors(config: SensorSuiteConfig, rng: np.random.Generator) -> tuple[Radar | None, AdsbReceiver | None]:
+    """The radar and ADS-B receiver the configured source uses (``None`` for one not used).
+
+    ``source = "truth"`` uses neither (feed the guidance law from
+    :class:`pncag_fdm.tracking.PerfectInformation`); ``"radar"`` / ``"adsb"`` use one;
+    ``"radar+adsb"`` both. A sensor whose ``enabled`` is false is ``None`` too. The radar draws its
+    per-run biases from ``rng`` here, so build the sensors once per run.
+    """
+    radar = None
+    adsb = None
+    if config.source in ("radar", "radar+adsb") and config.radar.enabled:
+        radar = Radar(config.radar, rng)
+    if config.source in ("adsb", "radar+adsb") and config.adsb.enabled:
+        adsb = AdsbReceiver(config.adsb, rng)
+    return radar, adsb

@@ -1,0 +1,141 @@
+"""Tracker parameters and their scenario keys (the ``[tracker]`` table)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from pncag_fdm.sensors.keys import KeySpec, check_fields, parse_table
+
+__all__ = ["TrackerConfig", "TRACKER_KEYS", "FILTERS", "BIAS_HANDLING", "tracker_config_from_mapping"]
+
+FILTERS = ("ekf", "ukf")
+#: ``states``: per-track radar bias states with the sensor's bias prior (the default);
+#: ``inflate``: R + diag(bias^2), no states; ``none``: biases ignored
+BIAS_HANDLING = ("states", "inflate", "none")
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class TrackerConfig:
+    """Tracker parameters (SI).
+
+    Attributes
+    ----------
+    filter:
+        ``"ekf"`` (filterpy ``ExtendedKalmanFilter``, default) or ``"ukf"`` (filterpy
+        ``UnscentedKalmanFilter``, Merwe sigma points alpha=1, beta=2, kappa=0) for radar tracks.
+        ADS-B tracks use the linear filterpy ``KalmanFilter`` (their measurement is linear).
+    process_noise_psd_m2ps3:
+        Spectral density ``q`` of the white-noise acceleration of the nearly-constant-velocity
+        model, per axis, m^2/s^3: ``Q(dt) = q [[dt^3/3, dt^2/2], [dt^2/2, dt]]`` per axis. The
+        default 10 keeps a 3 deg/s turn at 60 m/s (3.1 m/s^2) in track with a NEES near 4 in 2D;
+        with q = 1 that turn breaks the track (measured by ``scripts/tracker_consistency.py``).
+    gate_probability:
+        Chi-square gate on the innovation ``y' S^-1 y`` (probability the true detection is inside).
+    confirm_m, confirm_n:
+        M-of-N confirmation: a tentative radar track is confirmed with ``confirm_m`` hits within
+        its first ``confirm_n`` scans (the two initiation points count), deleted otherwise.
+    delete_after_s:
+        A track not updated for longer than this is deleted, s.
+    max_position_sigma_m:
+        A track whose largest position standard deviation exceeds this is deleted, m.
+    bias_handling:
+        One of :data:`BIAS_HANDLING`.
+    use_range_rate:
+        Use the radar range rate when the scan carries it.
+    adsb_fresh_s:
+        An ADS-B track updated within this time is preferred over a radar track of the same
+        intruder, s.
+    max_speed_mps:
+        Largest intruder speed considered by two-point initiation, m/s.
+    init_max_gap_s:
+        How long a single unassociated detection waits for its second point, s.
+    """
+
+    filter: str = "ekf"
+    process_noise_psd_m2ps3: float = 10.0
+    gate_probability: float = 0.999
+    confirm_m: int = 3
+    confirm_n: int = 4
+    delete_after_s: float = 15.0
+    max_position_sigma_m: float = 3000.0
+    bias_handling: str = "states"
+    use_range_rate: bool = True
+    adsb_fresh_s: float = 3.0
+    max_speed_mps: float = 400.0
+    init_max_gap_s: float = 2.5
+
+    def __post_init__(self) -> None:
+        if self.filter not in FILTERS:
+            raise ValueError(f"TrackerConfig.filter must be one of {FILTERS}, got {self.filter!r}")
+        if self.bias_handling not in BIAS_HANDLING:
+            raise ValueError(f"TrackerConfig.bias_handling must be one of {BIAS_HANDLING}, got {self.bias_handling!r}")
+        check_fields(
+            self,
+            positive=("process_noise_psd_m2ps3", "delete_after_s", "max_position_sigma_m", "max_speed_mps",
+                      "init_max_gap_s"),
+            nonnegative=("adsb_fresh_s",),
+            probability=("gate_probability",),
+        )  # fmt: skip
+        if not 0.0 < self.gate_probability < 1.0:
+            raise ValueError(f"TrackerConfig.gate_probability must lie in (0, 1), got {self.gate_probability}")
+        for name in ("confirm_m", "confirm_n"):
+            v = getattr(self, name)
+            if not isinstance(v, int) or isinstance(v, bool) or v < 1:
+                raise ValueError(f"TrackerConfig.{name} must be a positive integer, got {v!r}")
+        if not 2 <= self.confirm_m <= self.confirm_n:
+            raise ValueError(
+                f"TrackerConfig needs 2 <= confirm_m <= confirm_n (two-point initiation), "
+                f"got {self.confirm_m} of {self.confirm_n}"
+            )
+
+
+#: every tracker scenario key with its default, unit and meaning
+TRACKER_KEYS: tuple[KeySpec, ...] = (
+    KeySpec("tracker.filter", "ekf", "-", "radar track filter: ekf or ukf (filterpy 2.0.0)", "choice",
+            FILTERS),
+    KeySpec("tracker.process_noise_psd_m2ps3", 10.0, "m^2/s^3",
+            "white-noise acceleration spectral density q per axis", "positive"),
+    KeySpec("tracker.gate_probability", 0.999, "-", "chi-square gate probability", "probability"),
+    KeySpec("tracker.confirm_m", 3, "-", "M of M-of-N confirmation", "int", (2, 100)),
+    KeySpec("tracker.confirm_n", 4, "-", "N of M-of-N confirmation", "int", (2, 100)),
+    KeySpec("tracker.delete_after_s", 15.0, "s", "delete a track not updated for this long", "positive"),
+    KeySpec("tracker.max_position_sigma_m", 3000.0, "m", "delete a track whose position sigma exceeds this",
+            "positive"),
+    KeySpec("tracker.bias_handling", "states", "-", "radar biases: states (bias states), inflate "
+            "(R + bias^2) or none", "choice", BIAS_HANDLING),
+    KeySpec("tracker.use_range_rate", True, "-", "use the radar range rate", "bool"),
+    KeySpec("tracker.adsb_fresh_s", 3.0, "s", "ADS-B track preferred over radar when updated within this",
+            "nonnegative"),
+    KeySpec("tracker.max_speed_mps", 400.0, "m/s", "largest intruder speed for two-point initiation",
+            "positive"),
+    KeySpec("tracker.init_max_gap_s", 2.5, "s", "how long a lone detection waits for its second point",
+            "positive"),
+)  # fmt: skip
+
+
+def tracker_config_from_mapping(table: Any, *, where: str, prefix: str = "tracker") -> TrackerConfig:
+    """Build a :class:`TrackerConfig` from a scenario's ``[tracker]`` table.
+
+    Raises
+    ------
+    ScenarioError
+        One-line message naming ``where`` and the full key, for an unknown key, a wrong type,
+        NaN/inf or an out-of-range value (including ``confirm_m > confirm_n`` and a gate
+        probability of exactly 0 or 1).
+    """
+    from pncag_fdm.errors import ScenarioError
+
+    specs = tuple(
+        KeySpec(prefix + s.key[len("tracker") :], s.default, s.unit, s.meaning, s.kind, s.choices) for s in TRACKER_KEYS
+    )
+    v = parse_table(table, specs, prefix, where=where)
+    if not 0.0 < v["gate_probability"] < 1.0:
+        raise ScenarioError(
+            f"{where}: key '{prefix}.gate_probability': expected a number in (0, 1), got {v['gate_probability']!r}"
+        )
+    if v["confirm_m"] > v["confirm_n"]:
+        raise ScenarioError(
+            f"{where}: key '{prefix}.confirm_m': expected at most confirm_n = {v['confirm_n']}, got {v['confirm_m']!r}"
+        )
+    return TrackerConfig(**v)

@@ -1,0 +1,87 @@
+"""Closed-loop JSBSim encounters on tracked intruders over many noise seeds.
+
+    python scripts/sensor_campaign.py [--seeds 20] [--workers N] [--airframe f16] [--cases ...]
+
+By default: the 2D paper cases with radar (EKF) and the 3D paper cases with ADS-B and with
+radar, each over ``--seeds`` seeds. One JSBSim FDM per worker process, reused between
+encounters. For every case and sensor it prints the distribution of
+``min_normalized_separation`` (min, median), the counts below 1.0 and 0.9, the NMACs, the
+goal rate and the median track position error at closest approach; the last line counts
+the NMACs of the whole campaign.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+CASES_2D = ("paper-2d-case1", "paper-2d-case2", "paper-2d-case3")
+CASES_3D = ("paper-3d-case1-fig16", "paper-3d-case1-fig17", "paper-3d-case2-fig18", "paper-3d-case2-fig19")
+
+_AIRCRAFT = {}
+
+
+def _fly(job):
+    """One encounter in a worker: (case, sensor, seed, airframe) -> figures."""
+    case, sensor, seed, airframe = job
+    from pncag_fdm.fdm.aircraft import JSBSimAircraft
+    from pncag_fdm.fdm.profile import load_profile
+    from pncag_fdm.geodesy import LocalFrame
+    from pncag_fdm.metrics import summarize
+    from pncag_fdm.scenarios.loader import load_scenario
+    from pncag_fdm.simulation import run
+
+    sc = load_scenario(case)
+    key = (airframe, sc.origin_lat_deg, sc.origin_lon_deg)
+    if key not in _AIRCRAFT:
+        _AIRCRAFT[key] = JSBSimAircraft(load_profile(airframe), frame=LocalFrame(sc.origin_lat_deg, sc.origin_lon_deg))
+    s = summarize(run(sc, model="jsbsim", aircraft=_AIRCRAFT[key], sensor=sensor, seed=seed))
+    err = s["intruders"][0]["track_position_error_at_cpa_m"]
+    return case, sensor, seed, s["min_normalized_separation"], s["nmac"], s["reached_goal"], err, s["end_reason"]
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, default=20, help="noise seeds per case and sensor (default 20)")
+    ap.add_argument("--first-seed", type=int, default=0, help="first seed (default 0)")
+    ap.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="worker processes (default: all cores)")
+    ap.add_argument("--airframe", default="f16", help="airframe profile (default f16)")
+    ap.add_argument("--cases", nargs="*", default=None,
+                    help="CASE:SENSOR pairs (default: 2D cases with radar, 3D cases with adsb and with radar)")
+    args = ap.parse_args(argv)
+    if args.cases:
+        pairs = [tuple(c.split(":", 1)) for c in args.cases]
+    else:
+        pairs = [(c, "radar") for c in CASES_2D] + [(c, s) for s in ("adsb", "radar") for c in CASES_3D]
+    seeds = range(args.first_seed, args.first_seed + args.seeds)
+    jobs = [(c, s, k, args.airframe) for c, s in pairs for k in seeds]
+    t0 = time.perf_counter()
+    results = []
+    with ProcessPoolExecutor(max_workers=args.workers) as pool:
+        for i, r in enumerate(pool.map(_fly, jobs, chunksize=1), 1):
+            results.append(r)
+            print(f"[{i}/{len(jobs)}] {r[0]} {r[1]} seed {r[2]}: min_normalized_separation {r[3]:.3f} "
+                  f"{r[7]}", file=sys.stderr, flush=True)
+    total_nmac = 0
+    for c, s in pairs:
+        rows = [r for r in results if r[0] == c and r[1] == s]
+        sep = np.array([r[3] for r in rows])
+        errs = [r[6] for r in rows if r[6] is not None]
+        nmac = sum(r[4] for r in rows)
+        total_nmac += nmac
+        print(f"{c:22s} {s:6s} runs {len(rows):3d}  min_norm_sep min {sep.min():.3f} median {np.median(sep):.3f}  "
+              f"<1.0: {np.sum(sep < 1.0):2d}  <0.9: {np.sum(sep < 0.9):2d}  NMAC {nmac}  "
+              f"goal {sum(r[5] for r in rows)}/{len(rows)}  track error at CPA median "
+              f"{np.median(errs) if errs else float('nan'):.1f} m")
+    print(f"wall {time.perf_counter() - t0:.0f} s with {args.workers} workers")
+    print(f"campaign NMACs: {total_nmac}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,76 @@
+"""The law on tracks: sensors and tracker in the closed loop, on both models."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from pncag_fdm.guidance.types import Mode
+from pncag_fdm.metrics import summarize
+from pncag_fdm.scenarios.loader import load_scenario
+from pncag_fdm.simulation import run
+
+
+def test_seeded_runs_repeat_and_differ():
+    sc = load_scenario("paper-2d-case2")
+    a = summarize(run(sc, model="point-mass", sensor="radar", seed=5))
+    b = summarize(run(sc, model="point-mass", sensor="radar", seed=5))
+    c = summarize(run(sc, model="point-mass", sensor="radar", seed=6))
+    assert a == b
+    assert a["min_range_m"] != c["min_range_m"]
+    assert a["information"] == "radar" and a["seed"] == 5
+
+
+def test_the_law_sees_tracks_not_the_truth():
+    """The recorded estimates differ from the truth by the sensor noise, and an intruder the sensors
+    cannot see (no ADS-B, ADS-B the only sensor) is never avoided."""
+    sc = load_scenario("paper-2d-case2")
+    r = run(sc, model="point-mass", sensor="adsb", seed=1)
+    c = r.columns
+    have = np.isfinite(c["int0_est_x_m"])
+    err = np.hypot(c["int0_est_x_m"] - c["int0_x_m"], c["int0_est_y_m"] - c["int0_y_m"])[have]
+    # NACp 8: 37.8 m per axis (REFERENCE.md s.4); a filtered track is better, but not exact
+    assert have.any() and 0.5 < np.median(err) < 100.0
+    silent = dataclasses.replace(sc, intruders=(dataclasses.replace(sc.intruders[0], cooperative=False),))
+    s = run(silent, model="point-mass", sensor="adsb", seed=1)
+    assert not np.any(s.columns["mode"] == Mode.AVOIDANCE)
+    assert summarize(s)["min_normalized_separation"] < 0.1
+
+
+@pytest.mark.parametrize("case", ["paper-2d-case1", "paper-2d-case2", "paper-2d-case3"])
+def test_2d_paper_cases_with_radar_on_the_point_mass_model(case):
+    """Radar + EKF over 5 seeds: no NMAC, median separation >= 0.95 (the issue's floor)."""
+    sc = load_scenario(case)
+    sums = [summarize(run(sc, model="point-mass", sensor="radar", seed=k)) for k in range(5)]
+    assert not any(s["nmac"] for s in sums)
+    assert np.median([s["min_normalized_separation"] for s in sums]) >= 0.95
+    assert all(s["intruders"][0]["track_position_error_at_cpa_m"] is not None for s in sums)
+
+
+def test_turning_intruder_tracked_and_avoided():
+    """A 3 deg/s turn: the constant-velocity EKF lags it, the error is reported, the law avoids."""
+    sc = load_scenario("turning-intruder-2d")
+    for k in range(3):
+        s = summarize(run(sc, model="point-mass", seed=k))
+        assert s["information"] == "radar" and s["reached_goal"]
+        assert s["min_normalized_separation"] >= 0.9 and not s["nmac"]
+        assert s["intruders"][0]["track_position_error_at_cpa_m"] > 0.0
+
+
+def test_3d_case_with_adsb_on_the_point_mass_model():
+    sc = load_scenario("paper-3d-case2-fig18")
+    for k in range(2):
+        s = summarize(run(sc, model="point-mass", sensor="adsb", seed=k))
+        assert s["reached_goal"] and s["min_normalized_separation"] >= 0.95
+
+
+@pytest.mark.slow
+def test_jsbsim_on_radar_tracks():
+    s = summarize(run(load_scenario("paper-2d-case2"), model="jsbsim", sensor="radar", seed=0))
+    assert s["reached_goal"] and s["min_normalized_separation"] >= 0.9 and not s["nmac"]
+    assert s["intruders"][0]["track_position_error_at_cpa_m"] is not None
+
+
+def test_continuous_law_refuses_sensors():
+    with pytest.raises(ValueError, match="perfect information"):
+        run(load_scenario("paper-2d-case1"), model="point-mass-continuous", sensor="radar")
