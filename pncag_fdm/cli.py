@@ -66,6 +66,7 @@ def _parser() -> argparse.ArgumentParser:
                     help="JSBSim airframe profile; repeat for several (default: f16)")
     pp.add_argument("--readme", metavar="FILE",
                     help="replace the table between the paper-table markers of FILE (e.g. README.md)")
+    pp.add_argument("--case", action="append", metavar="NAME", help="only this paper case; repeat for several")
     pp.add_argument("--quiet", action="store_true", help="no progress bar")
     s = sub.add_parser("scenarios", help="list the shipped scenarios, one per line, name first")
     s.add_argument("--long", action="store_true", help="add each scenario's source")
@@ -167,16 +168,22 @@ def _cmd_compare(args) -> int:
     return 0
 
 
+def _folder(path: str) -> Path:
+    """``path`` as an existing folder (created if needed)."""
+    out = Path(path)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise PncagError(f"{out}: cannot create the output folder: {exc.strerror}") from None
+    return out
+
+
 def _cmd_plot(args) -> int:
     from .plotting import plot_run
     from .runio import load_run
 
     run = load_run(args.run_dir)
-    out = Path(args.out) if args.out else Path(args.run_dir)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise PncagError(f"{out}: cannot create the output folder: {exc.strerror}") from None
+    out = _folder(args.out or args.run_dir)
     for p in plot_run(run, out):
         print(p)
     return 0
@@ -193,11 +200,7 @@ def _cmd_export(args) -> int:
     if args.every is not None and not args.every > 0:
         raise PncagError(f"--every {args.every}: expected a positive number of seconds")
     run = load_run(args.run_dir)
-    out = Path(args.out) if args.out else Path(args.run_dir)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise PncagError(f"{out}: cannot create the output folder: {exc.strerror}") from None
+    out = _folder(args.out or args.run_dir)
     for p in export_run(run, out, formats=formats, every_s=args.every):
         print(p)
     return 0
@@ -208,7 +211,7 @@ def _cmd_paper(args) -> int:
 
     reproduce_paper(Path(args.out), airframes=tuple(args.airframe or ("f16",)),
                     readme=Path(args.readme) if args.readme else None, progress=not args.quiet,
-                    write_outputs=_write_outputs)
+                    write_outputs=_write_outputs, cases=tuple(args.case) if args.case else None)
     return 0
 
 

@@ -249,7 +249,8 @@ def report_markdown(comp: dict, figures: list[str]) -> str:
                      + " | " + " | ".join(_fmt(v) for v in diff) + " |")
     for n, dev in comp["deviation"].items():
         lines += ["", f"Trajectory of `{n}` against `{ref}` at equal times, over {dev['common_span_s']:.1f} s: "
-                  f"horizontal max {dev['max_horizontal_deviation_m']:.1f} m, RMS {dev['rms_horizontal_deviation_m']:.1f} m; "
+                  f"horizontal max {dev['max_horizontal_deviation_m']:.1f} m, "
+                  f"RMS {dev['rms_horizontal_deviation_m']:.1f} m; "
                   f"vertical max {dev['max_vertical_deviation_m']:.1f} m, RMS {dev['rms_vertical_deviation_m']:.1f} m; "
                   f"goal reached {comp['differences'][n]['goal_delay_s']:+.2f} s later."]
     lines.append("")
@@ -260,12 +261,12 @@ def report_markdown(comp: dict, figures: list[str]) -> str:
 
 def write_comparison(flown: dict, out_dir, *, trajectories: bool = True) -> dict:
     """Write ``comparison.json``, ``report.md``, the comparison figures and each run's folder
-    (``runs/<label>/summary.json`` and, with ``trajectories``, ``trajectory.csv``) into
-    ``out_dir`` (which must exist)."""
+    (``runs/<label>/summary.json`` and, with ``trajectories``, ``trajectory.csv`` and the run's
+    own figures) into ``out_dir`` (which must exist)."""
     import json
     from pathlib import Path
 
-    from .plotting import plot_comparison
+    from .plotting import plot_comparison, plot_run
     from .runio import RunData
 
     out = Path(out_dir)
@@ -279,6 +280,9 @@ def write_comparison(flown: dict, out_dir, *, trajectories: bool = True) -> dict
             res.to_csv(run_dir / "trajectory.csv")
         data[label] = RunData.from_result(res, summ)
     figs = [p.name for p in plot_comparison(data, out)]
+    if trajectories:
+        for label, run_data in data.items():
+            figs += [p.relative_to(out).as_posix() for p in plot_run(run_data, out / "runs" / label)]
     (out / "comparison.json").write_text(json.dumps(comp, indent=2) + "\n")
     (out / "report.md").write_text(report_markdown(comp, figs))
     return comp

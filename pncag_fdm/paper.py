@@ -99,12 +99,21 @@ def update_readme(readme: Path, section: str) -> None:
 
 
 def reproduce_paper(out: Path, *, airframes=("f16",), readme: Path | None = None, progress: bool = True,
-                    write_outputs=None) -> list[dict]:
+                    write_outputs=None, cases: tuple[str, ...] | None = None) -> list[dict]:
     """Fly every paper case on the point-mass model and on each airframe; write figures and the table.
 
     ``write_outputs(out, write)`` places the folder (the CLI's, which leaves nothing half
-    written); by default the files go straight into ``out``.
+    written); by default the files go straight into ``out``. ``cases`` restricts the run to
+    some of :data:`PAPER_CASES` (the README's section needs them all).
     """
+    known = dict(PAPER_CASES)
+    if cases:
+        bad = [c for c in cases if c not in known]
+        if bad:
+            raise PncagError(f"--case {bad[0]}: not a paper case (one of {', '.join(known)})")
+        if readme is not None:
+            raise PncagError("--readme needs every paper case: drop --case")
+    selected = [(c, f) for c, f in PAPER_CASES if not cases or c in cases]
     from .compare import fly_models, write_comparison
     from .fdm.aircraft import JSBSimAircraft
     from .fdm.profile import load_profile
@@ -112,7 +121,7 @@ def reproduce_paper(out: Path, *, airframes=("f16",), readme: Path | None = None
     from .progress import Progress
     from .scenarios.loader import load_scenario
 
-    scenarios = [(load_scenario(case), case, fig) for case, fig in PAPER_CASES]
+    scenarios = [(load_scenario(case), case, fig) for case, fig in selected]
     if readme is not None and not readme.is_file():
         raise PncagError(f"{readme}: --readme is not a file")
     origin = {(s.origin_lat_deg, s.origin_lon_deg) for s, _, _ in scenarios}

@@ -53,7 +53,7 @@ def main(argv=None) -> int:
         wall, result = _best(lambda sc=sc: run(sc, model="point-mass"), args.repeat)
         sim_s = float(result.t[-1])
         steps = len(result.t) - 1
-        base, _ = _best(lambda: _bare(steps, args.dt, sc.steps_per_update), args.repeat)
+        base, _ = _best(lambda steps=steps, sc=sc: _bare(steps, args.dt, sc.steps_per_update), args.repeat)
         rtf = sim_s / wall
         worst = min(worst, rtf)
         print(f"{name:24s} simulated {sim_s:8.1f} s  wall {wall * 1e3:8.1f} ms  real-time factor {rtf:8.0f}  "

@@ -87,3 +87,16 @@ def test_paper_readme_markers(tmp_path):
     readme.write_text("no markers")
     with pytest.raises(PncagError, match="markers"):
         update_readme(readme, "x")
+
+
+@pytest.mark.slow
+def test_cli_paper_one_case(tmp_path, capsys):
+    out = tmp_path / "paper"
+    assert main(["paper", "--out", str(out), "--case", "paper-2d-case2", "--airframe", "f16", "--airframe", "A4"]) == 0
+    rows = json.loads((out / "table.json").read_text())
+    assert [r["model"] for r in rows] == ["point-mass", "jsbsim-f16", "jsbsim-A4"]
+    assert all(r["reached_goal"] for r in rows)
+    assert (out / "paper-2d-case2" / "comparison_top_view.png").is_file()
+    assert "| paper-2d-case2 | Fig. 5 | jsbsim-A4 |" in (out / "table.md").read_text()
+    assert main(["paper", "--out", str(tmp_path / "x"), "--case", "nope"]) == 2
+    assert not (tmp_path / "x").exists()

@@ -35,7 +35,6 @@ def test_paper_3d_case_avoids_in_the_papers_plane(flown, name):
     assert s["reached_goal"]
     assert not s["nmac"]
     plane = PAPER_3D[name]
-    other = "horizontal" if plane == "vertical" else "vertical"
     t_avoid = s["time_in_avoidance_s"]
     assert t_avoid > 60.0
     assert s[f"time_avoiding_{plane}ly_s"] >= 0.9 * t_avoid

@@ -1,0 +1,66 @@
+"""Smoke runs of the scripts (each is a thin entry point) and of the README's Python examples."""
+
+import re
+import runpy
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _script(name, *args, timeout=600):
+    proc = subprocess.run([sys.executable, str(ROOT / "scripts" / name), *args], capture_output=True, text=True,
+                          timeout=timeout, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr
+    return proc.stdout
+
+
+def test_bench_point_mass_prints_its_figure():
+    out = _script("bench_point_mass.py", "--cases", "paper-2d-case3", "--repeat", "1")
+    last = out.strip().splitlines()[-1]
+    assert re.fullmatch(r"point-mass real-time factor: \d+", last)
+
+
+@pytest.mark.slow
+def test_bench_jsbsim_prints_its_ratio():
+    out = _script("bench_jsbsim.py", "--repeat", "1", "--scenario", "paper-2d-case3",
+                  "--scenario-3d", "paper-2d-case1")
+    assert re.fullmatch(r"closed-loop/bare ratio: \d+\.\d\d", out.strip().splitlines()[-1])
+
+
+def test_tracker_consistency_script_small():
+    out = _script("tracker_consistency.py", "--runs", "5", "--seed", "1")
+    assert re.search(r"^NEES ekf 3d: \d+\.\d+ band \[", out, flags=re.M)
+    assert re.search(r"^NIS ukf 2d: \d+\.\d+ band \[", out, flags=re.M)
+
+
+def test_bench_tracker_script():
+    out = _script("bench_tracker.py", "--help")
+    assert "usage" in out.lower()
+
+
+@pytest.mark.slow
+def test_compare_script(tmp_path):
+    _script("compare_to_point_mass.py", "paper-2d-case3", "--out", str(tmp_path / "c"))
+    assert (tmp_path / "c" / "report.md").is_file()
+    assert (tmp_path / "c" / "runs" / "jsbsim-f16" / "top_view.png").is_file()
+
+
+@pytest.mark.slow
+def test_sensor_campaign_script_small():
+    out = _script("sensor_campaign.py", "--seeds", "1", "--workers", "1", "--cases", "paper-2d-case3:radar")
+    assert out.strip().splitlines()[-1].startswith("campaign NMACs: ")
+
+
+def test_readme_python_examples_run(tmp_path, monkeypatch):
+    """Every ```python block of the README runs as written."""
+    monkeypatch.chdir(tmp_path)
+    blocks = re.findall(r"```python\n(.*?)```", (ROOT / "README.md").read_text(), flags=re.S)
+    assert blocks
+    for i, code in enumerate(blocks):
+        path = tmp_path / f"readme_{i}.py"
+        path.write_text(code)
+        runpy.run_path(str(path), run_name="__main__")
