@@ -147,7 +147,7 @@ class PNCAG:
             from . import pncag3d
 
             hit = pncag3d.in_conflict_3d(own, intruder, self._p3d)
-        return hit and _time_to_cpa(own, intruder) <= self.params.lookahead_s
+        return hit and _time_to_cpa(own, intruder, self.params.law == "3d") <= self.params.lookahead_s
 
     def _is_past(self, geom: pncag2d.Geometry2D) -> bool:
         return geom.range_rate_mps >= 0.0 and geom.range_m >= self.params.safety_radius_m
@@ -185,11 +185,11 @@ class PNCAG:
         for i, (intr, g) in enumerate(zip(intruders, geoms, strict=True)):
             if i == threat or g is None or not self._in_conflict(own, intr, g):
                 continue
-            t = _time_to_cpa(own, intr)
+            t = _time_to_cpa(own, intr, p.law == "3d")
             if t < best_t:
                 best, best_t = i, t
         if best is not None and (
-            threat is None or best_t < p.preempt_ratio * _time_to_cpa(own, intruders[threat])
+            threat is None or best_t < p.preempt_ratio * _time_to_cpa(own, intruders[threat], p.law == "3d")
         ):
             threat, side, plane, vertical = best, 0, Plane.NONE, 0
         if threat is None:
@@ -219,14 +219,18 @@ class PNCAG:
         return cmd, GuidanceMemory(Mode.AVOIDANCE, threat, side, plane, rates.vertical_direction)
 
 
-def _time_to_cpa(own: AircraftState, intruder: AircraftState) -> float:
-    """Time to the 3D closest point of approach in straight relative motion (inf if opening)."""
+def _time_to_cpa(own: AircraftState, intruder: AircraftState, vertical: bool) -> float:
+    """Time to the closest point of approach in straight relative motion (inf if opening);
+    horizontal only for the 2D law, which ignores altitude."""
     rx = intruder.position_m[0] - own.position_m[0]
     ry = intruder.position_m[1] - own.position_m[1]
-    rz = intruder.position_m[2] - own.position_m[2]
     ux = own.velocity_mps[0] - intruder.velocity_mps[0]
     uy = own.velocity_mps[1] - intruder.velocity_mps[1]
-    uz = own.velocity_mps[2] - intruder.velocity_mps[2]
+    if vertical:
+        rz = intruder.position_m[2] - own.position_m[2]
+        uz = own.velocity_mps[2] - intruder.velocity_mps[2]
+    else:
+        rz = uz = 0.0
     u2 = ux * ux + uy * uy + uz * uz
     closing = rx * ux + ry * uy + rz * uz
     if u2 == 0.0 or closing <= 0.0:
