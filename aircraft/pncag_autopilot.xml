@@ -64,6 +64,8 @@
   <property value="0.5">pncag/lim/roll-rate-rad_sec</property>
   <property value="0">pncag/lim/n-min</property>
   <property value="2">pncag/lim/n-max</property>
+  <!-- flight-path reference bound (design limit, rad): the reference model never asks for a steeper path -->
+  <property value="0.35">pncag/lim/gamma-ref-rad</property>
   <property value="0.5">pncag/lim/elevator-inc</property>
   <property value="1">pncag/lim/aileron</property>
   <property value="0.3">pncag/lim/rudder-inc</property>
@@ -213,11 +215,32 @@
 
   <channel name="pncag pitch" execute="pncag/engaged">
     <!-- reference model: gamma_ref = gamma0 + int(a_v / V), h_ref = h0 + int(V sin gamma_ref) -->
+    <!-- the reference turns no faster than the load-factor band allows ((n - 1) g / V), and its
+         integrator holds at the flight-path bound (anti-windup of the reference model): an impulsive
+         or unbounded command cannot wind the reference away from what the airframe can follow -->
+    <fcs_function name="pncag/pitch/gamma-rate-min">
+      <function><quotient><product><difference><property>pncag/lim/n-min</property><value>1</value></difference>
+        <value>9.80665</value></product><property>pncag/v/v-mps</property></quotient></function>
+    </fcs_function>
+    <fcs_function name="pncag/pitch/gamma-rate-max">
+      <function><quotient><product><difference><property>pncag/lim/n-max</property><value>1</value></difference>
+        <value>9.80665</value></product><property>pncag/v/v-mps</property></quotient></function>
+    </fcs_function>
     <fcs_function name="pncag/pitch/gamma-rate-cmd">
       <function><quotient><property>pncag/a/v-mps2</property><property>pncag/v/v-mps</property></quotient></function>
+      <clipto><min>pncag/pitch/gamma-rate-min</min><max>pncag/pitch/gamma-rate-max</max></clipto>
+    </fcs_function>
+    <fcs_function name="pncag/aw/gamma-ref">
+      <function><or>
+        <and><gt><property>pncag/pitch/gamma-ref-rad</property><property>pncag/lim/gamma-ref-rad</property></gt>
+             <gt><property>pncag/pitch/gamma-rate-cmd</property><value>0</value></gt></and>
+        <and><lt><property>pncag/pitch/gamma-ref-rad</property><product><value>-1</value><property>pncag/lim/gamma-ref-rad</property></product></lt>
+             <lt><property>pncag/pitch/gamma-rate-cmd</property><value>0</value></lt></and>
+      </or></function>
     </fcs_function>
     <pid name="pncag/pitch/gamma-int">
       <input>pncag/pitch/gamma-rate-cmd</input><kp>0</kp><ki>1</ki><kd>0</kd>
+      <trigger>pncag/aw/gamma-ref</trigger>
     </pid>
     <summer name="pncag/pitch/gamma-ref-rad">
       <input>pncag/ref/gamma0-rad</input><input>pncag/pitch/gamma-int</input>

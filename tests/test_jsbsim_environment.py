@@ -75,3 +75,25 @@ def test_moderate_turbulence_still_avoids():
     assert s["reached_goal"] and s["min_normalized_separation"] >= 0.95
     calm = summarize(run(load_scenario("paper-2d-case3"), model="jsbsim"))
     assert not math.isclose(s["min_range_m"], calm["min_range_m"], rel_tol=0, abs_tol=1e-9)
+
+
+def test_impulsive_vertical_command_does_not_wind_up_the_reference():
+    """One 0.05 s update of a -170 m/s^2 vertical command (what the law's singularity at the safety
+    boundary gave on noisy tracks) then zero: the flight-path reference turns no faster than the
+    load-factor band allows, so the aircraft loses a few metres, not its altitude."""
+    from pncag_fdm.fdm.aircraft import JSBSimAircraft
+    from pncag_fdm.fdm.profile import load_profile
+    from pncag_fdm.geodesy import LocalFrame
+
+    ac = JSBSimAircraft(load_profile("f16"), frame=LocalFrame(36.0, 127.0))
+    ac.reset(position_m=(0.0, 0.0, 4900.0), speed_mps=102.7, psi_rad=math.pi / 2, gamma_rad=0.0)
+    ac.set_command(accel_enu_mps2=(0.0, 0.0, -170.0))
+    ac.run(6)
+    ac.set_command(accel_enu_mps2=(0.0, 0.0, 0.0))
+    z = []
+    for _ in range(60 * 20):
+        ac.run(6)
+        z.append(ac.state().position_m[2])
+    # (n_min - 1) g / V over 0.05 s: a 0.0048 rad reference step, ~0.5 m/s of sink to take out again
+    assert min(z) > 4900.0 - 20.0
+    assert abs(z[-1] - z[0]) < 20.0
