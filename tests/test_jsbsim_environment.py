@@ -79,21 +79,29 @@ def test_moderate_turbulence_still_avoids():
 
 def test_impulsive_vertical_command_does_not_wind_up_the_reference():
     """One 0.05 s update of a -170 m/s^2 vertical command (what the law's singularity at the safety
-    boundary gave on noisy tracks) then zero: the flight-path reference turns no faster than the
-    load-factor band allows, so the aircraft loses a few metres, not its altitude."""
+    boundary gave on noisy tracks), then zero. A vertical acceleration changes the flight path, which
+    a zero command then keeps (as on the point-mass model); the reference turns no faster than the
+    load-factor band allows, so the impulse acts like one at the band's edge, (n_min - 1) g = -1 g."""
     from pncag_fdm.fdm.aircraft import JSBSimAircraft
     from pncag_fdm.fdm.profile import load_profile
     from pncag_fdm.geodesy import LocalFrame
 
     ac = JSBSimAircraft(load_profile("f16"), frame=LocalFrame(36.0, 127.0))
-    ac.reset(position_m=(0.0, 0.0, 4900.0), speed_mps=102.7, psi_rad=math.pi / 2, gamma_rad=0.0)
-    ac.set_command(accel_enu_mps2=(0.0, 0.0, -170.0))
-    ac.run(6)
-    ac.set_command(accel_enu_mps2=(0.0, 0.0, 0.0))
-    z = []
-    for _ in range(60 * 20):
+
+    def fly(a_up):
+        ac.reset(position_m=(0.0, 0.0, 4900.0), speed_mps=102.7, psi_rad=math.pi / 2, gamma_rad=0.0)
+        ac.set_command(accel_enu_mps2=(0.0, 0.0, a_up))
         ac.run(6)
-        z.append(ac.state().position_m[2])
-    # (n_min - 1) g / V over 0.05 s: a 0.0048 rad reference step, ~0.5 m/s of sink to take out again
-    assert min(z) > 4900.0 - 20.0
-    assert abs(z[-1] - z[0]) < 20.0
+        ac.set_command(accel_enu_mps2=(0.0, 0.0, 0.0))
+        z = []
+        for _ in range(60 * 20):
+            ac.run(6)
+            z.append(ac.state().position_m[2])
+        return np.array(z)
+
+    huge, edge = fly(-170.0), fly(-9.80665)
+    assert np.abs(huge - edge).max() < 1.0
+    # the flight path turned by g / V x 0.05 s = 0.0048 rad: 60 s later about V x 0.0048 x 60 = 29 m lower
+    v = 102.7
+    expected = v * (9.80665 / v * 0.05) * 60.0
+    assert 4900.0 - huge[-1] == pytest.approx(expected, rel=0.15)
