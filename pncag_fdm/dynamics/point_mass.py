@@ -37,8 +37,9 @@ Two integrators of the same model:
   ``v_T = v - u``). Between updates it integrates in the reference velocity's polar
   coordinates: ``u`` keeps its magnitude ``U``, its heading turns at
   ``a_h / (U cos gamma_u)`` and its elevation at ``a_v / U``, and the ownship moves at
-  ``v_T + u``. This is the model above written about the moving reference frame,
-  integrated by classical RK4; ``|v_rel|`` is then constant to rounding.
+  ``v_T + u``. This is the model above written about the moving reference frame; a step
+  with only one of the two components is an exact arc, one with both is classical RK4.
+  ``|v_rel|`` is constant to rounding.
 * :func:`rhs_continuous` evaluates the state derivative in ``(x, y, z, v, psi, gamma)``
   with the law evaluated at every call, for :mod:`scipy.integrate.solve_ivp`
   (see :mod:`pncag_fdm.continuous`): the continuous law, an independent check of the
@@ -141,6 +142,8 @@ class PointMass:
             kv = self._a_v / U
         if kv == 0.0:
             return self._advance_level_turn(n_steps, kh)
+        if kh == 0.0:
+            return self._advance_pull(n_steps, kv)
         for _ in range(n_steps):
             g2 = gam + h2 * kv
             g4 = gam + h * kv
@@ -171,6 +174,40 @@ class PointMass:
             out.append((t, x, y, z, vtx + U * cg * cos(psi), vty + U * cg * sin(psi), vtz + U * sin(gam)))
         self._pos = [x, y, z]
         self._u_psi = psi
+        self._u_gamma = gam
+        self.time_s = t
+        return out
+
+    def _advance_pull(self, n_steps: int, kv: float) -> list[tuple]:
+        """Exact steps for a held command with no horizontal component.
+
+        With ``a_h = 0`` the heading of ``u`` is constant and its elevation turns at the
+        constant rate ``kv = a_v / U``: each step is an exact arc in the vertical plane,
+        ``x += h v_Tx + U cos(psi_u) (sin(gamma + kv h) - sin(gamma)) / kv`` (and alike for
+        ``y``), ``z += h v_Tz - U (cos(gamma + kv h) - cos(gamma)) / kv``.
+        """
+        h = self.dt_s
+        x, y, z = self._pos
+        vtx, vty, vtz = self._vt
+        U = self._u_speed
+        gam = self._u_gamma
+        t = self.time_s
+        cp, sp = math.cos(self._u_psi), math.sin(self._u_psi)
+        r = U / kv
+        cos, sin = math.cos, math.sin
+        cg0, sg0 = cos(gam), sin(gam)
+        out = []
+        for _ in range(n_steps):
+            gam += kv * h
+            cg1, sg1 = cos(gam), sin(gam)
+            d = r * (sg1 - sg0)
+            x += h * vtx + d * cp
+            y += h * vty + d * sp
+            z += h * vtz - r * (cg1 - cg0)
+            t += h
+            cg0, sg0 = cg1, sg1
+            out.append((t, x, y, z, vtx + U * cg1 * cp, vty + U * cg1 * sp, vtz + U * sg1))
+        self._pos = [x, y, z]
         self._u_gamma = gam
         self.time_s = t
         return out
