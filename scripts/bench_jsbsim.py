@@ -9,7 +9,9 @@ In one process:
     PNCAG law at the guidance rate, the autopilot inside JSBSim, the recording), on a
     reused FDM, best of ``--repeat``;
 (c) the autopilot alone flying a scripted 20 Hz command for the same time
-    (:func:`run_autopilot_only`), which separates the autopilot's cost from the loop's.
+    (:func:`run_autopilot_only`), which separates the autopilot's cost from the loop's;
+(d) the encounter of (b) on tracks (``--sensor``, default radar, seed 0), for the cost of the
+    sensors and the tracker.
 It prints the rates, the wall time of one 3D paper case end to end, and last
 ``closed-loop/bare ratio: R`` (rate of (b) over rate of (a)).
 """
@@ -90,14 +92,14 @@ def run_bare_for(model: str, speed_mps: float, alt_m: float, seconds: float) -> 
         SPEED_MPS, ALT_M = saved
 
 
-def run_encounter(aircraft: JSBSimAircraft, name: str) -> tuple[float, float]:
+def run_encounter(aircraft: JSBSimAircraft, name: str, sensor: str | None = None) -> tuple[float, float]:
     """Wall time and simulated time of one full closed-loop encounter on ``aircraft``."""
     from pncag_fdm.scenarios.loader import load_scenario
     from pncag_fdm.simulation import run
 
     sc = load_scenario(name)
     t0 = time.perf_counter()
-    result = run(sc, model="jsbsim", aircraft=aircraft)
+    result = run(sc, model="jsbsim", aircraft=aircraft, sensor=sensor, seed=0)
     return time.perf_counter() - t0, float(result.t[-1])
 
 
@@ -108,6 +110,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--scenario-3d", default="paper-3d-case1-fig16", help="3D case timed end to end")
     parser.add_argument("--repeat", type=int, default=3, help="runs of (a) and (b), best taken (default 3)")
     parser.add_argument("--profile-hot", action="store_true", help="cProfile the closed-loop encounter")
+    parser.add_argument("--sensor", default="radar", help="information source of the tracked run (d) (default radar)")
     args = parser.parse_args(argv)
     from pncag_fdm.scenarios.loader import load_scenario
 
@@ -119,6 +122,7 @@ def main(argv: list[str] | None = None) -> int:
     t_bare = min(run_bare_for(profile.jsbsim_model, sc.ownship.speed_mps, sc.ownship.position_m[2], sim_s)
                  for _ in range(args.repeat))
     t_ap = min(run_autopilot_only(aircraft, sim_s) for _ in range(args.repeat))
+    t_tr, sim_tr = min(run_encounter(aircraft, args.scenario, args.sensor) for _ in range(args.repeat))
     if args.profile_hot:
         prof = cProfile.Profile()
         prof.enable()
@@ -130,7 +134,10 @@ def main(argv: list[str] | None = None) -> int:
     for label, t in (("(a) bare JSBSim", t_bare), ("(b) closed loop", t_cl), ("(c) autopilot only", t_ap)):
         print(f"{label:20s}: {steps / t:9.0f} steps/s, {sim_s / t:7.0f} x real time "
               f"({profile.name}, {args.scenario}, {sim_s:.1f} s simulated)")
+    print(f"{'(d) on ' + args.sensor + ' tracks':20s}: {sim_tr / DT_S / t_tr:9.0f} steps/s, {sim_tr / t_tr:7.0f} x real time")
     print(f"autopilot-only/bare ratio: {t_bare / t_ap:.2f}")
+    print(f"tracked/perfect-information closed loop: {(sim_tr / t_tr) / (sim_s / t_cl):.2f} "
+          f"(closed-loop/bare on tracks: {(sim_tr / t_tr) / (sim_s / t_bare):.2f})")
     print(f"3D case {args.scenario_3d} end to end: {t_3d:.2f} s wall for {sim_3d:.1f} s simulated")
     print(f"closed-loop/bare ratio: {t_bare / t_cl:.2f}")
     return 0
