@@ -95,7 +95,7 @@ def information_source(scenario, sensor: str | None = None, seed: int = 0):
     ``sensor`` overrides the scenario's ``sensors.source``; a scenario without a ``[sensors]``
     table flies on perfect information unless ``sensor`` asks otherwise.
     """
-    from .sensors import SensorSuiteConfig, sensor_suite_from_mapping
+    from .sensors import sensor_suite_from_mapping
 
     if sensor is not None and sensor not in SENSOR_CHOICES:
         raise ValueError(f"sensor must be one of {SENSOR_CHOICES}, got {sensor!r}")

@@ -9,8 +9,18 @@ biases on, with each bias handling. Usage::
 The chi-square band of the time-averaged NEES, ``chi2.ppf([.025, .975], M K n) / (M K)``, treats
 the ``M K`` samples as independent; estimation errors are correlated from scan to scan, so the
 script also prints a correlation-aware 95 % interval ``n +- 1.96 se`` with ``se`` the standard
-error of the mean from the spread of the ``M`` independent per-run averages. The NIS band needs
-no such allowance: the innovations of a consistent filter are white.
+error of the mean from the spread of the ``M`` independent per-run averages, and the ratio of that
+standard error to the one the strict band implies. The NIS band needs no such allowance: the
+innovations of a consistent filter are white. The strict bands are what the requirement states, so
+the ``in`` / ``OUT`` verdicts refer to them.
+
+Scoring starts at the M-of-N confirmation scan (the third), with no further burn-in, for every filter
+and dimension: over 1000 runs (seed 0, EKF) the ensemble NEES / n of the first scans after two-point
+initiation is 1.00-1.06 in 2D and 3D (no under-confident transient to discard), and the time
+averages are 2D NEES 4.02 and NIS / dof 0.993, 3D NEES 6.08 and NIS / dof 1.000. The first 100 of
+those runs (``--runs 100 --seed 0``) are a low 2D sample (NEES 3.89, NIS 2.83); over the ten blocks
+of 100 runs the strict NEES band is missed by 3 of 10 blocks in 2D and 5 of 10 in 3D, the NIS band
+by 2 of 10 in 2D and none in 3D.
 """
 
 from __future__ import annotations
@@ -29,9 +39,11 @@ def _nees_line(label: str, r: ConsistencyResult) -> str:
     se = float(pr.std(ddof=1)) / math.sqrt(pr.size) if pr.size > 1 else float("nan")
     lo, hi = r.nees_band
     inside = "in" if lo <= r.nees_mean <= hi else "OUT"
+    ratio = se / ((hi - lo) / (2 * 1.96))
     return (
         f"NEES {label}: {r.nees_mean:.2f} band [{lo:.2f}, {hi:.2f}] {inside}; "
-        f"correlation-aware [{n - 1.96 * se:.2f}, {n + 1.96 * se:.2f}] ({r.runs} runs x {r.steps} steps"
+        f"correlation-aware [{n - 1.96 * se:.2f}, {n + 1.96 * se:.2f}] (per-run se {ratio:.1f} x the band's; "
+        f"{r.runs} runs x {r.steps} steps"
         + (f", {r.lost_runs} lost" if r.lost_runs else "")
         + ")"
     )

@@ -24,6 +24,7 @@ from pncag_fdm.tracking.models import (
     converted_position,
     cv_process_noise,
     radar_h,
+    radar_h_and_jacobian,
     radar_jacobian,
     radar_mean,
     radar_residual,
@@ -97,6 +98,55 @@ def test_radar_jacobian_matches_finite_differences(dim, rr, xs):
         num[:, k] = radar_residual(radar_h(x + e, own_p, own_v, dim, rr, bias_rows),
                                    radar_h(x - e, own_p, own_v, dim, rr, bias_rows)) / (2 * e[k])  # fmt: skip
     assert np.allclose(h, num, rtol=1e-5, atol=1e-8)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("rr", [False, True])
+@pytest.mark.parametrize("nb", [0, 3])
+def test_fused_h_and_jacobian_match_the_separate_functions(dim, rr, nb):
+    rng = np.random.default_rng(7)
+    bias_rows = (0, 1, dim + (1 if rr else 0))[:nb]  # the last row is absent without range rate
+    for _ in range(20):
+        x = np.concatenate([rng.normal(0, 3000, dim), rng.normal(0, 50, dim), rng.normal(0, 0.1, nb)])
+        own_p, own_v = rng.normal(0, 500, 3), rng.normal(0, 50, 3)
+        h, jac = radar_h_and_jacobian(x, own_p, own_v, dim, rr, bias_rows)
+        assert np.allclose(h, radar_h(x, own_p, own_v, dim, rr, bias_rows), rtol=1e-14, atol=1e-12)
+        assert np.allclose(jac, radar_jacobian(x, own_p, own_v, dim, rr, bias_rows), rtol=1e-13, atol=1e-16)
+
+
+@pytest.mark.parametrize("nb", [0, 4])
+def test_ekf_filter_matches_plain_filterpy_predict_and_update(nb):
+    """The EKF's direct predict and precomputed linearisation give filterpy's own predict + update."""
+    from filterpy.kalman import ExtendedKalmanFilter
+
+    from pncag_fdm.tracking.models import cv_transition
+    from pncag_fdm.tracking.tracker import _RadarFilter
+
+    rows = (0, 1, 2, 3)[:nb]
+    x0 = np.concatenate([[4000.0, 1500.0, 1100.0, 20.0, 5.0, 0.0], np.zeros(nb)])
+    p0 = np.diag([50.0**2] * 3 + [5.0**2] * 3 + [0.01] * nb)
+    ours = _RadarFilter("ekf", 3, 10.0, x0, p0, True, rows)
+    assert isinstance(ours.f, ExtendedKalmanFilter)  # still filterpy's filter and its update
+    ref = ExtendedKalmanFilter(dim_x=x0.size, dim_z=4)
+    ref.x, ref.P = x0.copy(), p0.copy()
+    own_p, own_v = np.array([0.0, 0.0, 1000.0]), np.array([50.0, 0.0, 0.0])
+    r = np.diag(np.array(SIGMA) ** 2)
+    rng = np.random.default_rng(3)
+    for k in range(5):
+        dt = 1.0 if k != 2 else 0.5
+        ours.predict(dt)
+        ref.F, ref.Q = cv_transition(3, dt, nb), cv_process_noise(3, dt, 10.0, nb)
+        ref.predict()
+        z = radar_h(ref.x, own_p, own_v, 3, True, rows) + rng.normal(0.0, 1.0, 4) * np.array(SIGMA)
+        zhat, s = ours.predicted(own_p, own_v, r, True)  # gating first, as the tracker does
+        nis = ours.update(z, r, own_p, own_v, True)
+        args = (own_p, own_v, 3, True, rows)
+        ref.update(z, radar_jacobian, radar_h, R=r, args=args, hx_args=args, residual=radar_residual)
+        assert np.allclose(ours.x, ref.x, rtol=1e-12, atol=1e-9)
+        assert np.allclose(ours.P, ref.P, rtol=1e-10, atol=1e-12)
+        assert np.allclose(s, ref.S, rtol=1e-12)
+        assert nis == pytest.approx(float(ref.y @ ref.SI @ ref.y), rel=1e-10)
+        own_p = own_p + own_v * dt
 
 
 def test_azimuth_residual_and_mean_wrap():

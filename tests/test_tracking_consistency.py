@@ -3,16 +3,20 @@
 Truth from the filter's own CV model (same q), default DO-365-proxy radar noise, biases off unless
 stated. What is asserted, and why these tolerances:
 
-* NIS: the time-and-run average lies in ``chi2.ppf([.025, .975], sum of dofs) / count``. Valid as
-  stated because the innovations of a consistent filter are white (independent scan to scan).
+* The requirement's bands, for this run count: the time-and-run averaged NEES inside
+  ``chi2.ppf([.025, .975], M K n) / (M K)`` and the NIS inside ``chi2.ppf([.025, .975], sum of
+  dofs) / count``, for EKF and UKF in 2D and 3D. The NIS band is a valid test as stated (the
+  innovations of a consistent filter are white). The NEES band treats all M K samples as
+  independent; the estimation errors are correlated over many scans, and the spread of the
+  per-run averages gives a standard error about 2.4 times the one that band implies (measured
+  over 1000 runs, 2D EKF), so a consistent filter falls outside the strict NEES band on roughly a
+  third of seeds: here it is a fixed-seed regression check (seed 0 at 25 runs: 2D 4.09 in [3.86,
+  4.15], 3D 6.14 in [5.82, 6.18]; at 30 runs the 3D EKF is just outside, 6.17 vs 6.16).
+* Time-averaged NEES, statistically: ``n`` inside ``mean +- 2.576 se`` (99 %), ``se`` the standard
+  error from the spread of the 25 independent per-run averages. ``scripts/tracker_consistency.py``
+  prints both.
 * Per-step ensemble NEES inside ``chi2.ppf([.025, .975], M n) / M`` on at least 90 % of the scans
   (the brief's criterion; 95 % expected).
-* Time-averaged NEES: ``n`` inside ``mean +- 2.576 se`` (99 %), ``se`` the standard error from the
-  spread of the 25 independent per-run averages. The band ``chi2.ppf(.., M K n) / (M K)`` treats all
-  M K samples as independent; the estimation errors are correlated over many scans, and the
-  measured per-run spread gives a standard error about twice the width that band implies, so the
-  plain band would fail a consistent filter on a good fraction of seeds. The script
-  ``scripts/tracker_consistency.py`` prints both.
 """
 
 import math
@@ -40,6 +44,9 @@ def test_consistent_without_bias(filt, dim):
     assert r.runs == RUNS and r.lost_runs == 0
     lo, hi = r.nis_band
     assert lo <= r.nis_mean <= hi, (r.nis_mean, r.nis_band)
+    lo, hi = r.nees_band
+    assert (lo, hi) == band_time_average(RUNS, 58, 2 * dim)
+    assert lo <= r.nees_mean <= hi, (r.nees_mean, r.nees_band)
     assert r.per_step_fraction >= 0.9
     _check_nees(r)
 

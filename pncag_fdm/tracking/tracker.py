@@ -16,7 +16,7 @@ Processing (see :class:`Tracker`)
   cross-covariance with position and velocity; ``q T/3`` is added to ``P_vv`` (the two-point
   velocity is the mean velocity over ``T``, not the final one).
 * **Range rate** joins a track's updates once its linearisation holds: the second-order term
-  ``sigma_p sigma_v / r`` must be below 0.2 of the range-rate sigma (see
+  ``sigma_p sigma_v / r`` must be below 0.1 of the range-rate sigma (see
   ``_RadarFilter.range_rate_usable``); a freshly initiated track uses range and angles only.
 * **M-of-N confirmation**: a new track counts its two points as hits and one hit or miss per later
   scan; ``confirm_m`` hits confirm it, failing within ``confirm_n`` scans deletes it.
@@ -60,7 +60,7 @@ from pncag_fdm.tracking.models import (
     cv_transition,
     radar_channels,
     radar_h,
-    radar_jacobian,
+    radar_h_and_jacobian,
     radar_mean,
     radar_residual,
 )
@@ -188,6 +188,10 @@ class _RadarFilter:
         f.x = np.array(x0, float)
         f.P = np.array(p0, float)
         self.f = f
+        self._dt = None
+        self._fq = None
+        #: (x, own_p, own_v, rr, h, H) linearisation at the current x, shared by gating and the EKF update
+        self._lin = None
 
     def _fx(self, x, dt):
         return cv_transition(self.dim, dt, self.nb) @ x
@@ -203,21 +207,34 @@ class _RadarFilter:
     def P(self) -> np.ndarray:  # noqa: N802 - filterpy's name
         return self.f.P
 
+    def _cv(self, dt: float) -> tuple[np.ndarray, np.ndarray]:
+        """``F(dt)`` and ``Q(dt)`` (read-only), kept for the last ``dt`` (scans come at a fixed rate)."""
+        if dt != self._dt:
+            self._dt = dt
+            self._fq = (cv_transition(self.dim, dt, self.nb), cv_process_noise(self.dim, dt, self.q, self.nb))
+        return self._fq
+
     def predict(self, dt: float) -> None:
+        """Predict by ``dt`` s: ``x = F x``, ``P = F P F' + Q`` on the filterpy object's ``x`` and ``P``.
+
+        The CV model is linear, so this is exactly what filterpy's ``predict`` computes (for the UKF:
+        the unscented transform of a linear map is exact), without its per-call overheads.
+        """
         f = self.f
-        q = cv_process_noise(self.dim, dt, self.q, self.nb)
+        self._lin = None
         if self.kind == "ekf":
             if dt == 0.0:
                 return
-            f.F = cv_transition(self.dim, dt, self.nb)
-            f.Q = q
-            f.predict()
+            fm, q = self._cv(dt)
+            f.x = x = fm.dot(f.x)
+            f.P = p = fm.dot(f.P).dot(fm.T) + q
+            # filterpy's predict stores copies; x and P are fresh arrays that filterpy's update
+            # replaces rather than modifies, so the prior can share them
+            f.x_prior, f.P_prior = x, p
         else:
-            # The CV model is linear, so the unscented transform of the prediction is exactly
-            # x = F x, P = F P F' + Q; computing it directly (instead of pushing 2n+1 sigma points
-            # through fx) gives the same prior. The UKF needs fresh sigma points before every
-            # update, even for dt = 0, as filterpy's own predict leaves them.
-            fm = cv_transition(self.dim, dt, self.nb)
+            # The UKF needs fresh sigma points before every update, even for dt = 0, as filterpy's
+            # own predict leaves them.
+            fm, q = self._cv(dt)
             f.x = fm @ f.x
             f.P = fm @ f.P @ fm.T + q
             f.sigmas_f = f.points_fn.sigma_points(f.x, f.P)
@@ -229,9 +246,9 @@ class _RadarFilter:
 
         ``r_dot = u . w`` has the second-order term ``du . dw`` with ``|du| ~ sigma_p / r``; its
         standard deviation ``sigma_p sigma_v / r`` (largest position and velocity sigmas) must stay
-        below a fifth of the range-rate noise sigma (its variance under 4 % of R), else the range
+        below a tenth of the range-rate noise sigma (its variance under 1 % of R), else the range
         rate is left out of this update. This keeps a freshly initiated track (velocity sigma of
-        tens of m/s) from being over-confident; 0.5 instead of 0.2 gave an EKF NEES of about 7
+        tens of m/s) from being over-confident; a threshold of 0.5 gave an EKF NEES of about 7
         instead of 6 over the first ten scans (100 runs, 3D).
         """
         if not self.rr:
@@ -243,23 +260,43 @@ class _RadarFilter:
         r = float(np.linalg.norm(self.f.x[:d] - own_p[:d]))
         return sp * sv <= 0.1 * sigma_rr * r
 
+    def _linearise(self, own_p, own_v, rr):
+        """``(h(x), H(x))`` at the current state, computed once per state and scan geometry."""
+        lin, x = self._lin, self.f.x
+        if lin is not None and lin[0] is x and lin[1] is own_p and lin[2] is own_v and lin[3] == rr:
+            return lin[4], lin[5]
+        h, hj = radar_h_and_jacobian(x, own_p, own_v, self.dim, rr, self.bias_rows)
+        self._lin = (x, own_p, own_v, rr, h, hj)
+        return h, hj
+
     def predicted(self, own_p, own_v, r, rr):
         """Linearised predicted measurement and its covariance S (for gating)."""
-        x = self.f.x
-        h = radar_jacobian(x, own_p, own_v, self.dim, rr, self.bias_rows)
-        s = h @ self.f.P @ h.T + r
-        return radar_h(x, own_p, own_v, self.dim, rr, self.bias_rows), s
+        h, hj = self._linearise(own_p, own_v, rr)
+        return h, hj @ self.f.P @ hj.T + r
 
     def update(self, z, r, own_p, own_v, rr) -> float:
-        """Update with measurement ``z`` (noise ``r``); return the NIS ``y' S^-1 y``."""
+        """Update with measurement ``z`` (noise ``r``); return the NIS ``y' S^-1 y``.
+
+        The EKF update is filterpy's ``ExtendedKalmanFilter.update`` (Joseph form, residual with the
+        azimuth wrapped); its ``HJacobian`` and ``Hx`` hand back the Jacobian and predicted
+        measurement already computed at the prior state (by the gating, or here), which is the state
+        filterpy evaluates them at.
+        """
         f = self.f
         if self.kind == "ekf":
-            args = (own_p, own_v, self.dim, rr, self.bias_rows)
-            f.update(z, radar_jacobian, radar_h, R=r, args=args, hx_args=args, residual=radar_residual)
+            h, hj = self._linearise(own_p, own_v, rr)
+            f.R = r  # (R=None: filterpy then uses f.R without its scalar test)
+            f.update(z, _given, _given, args=(hj,), hx_args=(h,), residual=radar_residual)
         else:
             f.update(z, R=r, own_p=own_p, own_v=own_v, rr=rr)
+        self._lin = None
         y = f.y
-        return float(y @ f.SI @ y)
+        return float(f.SI.dot(y).dot(y))
+
+
+def _given(x, value):
+    """A filterpy ``HJacobian`` / ``Hx`` returning a value computed beforehand at ``x``."""
+    return value
 
 
 @dataclass(slots=True)
