@@ -1,6 +1,22 @@
 """pncag_fdm: PN-based collision avoidance guidance (PNCAG) on a point-mass model and on JSBSim.
 
-Importing the package loads neither jsbsim nor matplotlib.
+The few names most users need::
+
+    from pncag_fdm import load_scenario, run, summarize
+    summary = summarize(run(load_scenario("paper-2d-case1"), model="jsbsim"))
+
+Importing the package loads neither jsbsim nor matplotlib: the flight model is loaded
+by a JSBSim run, the plotting library by :mod:`pncag_fdm.plotting`.
 """
 
+from .errors import EnvelopeExit, PncagError, ProfileError, ScenarioError, TrimError
+from .metrics import summarize
+from .scenarios.loader import Scenario, load_scenario, shipped_scenarios
+from .simulation import SimulationResult, run
+
 __version__ = "0.1.0"
+
+__all__ = [
+    "EnvelopeExit", "PncagError", "ProfileError", "Scenario", "ScenarioError", "SimulationResult", "TrimError",
+    "load_scenario", "run", "shipped_scenarios", "summarize",
+]
