@@ -43,6 +43,8 @@ class TrackedSource:
     """
 
     records_estimates = True
+    #: Longest time the source extrapolates the last estimates before asking the tracker again, s.
+    REFRESH_S = 1.0
 
     def __init__(self, scenario, sensors, tracker, rng: np.random.Generator):
         from .sensors import IntruderTruth, build_sensors
@@ -55,6 +57,8 @@ class TrackedSource:
         self.n = len(self.intruders)
         self._slot_of: dict[int, int] = {}
         self._next_extra = self.n
+        self._base_t = -math.inf
+        self._base: list[tuple[int, tuple, tuple]] = []
 
     def _slot(self, estimate) -> int:
         tid = estimate.track_id
@@ -70,22 +74,35 @@ class TrackedSource:
         return slot
 
     def __call__(self, t_s: float, own: AircraftState) -> list[AircraftState | None]:
-        truths = [self._truth_type(i, intr.state_at(t_s), intr.cooperative) for i, intr in enumerate(self.intruders)]
+        """The tracks predicted to ``t_s``, by slot.
+
+        The tracker is asked for its estimates after every measurement it processes, and at
+        least every :attr:`REFRESH_S`; in between, each track's mean is carried to ``t_s`` by its
+        constant-velocity motion, ``p + v (t - t_k)``, which is the filter's own prediction of
+        the mean (a track's covariance, which the law does not use, is not propagated there).
+        """
         measurements = []
-        if self.radar is not None:
-            scan = self.radar.scan(t_s, own, truths)
-            if scan is not None:
-                measurements.append(scan)
-        if self.adsb is not None:
-            measurements.extend(self.adsb.receive(t_s, truths))
+        if self.radar is not None and self.radar.due(t_s) or self.adsb is not None:
+            truths = [self._truth_type(i, intr.state_at(t_s), intr.cooperative)
+                      for i, intr in enumerate(self.intruders)]
+            if self.radar is not None:
+                scan = self.radar.scan(t_s, own, truths)
+                if scan is not None:
+                    measurements.append(scan)
+            if self.adsb is not None:
+                measurements.extend(self.adsb.receive(t_s, truths))
         if measurements:
             self.tracker.process(t_s, own, measurements)
+        if measurements or t_s - self._base_t >= self.REFRESH_S - 1e-9:
+            self._base_t = t_s
+            self._base = [(self._slot(e), tuple(map(float, e.position_m)), tuple(map(float, e.velocity_mps)))
+                          for e in self.tracker.estimates(t_s)]
+        dt = t_s - self._base_t
         seen: list[AircraftState | None] = [None] * self._next_extra
-        for e in self.tracker.estimates(t_s):
-            slot = self._slot(e)
+        for slot, p, v in self._base:
             if slot >= len(seen):
                 seen.extend([None] * (slot + 1 - len(seen)))
-            seen[slot] = e.to_aircraft_state()
+            seen[slot] = AircraftState((p[0] + v[0] * dt, p[1] + v[1] * dt, p[2] + v[2] * dt), v)
         return seen
 
 

@@ -5,7 +5,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from pncag_fdm.guidance.types import Mode
+from pncag_fdm.guidance.types import AircraftState, Mode
 from pncag_fdm.metrics import summarize
 from pncag_fdm.scenarios.loader import load_scenario
 from pncag_fdm.simulation import run
@@ -74,3 +74,25 @@ def test_jsbsim_on_radar_tracks():
 def test_continuous_law_refuses_sensors():
     with pytest.raises(ValueError, match="perfect information"):
         run(load_scenario("paper-2d-case1"), model="point-mass-continuous", sensor="radar")
+
+
+def test_tracks_are_predicted_to_the_guidance_time():
+    """Between tracker updates the source carries each track's mean to the guidance time: the same
+    mean as the tracker's own prediction (constant-velocity model) to rounding."""
+    from pncag_fdm.information import information_source
+
+    sc = load_scenario("paper-2d-case2")
+    src = information_source(sc, "radar", seed=2)
+    own0 = sc.ownship.initial_state()
+    checked = 0
+    for k in range(0, 400):
+        t = 0.05 * k
+        own = AircraftState(tuple(p + v * t for p, v in zip(own0.position_m, own0.velocity_mps, strict=True)),
+                            own0.velocity_mps)
+        seen = src(t, own)
+        if seen and seen[0] is not None and t - src._base_t > 0.2:
+            est = {src._slot(e): e for e in src.tracker.estimates(t)}[0]
+            assert np.allclose(seen[0].position_m, est.position_m, rtol=0, atol=1e-6)
+            assert np.allclose(seen[0].velocity_mps, est.velocity_mps, rtol=0, atol=1e-9)
+            checked += 1
+    assert checked > 50
