@@ -123,15 +123,13 @@
         <product><property>pncag/v/ve-mps</property><property>pncag/cmd/a-north-mps2</property></product>
       </sum><property>pncag/v/vh-mps</property></quotient></function>
     </fcs_function>
-    <!-- a_v = (vd (ve aE + vn aN) + vh^2 aU) / (V vh) (up, normal to the velocity) -->
+    <!-- a_v = aU vh / V = aU cos(gamma): the vertical-normal acceleration that gives the commanded
+         vertical component once the horizontal along-track part is dropped. A horizontal command
+         thus asks for no vertical acceleration at any flight-path angle (the orthogonal
+         decomposition would leak -sin(gamma) times its along-track part into the vertical loop) -->
     <fcs_function name="pncag/a/v-mps2">
-      <function><quotient><sum>
-        <product><property>pncag/v/vd-mps</property><sum>
-          <product><property>pncag/v/ve-mps</property><property>pncag/cmd/a-east-mps2</property></product>
-          <product><property>pncag/v/vn-mps</property><property>pncag/cmd/a-north-mps2</property></product>
-        </sum></product>
-        <product><property>pncag/v/vh-mps</property><property>pncag/v/vh-mps</property><property>pncag/cmd/a-up-mps2</property></product>
-      </sum><product><property>pncag/v/v-mps</property><property>pncag/v/vh-mps</property></product></quotient></function>
+      <function><quotient><product><property>pncag/cmd/a-up-mps2</property><property>pncag/v/vh-mps</property></product>
+        <property>pncag/v/v-mps</property></quotient></function>
     </fcs_function>
     <!-- a_along = (ve aE + vn aN - vd aU) / V, only in autothrottle mode -->
     <fcs_function name="pncag/a/along-mps2">

@@ -105,3 +105,33 @@ def test_impulsive_vertical_command_does_not_wind_up_the_reference():
     v = 102.7
     expected = v * (9.80665 / v * 0.05) * 60.0
     assert 4900.0 - huge[-1] == pytest.approx(expected, rel=0.15)
+
+
+def test_command_bounded_at_the_seam():
+    """The law's command is bounded to the airframe: bank limit horizontally, load-factor band
+    vertically, the horizontal along-track part kept; a horizontal command stays horizontal."""
+    from pncag_fdm.fdm.ownship import JSBSimOwnship
+    from pncag_fdm.fdm.profile import load_profile
+    from pncag_fdm.geodesy import LocalFrame
+
+    prof = load_profile("f16")
+    own = JSBSimOwnship(prof, frame=LocalFrame(36.0, 127.0))
+    v = (0.0, 100.0, -2.0)
+    a, sat = own.bounded((-55.0, 30.0, 0.0), v)
+    g_tan = 9.80665 * math.tan(prof.limits.bank_max_rad)
+    assert sat and a[0] == pytest.approx(-g_tan) and a[1] == pytest.approx(30.0) and a[2] == 0.0
+    a, sat = own.bounded((0.0, 0.0, -170.0), v)
+    assert sat and a[2] == pytest.approx((prof.limits.load_factor_min - 1.0) * 9.80665)
+    a, sat = own.bounded((1.0, 0.5, 0.2), v)
+    assert not sat and a == (1.0, 0.5, 0.2)
+
+
+@pytest.mark.slow
+def test_noisy_tracks_near_the_boundary_keep_the_altitude():
+    """On radar tracks the law's command spikes where the ownship meets the safety circle
+    (tan(lambda) of Eq. 2); bounded at the seam and with a horizontal command flown as horizontal,
+    the 2D encounter keeps its altitude and reaches the goal (seed 2 spiked to 56 m/s^2)."""
+    r = run(load_scenario("paper-2d-case1"), model="jsbsim", sensor="radar", seed=2)
+    s = summarize(r)
+    assert s["reached_goal"] and s["max_vertical_deviation_m"] < 50.0
+    assert r.columns["sat_command"].sum() > 0

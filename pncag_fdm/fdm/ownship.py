@@ -6,15 +6,25 @@ trajectory of a JSBSim run is sampled at the guidance rate, with the attitude, a
 data, surfaces, throttle, achieved acceleration and saturation flags of
 :data:`JSBSimAircraft.SAMPLE_COLUMNS` beside it. At the paper's speeds a 20 Hz sample
 moves the closest-approach range by less than ``(v dt)^2 / (8 R_p)``, about 1 cm.
+
+The guidance command is saturated here, at the seam, to what the airframe can fly: its
+horizontal component normal to the velocity is bounded by the bank limit,
+``g tan(bank_max)``, and its vertical component by the load-factor band,
+``[(n_min - 1) g, (n_max - 1) g]``; the horizontal along-track part is left to the
+autothrottle's speed band. The PNCAG law is singular on the safety boundary (it can ask
+for tens of g there); a bounded command keeps that from reaching the loops as an
+impulse. ``sat_command`` records when the bound acted.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 from ..errors import EnvelopeExit
 from ..geodesy import LocalFrame
 from ..guidance.types import AircraftState, GuidanceCommand
+from ..units import G0
 from .aircraft import JSBSimAircraft
 from .profile import AirframeProfile
 
@@ -55,6 +65,11 @@ class JSBSimOwnship:
         self._env = dict(wind_enu_mps=tuple(wind_enu_mps), turbulence_severity=turbulence_severity,
                          turbulence_seed=turbulence_seed)
         self._samples: list[tuple[float, ...]] = []
+        self._sat: list[float] = []
+        self._sat_now = 0.0
+        lim = self.aircraft.profile.limits
+        self._a_h_max = G0 * math.tan(lim.bank_max_rad)
+        self._a_v_band = ((lim.load_factor_min - 1.0) * G0, (lim.load_factor_max - 1.0) * G0)
 
     def reset(self, *, position_m, speed_mps, psi_rad, gamma_rad) -> AircraftState:
         """Trim at the initial condition (raises :class:`~pncag_fdm.errors.TrimError`)."""
@@ -62,14 +77,39 @@ class JSBSimOwnship:
                             **self._env)
         st, values = self.aircraft.sample()
         self._samples = [values]
+        self._sat = [0.0]
+        self._sat_now = 0.0
         self._state = st
         return st
 
     def state(self) -> AircraftState:
         return self._state
 
+    def bounded(self, a_enu, v_enu) -> tuple[tuple[float, float, float], bool]:
+        """``a_enu`` with its parts bounded as the module docstring says, and whether they were.
+
+        The parts are those the autopilot flies: the horizontal component normal to the
+        velocity (bank), the vertical component (flight path), and the horizontal along-track
+        component (speed), which is kept.
+        """
+        vx, vy, _ = v_enu
+        vxy = math.hypot(vx, vy)
+        if vxy == 0.0:
+            return tuple(a_enu), False
+        cx, cy = vx / vxy, vy / vxy
+        ax, ay, az = a_enu
+        along = ax * cx + ay * cy
+        a_h = -ax * cy + ay * cx
+        a_h2 = max(-self._a_h_max, min(self._a_h_max, a_h))
+        az2 = max(self._a_v_band[0], min(self._a_v_band[1], az))
+        if a_h2 == a_h and az2 == az:
+            return (ax, ay, az), False
+        return (along * cx - a_h2 * cy, along * cy + a_h2 * cx, az2), True
+
     def set_command(self, command: GuidanceCommand) -> None:
-        self.aircraft.set_command(command)
+        a, sat = self.bounded(command.accel_enu(), self._state.velocity_mps)
+        self._sat_now = 1.0 if sat else 0.0
+        self.aircraft.set_command(accel_enu_mps2=a)
 
     def advance(self, n_steps: int) -> list[tuple[float, ...]]:
         """Fly ``n_steps`` frames; one row ``(t, x, y, z, vx, vy, vz)`` at the end.
@@ -87,14 +127,18 @@ class JSBSimOwnship:
                 exc.rows = []
                 raise exc from None
             self._samples.append(values)
+            self._sat.append(self._sat_now)
             exc.rows = [(ac.time_s, *st.position_m, *st.velocity_mps)]
             raise
         st, values = ac.sample()
         self._state = st
         self._samples.append(values)
+        self._sat.append(self._sat_now)
         return [(ac.time_s, *st.position_m, *st.velocity_mps)]
 
     def telemetry_columns(self) -> dict[str, list[float]]:
         """The recorded samples as columns, the initial sample first."""
         names = JSBSimAircraft.SAMPLE_COLUMNS
-        return {name: [s[i] for s in self._samples] for i, name in enumerate(names)}
+        cols = {name: [s[i] for s in self._samples] for i, name in enumerate(names)}
+        cols["sat_command"] = list(self._sat)
+        return cols
