@@ -92,9 +92,9 @@ def model_figures(columns: dict, summary: dict) -> dict:
     inner[1:-1] = True
     sel = avoid & inner
     err = np.linalg.norm(acc - cmd, axis=1)
-    start, goal = summary["start_m"], summary["goal_m"]
-    straight = math.dist(start, goal)
     pos = np.column_stack([columns[f"own_{a}_m"] for a in "xyz"])
+    # the straight line from the start to where the flight ended (within the goal radius of the goal)
+    straight = math.dist(summary["start_m"], pos[-1])
     # closest approach: the intruder nearest overall
     best = None
     for i in range(len(summary.get("intruders", []))):
