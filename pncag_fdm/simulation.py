@@ -248,8 +248,15 @@ def run(
         from .fdm.profile import load_profile
         from .geodesy import LocalFrame
 
+        from .errors import ProfileError
+
         name = airframe or scenario.ownship.airframe
-        profile = load_profile(name) if aircraft is None else aircraft.profile
+        try:
+            profile = load_profile(name) if aircraft is None else aircraft.profile
+        except ProfileError as exc:
+            if airframe is None:  # the scenario's key named it
+                raise ProfileError(f"{scenario.path}: key 'ownship.airframe': {exc}") from None
+            raise
         frame = LocalFrame(scenario.origin_lat_deg, scenario.origin_lon_deg) if aircraft is None else aircraft.frame
         own = JSBSimOwnship(
             profile, frame=frame, dt_s=1.0 / scenario.jsbsim_rate_hz, along_track=scenario.along_track,

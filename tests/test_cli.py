@@ -88,3 +88,11 @@ def main_exit(args):
         return main(args)
     except SystemExit as exc:
         return exc.code
+
+
+def test_unknown_airframe_named_in_one_line(tmp_path, capsys):
+    assert main(["run", "paper-2d-case1", "--airframe", "nope", "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "airframe 'nope'" in err and err.count("\n") == 1 and not (tmp_path / "o").exists()
+    assert main(["run", "paper-2d-case1", "--model", "point-mass", "--airframe", "f16"]) == 2
+    assert "only the jsbsim model" in capsys.readouterr().err

@@ -316,7 +316,10 @@ def load_profile(name_or_path: str | os.PathLike, search_dirs: Iterable[Path | s
         if not path.is_file():
             raise ProfileError(f"{path}: profile file not found")
     else:
-        path = find_aircraft_file(f"{text}.toml", search_dirs)
+        try:
+            path = find_aircraft_file(f"{text}.toml", search_dirs)
+        except ProfileError as exc:
+            raise ProfileError(f"airframe {text!r}: no profile {exc}") from None
     try:
         with path.open("rb") as fh:
             data = tomllib.load(fh)
