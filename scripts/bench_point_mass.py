@@ -4,7 +4,9 @@ For each paper case, the fixed-step model at dt = 0.01 s with the law sampled at
 scenario's rate is run (best of --repeat), and its real-time factor printed, together
 with its ratio to a baseline measured in the same process: the bare integrator flying
 a held command for the same number of steps, without guidance or recording overhead.
-The last line is the slowest case: ``point-mass real-time factor: X``.
+Then the slowest 3D case, ``point-mass 3D real-time factor: Y``, and last the slowest
+2D case, ``point-mass real-time factor: X`` (the 2D cases are the figure the point-mass
+speed target is set on; the 3D law costs more per update).
 """
 
 from __future__ import annotations
@@ -47,7 +49,7 @@ def main(argv=None) -> int:
     ap.add_argument("--cases", nargs="*", default=None, help="scenario names (default: every paper case)")
     args = ap.parse_args(argv)
     names = args.cases or [n for n in shipped_scenarios() if n.startswith("paper-")]
-    worst = float("inf")
+    worst = {"2d": float("inf"), "3d": float("inf")}
     for name in names:
         sc = dataclasses.replace(load_scenario(name), dt_s=args.dt)
         wall, result = _best(lambda sc=sc: run(sc, model="point-mass"), args.repeat)
@@ -55,10 +57,14 @@ def main(argv=None) -> int:
         steps = len(result.t) - 1
         base, _ = _best(lambda steps=steps, sc=sc: _bare(steps, args.dt, sc.steps_per_update), args.repeat)
         rtf = sim_s / wall
-        worst = min(worst, rtf)
+        law = sc.guidance.law
+        worst[law] = min(worst[law], rtf)
         print(f"{name:24s} simulated {sim_s:8.1f} s  wall {wall * 1e3:8.1f} ms  real-time factor {rtf:8.0f}  "
               f"bare integrator {sim_s / base:8.0f}  full/bare {base / wall:5.2f}")
-    print(f"point-mass real-time factor: {worst:.0f}")
+    if worst["3d"] < float("inf"):
+        print(f"point-mass 3D real-time factor: {worst['3d']:.0f}")
+    if worst["2d"] < float("inf"):
+        print(f"point-mass real-time factor: {worst['2d']:.0f}")
     return 0
 
 
