@@ -28,7 +28,10 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _parser() -> argparse.ArgumentParser:
+    from . import __version__
+
     p = _Parser(prog="pncag", description="PN-based collision avoidance (PNCAG) encounters.")
+    p.add_argument("--version", action="version", version=f"pncag_fdm {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     r = sub.add_parser("run", help="fly one encounter and report its figures")
     r.add_argument("scenario", help="a shipped scenario name (see 'pncag scenarios') or a TOML file")
