@@ -244,11 +244,10 @@ def run(
         result.info.update(info)
         return result
     if model == "jsbsim":
+        from .errors import ProfileError
         from .fdm.ownship import JSBSimOwnship
         from .fdm.profile import load_profile
         from .geodesy import LocalFrame
-
-        from .errors import ProfileError
 
         name = airframe or scenario.ownship.airframe
         try:

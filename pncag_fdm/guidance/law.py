@@ -34,7 +34,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
-from . import pncag2d
+from . import pncag2d, pncag3d
 from .navigation import navigation_accel
 from .types import AircraftState, GuidanceCommand, Mode, Plane, Vec3
 
@@ -123,8 +123,6 @@ class PNCAG:
 
     def __post_init__(self) -> None:
         if self.params.law == "3d":
-            from . import pncag3d
-
             p = self.params
             object.__setattr__(
                 self,
@@ -144,8 +142,6 @@ class PNCAG:
         if self.params.law == "2d":
             hit = pncag2d.in_obstacle_cone(geom, self.params.safety_radius_m)
         else:
-            from . import pncag3d
-
             hit = pncag3d.in_conflict_3d(own, intruder, self._p3d)
         return hit and _time_to_cpa(own, intruder, self.params.law == "3d") <= self.params.lookahead_s
 
@@ -209,14 +205,12 @@ class PNCAG:
             a_h = pncag2d.avoidance_accel(g, p.navigation_constant, p.safety_radius_m, side)
             cmd = GuidanceCommand(Mode.AVOIDANCE, threat, a_h, 0.0, u, Plane.HORIZONTAL, side)
             return cmd, GuidanceMemory(Mode.AVOIDANCE, threat, side, Plane.HORIZONTAL)
-        from . import pncag3d
-
-        a_h, a_v, plane, side, rates = pncag3d.avoidance_command_3d(
+        a_h, a_v, plane, side, vertical = pncag3d.avoidance_command_3d_lean(
             own, intr, self._p3d, side=side, plane=plane if p.latch_plane and plane != Plane.NONE else None,
             vertical_direction=vertical,
         )
         cmd = GuidanceCommand(Mode.AVOIDANCE, threat, a_h, a_v, u, plane, side)
-        return cmd, GuidanceMemory(Mode.AVOIDANCE, threat, side, plane, rates.vertical_direction)
+        return cmd, GuidanceMemory(Mode.AVOIDANCE, threat, side, plane, vertical)
 
 
 def _time_to_cpa(own: AircraftState, intruder: AircraftState, vertical: bool) -> float:

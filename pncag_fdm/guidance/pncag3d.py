@@ -88,6 +88,7 @@ from __future__ import annotations
 
 import enum
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from ..units import FT
@@ -141,6 +142,13 @@ TABLE4_PAIRS: dict[Band, tuple[Edge, Edge]] = {
     Band.MIDDLE: (Edge.UF, Edge.DF),
     Band.BELOW: (Edge.UF, Edge.DR),
 }
+
+_UF, _UR, _DF, _DR = Edge.UF, Edge.UR, Edge.DF, Edge.DR
+_ABOVE, _MIDDLE, _BELOW = Band.ABOVE, Band.MIDDLE, Band.BELOW
+_HORIZONTAL, _VERTICAL = Plane.HORIZONTAL, Plane.VERTICAL
+
+#: ``(edge, sigma, upper)``: sigma = -1 for a front edge (minus sign of Eq. 66), +1 for a rear one.
+_EDGE_TABLE = ((_UF, -1.0, True), (_UR, 1.0, True), (_DF, -1.0, False), (_DR, 1.0, False))
 
 
 def _check_finite_positive(name: str, value: float) -> None:
@@ -258,8 +266,15 @@ class Geometry3D:
 
 def geometry_3d(own: AircraftState, intruder: AircraftState) -> Geometry3D:
     """The relative geometry of ``intruder`` seen from ``own`` (no singular case raises)."""
-    r = tuple(intruder.position_m[i] - own.position_m[i] for i in range(3))
-    u = tuple(own.velocity_mps[i] - intruder.velocity_mps[i] for i in range(3))
+    return Geometry3D(*_geometry_values(own, intruder))
+
+
+def _geometry_values(own: AircraftState, intruder: AircraftState) -> tuple:
+    """The fields of :class:`Geometry3D`, in order, as a plain tuple (the hot path's form)."""
+    p, q = own.position_m, intruder.position_m
+    v, w = own.velocity_mps, intruder.velocity_mps
+    r = (q[0] - p[0], q[1] - p[1], q[2] - p[2])
+    u = (v[0] - w[0], v[1] - w[1], v[2] - w[2])
     rxy = math.hypot(r[0], r[1])
     vxy = math.hypot(u[0], u[1])
     phi = math.atan2(r[1], r[0])
@@ -274,18 +289,7 @@ def geometry_3d(own: AircraftState, intruder: AircraftState) -> Geometry3D:
         phidot = -(r[0] * u[1] - r[1] * u[0]) / (rxy * rxy)
     else:
         rdot, phidot = -vxy, 0.0
-    return Geometry3D(
-        r_m=r,  # type: ignore[arg-type]
-        v_rel_mps=u,  # type: ignore[arg-type]
-        range_xy_m=rxy,
-        speed_xy_mps=vxy,
-        speed_mps=math.sqrt(vxy * vxy + u[2] * u[2]),
-        phi_rad=phi,
-        psi_rel_rad=psi,
-        delta_rad=delta,
-        range_rate_xy_mps=rdot,
-        phi_dot_rad_s=phidot,
-    )
+    return (r, u, rxy, vxy, math.sqrt(vxy * vxy + u[2] * u[2]), phi, psi, delta, rdot, phidot)
 
 
 # --------------------------------------------------------------------------------------
@@ -366,20 +370,34 @@ def cylinder_conflict(own: AircraftState, intruder: AircraftState, params: PNCAG
     Table 1 by the exact 3D test; a ray that only touches the boundary (grazing, which
     is where PN puts it) is not a conflict. No look-ahead limit (as in the paper).
     """
-    r = tuple(intruder.position_m[i] - own.position_m[i] for i in range(3))
-    u = tuple(own.velocity_mps[i] - intruder.velocity_mps[i] for i in range(3))
-    rng = math.sqrt(r[0] ** 2 + r[1] ** 2 + r[2] ** 2)
-    rr = -(r[0] * u[0] + r[1] * u[1] + r[2] * u[2]) / rng if rng > 0.0 else 0.0
-    h = _disc(-r[0], -r[1], u[0], u[1], params.safety_radius_m)
-    v = _slab(-r[2], u[2], params.safety_half_height_m)
-    if h is None or v is None:
+    p, q = own.position_m, intruder.position_m
+    v, w = own.velocity_mps, intruder.velocity_mps
+    rx, ry, rz = q[0] - p[0], q[1] - p[1], q[2] - p[2]
+    ux, uy, uz = v[0] - w[0], v[1] - w[1], v[2] - w[2]
+    rng = math.sqrt(rx**2 + ry**2 + rz**2)
+    rr = -(rx * ux + ry * uy + rz * uz) / rng if rng > 0.0 else 0.0
+    span = _cylinder_span(rx, ry, rz, ux, uy, uz, params.safety_radius_m, params.safety_half_height_m)
+    if span is None:
         return CylinderConflict(False, False, None, None, False, rr)
-    lo, hi = max(h[0], v[0]), min(h[1], v[1])
-    inside = lo < 0.0 < hi
-    if not (lo < hi and hi > 0.0):
-        return CylinderConflict(False, False, None, None, False, rr)
+    lo, hi = span
     entry = max(lo, 0.0)
-    return CylinderConflict(True, inside, entry, hi, entry > 0.0, rr)
+    return CylinderConflict(True, lo < 0.0 < hi, entry, hi, entry > 0.0, rr)
+
+
+def _cylinder_span(
+    rx: float, ry: float, rz: float, ux: float, uy: float, uz: float, radius: float, half_height: float
+) -> tuple[float, float] | None:
+    """``(lo, hi)``, the open time interval inside the cylinder when it is a conflict, else ``None``."""
+    h = _disc(-rx, -ry, ux, uy, radius)
+    if h is None:
+        return None
+    v = _slab(-rz, uz, half_height)
+    if v is None:
+        return None
+    lo, hi = max(h[0], v[0]), min(h[1], v[1])
+    if not (lo < hi and hi > 0.0):
+        return None
+    return lo, hi
 
 
 def in_conflict_3d(own: AircraftState, intruder: AircraftState, params: PNCAG3DParams) -> bool:
@@ -387,7 +405,21 @@ def in_conflict_3d(own: AircraftState, intruder: AircraftState, params: PNCAG3DP
 
     See :func:`cylinder_conflict` for the exact test; this is its ``conflict`` field.
     """
-    return cylinder_conflict(own, intruder, params).conflict
+    p, q = own.position_m, intruder.position_m
+    v, w = own.velocity_mps, intruder.velocity_mps
+    return (
+        _cylinder_span(
+            q[0] - p[0],
+            q[1] - p[1],
+            q[2] - p[2],
+            v[0] - w[0],
+            v[1] - w[1],
+            v[2] - w[2],
+            params.safety_radius_m,
+            params.safety_half_height_m,
+        )
+        is not None
+    )
 
 
 def avoidance_active_3d(
@@ -421,7 +453,12 @@ def _ray_circle(geom: Geometry3D, radius: float) -> tuple[float, float, float, b
         ex, ey = geom.v_rel_mps[0] / geom.speed_xy_mps, geom.v_rel_mps[1] / geom.speed_xy_mps
     else:
         ex, ey = math.cos(geom.psi_rel_rad), math.sin(geom.psi_rel_rad)
-    dx, dy = -geom.r_m[0], -geom.r_m[1]
+    return _ray_circle_xy(geom.r_m[0], geom.r_m[1], ex, ey, radius)
+
+
+def _ray_circle_xy(rx: float, ry: float, ex: float, ey: float, radius: float) -> tuple[float, float, float, bool]:
+    """:func:`_ray_circle` from ``r_xy`` and the unit direction ``e`` of ``v_rel,xy``."""
+    dx, dy = -rx, -ry
     b = dx * ex + dy * ey  # = -R_Txy cos(delta)
     c = -dx * ey + dy * ex  # d . e_perp, e_perp = (-e_y, e_x); = R_Txy sin(delta)
     s2 = radius * radius - c * c
@@ -444,7 +481,12 @@ def altitude_estimate(geom: Geometry3D, intruder_vz_mps: float, intruder_z_m: fl
     if geom.speed_xy_mps <= 0.0:
         return intruder_z_m
     b, _, s, _ = _ray_circle(geom, safety_radius_m)
-    t_front = max(-b - s, 0.0) / geom.speed_xy_mps
+    return _altitude_estimate(b, s, geom.speed_xy_mps, intruder_vz_mps, intruder_z_m)
+
+
+def _altitude_estimate(b: float, s: float, vxy: float, intruder_vz_mps: float, intruder_z_m: float) -> float:
+    """:func:`altitude_estimate` from the ray-circle ``b``, ``S`` and ``V_xy > 0``."""
+    t_front = max(-b - s, 0.0) / vxy
     est = intruder_z_m + intruder_vz_mps * t_front
     # float guard only: a vanishing V_xy extrapolates v_Tz over an unbounded time
     return max(-_BIG, min(_BIG, est)) if not math.isnan(est) else intruder_z_m
@@ -479,11 +521,12 @@ def vertical_weights(alt_est_m: float, alt_min_m: float, alt_max_m: float, half_
             raise ValueError(f"{name} must be finite, got {value!r}")
     if math.isnan(alt_min_m) or math.isnan(alt_max_m):
         raise ValueError("altitude limits must not be NaN")
+    return _weight(alt_max_m - alt_est_m - half_height_m), _weight(alt_est_m - alt_min_m - half_height_m)
 
-    def eta(margin: float) -> float:
-        return 1.0 + WEIGHT_GAIN * math.exp(min(-margin / WEIGHT_SCALE_M, MAX_WEIGHT_EXPONENT))
 
-    return eta(alt_max_m - alt_est_m - half_height_m), eta(alt_est_m - alt_min_m - half_height_m)
+def _weight(margin: float) -> float:
+    """One weight of (63)-(64) from its margin, m (no checks)."""
+    return 1.0 + WEIGHT_GAIN * math.exp(min(-margin / WEIGHT_SCALE_M, MAX_WEIGHT_EXPONENT))
 
 
 # --------------------------------------------------------------------------------------
@@ -562,42 +605,69 @@ def edge_candidates(
     R_Txy cos(delta)`` (the closest horizontal approach) and ``dRbar/dt = -V_xy - c
     psi_rel_dot``. The printed (69) is the case ``dL/dt = -V_xy``.
     """
-    geom = geometry_3d(own, intruder)
-    b, c, s, missed = _ray_circle(geom, params.safety_radius_m)
-    vxy = geom.speed_xy_mps
+    g = _geometry_values(own, intruder)
+    frame = _vertical_frame(g, params.safety_radius_m, relative_accel_mps2)
+    return _candidates(own, intruder, params, g, frame)
+
+
+def _vertical_frame(g: tuple, radius: float, relative_accel_mps2: Vec3) -> tuple:
+    """``(b, c, S, missed, psi_rel_dot, e_x, e_y)`` of :func:`edge_candidates` from the geometry values."""
+    u, vxy = g[1], g[3]
     if vxy * vxy > 0.0:
-        ax, ay = relative_accel_mps2[0], relative_accel_mps2[1]
-        psidot = (geom.v_rel_mps[0] * ay - geom.v_rel_mps[1] * ax) / (vxy * vxy)
-        ex, ey = geom.v_rel_mps[0] / vxy, geom.v_rel_mps[1] / vxy
+        ex, ey = u[0] / vxy, u[1] / vxy
+        psidot = (u[0] * relative_accel_mps2[1] - u[1] * relative_accel_mps2[0]) / (vxy * vxy)
+        b, c, s, missed = _ray_circle_xy(g[0][0], g[0][1], ex, ey, radius)
     else:
         psidot = 0.0
-        ex, ey = math.cos(geom.psi_rel_rad), math.sin(geom.psi_rel_rad)
-    dzdot = -geom.v_rel_mps[2]
-    z_own = own.position_m[2]
+        ex, ey = math.cos(g[6]), math.sin(g[6])
+        if vxy > 0.0:  # V_xy^2 underflows: the ray circle still uses v_rel,xy / V_xy
+            b, c, s, missed = _ray_circle_xy(g[0][0], g[0][1], u[0] / vxy, u[1] / vxy, radius)
+        else:
+            b, c, s, missed = _ray_circle_xy(g[0][0], g[0][1], ex, ey, radius)
+    return b, c, s, missed, psidot, ex, ey
+
+
+def _edge_values(
+    sigma: float, dz: float, b: float, c: float, s: float, missed: bool, vxy: float, psidot: float, dzdot: float,
+    floor: float,
+) -> tuple[float, float, float, float]:
+    """``(Rbar, L, L^2 + dz^2, theta_v_dot)`` of one edge (``sigma = -1`` front, ``+1`` rear)."""
+    rbar = -b + sigma * s
+    if missed or s == 0.0:
+        rbar_dot = -vxy - c * psidot
+    else:
+        rbar_dot = -vxy - sigma * c * rbar * psidot / s
+    if rbar >= floor:
+        aim, aim_dot = rbar, rbar_dot
+    else:
+        aim, aim_dot = floor, 0.0
+    den = aim * aim + dz * dz
+    return rbar, aim, den, (dzdot * aim - dz * aim_dot) / den
+
+
+def _candidates(
+    own: AircraftState, intruder: AircraftState, params: PNCAG3DParams, g: tuple, frame: tuple
+) -> dict[Edge, EdgeCandidate]:
+    """The four :class:`EdgeCandidate` from the geometry values and :func:`_vertical_frame`."""
+    b, c, s, missed, psidot, ex, ey = frame
+    vxy = g[3]
+    dzdot = -g[1][2]
+    px, py, z_own = own.position_m[0], own.position_m[1], own.position_m[2]
     z_t = intruder.position_m[2]
     floor = params.aim_floor_m
+    half = params.safety_half_height_m
     out: dict[Edge, EdgeCandidate] = {}
-    for edge in Edge:
-        sigma = -1.0 if edge.front else 1.0
-        rbar = -b + sigma * s
-        if missed or s == 0.0:
-            rbar_dot = -vxy - c * psidot
-        else:
-            rbar_dot = -vxy - sigma * c * rbar * psidot / s
-        if rbar >= floor:
-            aim, aim_dot = rbar, rbar_dot
-        else:
-            aim, aim_dot = floor, 0.0
-        dz = z_t + (params.safety_half_height_m if edge.upper else -params.safety_half_height_m) - z_own
-        den = aim * aim + dz * dz
+    for edge, sigma, upper in _EDGE_TABLE:
+        dz = z_t + (half if upper else -half) - z_own
+        rbar, aim, den, tvd = _edge_values(sigma, dz, b, c, s, missed, vxy, psidot, dzdot, floor)
         out[edge] = EdgeCandidate(
             edge=edge,
             horizontal_distance_m=rbar,
             aim_distance_m=aim,
             dz_m=dz,
-            aim_point_m=(own.position_m[0] + aim * ex, own.position_m[1] + aim * ey, z_own + dz),
+            aim_point_m=(px + aim * ex, py + aim * ey, z_own + dz),
             theta_v_rad=math.atan2(dz, aim),
-            theta_v_dot_rad_s=(dzdot * aim - dz * aim_dot) / den,
+            theta_v_dot_rad_s=tvd,
             theta_v_dot_eq69_rad_s=(dzdot * aim + dz * vxy) / den,
         )
     return out
@@ -630,21 +700,35 @@ def choose_edge(
       the cylinder itself (middle band) the kept direction, else the nearer face
       (``own_above_center``).
     """
+    return _choose_edge(
+        lambda edge: candidates[edge].theta_v_dot_rad_s, band, inside_circle, own_above_center, vertical_direction
+    )
+
+
+def _choose_edge(
+    rate: Callable[[Edge], float], band: Band, inside_circle: bool, own_above_center: bool, vertical_direction: int
+) -> Edge:
+    """:func:`choose_edge` with the candidates' ``theta_v_dot`` given by ``rate(edge)`` (asked only as needed)."""
     if vertical_direction not in (-1, 0, 1):
         raise ValueError(f"vertical_direction must be -1, 0 or +1, got {vertical_direction!r}")
     if inside_circle:
-        if band == Band.ABOVE:
+        if band == _ABOVE:
             up = True
-        elif band == Band.BELOW:
+        elif band == _BELOW:
             up = False
         else:
             up = vertical_direction > 0 if vertical_direction else own_above_center
-        return Edge.UR if up else Edge.DR
-    first, second = TABLE4_PAIRS[band]
+        return _UR if up else _DR
+    if band is _ABOVE:
+        first, second = _UR, _DF
+    elif band is _BELOW:
+        first, second = _UF, _DR
+    else:
+        first, second = TABLE4_PAIRS[band]
     if vertical_direction:
-        return first if (vertical_direction > 0) == first.upper else second
-    a1 = abs(candidates[first].theta_v_dot_rad_s)
-    a2 = abs(candidates[second].theta_v_dot_rad_s)
+        return first if (vertical_direction > 0) == (first is _UF or first is _UR) else second
+    a1 = abs(rate(first))
+    a2 = abs(rate(second))
     return second if a2 < a1 else first
 
 
@@ -680,13 +764,22 @@ def horizontal_rate(geom: Geometry3D, safety_radius_m: float, side: int) -> tupl
     """
     if side not in (-1, 1):
         raise ValueError(f"side must be -1 or +1, got {side!r}")
-    excess = geom.range_xy_m * geom.range_xy_m - safety_radius_m * safety_radius_m
+    return _horizontal_rate(
+        geom.range_xy_m, geom.range_rate_xy_mps, geom.phi_rad, geom.phi_dot_rad_s, safety_radius_m, side
+    )
+
+
+def _horizontal_rate(
+    rxy: float, rdot: float, phi: float, phidot: float, safety_radius_m: float, side: int
+) -> tuple[float, float] | None:
+    """:func:`horizontal_rate` from the geometry's scalars (``side`` not checked)."""
+    excess = rxy * rxy - safety_radius_m * safety_radius_m
     if not excess > 0.0:
         return None
-    gamma = math.asin(safety_radius_m / geom.range_xy_m)
+    gamma = math.asin(safety_radius_m / rxy)
     tan_g = safety_radius_m / math.sqrt(excess)
-    gamma_dot = -(geom.range_rate_xy_mps / geom.range_xy_m) * tan_g
-    return geom.phi_rad + side * gamma, geom.phi_dot_rad_s + side * gamma_dot
+    gamma_dot = -(rdot / rxy) * tan_g
+    return phi + side * gamma, phidot + side * gamma_dot
 
 
 def phi_rate_eq71(geom: Geometry3D) -> float:
@@ -803,46 +896,101 @@ def avoidance_rates_3d(
         ``a_own - a_intruder``, m/s^2, for the exact vertical rates; default zero
         (straight relative motion), where they equal Eq. (69).
     """
+    return _evaluate_3d(own, intruder, params, side, plane, vertical_direction, relative_accel_mps2, True)
+
+
+def _evaluate_3d(
+    own: AircraftState,
+    intruder: AircraftState,
+    params: PNCAG3DParams,
+    side: int,
+    plane: Plane | None,
+    vertical_direction: int,
+    relative_accel_mps2: Vec3,
+    full: bool,
+) -> AvoidanceRates3D | tuple[float, float, Plane, int, int]:
+    """The one implementation of :func:`avoidance_rates_3d` and of the command (39)-(40).
+
+    Computes the geometry once. With ``full`` it returns :class:`AvoidanceRates3D` (every
+    candidate built); otherwise ``(a_h, a_v, plane, side, vertical_direction)`` of
+    :func:`avoidance_command_3d`, evaluating only the candidates and weights the choice
+    needs (same branches, same values).
+    """
     if side not in (-1, 0, 1):
         raise ValueError(f"side must be -1, 0 or +1, got {side!r}")
-    geom = geometry_3d(own, intruder)
-    cands = edge_candidates(own, intruder, params, relative_accel_mps2)
+    g = _geometry_values(own, intruder)
+    rxy, vxy = g[2], g[3]
+    radius = params.safety_radius_m
+    half = params.safety_half_height_m
+    frame = _vertical_frame(g, radius, relative_accel_mps2)
     z, z_t = own.position_m[2], intruder.position_m[2]
-    band = altitude_band(z, z_t, params.safety_half_height_m)
-    inside = geom.range_xy_m < params.safety_radius_m
-    edge = choose_edge(cands, band, inside, z >= z_t, vertical_direction)
-    alt_est = altitude_estimate(geom, intruder.velocity_mps[2], z_t, params.safety_radius_m)
-    eta_u, eta_d = vertical_weights(alt_est, params.altitude_min_m, params.altitude_max_m, params.safety_half_height_m)
-    eta = eta_u if edge.upper else eta_d
-    s = side if side else choose_side(geom.delta_rad, params.tie_tolerance_rad)
-    hor = horizontal_rate(geom, params.safety_radius_m, s)
+    if z > z_t + half:
+        band = _ABOVE
+    elif z < z_t - half:
+        band = _BELOW
+    else:
+        band = _MIDDLE
+    inside = rxy < radius
+    if full:
+        cands = _candidates(own, intruder, params, g, frame)
+        edge = _choose_edge(lambda e: cands[e].theta_v_dot_rad_s, band, inside, z >= z_t, vertical_direction)
+        tvd = cands[edge].theta_v_dot_rad_s
+    else:
+        b, c, s_ray, missed, psidot = frame[:5]
+        dzdot = -g[1][2]
+        floor = params.aim_floor_m
+
+        def rate(e: Edge) -> float:
+            dz = z_t + (half if (e is _UF or e is _UR) else -half) - z
+            sigma = -1.0 if (e is _UF or e is _DF) else 1.0
+            return _edge_values(sigma, dz, b, c, s_ray, missed, vxy, psidot, dzdot, floor)[3]
+
+        edge = _choose_edge(rate, band, inside, z >= z_t, vertical_direction)
+        tvd = rate(edge)
+    upper = edge is _UF or edge is _UR
+    s = side if side else (1 if g[7] > params.tie_tolerance_rad else -1)
+    hor = _horizontal_rate(rxy, g[8], g[5], g[9], radius, s)
     th, thd = (None, None) if hor is None else hor
-    tvd = cands[edge].theta_v_dot_rad_s
     forced = thd is None
+    latched = not forced and params.latch_plane and plane in (_HORIZONTAL, _VERTICAL)
+    # Eq. (65) and the weights (64), (63), only where they are used (always when full). alt_est is
+    # finite unless z_T is not, and vertical_weights raises on a non-finite one: keep that error.
+    if full or not (forced or latched) or not math.isfinite(z_t):
+        alt_est = z_t if vxy <= 0.0 else _altitude_estimate(frame[0], frame[2], vxy, intruder.velocity_mps[2], z_t)
+        if not math.isfinite(alt_est):
+            vertical_weights(alt_est, params.altitude_min_m, params.altitude_max_m, half)  # raises ValueError
+        eta_u = _weight(params.altitude_max_m - alt_est - half)
+        eta_d = _weight(alt_est - params.altitude_min_m - half)
+        eta = eta_u if upper else eta_d
     if forced:
-        chosen = Plane.VERTICAL
-    elif params.latch_plane and plane in (Plane.HORIZONTAL, Plane.VERTICAL):
-        chosen = Plane(plane)
+        chosen = _VERTICAL
+    elif latched:
+        chosen = plane if type(plane) is Plane else Plane(plane)
     else:
         chosen = select_plane(thd, tvd, eta)
-    return AvoidanceRates3D(
-        geometry=geom,
-        candidates=cands,
-        band=band,
-        inside_circle=inside,
-        chosen_edge=edge,
-        vertical_direction=1 if edge.upper else -1,
-        theta_v_dot_rad_s=tvd,
-        alt_est_m=alt_est,
-        eta_up=eta_u,
-        eta_down=eta_d,
-        eta=eta,
-        side=s,
-        theta_h_rad=th,
-        theta_h_dot_rad_s=thd,
-        plane=chosen,
-        plane_forced=forced,
-    )
+    if full:
+        return AvoidanceRates3D(
+            geometry=Geometry3D(*g),
+            candidates=cands,
+            band=band,
+            inside_circle=inside,
+            chosen_edge=edge,
+            vertical_direction=1 if upper else -1,
+            theta_v_dot_rad_s=tvd,
+            alt_est_m=alt_est,
+            eta_up=eta_u,
+            eta_down=eta_d,
+            eta=eta,
+            side=s,
+            theta_h_rad=th,
+            theta_h_dot_rad_s=thd,
+            plane=chosen,
+            plane_forced=forced,
+        )
+    n = params.navigation_constant
+    if chosen == _HORIZONTAL:
+        return n * vxy * thd, 0.0, chosen, s, 1 if upper else -1
+    return 0.0, n * g[4] * tvd, chosen, s, 1 if upper else -1
 
 
 def avoidance_command_3d(
@@ -875,7 +1023,7 @@ def avoidance_command_3d(
         so the caller can keep it for the rest of the avoidance; pass ``plane``,
         ``side`` and ``rates.vertical_direction`` back at the next update.
     """
-    rates = avoidance_rates_3d(own, intruder, params, side, plane, vertical_direction, relative_accel_mps2)
+    rates = _evaluate_3d(own, intruder, params, side, plane, vertical_direction, relative_accel_mps2, True)
     n = params.navigation_constant
     g = rates.geometry
     if rates.plane == Plane.HORIZONTAL:
@@ -885,3 +1033,85 @@ def avoidance_command_3d(
         a_h = 0.0
         a_v = n * g.speed_mps * rates.theta_v_dot_rad_s
     return a_h, a_v, rates.plane, rates.side, rates
+
+
+def avoidance_command_3d_lean(
+    own: AircraftState,
+    intruder: AircraftState,
+    params: PNCAG3DParams,
+    side: int = 0,
+    plane: Plane | None = None,
+    vertical_direction: int = 0,
+    relative_accel_mps2: Vec3 = (0.0, 0.0, 0.0),
+) -> tuple[float, float, Plane, int, int]:
+    """:func:`avoidance_command_3d` without the intermediates, for the guidance loop.
+
+    Returns ``(a_h_mps2, a_v_mps2, plane, side, vertical_direction)``: the same values
+    as ``avoidance_command_3d`` with ``rates.vertical_direction`` in place of ``rates``
+    (only the candidates and weights the choice needs are evaluated).
+
+    The regular case (``V_xy > 0``, ``R_Txy > 0``, valid arguments, finite ``z_T``) is
+    evaluated here in scalar form, with the same expressions in the same order as
+    :func:`_geometry_values`, :func:`_vertical_frame` and :func:`_evaluate_3d` (so the same
+    floats); every other case goes through :func:`_evaluate_3d`.
+    """
+    p, q = own.position_m, intruder.position_m
+    v, w = own.velocity_mps, intruder.velocity_mps
+    rx, ry = q[0] - p[0], q[1] - p[1]
+    ux, uy = v[0] - w[0], v[1] - w[1]
+    rxy = math.hypot(rx, ry)
+    vxy = math.hypot(ux, uy)
+    v2, r2 = vxy * vxy, rxy * rxy
+    z, z_t = p[2], q[2]
+    if not (
+        v2 > 0.0 and r2 > 0.0 and side in (-1, 0, 1) and vertical_direction in (-1, 0, 1) and math.isfinite(z_t)
+    ):
+        return _evaluate_3d(own, intruder, params, side, plane, vertical_direction, relative_accel_mps2, False)
+    radius = params.safety_radius_m
+    half = params.safety_half_height_m
+    b, c, s_ray, missed = _ray_circle_xy(rx, ry, ux / vxy, uy / vxy, radius)
+    psidot = (ux * relative_accel_mps2[1] - uy * relative_accel_mps2[0]) / v2
+    dzdot = -(v[2] - w[2])
+    floor = params.aim_floor_m
+    if z > z_t + half:
+        band = _ABOVE
+    elif z < z_t - half:
+        band = _BELOW
+    else:
+        band = _MIDDLE
+
+    def rate(e: Edge) -> float:
+        dz = z_t + (half if (e is _UF or e is _UR) else -half) - z
+        sigma = -1.0 if (e is _UF or e is _DF) else 1.0
+        return _edge_values(sigma, dz, b, c, s_ray, missed, vxy, psidot, dzdot, floor)[3]
+
+    edge = _choose_edge(rate, band, rxy < radius, z >= z_t, vertical_direction)
+    tvd = rate(edge)
+    upper = edge is _UF or edge is _UR
+    cross = rx * uy - ry * ux
+    if side:
+        s = side
+    else:
+        s = 1 if math.atan2(cross, rx * ux + ry * uy) > params.tie_tolerance_rad else -1
+    excess = r2 - radius * radius
+    if not excess > 0.0:
+        chosen = _VERTICAL  # no horizontal tangent: forced
+    else:
+        # (70)-(72) as in horizontal_rate
+        rdot = -(rx * ux + ry * uy) / rxy
+        phidot = -cross / r2
+        thd = phidot + s * (-(rdot / rxy) * (radius / math.sqrt(excess)))
+        if params.latch_plane and plane in (_HORIZONTAL, _VERTICAL):
+            chosen = plane if type(plane) is Plane else Plane(plane)
+        else:
+            alt_est = _altitude_estimate(b, s_ray, vxy, w[2], z_t)
+            if upper:
+                eta = _weight(params.altitude_max_m - alt_est - half)
+            else:
+                eta = _weight(alt_est - params.altitude_min_m - half)
+            chosen = select_plane(thd, tvd, eta)
+    n = params.navigation_constant
+    if chosen == _HORIZONTAL:
+        return n * vxy * thd, 0.0, chosen, s, 1 if upper else -1
+    uz = v[2] - w[2]
+    return 0.0, n * math.sqrt(vxy * vxy + uz * uz) * tvd, chosen, s, 1 if upper else -1
