@@ -134,7 +134,8 @@ def main(argv: list[str] | None = None) -> int:
     for label, t in (("(a) bare JSBSim", t_bare), ("(b) closed loop", t_cl), ("(c) autopilot only", t_ap)):
         print(f"{label:20s}: {steps / t:9.0f} steps/s, {sim_s / t:7.0f} x real time "
               f"({profile.name}, {args.scenario}, {sim_s:.1f} s simulated)")
-    print(f"{'(d) on ' + args.sensor + ' tracks':20s}: {sim_tr / DT_S / t_tr:9.0f} steps/s, {sim_tr / t_tr:7.0f} x real time")
+    label = f"(d) on {args.sensor} tracks"
+    print(f"{label:20s}: {sim_tr / DT_S / t_tr:9.0f} steps/s, {sim_tr / t_tr:7.0f} x real time")
     print(f"autopilot-only/bare ratio: {t_bare / t_ap:.2f}")
     print(f"tracked/perfect-information closed loop: {(sim_tr / t_tr) / (sim_s / t_cl):.2f} "
           f"(closed-loop/bare on tracks: {(sim_tr / t_tr) / (sim_s / t_bare):.2f})")
