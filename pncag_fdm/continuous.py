@@ -21,7 +21,7 @@ from .frames import velocity_from_angles
 from .guidance.law import PNCAG, GuidanceMemory
 from .guidance.types import AircraftState
 from .scenarios.loader import Scenario
-from .simulation import COMMAND_COLUMNS, SimulationResult, _result
+from .simulation import SimulationResult, _result
 
 
 def _own(y) -> AircraftState:
@@ -96,8 +96,4 @@ def simulate_continuous(
             new = law.step(_own(y), truth(t), mem)[1]
         memory = new
     # one command row per sample: the law evaluated at the sample itself
-    result = _result(scenario, None, "point-mass-continuous", rows, [(cmds[0], len(cmds) - 1)], end_reason)
-    carr = np.asarray(cmds, dtype=float)
-    for i, name in enumerate(COMMAND_COLUMNS):
-        result.columns[name] = carr[:, i]
-    return result
+    return _result(scenario, None, "point-mass-continuous", rows, np.asarray(cmds, dtype=float), end_reason)

@@ -151,10 +151,14 @@ def simulate(
         if end_reason != "duration":
             break
         own = model.state()
-    result = _result(scenario, model, model_name, rows, cmds, end_reason)
-    if record and seen_rows:
-        counts = np.array([c for _, c in cmds])
+    # one command (and one view of the intruders) per guidance update, held over its steps;
+    # the initial sample carries the first
+    counts = np.array([c for _, c in cmds], dtype=int)
+    if len(counts):
         counts[0] += 1
+    per_update = np.asarray([c for c, _ in cmds], dtype=float).reshape(len(cmds), len(COMMAND_COLUMNS))
+    result = _result(scenario, model, model_name, rows, np.repeat(per_update, counts, axis=0), end_reason)
+    if record and seen_rows:
         est = np.repeat(np.asarray(seen_rows, dtype=float), counts, axis=0)
         names = [f"int{i}_est_{q}" for i in range(n_int)
                  for q in ("x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps")]
@@ -163,18 +167,14 @@ def simulate(
     return result
 
 
-def _result(scenario, model, model_name, rows, cmds, end_reason) -> SimulationResult:
+def _result(scenario, model, model_name, rows, command_rows: np.ndarray, end_reason) -> SimulationResult:
+    """The result of a flight: ``rows`` of the ownship and ``command_rows``, one per sample."""
     arr = np.asarray(rows, dtype=float)
     cols = {name: arr[:, i] for i, name in enumerate(OWN_COLUMNS)}
-    if cmds:
-        # one command per guidance update, held over its steps; the initial sample carries the first
-        counts = np.array([c for _, c in cmds])
-        counts[0] += 1
-        carr = np.repeat(np.asarray([c for c, _ in cmds], dtype=float), counts, axis=0)
-    else:
-        carr = np.zeros((len(rows), len(COMMAND_COLUMNS)))
+    if len(command_rows) == 0:  # no guidance update before the flight ended
+        command_rows = np.zeros((len(arr), len(COMMAND_COLUMNS)))
     for i, name in enumerate(COMMAND_COLUMNS):
-        cols[name] = carr[:, i]
+        cols[name] = command_rows[:, i]
     t = cols["t_s"]
     for i, intr in enumerate(scenario.intruders):
         pos, vel = intr.track(t)

@@ -107,43 +107,8 @@ def radar_h(x, own_p, own_v, dim: int, rr: bool, bias_rows=()) -> np.ndarray:
 
 
 def radar_jacobian(x, own_p, own_v, dim: int, rr: bool, bias_rows=()) -> np.ndarray:
-    """Jacobian ``dh/dx`` of :func:`radar_h` (m x n)."""
-    x, own_p, own_v = _floats(x), _floats(own_p), _floats(own_v)
-    nb = len(bias_rows)
-    n = 2 * dim + nb
-    m = (3 if dim == 3 else 2) + (1 if rr else 0)
-    h = np.zeros((m, n))
-    dx, dy = x[0] - own_p[0], x[1] - own_p[1]
-    rh2 = dx * dx + dy * dy
-    rh = math.sqrt(rh2)
-    if dim == 3:
-        dz = x[2] - own_p[2]
-        r2 = rh2 + dz * dz
-        r = math.sqrt(r2)
-        h[0, 0:3] = (dx / r, dy / r, dz / r)
-        h[1, 0:2] = (-dy / rh2, dx / rh2)
-        h[2, 0:3] = (-dx * dz / (r2 * rh), -dy * dz / (r2 * rh), rh / r2)
-        if rr:
-            w = (x[3] - own_v[0], x[4] - own_v[1], x[5] - own_v[2])
-            rdot = (dx * w[0] + dy * w[1] + dz * w[2]) / r
-            d = (dx, dy, dz)
-            for k in range(3):
-                h[3, k] = (w[k] - rdot * d[k] / r) / r
-                h[3, 3 + k] = d[k] / r
-    else:
-        h[0, 0:2] = (dx / rh, dy / rh)
-        h[1, 0:2] = (-dy / rh2, dx / rh2)
-        if rr:
-            w = (x[2] - own_v[0], x[3] - own_v[1])
-            rdot = (dx * w[0] + dy * w[1]) / rh
-            d = (dx, dy)
-            for k in range(2):
-                h[2, k] = (w[k] - rdot * d[k] / rh) / rh
-                h[2, 2 + k] = d[k] / rh
-    for j, row in enumerate(bias_rows):
-        if row < m:
-            h[row, 2 * dim + j] = 1.0
-    return h
+    """Jacobian ``dh/dx`` of :func:`radar_h` (m x n), from :func:`radar_h_and_jacobian`."""
+    return radar_h_and_jacobian(x, own_p, own_v, dim, rr, bias_rows)[1]
 
 
 def radar_h_and_jacobian(x, own_p, own_v, dim: int, rr: bool, bias_rows=()) -> tuple[np.ndarray, np.ndarray]:
