@@ -5,28 +5,28 @@ several process noise levels (``--runs / 5`` runs each), then the NEES with the 
 biases on, with each bias handling. Usage::
 
     python scripts/tracker_consistency.py --runs 100 --seed 0
+    python scripts/tracker_consistency.py --runs 100 --seed 0 --calibrate 10
 
-The chi-square band of the time-averaged NEES, ``chi2.ppf([.025, .975], M K n) / (M K)``, treats
-the ``M K`` samples as independent; estimation errors are correlated from scan to scan, so the
-script also prints a correlation-aware 95 % interval ``n +- 1.96 se`` with ``se`` the standard
-error of the mean from the spread of the ``M`` independent per-run averages, and the ratio of that
-standard error to the one the strict band implies. The NIS band needs no such allowance: the
-innovations of a consistent filter are white. The strict bands are what the requirement states, so
-the ``in`` / ``OUT`` verdicts refer to them.
+Bands (95 %, see :mod:`pncag_fdm.tracking.consistency`): the NIS band
+``chi2.ppf([.025, .975], sum of dofs) / count`` (innovations of a consistent filter are white); the
+per-step ensemble NEES band ``chi2.ppf([.025, .975], M n) / M``; the time-averaged NEES band is the
+chi-square with the mean and variance the filter's own model predicts for ``M`` runs of ``K``
+correlated scans (effective dof printed), the ``in`` / ``OUT`` verdict refers to it. The
+independent-sample band ``chi2.ppf(.., M K n) / (M K)`` is printed beside it, with its verdict,
+and so is the ratio of the empirical spread of the per-run averages to the model-predicted one (a
+check on the model variance: near 1).
 
-Scoring starts at the M-of-N confirmation scan (the third), with no further burn-in, for every filter
-and dimension: over 1000 runs (seed 0, EKF) the ensemble NEES / n of the first scans after two-point
-initiation is 1.00-1.06 in 2D and 3D (no under-confident transient to discard), and the time
-averages are 2D NEES 4.02 and NIS / dof 0.993, 3D NEES 6.08 and NIS / dof 1.000. The first 100 of
-those runs (``--runs 100 --seed 0``) are a low 2D sample (NEES 3.89, NIS 2.83); over the ten blocks
-of 100 runs the strict NEES band is missed by 3 of 10 blocks in 2D and 5 of 10 in 3D, the NIS band
-by 2 of 10 in 2D and none in 3D.
+``--calibrate B`` repeats the whole-table Monte Carlo for ``B`` independent root seeds (``seed``
+to ``seed + B - 1``) and prints, for each statistic, how many of the ``B`` blocks fall outside
+each band: a 95 % band should be missed by about one block in twenty.
+
+The chi-square gate is opened to ``1 - 1e-9`` in these runs (with one target and no clutter, the
+default 0.999 gate only truncates the NIS distribution, by 0.5-0.7 %: module docstring).
 """
 
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 
 from pncag_fdm.tracking.config import TrackerConfig
@@ -34,19 +34,40 @@ from pncag_fdm.tracking.consistency import ConsistencyResult, run_consistency, r
 
 
 def _nees_line(label: str, r: ConsistencyResult) -> str:
-    n = 2 * r.dimension
-    pr = r.nees_per_run
-    se = float(pr.std(ddof=1)) / math.sqrt(pr.size) if pr.size > 1 else float("nan")
     lo, hi = r.nees_band
+    ilo, ihi = r.nees_band_independent
     inside = "in" if lo <= r.nees_mean <= hi else "OUT"
-    ratio = se / ((hi - lo) / (2 * 1.96))
+    i_in = "in" if ilo <= r.nees_mean <= ihi else "OUT"
+    spread = float(r.nees_per_run.var(ddof=1)) / r.nees_var_model_per_run if r.runs > 1 else float("nan")
     return (
-        f"NEES {label}: {r.nees_mean:.2f} band [{lo:.2f}, {hi:.2f}] {inside}; "
-        f"correlation-aware [{n - 1.96 * se:.2f}, {n + 1.96 * se:.2f}] (per-run se {ratio:.1f} x the band's; "
-        f"{r.runs} runs x {r.steps} steps"
+        f"NEES {label}: {r.nees_mean:.2f} band [{lo:.2f}, {hi:.2f}] {inside} (correlated scans, "
+        f"{r.nees_dof_effective:.0f} effective dof; independent-sample band [{ilo:.2f}, {ihi:.2f}] {i_in}; "
+        f"per-run variance / model {spread:.2f}; {r.runs} runs x {r.steps} steps"
         + (f", {r.lost_runs} lost" if r.lost_runs else "")
         + ")"
     )
+
+
+def _inside(value: float, band: tuple[float, float]) -> bool:
+    return band[0] <= value <= band[1]
+
+
+def _calibrate(runs: int, seed: int, blocks: int, steps: int) -> None:
+    """Miss counts of each band over ``blocks`` independent root seeds."""
+    for filt in ("ekf", "ukf"):
+        for dim in (2, 3):
+            miss = {"nees": 0, "nees_ind": 0, "nis": 0}
+            for b in range(blocks):
+                r = run_consistency(filter=filt, dimension=dim, runs=runs, seed=seed + b, steps=steps)
+                miss["nees"] += not _inside(r.nees_mean, r.nees_band)
+                miss["nees_ind"] += not _inside(r.nees_mean, r.nees_band_independent)
+                miss["nis"] += not _inside(r.nis_mean, r.nis_band)
+            label = f"{filt} {dim}d"
+            print(
+                f"CALIBRATION {label} over seeds {seed}-{seed + blocks - 1} ({runs} runs each): outside the NEES band "
+                f"{miss['nees']}/{blocks}, the independent-sample NEES band {miss['nees_ind']}/{blocks}, "
+                f"the NIS band {miss['nis']}/{blocks}"
+            )
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -56,9 +77,18 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0, help="root seed of the SeedSequence (default 0)")
     ap.add_argument("--steps", type=int, default=60, help="scans per run at 1 Hz (default 60)")
     ap.add_argument("--no-bias", action="store_true", help="skip the runs with the radar biases on")
+    ap.add_argument(
+        "--calibrate",
+        type=int,
+        default=0,
+        metavar="B",
+        help="also count the band misses over B independent root seeds (default 0: off)",
+    )
     args = ap.parse_args(argv)
     if args.runs < 2 or args.steps < 4:
         ap.error("--runs must be at least 2 and --steps at least 4")
+    if args.calibrate < 0:
+        ap.error("--calibrate must be 0 or more")
     for filt in ("ekf", "ukf"):
         for dim in (2, 3):
             r = run_consistency(filter=filt, dimension=dim, runs=args.runs, seed=args.seed, steps=args.steps)
@@ -88,6 +118,8 @@ def main(argv: list[str] | None = None) -> int:
                         biases=True, bias_handling=handling,
                     )  # fmt: skip
                     print(_nees_line(f"{filt} {dim}d biases on, {names[handling]}", r))
+    if args.calibrate:
+        _calibrate(args.runs, args.seed, args.calibrate, args.steps)
     return 0
 
 

@@ -1,40 +1,50 @@
 """Monte Carlo consistency of the radar tracker (25 runs x 58 scored scans, seed 0).
 
 Truth from the filter's own CV model (same q), default DO-365-proxy radar noise, biases off unless
-stated. What is asserted, and why these tolerances:
+stated, chi-square gate open (module docstring of :mod:`pncag_fdm.tracking.consistency`). What is
+asserted, and why these tolerances:
 
-* The requirement's bands, for this run count: the time-and-run averaged NEES inside
-  ``chi2.ppf([.025, .975], M K n) / (M K)`` and the NIS inside ``chi2.ppf([.025, .975], sum of
-  dofs) / count``, for EKF and UKF in 2D and 3D. The NIS band is a valid test as stated (the
-  innovations of a consistent filter are white). The NEES band treats all M K samples as
-  independent; the estimation errors are correlated over many scans, and the spread of the
-  per-run averages gives a standard error about 2.4 times the one that band implies (measured
-  over 1000 runs, 2D EKF), so a consistent filter falls outside the strict NEES band on roughly a
-  third of seeds: here it is a fixed-seed regression check (seed 0 at 25 runs: 2D 4.09 in [3.86,
-  4.15], 3D 6.14 in [5.82, 6.18]; at 30 runs the 3D EKF is just outside, 6.17 vs 6.16).
-* Time-averaged NEES, statistically: ``n`` inside ``mean +- 2.576 se`` (99 %), ``se`` the standard
-  error from the spread of the 25 independent per-run averages. ``scripts/tracker_consistency.py``
-  prints both.
+* The requirement's 95 % bands, for this run count: the NIS inside ``chi2.ppf([.025, .975], sum of
+  dofs) / count`` and the time-averaged NEES inside the chi-square band whose mean and variance
+  are those the filter's own model predicts for correlated scans (:func:`nees_sum_variance`), for
+  EKF and UKF in 2D and 3D. Seed 0 at 25 runs is one draw of a 95 % test, here a fixed-seed
+  regression check (``scripts/tracker_consistency.py --calibrate`` counts the misses over many
+  seeds).
+* The model-predicted variance of a run's time-averaged NEES agrees with the spread of the 25
+  independent per-run averages: their ratio lies in the 99 % interval of a sample variance of 25
+  normal values, ``chi2.ppf([.005, .995], 24) / 24`` = [0.41, 1.89].
 * Per-step ensemble NEES inside ``chi2.ppf([.025, .975], M n) / M`` on at least 90 % of the scans
   (the brief's criterion; 95 % expected).
+* :func:`nees_sum_variance` itself: exact on a coasting random walk (closed form) and on
+  independent errors (``2 K n``), and within Monte Carlo error of a linear Kalman filter's
+  empirical variance.
 """
 
-import math
-
+import numpy as np
 import pytest
+from scipy.stats import chi2
 
-from pncag_fdm.tracking.consistency import band_per_step, band_time_average, run_consistency
+from pncag_fdm.tracking.consistency import (
+    band_per_step,
+    band_time_average,
+    band_time_average_correlated,
+    nees_sum_variance,
+    run_consistency,
+)
 
 RUNS = 25
-Z99 = 2.576
+VAR_RATIO_99 = tuple(chi2.ppf([0.005, 0.995], RUNS - 1) / (RUNS - 1))
 
 
 def _check_nees(r):
-    n = 2 * r.dimension
-    pr = r.nees_per_run
-    se = float(pr.std(ddof=1)) / math.sqrt(pr.size)
-    assert abs(r.nees_mean - n) <= Z99 * se, (r.nees_mean, se)
-    assert se < 0.1 * n  # the check has teeth: the interval is narrower than +-26 % of n
+    lo, hi = r.nees_band
+    assert lo <= r.nees_mean <= hi, (r.nees_mean, r.nees_band)
+    ratio = float(r.nees_per_run.var(ddof=1)) / r.nees_var_model_per_run
+    assert VAR_RATIO_99[0] <= ratio <= VAR_RATIO_99[1], ratio
+    # the correlation matters: the band is wider than the independent-sample one, and still has teeth
+    ilo, ihi = r.nees_band_independent
+    assert hi - lo > 1.5 * (ihi - ilo)
+    assert hi - lo < 0.5 * 2 * r.dimension
 
 
 @pytest.mark.parametrize("filt", ["ekf", "ukf"])
@@ -44,9 +54,7 @@ def test_consistent_without_bias(filt, dim):
     assert r.runs == RUNS and r.lost_runs == 0
     lo, hi = r.nis_band
     assert lo <= r.nis_mean <= hi, (r.nis_mean, r.nis_band)
-    lo, hi = r.nees_band
-    assert (lo, hi) == band_time_average(RUNS, 58, 2 * dim)
-    assert lo <= r.nees_mean <= hi, (r.nees_mean, r.nees_band)
+    assert r.nees_band_independent == band_time_average(RUNS, 58, 2 * dim)
     assert r.per_step_fraction >= 0.9
     _check_nees(r)
 
@@ -68,6 +76,68 @@ def test_band_formulas():
     assert (lo, hi) == pytest.approx((3.46, 4.57), abs=0.01)  # REFERENCE.md section 4: 100 runs, 4 states
     lo, hi = band_time_average(100, 1, 4)
     assert (lo, hi) == pytest.approx(band_per_step(100, 4))
+
+
+def test_correlated_band_reduces_to_independent_band():
+    """With the variance of independent samples (2 x mean) the moment-matched band is chi2(M K n)."""
+    lo, hi, h = band_time_average_correlated(100 * 58 * 4.0, 2 * 100 * 58 * 4.0, 100 * 58)
+    assert h == pytest.approx(100 * 58 * 4)
+    assert (lo, hi) == pytest.approx(band_time_average(100, 58, 4), rel=1e-12)
+    with pytest.raises(ValueError, match="positive"):
+        band_time_average_correlated(1.0, 0.0, 1)
+
+
+def test_nees_sum_variance_closed_forms():
+    """Coasting scalar random walk: e_k = e_0 + w_1 + ... + w_k, P_k = P_0 + k Q, so
+    C_kj = P_j and Var(sum e_k^2 / P_k) = 2 K + 4 sum_{k > j} P_j / P_k (Gaussian fourth moments).
+    Independent errors (F = 0): 2 K n."""
+    p0, q, k = 4.0, 1.5, 12
+    ps = [np.array([[p0 + i * q]]) for i in range(k)]
+    want = 2 * k + 4 * sum((p0 + j * q) / (p0 + i * q) for i in range(k) for j in range(i))
+    assert nees_sum_variance(ps, np.eye(1), np.array([[q]]), 1) == pytest.approx(want, rel=1e-12)
+    ps2 = [np.diag([2.0, 3.0, 5.0])] * 7
+    assert nees_sum_variance(ps2, np.zeros((3, 3)), np.diag([2.0, 3.0, 5.0]), 2) == pytest.approx(2 * 7 * 2)
+
+
+def test_nees_sum_variance_matches_linear_kalman_filter_monte_carlo():
+    """A linear KF (1D CV model, position measured, truth from the same model), 4000 runs x 20 scans.
+
+    The empirical variance of the per-run NEES sum must match the formula. Tolerance: the sample
+    variance of N values has relative standard error sqrt(2/(N-1) + kappa/N), kappa the excess
+    kurtosis, about 12/h for the scaled chi-square of h effective dof; 4 standard errors.
+    """
+    from filterpy.kalman import KalmanFilter
+
+    rng = np.random.default_rng(20091)
+    f = np.array([[1.0, 1.0], [0.0, 1.0]])
+    qd = 0.5 * np.array([[1 / 3, 1 / 2], [1 / 2, 1.0]])
+    lq = np.linalg.cholesky(qd)
+    r = 4.0
+    p0 = np.diag([r, 2.0])
+    n_runs, k_steps = 4000, 20
+    sums = np.empty(n_runs)
+    posts = None
+    for i in range(n_runs):
+        kf = KalmanFilter(dim_x=2, dim_z=1)
+        kf.F, kf.Q, kf.H, kf.R, kf.P = f, qd, np.array([[1.0, 0.0]]), np.array([[r]]), p0.copy()
+        x = rng.multivariate_normal([0.0, 1.0], p0)
+        kf.x = np.array([0.0, 1.0])
+        total, run_posts = 0.0, []
+        for _ in range(k_steps):
+            x = f @ x + lq @ rng.standard_normal(2)
+            kf.predict()
+            kf.update(x[0] + np.sqrt(r) * rng.standard_normal())
+            e = kf.x - x
+            total += float(e @ np.linalg.solve(kf.P, e))
+            run_posts.append(kf.P.copy())
+        sums[i] = total
+        posts = run_posts  # the covariances do not depend on the data
+    want = nees_sum_variance(posts, f, qd, 2)
+    assert want > 2.0 * 2 * k_steps * 2  # the errors are correlated: at least twice the independent value
+    h = 2 * (2 * k_steps) ** 2 / want
+    se = np.sqrt(2 / (n_runs - 1) + 12 / h / n_runs)
+    assert sums.mean() == pytest.approx(2 * k_steps, rel=4 * np.sqrt(want / n_runs) / (2 * k_steps))
+    assert sums.var(ddof=1) / want == pytest.approx(1.0, abs=4 * se)
 
 
 def _load_script(name):

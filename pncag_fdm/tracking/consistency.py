@@ -1,11 +1,38 @@
-"""Monte Carlo consistency checks of the tracker (NEES / NIS against chi-square bands).
+r"""Monte Carlo consistency checks of the tracker (NEES / NIS against chi-square bands).
 
 The truth is drawn from the filter's own motion model (nearly constant velocity with the
 same process noise ``q``), so a consistent filter gives a time-averaged NEES near the number
 of kinematic states ``n`` (4 in 2D, 6 in 3D) and a NIS near the measurement dimension.
-Bands (two-sided 95 %): time average over ``M`` runs and ``K`` steps
-``chi2.ppf([0.025, 0.975], M K n) / (M K)``; per-step ensemble average
-``chi2.ppf([0.025, 0.975], M n) / M`` (Bar-Shalom, Li, Kirubarajan 2001, section 5.4).
+
+Bands (two-sided 95 %, Bar-Shalom, Li, Kirubarajan 2001, section 5.4):
+
+* per-step ensemble NEES over ``M`` independent runs: ``chi2.ppf([0.025, 0.975], M n) / M``;
+* time-averaged NIS over all runs and scans: ``chi2.ppf([0.025, 0.975], sum of dofs) / count``.
+  The innovations of a consistent filter are white, so the samples are independent and the band
+  is exact for a linear filter;
+* time-averaged NEES over ``M`` runs and ``K`` scans. The estimation errors are *not* white: the
+  error at scan ``k`` carries most of the error at ``k - 1``. So the sum ``T = sum_k eps_k`` of one
+  run has mean ``K n`` but a variance well above the ``2 K n`` of ``K n`` independent degrees of
+  freedom. The independent-sample band ``chi2.ppf(.., M K n) / (M K)`` (:func:`band_time_average`)
+  is therefore too narrow (a consistent filter falls outside it on a third to a half of the seeds,
+  measured). The band used instead is the scaled chi-square with the same mean and variance
+  (Satterthwaite), :func:`band_time_average_correlated`, with the variance predicted by the
+  filter's own model along each run (:func:`nees_sum_variance`): no Monte Carlo spread enters it.
+  For Gaussian errors ``e_j, e_k`` with ``C_kj = E[e_k e_j']`` and ``eps_k = e_k' W_k e_k``,
+
+  .. math::
+
+      \operatorname{Var} T = \sum_k 2 n + 4 \sum_{k > j} \operatorname{tr}(W_j C_{kj}' W_k C_{kj}),
+      \qquad C_{kj} = \Phi_{kj} P_j, \quad \Phi_{kj} = A_k F A_{k-1} F \cdots A_{j+1} F,
+
+  with ``A_k = P_k^+ (P_k^-)^{-1}`` (``= I - K_k H_k`` for the filter's gain and linearisation,
+  EKF or UKF; ``I`` on a scan without update) and ``P_k^- = F P_{k-1}^+ F' + Q``.
+
+The chi-square gate belongs to data association, not to the filter: with one target and no clutter
+its only effect is to drop the tail of the true innovations, which truncates the NIS distribution
+(expected NIS / dof ``F_{m+2}(c) / F_m(c)`` at the gate ``c``: 0.993 for ``m = 2`` and 0.995 for
+``m = 3`` at the default ``P_G = 0.999``). :func:`run_consistency` therefore opens the gate to
+``1 - 1e-9`` by default, as it sets the detection probability to 1 and removes clutter.
 """
 
 from __future__ import annotations
@@ -27,6 +54,8 @@ __all__ = [
     "nees",
     "band_time_average",
     "band_per_step",
+    "band_time_average_correlated",
+    "nees_sum_variance",
     "simulate_cv_truth",
     "ConsistencyResult",
     "run_consistency",
@@ -57,6 +86,73 @@ def band_per_step(runs: int, n: int, p: float = 0.95) -> tuple[float, float]:
     return float(lo), float(hi)
 
 
+def band_time_average_correlated(
+    mean_sum: float, var_sum: float, count: int, p: float = 0.95
+) -> tuple[float, float, float]:
+    """Band of an average of correlated chi-square samples by a moment-matched scaled chi-square.
+
+    Parameters
+    ----------
+    mean_sum, var_sum:
+        Mean and variance of the sum of the ``count`` samples under the null hypothesis (for the
+        NEES: ``M K n`` and the sum of :func:`nees_sum_variance` over the runs).
+    count:
+        Number of samples averaged (``M K``).
+
+    Returns
+    -------
+    (lo, hi, dof)
+        The band ``g chi2.ppf([a, 1 - a], h) / count`` with ``g = var / (2 mean)`` and
+        ``h = 2 mean^2 / var`` (Satterthwaite), and the effective degrees of freedom ``h``. With
+        independent samples (``var = 2 mean``) it is :func:`band_time_average`.
+    """
+    if not (mean_sum > 0.0 and var_sum > 0.0 and count > 0):
+        raise ValueError(f"band_time_average_correlated needs positive mean, variance and count, got "
+                         f"{mean_sum}, {var_sum}, {count}")  # fmt: skip
+    a = (1.0 - p) / 2.0
+    g = var_sum / (2.0 * mean_sum)
+    h = 2.0 * mean_sum**2 / var_sum
+    lo, hi = g * chi2.ppf([a, 1.0 - a], h) / count
+    return float(lo), float(hi), float(h)
+
+
+def nees_sum_variance(posteriors, f: np.ndarray, q: np.ndarray, n: int) -> float:
+    """Variance of the sum of the NEES over consecutive scans, as the filter's own model predicts it.
+
+    Parameters
+    ----------
+    posteriors:
+        Full posterior covariances ``P_k^+`` (any bias states included) at ``K`` consecutive scans.
+    f, q:
+        Transition and process noise of the full state between two scans.
+    n:
+        Number of leading (kinematic) states the NEES is taken over.
+
+    Returns
+    -------
+    float
+        ``Var(sum_k eps_k)`` by the formula of the module docstring; ``2 K n`` if the errors were
+        independent from scan to scan.
+    """
+    ps = np.asarray(posteriors, float)
+    k_count, nf, _ = ps.shape
+    w = np.zeros_like(ps)
+    w[:, :n, :n] = np.linalg.inv(ps[:, :n, :n])
+    g = np.empty((0, nf, nf))  # g[j] = C_kj = Phi_kj P_j for the scans j < k so far
+    var = 0.0
+    for k in range(k_count):
+        if k:
+            prior = f @ ps[k - 1] @ f.T + q
+            af = ps[k] @ np.linalg.solve(prior, f)
+            g = np.einsum("ab,jbc->jac", af, g)
+            wk_g = np.einsum("ab,jbc->jac", w[k], g)
+            wj_gt = np.einsum("jab,jcb->jac", w[:k], g)
+            var += 4.0 * float(np.einsum("jab,jba->", wj_gt, wk_g))
+        var += 2.0 * n
+        g = np.concatenate([g, ps[k][None]], axis=0)
+    return var
+
+
 def simulate_cv_truth(rng: np.random.Generator, x0, q: float, dt: float, steps: int, dim: int) -> np.ndarray:
     """States ``[p, v]`` at ``steps + 1`` times of the discrete CV model ``x+ = F x + w``, ``w ~ N(0, Q)``."""
     f = cv_transition(dim, dt)
@@ -79,7 +175,13 @@ class ConsistencyResult:
     runs, steps:
         Monte Carlo runs kept and scored steps per run.
     nees_mean, nees_band:
-        Time- and run-averaged NEES and its 95 % band (dof ``2 * dimension``).
+        Time- and run-averaged NEES and its 95 % band, the moment-matched chi-square of
+        :func:`band_time_average_correlated` with the scan-to-scan correlation the filter's own
+        model predicts (:func:`nees_sum_variance`).
+    nees_dof_effective:
+        Effective degrees of freedom of that band (``M K n`` if the errors were independent).
+    nees_band_independent:
+        The independent-sample band ``chi2.ppf([.025, .975], M K n) / (M K)`` for comparison.
     nis_mean, nis_band, nis_dof:
         The same for the NIS over the scans with an update; ``nis_dof`` is the mean measurement
         dimension (3 or 4 in 3D: the range rate joins once usable), the band
@@ -89,9 +191,11 @@ class ConsistencyResult:
     nees_per_step:
         The ensemble NEES at each scored step.
     nees_per_run:
-        The time-averaged NEES of each run; their spread gives a standard error of ``nees_mean``
-        that allows for the correlation of the errors from step to step (which the chi-square band,
-        treating all ``M K`` samples as independent, ignores).
+        The time-averaged NEES of each run; their spread gives an empirical standard error of
+        ``nees_mean`` (a check on the model-predicted variance behind ``nees_band``).
+    nees_var_model_per_run:
+        The model-predicted variance of one run's time-averaged NEES (mean over the runs of
+        :func:`nees_sum_variance` ``/ K^2``), to compare with the spread of ``nees_per_run``.
     lost_runs:
         Runs without exactly one confirmed track on some scored step (excluded).
     """
@@ -104,12 +208,15 @@ class ConsistencyResult:
     steps: int
     nees_mean: float
     nees_band: tuple[float, float]
+    nees_dof_effective: float
+    nees_band_independent: tuple[float, float]
     nis_mean: float
     nis_band: tuple[float, float]
     nis_dof: float
     per_step_fraction: float
     nees_per_step: np.ndarray
     nees_per_run: np.ndarray
+    nees_var_model_per_run: float
     lost_runs: int
 
 
@@ -125,6 +232,7 @@ def run_consistency(
     bias_handling: str = "states",
     radar: RadarConfig | None = None,
     tracker: TrackerConfig | None = None,
+    gate_probability: float = 1.0 - 1e-9,
 ) -> ConsistencyResult:
     """Monte Carlo NEES / NIS of one radar track at 1 Hz, truth from the filter's CV model.
 
@@ -134,7 +242,8 @@ def run_consistency(
     on, detection probability 1, no false alarms and a field of regard / range wide enough never to
     lose the target (this checks the filter, not the sensor coverage). Scoring starts at the scan
     of M-of-N confirmation (the third with the default 3 of 4). ``tracker`` sets the other tracker
-    parameters (its filter, q and bias handling are replaced by the arguments).
+    parameters (its filter, q, bias handling and gate probability are replaced by the arguments);
+    the gate is open by default (see the module docstring).
     """
     dim = dimension
     base = radar if radar is not None else RadarConfig()
@@ -144,18 +253,18 @@ def run_consistency(
     )  # fmt: skip
     tcfg = replace(
         tracker if tracker is not None else TrackerConfig(),
-        filter=filter, process_noise_psd_m2ps3=q, bias_handling=bias_handling,
+        filter=filter, process_noise_psd_m2ps3=q, bias_handling=bias_handling, gate_probability=gate_probability,
     )  # fmt: skip
     first = tcfg.confirm_m - 1
     k_scored = steps - first
     x0 = np.array([4000.0, 1500.0, 1100.0, 20.0, 5.0, 0.0]) if dim == 3 else np.array([4000.0, 1500.0, 20.0, 5.0])
-    nees_all, nis_all, lost = [], [], 0
+    nees_all, nis_all, var_all, lost = [], [], [], 0
     for child in np.random.SeedSequence(seed).spawn(runs):
         rng = np.random.default_rng(child)
         sensor = Radar(rcfg, rng)
         truth = simulate_cv_truth(rng, x0, q, 1.0, steps - 1, dim)
         tracker = Tracker(tcfg, dimension=dim)
-        run_nees, run_nis, ok = [], [], True
+        run_nees, run_nis, posts, run_ids, ok = [], [], [], [], True
         for k in range(steps):
             t = float(k)
             own = AircraftState(position_m=(50.0 * t, 0.0, 1000.0), velocity_mps=(50.0, 0.0, 0.0))
@@ -174,15 +283,25 @@ def run_consistency(
             if not ests:
                 ok = False
                 break
-            est = ests[0]  # the first track; a rare gate miss makes it coast one scan
+            est = ests[0]
+            if run_ids and est.track_id != run_ids[-1]:
+                ok = False  # the track was dropped and restarted: not one filter's run
+                break
+            run_ids.append(est.track_id)
             run_nees.append(nees(est, st))
+            posts.append(_full_covariance(tracker, est.track_id))
             if est.last_update_s == t:
                 run_nis.append((est.last_nis, est.nis_dof))
         if ok:
             nees_all.append(run_nees)
             nis_all.append(run_nis)
+            nf = posts[0].shape[0]
+            var_all.append(nees_sum_variance(posts, cv_transition(dim, 1.0, nf - 2 * dim),
+                                             cv_process_noise(dim, 1.0, q, nf - 2 * dim), 2 * dim))  # fmt: skip
         else:
             lost += 1
+    if not nees_all:
+        raise RuntimeError("run_consistency: every run lost its track")
     ne = np.asarray(nees_all)
     ni = np.array([pair for v in nis_all for pair in v], float).reshape(-1, 2)
     nis_count = ni.shape[0]
@@ -191,6 +310,8 @@ def run_consistency(
     n = 2 * dim
     per_step = ne.mean(axis=0)
     lo, hi = band_per_step(m_runs, n)
+    count = m_runs * k_scored
+    b_lo, b_hi, h = band_time_average_correlated(count * n, float(np.sum(var_all)), count)
     return ConsistencyResult(
         filter=filter,
         dimension=dim,
@@ -199,15 +320,26 @@ def run_consistency(
         runs=m_runs,
         steps=k_scored,
         nees_mean=float(ne.mean()),
-        nees_band=band_time_average(m_runs, k_scored, n),
+        nees_band=(b_lo, b_hi),
+        nees_dof_effective=h,
+        nees_band_independent=band_time_average(m_runs, k_scored, n),
         nis_mean=float(ni[:, 0].mean()),
         nis_band=tuple(float(b) for b in chi2.ppf([0.025, 0.975], nis_dof_sum) / nis_count),
         nis_dof=nis_dof_sum / nis_count,
         per_step_fraction=float(np.mean((per_step >= lo) & (per_step <= hi))),
         nees_per_step=per_step,
         nees_per_run=ne.mean(axis=1),
+        nees_var_model_per_run=float(np.mean(var_all)) / k_scored**2,
         lost_runs=lost,
     )
+
+
+def _full_covariance(tracker: Tracker, track_id: int) -> np.ndarray:
+    """Full posterior covariance (bias states included) of one radar track of ``tracker``."""
+    for tr in tracker._radar:  # the tracker's own track list: this module checks its filters
+        if tr.track_id == track_id:
+            return np.array(tr.filt.P, float)
+    raise KeyError(f"no radar track {track_id}")
 
 
 @dataclass(frozen=True, slots=True)
