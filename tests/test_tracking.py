@@ -23,6 +23,7 @@ from pncag_fdm.tracking import (
 from pncag_fdm.tracking.models import (
     converted_position,
     cv_process_noise,
+    largest_sigma,
     radar_h,
     radar_h_and_jacobian,
     radar_jacobian,
@@ -31,6 +32,31 @@ from pncag_fdm.tracking.models import (
 )
 
 OWN = AircraftState(position_m=(0.0, 0.0, 1000.0), velocity_mps=(50.0, 0.0, 0.0))
+
+
+@settings(max_examples=300)
+@given(
+    dim=st.sampled_from([2, 3]),
+    scale=st.floats(1e-4, 1e8),
+    seed=st.integers(0, 2**32 - 1),
+    rank=st.integers(1, 3),
+)
+def test_largest_sigma_matches_eigvalsh(dim, scale, seed, rank):
+    """The closed-form largest eigenvalue equals numpy's, for full-rank, singular and scaled blocks."""
+    rng = np.random.default_rng(seed)
+    a = rng.standard_normal((dim, min(rank, dim)))
+    block = scale * (a @ a.T)
+    p = np.zeros((dim + 3, dim + 3))
+    p[2 : 2 + dim, 2 : 2 + dim] = block
+    want = math.sqrt(max(float(np.linalg.eigvalsh(block)[-1]), 0.0))
+    assert largest_sigma(p, 2, dim) == pytest.approx(want, rel=1e-9)
+
+
+@pytest.mark.parametrize("block", [np.eye(3) * 7.0, np.diag([4.0, 9.0, 1.0]), np.diag([2.0, 2.0, 5.0]), np.eye(2) * 3.0])
+def test_largest_sigma_diagonal_and_repeated(block):
+    dim = block.shape[0]
+    assert largest_sigma(block, 0, dim) == pytest.approx(math.sqrt(block.diagonal().max()), rel=1e-12)
+    assert largest_sigma(np.eye(4) * 2.0, 0, 4) == pytest.approx(math.sqrt(2.0))  # eigvalsh fallback
 
 
 def _truth(p, v, tid=1, coop=True):

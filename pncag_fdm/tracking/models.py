@@ -33,6 +33,7 @@ import numpy as np
 from pncag_fdm.sensors.geometry import polar_to_enu_jacobian
 
 __all__ = [
+    "largest_sigma",
     "cv_transition",
     "cv_process_noise",
     "radar_channels",
@@ -70,6 +71,37 @@ def cv_transition(dim: int, dt: float, nb: int = 0) -> np.ndarray:
 def cv_process_noise(dim: int, dt: float, q: float, nb: int = 0) -> np.ndarray:
     """Discrete white-noise-acceleration process noise ``Q(dt)`` (read-only), zero on bias states."""
     return _cv_blocks(dim, nb, float(dt), float(q))[1]
+
+
+def largest_sigma(p: np.ndarray, start: int, dim: int) -> float:
+    """Square root of the largest eigenvalue of the symmetric block ``p[start:start+dim, start:start+dim]``.
+
+    Closed form for ``dim`` 2 (quadratic) and 3 (trigonometric solution of the characteristic cubic),
+    in Python floats: the tracker asks this of every track on every scan, where ``numpy.linalg.eigvalsh``
+    costs several times more than the arithmetic. Other sizes fall back to ``eigvalsh``.
+    """
+    if dim == 2:
+        a, b, d = float(p[start, start]), float(p[start, start + 1]), float(p[start + 1, start + 1])
+        lam = 0.5 * (a + d) + math.hypot(0.5 * (a - d), b)
+    elif dim == 3:
+        i, j, k = start, start + 1, start + 2
+        a00, a11, a22 = float(p[i, i]), float(p[j, j]), float(p[k, k])
+        a01, a02, a12 = float(p[i, j]), float(p[i, k]), float(p[j, k])
+        off = a01 * a01 + a02 * a02 + a12 * a12
+        q = (a00 + a11 + a22) / 3.0
+        b00, b11, b22 = a00 - q, a11 - q, a22 - q
+        p2 = b00 * b00 + b11 * b11 + b22 * b22 + 2.0 * off
+        if p2 <= 1e-30 * q * q:  # a multiple of the identity (to rounding)
+            lam = max(a00, a11, a22)
+        else:
+            s = math.sqrt(p2 / 6.0)
+            det = b00 * (b11 * b22 - a12 * a12) - a01 * (a01 * b22 - a12 * a02) + a02 * (a01 * a12 - b11 * a02)
+            r = min(1.0, max(-1.0, det / (2.0 * s**3)))
+            lam = q + 2.0 * s * math.cos(math.acos(r) / 3.0)
+    else:
+        block = np.asarray(p, float)[start : start + dim, start : start + dim]
+        lam = float(np.linalg.eigvalsh(block)[-1])
+    return math.sqrt(max(lam, 0.0))
 
 
 def radar_channels(dim: int, with_range_rate: bool) -> tuple[int, ...]:

@@ -58,6 +58,7 @@ from pncag_fdm.tracking.models import (
     converted_position,
     cv_process_noise,
     cv_transition,
+    largest_sigma,
     radar_channels,
     radar_h,
     radar_h_and_jacobian,
@@ -255,8 +256,8 @@ class _RadarFilter:
             return False
         d = self.dim
         p = self.f.P
-        sp = math.sqrt(float(np.max(np.linalg.eigvalsh(p[:d, :d]))))
-        sv = math.sqrt(float(np.max(np.linalg.eigvalsh(p[d : 2 * d, d : 2 * d]))))
+        sp = largest_sigma(p, 0, d)
+        sv = largest_sigma(p, d, d)
         r = float(np.linalg.norm(self.f.x[:d] - own_p[:d]))
         return sp * sv <= 0.1 * sigma_rr * r
 
@@ -655,7 +656,7 @@ class Tracker:
             if t_s - tr.last_update > cfg.delete_after_s:
                 return False
             _, p = self._predict_kin(tr, max(t_s, tr.t))
-            return math.sqrt(float(np.max(np.linalg.eigvalsh(p[:dim, :dim])))) <= cfg.max_position_sigma_m
+            return largest_sigma(p, 0, dim) <= cfg.max_position_sigma_m
 
         self._radar = [tr for tr in self._radar if alive(tr)]
         self._adsb = {k: tr for k, tr in self._adsb.items() if alive(tr)}
