@@ -100,38 +100,41 @@ def test_nees_sum_variance_closed_forms():
 
 
 def test_nees_sum_variance_matches_linear_kalman_filter_monte_carlo():
-    """A linear KF (1D CV model, position measured, truth from the same model), 4000 runs x 20 scans.
+    """A linear KF (1D CV model, position measured, truth from the same model), 20000 runs x 20 scans.
 
-    The empirical variance of the per-run NEES sum must match the formula. Tolerance: the sample
-    variance of N values has relative standard error sqrt(2/(N-1) + kappa/N), kappa the excess
-    kurtosis, about 12/h for the scaled chi-square of h effective dof; 4 standard errors.
+    The gains and covariances come from filterpy's ``KalmanFilter`` (they do not depend on the
+    data); the 20000 runs apply them to independent truths and measurements at once. The empirical
+    variance of the per-run NEES sum must match the formula. Tolerance: the sample variance of N
+    values has relative standard error sqrt(2/(N-1) + kappa/N), kappa the excess kurtosis, about 12/h
+    for the scaled chi-square of h effective dof; 4 standard errors.
     """
     from filterpy.kalman import KalmanFilter
 
     rng = np.random.default_rng(20091)
     f = np.array([[1.0, 1.0], [0.0, 1.0]])
     qd = 0.5 * np.array([[1 / 3, 1 / 2], [1 / 2, 1.0]])
-    lq = np.linalg.cholesky(qd)
     r = 4.0
     p0 = np.diag([r, 2.0])
-    n_runs, k_steps = 4000, 20
-    sums = np.empty(n_runs)
-    posts = None
-    for i in range(n_runs):
-        kf = KalmanFilter(dim_x=2, dim_z=1)
-        kf.F, kf.Q, kf.H, kf.R, kf.P = f, qd, np.array([[1.0, 0.0]]), np.array([[r]]), p0.copy()
-        x = rng.multivariate_normal([0.0, 1.0], p0)
-        kf.x = np.array([0.0, 1.0])
-        total, run_posts = 0.0, []
-        for _ in range(k_steps):
-            x = f @ x + lq @ rng.standard_normal(2)
-            kf.predict()
-            kf.update(x[0] + np.sqrt(r) * rng.standard_normal())
-            e = kf.x - x
-            total += float(e @ np.linalg.solve(kf.P, e))
-            run_posts.append(kf.P.copy())
-        sums[i] = total
-        posts = run_posts  # the covariances do not depend on the data
+    n_runs, k_steps = 20000, 20
+    kf = KalmanFilter(dim_x=2, dim_z=1)
+    kf.F, kf.Q, kf.H, kf.R, kf.P = f, qd, np.array([[1.0, 0.0]]), np.array([[r]]), p0.copy()
+    gains, posts = [], []
+    for _ in range(k_steps):
+        kf.predict()
+        kf.update(np.zeros(1))
+        gains.append(kf.K[:, 0].copy())
+        posts.append(kf.P.copy())
+    x = np.array([0.0, 1.0]) + rng.standard_normal((n_runs, 2)) @ np.linalg.cholesky(p0).T
+    xh = np.tile([0.0, 1.0], (n_runs, 1))
+    lq = np.linalg.cholesky(qd)
+    sums = np.zeros(n_runs)
+    for k in range(k_steps):
+        x = x @ f.T + rng.standard_normal((n_runs, 2)) @ lq.T
+        xh = xh @ f.T
+        z = x[:, 0] + np.sqrt(r) * rng.standard_normal(n_runs)
+        xh = xh + np.outer(z - xh[:, 0], gains[k])
+        e = xh - x
+        sums += np.einsum("ni,ij,nj->n", e, np.linalg.inv(posts[k]), e)
     want = nees_sum_variance(posts, f, qd, 2)
     assert want > 2.0 * 2 * k_steps * 2  # the errors are correlated: at least twice the independent value
     h = 2 * (2 * k_steps) ** 2 / want
