@@ -27,6 +27,17 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
+def _seed(text: str) -> int:
+    """argparse type of ``--seed``: a non-negative integer (numpy's SeedSequence takes no other)."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {text!r}")
+    return value
+
+
 def _parser() -> argparse.ArgumentParser:
     from . import __version__
 
@@ -35,40 +46,62 @@ def _parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     r = sub.add_parser("run", help="fly one encounter and report its figures")
     r.add_argument("scenario", help="a shipped scenario name (see 'pncag scenarios') or a TOML file")
-    r.add_argument("--model", choices=MODELS, default=DEFAULT_MODEL,
-                   help=f"ownship model (default: {DEFAULT_MODEL})")
-    r.add_argument("--airframe", metavar="NAME",
-                   help="JSBSim airframe profile (a file aircraft/NAME.toml; default: the scenario's, f16)")
-    r.add_argument("--sensor", choices=("truth", "radar", "adsb", "radar+adsb"),
-                   help="what the law knows of the intruders: the truth, or tracks from these sensors "
-                        "(default: the scenario's [sensors] table, else truth)")
-    r.add_argument("--seed", type=int, default=0, help="seed of the sensor noise and biases (default 0)")
+    r.add_argument("--model", choices=MODELS, default=DEFAULT_MODEL, help=f"ownship model (default: {DEFAULT_MODEL})")
+    r.add_argument(
+        "--airframe",
+        metavar="NAME",
+        help="JSBSim airframe profile (a file aircraft/NAME.toml; default: the scenario's, f16)",
+    )
+    r.add_argument(
+        "--sensor",
+        choices=("truth", "radar", "adsb", "radar+adsb"),
+        help="what the law knows of the intruders: the truth, or tracks from these sensors "
+        "(default: the scenario's [sensors] table, else truth)",
+    )
+    r.add_argument("--seed", type=_seed, default=0, help="seed of the sensor noise and biases (default 0)")
     r.add_argument("--out", metavar="DIR", help="write DIR/summary.json and DIR/trajectory.csv")
     r.add_argument("--json", action="store_true", help="print the whole summary as JSON")
     c = sub.add_parser("compare", help="fly a scenario on the point-mass model and on JSBSim, and compare")
     c.add_argument("scenario", help="a shipped scenario name or a TOML file")
     c.add_argument("--airframe", metavar="NAME", help="JSBSim airframe profile (default: the scenario's)")
-    c.add_argument("--sensor", choices=("truth", "radar", "adsb", "radar+adsb"),
-                   help="information source of both models, same seed (default: the scenario's, else truth)")
-    c.add_argument("--seed", type=int, default=0, help="seed of the sensor noise and biases (default 0)")
-    c.add_argument("--out", metavar="DIR", required=True,
-                   help="write DIR/comparison.json, DIR/report.md, its figures and DIR/runs/<model>/")
+    c.add_argument(
+        "--sensor",
+        choices=("truth", "radar", "adsb", "radar+adsb"),
+        help="information source of both models, same seed (default: the scenario's, else truth)",
+    )
+    c.add_argument("--seed", type=_seed, default=0, help="seed of the sensor noise and biases (default 0)")
+    c.add_argument(
+        "--out",
+        metavar="DIR",
+        required=True,
+        help="write DIR/comparison.json, DIR/report.md, its figures and DIR/runs/<model>/",
+    )
     pl = sub.add_parser("plot", help="make the figures of a finished run folder (no new flight)")
     pl.add_argument("run_dir", help="a folder written by 'pncag run --out'")
     pl.add_argument("--out", metavar="DIR", help="where to put the PNG files (default: RUN_DIR)")
     ex = sub.add_parser("export", help="replay files of a finished run: Tacview ACMI, KML, geodetic CSV/Parquet")
     ex.add_argument("run_dir", help="a folder written by 'pncag run --out'")
-    ex.add_argument("--formats", default="acmi,kml,csv",
-                    help="comma-separated list of acmi, kml, csv, parquet (default: acmi,kml,csv)")
-    ex.add_argument("--every", type=float, default=None, metavar="S",
-                    help="keep one sample every S seconds (default: all; ACMI at most 10 Hz)")
+    ex.add_argument(
+        "--formats",
+        default="acmi,kml,csv",
+        help="comma-separated list of acmi, kml, csv, parquet (default: acmi,kml,csv)",
+    )
+    ex.add_argument(
+        "--every",
+        type=float,
+        default=None,
+        metavar="S",
+        help="keep one sample every S seconds (default: all; ACMI at most 10 Hz)",
+    )
     ex.add_argument("--out", metavar="DIR", help="where to put the files (default: RUN_DIR)")
     pp = sub.add_parser("paper", help="every paper case on the point-mass model and on JSBSim: figures and a table")
     pp.add_argument("--out", metavar="DIR", default="docs/paper", help="output folder (default: docs/paper)")
-    pp.add_argument("--airframe", action="append", metavar="NAME",
-                    help="JSBSim airframe profile; repeat for several (default: f16)")
-    pp.add_argument("--readme", metavar="FILE",
-                    help="replace the table between the paper-table markers of FILE (e.g. README.md)")
+    pp.add_argument(
+        "--airframe", action="append", metavar="NAME", help="JSBSim airframe profile; repeat for several (default: f16)"
+    )
+    pp.add_argument(
+        "--readme", metavar="FILE", help="replace the table between the paper-table markers of FILE (e.g. README.md)"
+    )
     pp.add_argument("--case", action="append", metavar="NAME", help="only this paper case; repeat for several")
     pp.add_argument("--quiet", action="store_true", help="no progress bar")
     s = sub.add_parser("scenarios", help="list the shipped scenarios, one per line, name first")
@@ -112,9 +145,21 @@ def _write_outputs(out: Path, write: Callable[[Path], None]) -> None:
 
 
 def _print_summary(summary: dict) -> None:
-    keys = ("scenario", "model", "end_reason", "reached_goal", "min_normalized_separation", "min_range_m",
-            "min_horizontal_range_m", "t_cpa_s", "max_accel_cmd_mps2", "mode_switches", "time_in_avoidance_s",
-            "max_lateral_deviation_m", "max_vertical_deviation_m")
+    keys = (
+        "scenario",
+        "model",
+        "end_reason",
+        "reached_goal",
+        "min_normalized_separation",
+        "min_range_m",
+        "min_horizontal_range_m",
+        "t_cpa_s",
+        "max_accel_cmd_mps2",
+        "mode_switches",
+        "time_in_avoidance_s",
+        "max_lateral_deviation_m",
+        "max_vertical_deviation_m",
+    )
     for k in keys:
         v = summary.get(k)
         print(f"{k:28s} {v:.6g}" if isinstance(v, float) else f"{k:28s} {v}")
@@ -133,6 +178,7 @@ def _cmd_run(args) -> int:
     result = run(scenario, model=args.model, airframe=args.airframe, sensor=args.sensor, seed=args.seed)
     summary = summarize(result)
     if args.out:
+
         def write(folder: Path) -> None:
             (folder / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
             result.to_csv(folder / "trajectory.csv")
@@ -165,8 +211,10 @@ def _cmd_compare(args) -> int:
     _write_outputs(Path(args.out), lambda folder: holder.update(comp=write_comparison(flown, folder)))
     comp = holder["comp"]
     for label, fig in comp["models"].items():
-        print(f"{label:16s} min_normalized_separation {fig['min_normalized_separation']:.4f}  "
-              f"min_range_m {fig['min_range_m']:.1f}  time_in_avoidance_s {fig['time_in_avoidance_s']:.1f}")
+        print(
+            f"{label:16s} min_normalized_separation {fig['min_normalized_separation']:.4f}  "
+            f"min_range_m {fig['min_range_m']:.1f}  time_in_avoidance_s {fig['time_in_avoidance_s']:.1f}"
+        )
     print(f"report: {Path(args.out) / 'report.md'}")
     return 0
 
@@ -212,9 +260,14 @@ def _cmd_export(args) -> int:
 def _cmd_paper(args) -> int:
     from .paper import reproduce_paper
 
-    reproduce_paper(Path(args.out), airframes=tuple(args.airframe or ("f16",)),
-                    readme=Path(args.readme) if args.readme else None, progress=not args.quiet,
-                    write_outputs=_write_outputs, cases=tuple(args.case) if args.case else None)
+    reproduce_paper(
+        Path(args.out),
+        airframes=tuple(args.airframe or ("f16",)),
+        readme=Path(args.readme) if args.readme else None,
+        progress=not args.quiet,
+        write_outputs=_write_outputs,
+        cases=tuple(args.case) if args.case else None,
+    )
     return 0
 
 
@@ -222,8 +275,14 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status."""
     args = _parser().parse_args(argv)
     try:
-        commands = {"run": _cmd_run, "compare": _cmd_compare, "plot": _cmd_plot, "export": _cmd_export,
-                    "paper": _cmd_paper, "scenarios": _cmd_scenarios}
+        commands = {
+            "run": _cmd_run,
+            "compare": _cmd_compare,
+            "plot": _cmd_plot,
+            "export": _cmd_export,
+            "paper": _cmd_paper,
+            "scenarios": _cmd_scenarios,
+        }
         return commands[args.command](args)
     except PncagError as exc:
         print(f"pncag: error: {exc}", file=sys.stderr)

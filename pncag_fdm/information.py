@@ -19,6 +19,7 @@ point-mass model has.
 from __future__ import annotations
 
 import math
+import numbers
 
 import numpy as np
 
@@ -83,8 +84,9 @@ class TrackedSource:
         """
         measurements = []
         if self.radar is not None and self.radar.due(t_s) or self.adsb is not None:
-            truths = [self._truth_type(i, intr.state_at(t_s), intr.cooperative)
-                      for i, intr in enumerate(self.intruders)]
+            truths = [
+                self._truth_type(i, intr.state_at(t_s), intr.cooperative) for i, intr in enumerate(self.intruders)
+            ]
             if self.radar is not None:
                 scan = self.radar.scan(t_s, own, truths)
                 if scan is not None:
@@ -95,8 +97,10 @@ class TrackedSource:
             self.tracker.process(t_s, own, measurements)
         if measurements or t_s - self._base_t >= self.REFRESH_S - 1e-9:
             self._base_t = t_s
-            self._base = [(self._slot(e), tuple(map(float, e.position_m)), tuple(map(float, e.velocity_mps)))
-                          for e in self.tracker.estimates(t_s)]
+            self._base = [
+                (self._slot(e), tuple(map(float, e.position_m)), tuple(map(float, e.velocity_mps)))
+                for e in self.tracker.estimates(t_s)
+            ]
         dt = t_s - self._base_t
         seen: list[AircraftState | None] = [None] * self._next_extra
         for slot, p, v in self._base:
@@ -116,6 +120,8 @@ def information_source(scenario, sensor: str | None = None, seed: int = 0):
 
     if sensor is not None and sensor not in SENSOR_CHOICES:
         raise ValueError(f"sensor must be one of {SENSOR_CHOICES}, got {sensor!r}")
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
+        raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
     suite = scenario.sensors
     if suite is None:
         if sensor in (None, "truth"):

@@ -51,11 +51,30 @@ def main(argv=None) -> int:
     ap.add_argument("--first-seed", type=int, default=0, help="first seed (default 0)")
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="worker processes (default: all cores)")
     ap.add_argument("--airframe", default="f16", help="airframe profile (default f16)")
-    ap.add_argument("--cases", nargs="*", default=None,
-                    help="CASE:SENSOR pairs (default: 2D cases with radar, 3D cases with adsb and with radar)")
+    ap.add_argument(
+        "--cases",
+        nargs="*",
+        default=None,
+        help="CASE:SENSOR pairs (default: 2D cases with radar, 3D cases with adsb and with radar)",
+    )
     args = ap.parse_args(argv)
+    if args.seeds < 1 or args.first_seed < 0 or args.workers < 1:
+        ap.error("--seeds and --workers must be at least 1 and --first-seed at least 0")
     if args.cases:
         pairs = [tuple(c.split(":", 1)) for c in args.cases]
+        from pncag_fdm.errors import PncagError
+        from pncag_fdm.information import SENSOR_CHOICES
+        from pncag_fdm.scenarios.loader import load_scenario
+
+        for pair in pairs:
+            if len(pair) != 2 or pair[1] not in SENSOR_CHOICES:
+                ap.error(
+                    f"--cases {':'.join(pair)}: expected CASE:SENSOR with SENSOR one of {', '.join(SENSOR_CHOICES)}"
+                )
+            try:
+                load_scenario(pair[0])
+            except PncagError as exc:
+                ap.error(f"--cases {pair[0]}: {exc}")
     else:
         pairs = [(c, "radar") for c in CASES_2D] + [(c, s) for s in ("adsb", "radar") for c in CASES_3D]
     seeds = range(args.first_seed, args.first_seed + args.seeds)
@@ -65,8 +84,11 @@ def main(argv=None) -> int:
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
         for i, r in enumerate(pool.map(_fly, jobs, chunksize=1), 1):
             results.append(r)
-            print(f"[{i}/{len(jobs)}] {r[0]} {r[1]} seed {r[2]}: min_normalized_separation {r[3]:.3f} "
-                  f"{r[7]}", file=sys.stderr, flush=True)
+            print(
+                f"[{i}/{len(jobs)}] {r[0]} {r[1]} seed {r[2]}: min_normalized_separation {r[3]:.3f} {r[7]}",
+                file=sys.stderr,
+                flush=True,
+            )
     total_nmac = 0
     for c, s in pairs:
         rows = [r for r in results if r[0] == c and r[1] == s]
@@ -74,10 +96,12 @@ def main(argv=None) -> int:
         errs = [r[6] for r in rows if r[6] is not None]
         nmac = sum(r[4] for r in rows)
         total_nmac += nmac
-        print(f"{c:22s} {s:6s} runs {len(rows):3d}  min_norm_sep min {sep.min():.3f} median {np.median(sep):.3f}  "
-              f"<1.0: {np.sum(sep < 1.0):2d}  <0.9: {np.sum(sep < 0.9):2d}  NMAC {nmac}  "
-              f"goal {sum(r[5] for r in rows)}/{len(rows)}  track error at CPA median "
-              f"{np.median(errs) if errs else float('nan'):.1f} m")
+        print(
+            f"{c:22s} {s:6s} runs {len(rows):3d}  min_norm_sep min {sep.min():.3f} median {np.median(sep):.3f}  "
+            f"<1.0: {np.sum(sep < 1.0):2d}  <0.9: {np.sum(sep < 0.9):2d}  NMAC {nmac}  "
+            f"goal {sum(r[5] for r in rows)}/{len(rows)}  track error at CPA median "
+            f"{np.median(errs) if errs else float('nan'):.1f} m"
+        )
     print(f"wall {time.perf_counter() - t0:.0f} s with {args.workers} workers")
     print(f"campaign NMACs: {total_nmac}")
     return 0

@@ -21,6 +21,14 @@ def test_seeded_runs_repeat_and_differ():
     assert a["information"] == "radar" and a["seed"] == 5
 
 
+@pytest.mark.parametrize("seed", [-1, 1.5, True, "3"])
+def test_bad_seed_is_refused(seed):
+    from pncag_fdm.information import information_source
+
+    with pytest.raises(ValueError, match="seed must be a non-negative integer"):
+        information_source(load_scenario("paper-2d-case2"), "radar", seed)
+
+
 def test_the_law_sees_tracks_not_the_truth():
     """The recorded estimates differ from the truth by the sensor noise, and an intruder the sensors
     cannot see (no ADS-B, ADS-B the only sensor) is never avoided."""

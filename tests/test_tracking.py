@@ -52,7 +52,9 @@ def test_largest_sigma_matches_eigvalsh(dim, scale, seed, rank):
     assert largest_sigma(p, 2, dim) == pytest.approx(want, rel=1e-9)
 
 
-@pytest.mark.parametrize("block", [np.eye(3) * 7.0, np.diag([4.0, 9.0, 1.0]), np.diag([2.0, 2.0, 5.0]), np.eye(2) * 3.0])
+@pytest.mark.parametrize(
+    "block", [np.eye(3) * 7.0, np.diag([4.0, 9.0, 1.0]), np.diag([2.0, 2.0, 5.0]), np.eye(2) * 3.0]
+)
 def test_largest_sigma_diagonal_and_repeated(block):
     dim = block.shape[0]
     assert largest_sigma(block, 0, dim) == pytest.approx(math.sqrt(block.diagonal().max()), rel=1e-12)
