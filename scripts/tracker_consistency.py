@@ -14,7 +14,8 @@ chi-square with the mean and variance the filter's own model predicts for ``M`` 
 correlated scans (effective dof printed), the ``in`` / ``OUT`` verdict refers to it. The
 independent-sample band ``chi2.ppf(.., M K n) / (M K)`` is printed beside it, with its verdict,
 and so is the ratio of the empirical spread of the per-run averages to the model-predicted one (a
-check on the model variance: near 1).
+check on the model variance: near 1). The NIS line gives the same ratio for the per-run NIS sums
+against white innovations.
 
 ``--calibrate B`` repeats the whole-table Monte Carlo for ``B`` independent root seeds (``seed``
 to ``seed + B - 1``) and prints, for each statistic, how many of the ``B`` blocks fall outside
@@ -96,7 +97,10 @@ def main(argv: list[str] | None = None) -> int:
             print(_nees_line(label, r))
             lo, hi = r.nis_band
             inside = "in" if lo <= r.nis_mean <= hi else "OUT"
-            print(f"NIS {label}: {r.nis_mean:.2f} band [{lo:.2f}, {hi:.2f}] {inside} (mean dof {r.nis_dof:.2f})")
+            print(
+                f"NIS {label}: {r.nis_mean:.2f} band [{lo:.2f}, {hi:.2f}] {inside} (mean dof {r.nis_dof:.2f}; "
+                f"per-run variance / white {r.nis_white_ratio:.2f})"
+            )
             print(f"NEES per-step {label}: {r.per_step_fraction:.1%} of {r.steps} steps inside the per-step band")
     q_default = TrackerConfig().process_noise_psd_m2ps3
     turn_runs = max(2, args.runs // 5)

@@ -12,7 +12,8 @@ asserted, and why these tolerances:
   seeds).
 * The model-predicted variance of a run's time-averaged NEES agrees with the spread of the 25
   independent per-run averages: their ratio lies in the 99 % interval of a sample variance of 25
-  normal values, ``chi2.ppf([.005, .995], 24) / 24`` = [0.41, 1.89].
+  normal values, ``chi2.ppf([.005, .995], 24) / 24`` = [0.41, 1.89]. So does the spread of the
+  per-run NIS sums with the ``2 x dof`` of white innovations.
 * Per-step ensemble NEES inside ``chi2.ppf([.025, .975], M n) / M`` on at least 90 % of the scans
   (the brief's criterion; 95 % expected).
 * :func:`nees_sum_variance` itself: exact on a coasting random walk (closed form) and on
@@ -54,6 +55,7 @@ def test_consistent_without_bias(filt, dim):
     assert r.runs == RUNS and r.lost_runs == 0
     lo, hi = r.nis_band
     assert lo <= r.nis_mean <= hi, (r.nis_mean, r.nis_band)
+    assert VAR_RATIO_99[0] <= r.nis_white_ratio <= VAR_RATIO_99[1]  # the innovations are white
     assert r.nees_band_independent == band_time_average(RUNS, 58, 2 * dim)
     assert r.per_step_fraction >= 0.9
     _check_nees(r)

@@ -186,6 +186,10 @@ class ConsistencyResult:
         The same for the NIS over the scans with an update; ``nis_dof`` is the mean measurement
         dimension (3 or 4 in 3D: the range rate joins once usable), the band
         ``chi2.ppf([0.025, 0.975], sum of dofs) / count``.
+    nis_white_ratio:
+        Variance over the runs of a run's NIS sum, divided by the ``2 x dof`` a white innovation
+        sequence gives (near 1 when the NIS band's independence assumption holds; ``nan`` for a
+        single run).
     per_step_fraction:
         Fraction of steps whose ensemble NEES lies in the per-step 95 % band.
     nees_per_step:
@@ -213,6 +217,7 @@ class ConsistencyResult:
     nis_mean: float
     nis_band: tuple[float, float]
     nis_dof: float
+    nis_white_ratio: float
     per_step_fraction: float
     nees_per_step: np.ndarray
     nees_per_run: np.ndarray
@@ -326,12 +331,22 @@ def run_consistency(
         nis_mean=float(ni[:, 0].mean()),
         nis_band=tuple(float(b) for b in chi2.ppf([0.025, 0.975], nis_dof_sum) / nis_count),
         nis_dof=nis_dof_sum / nis_count,
+        nis_white_ratio=_nis_white_ratio(nis_all),
         per_step_fraction=float(np.mean((per_step >= lo) & (per_step <= hi))),
         nees_per_step=per_step,
         nees_per_run=ne.mean(axis=1),
         nees_var_model_per_run=float(np.mean(var_all)) / k_scored**2,
         lost_runs=lost,
     )
+
+
+def _nis_white_ratio(nis_runs) -> float:
+    """Variance of the per-run NIS sums over their variance for white innovations (``2 x dof``)."""
+    if len(nis_runs) < 2:
+        return float("nan")
+    sums = np.array([sum(v for v, _ in run) for run in nis_runs])
+    dofs = np.array([sum(d for _, d in run) for run in nis_runs], float)
+    return float(np.var(sums - dofs, ddof=1) / np.mean(2.0 * dofs))
 
 
 def _full_covariance(tracker: Tracker, track_id: int) -> np.ndarray:
