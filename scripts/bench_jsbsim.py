@@ -36,15 +36,15 @@ ALT_M = 5490.0
 GUIDANCE_STEPS = 6  # 20 Hz
 
 
-def run_bare(model: str, seconds: float) -> float:
-    """Wall time of bare ``run()`` steps for ``seconds`` of simulated time."""
+def run_bare(model: str, seconds: float, speed_mps: float = SPEED_MPS, alt_m: float = ALT_M) -> float:
+    """Wall time of bare ``run()`` steps for ``seconds`` of simulated time, trimmed at ``speed_mps``, ``alt_m``."""
     jsbsim = _jsbsim()
     fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir())
     fdm.load_model(model)
     fdm.disable_output()
     fdm.set_dt(DT_S)
-    fdm["ic/h-sl-ft"] = ALT_M / FT
-    fdm["ic/vt-fps"] = SPEED_MPS / FT
+    fdm["ic/h-sl-ft"] = alt_m / FT
+    fdm["ic/vt-fps"] = speed_mps / FT
     fdm.run_ic()
     fdm.get_propulsion().init_running(-1)
     fdm["gear/gear-cmd-norm"] = 0.0
@@ -81,17 +81,6 @@ def run_autopilot_only(aircraft: JSBSimAircraft, seconds: float) -> float:
     return time.perf_counter() - t0
 
 
-def run_bare_for(model: str, speed_mps: float, alt_m: float, seconds: float) -> float:
-    """Like :func:`run_bare` at a given trim speed and altitude."""
-    global SPEED_MPS, ALT_M
-    saved = SPEED_MPS, ALT_M
-    SPEED_MPS, ALT_M = speed_mps, alt_m
-    try:
-        return run_bare(model, seconds)
-    finally:
-        SPEED_MPS, ALT_M = saved
-
-
 def run_encounter(aircraft: JSBSimAircraft, name: str, sensor: str | None = None) -> tuple[float, float]:
     """Wall time and simulated time of one full closed-loop encounter on ``aircraft``."""
     from pncag_fdm.scenarios.loader import load_scenario
@@ -119,8 +108,10 @@ def main(argv: list[str] | None = None) -> int:
     aircraft = JSBSimAircraft(profile, frame=LocalFrame(sc.origin_lat_deg, sc.origin_lon_deg), dt_s=DT_S)
     t_cl, sim_s = min(run_encounter(aircraft, args.scenario) for _ in range(args.repeat))
     steps = int(round(sim_s / DT_S))
-    t_bare = min(run_bare_for(profile.jsbsim_model, sc.ownship.speed_mps, sc.ownship.position_m[2], sim_s)
-                 for _ in range(args.repeat))
+    t_bare = min(
+        run_bare(profile.jsbsim_model, sim_s, sc.ownship.speed_mps, sc.ownship.position_m[2])
+        for _ in range(args.repeat)
+    )
     t_ap = min(run_autopilot_only(aircraft, sim_s) for _ in range(args.repeat))
     t_tr, sim_tr = min(run_encounter(aircraft, args.scenario, args.sensor) for _ in range(args.repeat))
     if args.profile_hot:
@@ -132,13 +123,17 @@ def main(argv: list[str] | None = None) -> int:
     t_3d, sim_3d = run_encounter(aircraft, args.scenario_3d)
 
     for label, t in (("(a) bare JSBSim", t_bare), ("(b) closed loop", t_cl), ("(c) autopilot only", t_ap)):
-        print(f"{label:20s}: {steps / t:9.0f} steps/s, {sim_s / t:7.0f} x real time "
-              f"({profile.name}, {args.scenario}, {sim_s:.1f} s simulated)")
+        print(
+            f"{label:20s}: {steps / t:9.0f} steps/s, {sim_s / t:7.0f} x real time "
+            f"({profile.name}, {args.scenario}, {sim_s:.1f} s simulated)"
+        )
     label = f"(d) on {args.sensor} tracks"
     print(f"{label:20s}: {sim_tr / DT_S / t_tr:9.0f} steps/s, {sim_tr / t_tr:7.0f} x real time")
     print(f"autopilot-only/bare ratio: {t_bare / t_ap:.2f}")
-    print(f"tracked/perfect-information closed loop: {(sim_tr / t_tr) / (sim_s / t_cl):.2f} "
-          f"(closed-loop/bare on tracks: {(sim_tr / t_tr) / (sim_s / t_bare):.2f})")
+    print(
+        f"tracked/perfect-information closed loop: {(sim_tr / t_tr) / (sim_s / t_cl):.2f} "
+        f"(closed-loop/bare on tracks: {(sim_tr / t_tr) / (sim_s / t_bare):.2f})"
+    )
     print(f"3D case {args.scenario_3d} end to end: {t_3d:.2f} s wall for {sim_3d:.1f} s simulated")
     print(f"closed-loop/bare ratio: {t_bare / t_cl:.2f}")
     return 0
