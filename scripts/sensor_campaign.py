@@ -23,6 +23,8 @@ import numpy as np
 CASES_2D = ("paper-2d-case1", "paper-2d-case2", "paper-2d-case3")
 CASES_3D = ("paper-3d-case1-fig16", "paper-3d-case1-fig17", "paper-3d-case2-fig18", "paper-3d-case2-fig19")
 
+#: one JSBSim FDM per (airframe, origin), built on a worker process's first encounter and reused by
+#: its later ones; each worker process has its own (nothing is shared between processes)
 _AIRCRAFT = {}
 
 
