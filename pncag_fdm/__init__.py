@@ -17,6 +17,15 @@ from .simulation import SimulationResult, run
 __version__ = "0.1.0"
 
 __all__ = [
-    "EnvelopeExit", "PncagError", "ProfileError", "Scenario", "ScenarioError", "SimulationResult", "TrimError",
-    "load_scenario", "run", "shipped_scenarios", "summarize",
+    "EnvelopeExit",
+    "PncagError",
+    "ProfileError",
+    "Scenario",
+    "ScenarioError",
+    "SimulationResult",
+    "TrimError",
+    "load_scenario",
+    "run",
+    "shipped_scenarios",
+    "summarize",
 ]

@@ -114,14 +114,19 @@ def model_figures(columns: dict, summary: dict) -> dict:
         "reached_goal": summary.get("reached_goal"),
         "flight_time_s": float(t[-1]),
         "extra_path_length_m": float(np.sum(np.linalg.norm(np.diff(pos, axis=0), axis=1)) - straight),
-        "peak_load_factor_g": float(np.max(columns["load_factor"])) if "load_factor" in columns else (
-            float(n[inner].max()) if inner.any() else 1.0),
-        "peak_bank_rad": float(np.abs(columns["phi_rad"]).max()) if "phi_rad" in columns else (
-            float(np.abs(bank[inner]).max()) if inner.any() else 0.0),
+        "peak_load_factor_g": float(np.max(columns["load_factor"]))
+        if "load_factor" in columns
+        else (float(n[inner].max()) if inner.any() else 1.0),
+        "peak_bank_rad": float(np.abs(columns["phi_rad"]).max())
+        if "phi_rad" in columns
+        else (float(np.abs(bank[inner]).max()) if inner.any() else 0.0),
         "time_saturated_s": _time_saturated(columns),
         "accel_tracking_rms_mps2": float(np.sqrt(np.mean(err[sel] ** 2))) if sel.any() else 0.0,
-        "accel_lag_s": _lag_s(t[sel], _horizontal_normal_component(columns, cmd)[sel],
-                              _horizontal_normal_component(columns, acc)[sel]) if sel.sum() > 10 else 0.0,
+        "accel_lag_s": _lag_s(
+            t[sel], _horizontal_normal_component(columns, cmd)[sel], _horizontal_normal_component(columns, acc)[sel]
+        )
+        if sel.sum() > 10
+        else 0.0,
     }
     return fig
 
@@ -238,21 +243,33 @@ def report_markdown(comp: dict, figures: list[str]) -> str:
     """The comparison as a Markdown report; ``figures`` are PNG names beside it."""
     names = list(comp["models"])
     ref = comp["reference"]
-    lines = [f"# {comp['scenario']}: {' vs '.join(names)}", "",
-             f"Differences are each model minus `{ref}`.", "",
-             "| figure | " + " | ".join(names) + " | " + " | ".join(f"{n} - {ref}" for n in names if n != ref) + " |",
-             "|---|" + "---|" * (len(names) + len(names) - 1)]
+    lines = [
+        f"# {comp['scenario']}: {' vs '.join(names)}",
+        "",
+        f"Differences are each model minus `{ref}`.",
+        "",
+        "| figure | " + " | ".join(names) + " | " + " | ".join(f"{n} - {ref}" for n in names if n != ref) + " |",
+        "|---|" + "---|" * (len(names) + len(names) - 1),
+    ]
     for key, label, unit in REPORT_FIGURES:
         row = [comp["models"][n].get(key) for n in names]
         diff = [comp["differences"][n].get(key) for n in names if n != ref]
-        lines.append(f"| {label}{' (' + unit + ')' if unit else ''} | " + " | ".join(_fmt(v) for v in row)
-                     + " | " + " | ".join(_fmt(v) for v in diff) + " |")
+        lines.append(
+            f"| {label}{' (' + unit + ')' if unit else ''} | "
+            + " | ".join(_fmt(v) for v in row)
+            + " | "
+            + " | ".join(_fmt(v) for v in diff)
+            + " |"
+        )
     for n, dev in comp["deviation"].items():
-        lines += ["", f"Trajectory of `{n}` against `{ref}` at equal times, over {dev['common_span_s']:.1f} s: "
-                  f"horizontal max {dev['max_horizontal_deviation_m']:.1f} m, "
-                  f"RMS {dev['rms_horizontal_deviation_m']:.1f} m; "
-                  f"vertical max {dev['max_vertical_deviation_m']:.1f} m, RMS {dev['rms_vertical_deviation_m']:.1f} m; "
-                  f"goal reached {comp['differences'][n]['goal_delay_s']:+.2f} s later."]
+        lines += [
+            "",
+            f"Trajectory of `{n}` against `{ref}` at equal times, over {dev['common_span_s']:.1f} s: "
+            f"horizontal max {dev['max_horizontal_deviation_m']:.1f} m, "
+            f"RMS {dev['rms_horizontal_deviation_m']:.1f} m; "
+            f"vertical max {dev['max_vertical_deviation_m']:.1f} m, RMS {dev['rms_vertical_deviation_m']:.1f} m; "
+            f"goal reached {comp['differences'][n]['goal_delay_s']:+.2f} s later.",
+        ]
     lines.append("")
     for f in figures:
         lines += [f"![{f}]({f})", ""]

@@ -64,8 +64,17 @@ def simulate_continuous(
         switch.terminal = True
         goal.terminal = True
         goal.direction = -1.0
-        sol = solve_ivp(rhs, (t, scenario.duration_s), y, method="DOP853", rtol=rtol, atol=atol,
-                        max_step=max_step_s, events=[switch, goal], dense_output=True)
+        sol = solve_ivp(
+            rhs,
+            (t, scenario.duration_s),
+            y,
+            method="DOP853",
+            rtol=rtol,
+            atol=atol,
+            max_step=max_step_s,
+            events=[switch, goal],
+            dense_output=True,
+        )
         t_end = float(sol.t[-1])
         while next_k * grid_dt <= t_end + 1e-12:
             tk = min(next_k * grid_dt, t_end)
@@ -74,8 +83,17 @@ def simulate_continuous(
             rows.append((tk, *own.position_m, *own.velocity_mps))
             cmd, _ = law.step(own, truth(tk), mem)
             a = command_accel(cmd)
-            cmds.append((int(cmd.mode), -1 if cmd.threat is None else cmd.threat, int(cmd.plane), cmd.side,
-                         cmd.a_h_mps2, cmd.a_v_mps2, *a))
+            cmds.append(
+                (
+                    int(cmd.mode),
+                    -1 if cmd.threat is None else cmd.threat,
+                    int(cmd.plane),
+                    cmd.side,
+                    cmd.a_h_mps2,
+                    cmd.a_v_mps2,
+                    *a,
+                )
+            )
             next_k += 1
         if sol.status == 0:
             break

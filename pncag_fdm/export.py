@@ -180,10 +180,7 @@ def _acmi_text(value: str) -> str:
 
 
 def _fmt_t(lon, lat, alt, roll, pitch, yaw) -> str:
-    return (
-        f"T={_DEG_FMT.format(lon)}|{_DEG_FMT.format(lat)}|{_ALT_FMT.format(alt)}"
-        f"|{roll:.3f}|{pitch:.3f}|{yaw:.3f}"
-    )
+    return f"T={_DEG_FMT.format(lon)}|{_DEG_FMT.format(lat)}|{_ALT_FMT.format(alt)}|{roll:.3f}|{pitch:.3f}|{yaw:.3f}"
 
 
 def write_acmi(
@@ -237,8 +234,7 @@ def write_acmi(
         if law == "3d" and r_h is not None:
             dims += f",Height={2.0 * r_h:.3f},VerticalEngagementRange={r_h:.3f}"
         mprops = (
-            f"Name={_acmi_text(label + ' safety cylinder')},Type=Navaid+Waypoint,Color=Orange,"
-            f"Coalition=Enemies,{dims}"
+            f"Name={_acmi_text(label + ' safety cylinder')},Type=Navaid+Waypoint,Color=Orange,Coalition=Enemies,{dims}"
         )
         objects.append((MARKER_ID0 + i, marker, mprops))
 
@@ -398,8 +394,14 @@ def write_geodetic_csv(run: RunData, path: str | Path, *, every_s: float | None 
     path = Path(path)
     try:
         with open(path, "w", newline="", encoding="utf-8") as fh:
-            np.savetxt(fh, np.column_stack([table[n] for n in names]), delimiter=",", fmt=fmts,
-                       header=",".join(names), comments="")
+            np.savetxt(
+                fh,
+                np.column_stack([table[n] for n in names]),
+                delimiter=",",
+                fmt=fmts,
+                header=",".join(names),
+                comments="",
+            )
     except OSError as exc:
         raise PncagError(f"{path}: cannot write: {exc.strerror}") from None
     return path

@@ -61,26 +61,40 @@ class TrackedSource:
         self._base_t = -math.inf
         self._base: list[tuple[int, tuple, tuple]] = []
 
-    def _slot(self, estimate) -> int:
-        tid = estimate.track_id
-        slot = self._slot_of.get(tid)
-        if slot is None:
-            used = set(self._slot_of.values())
-            if estimate.truth_id is not None and 0 <= estimate.truth_id < self.n and estimate.truth_id not in used:
-                slot = estimate.truth_id
-            else:
-                slot = self._next_extra
-                self._next_extra += 1
-            self._slot_of[tid] = slot
-        return slot
+    def _slots(self, estimates) -> list[int]:
+        """Slot of each estimate; slots of tracks no longer reported are given back first.
+
+        A track keeps its slot while it is reported. A new track scored against intruder ``i``
+        takes slot ``i`` unless a live track holds it (a track restarted after a loss, or the
+        radar track taking over from a stale ADS-B one, thus finds its intruder's slot again);
+        other new tracks take a fresh slot after the intruders'.
+        """
+        live = {e.track_id for e in estimates}
+        self._slot_of = {tid: s for tid, s in self._slot_of.items() if tid in live}
+        used = set(self._slot_of.values())
+        out = []
+        for e in estimates:
+            slot = self._slot_of.get(e.track_id)
+            if slot is None:
+                if e.truth_id is not None and 0 <= e.truth_id < self.n and e.truth_id not in used:
+                    slot = e.truth_id
+                else:
+                    slot = self._next_extra
+                    self._next_extra += 1
+                self._slot_of[e.track_id] = slot
+                used.add(slot)
+            out.append(slot)
+        return out
 
     def __call__(self, t_s: float, own: AircraftState) -> list[AircraftState | None]:
         """The tracks predicted to ``t_s``, by slot.
 
-        The tracker is asked for its estimates after every measurement it processes, and at
-        least every :attr:`REFRESH_S`; in between, each track's mean is carried to ``t_s`` by its
-        constant-velocity motion, ``p + v (t - t_k)``, which is the filter's own prediction of
-        the mean (a track's covariance, which the law does not use, is not propagated there).
+        The tracker processes the measurements and is asked for its estimates after every
+        measurement, and at least every :attr:`REFRESH_S` (then with no measurement: its deletion
+        rules still apply, so a silent intruder's track is dropped); in between, each track's
+        mean is carried to ``t_s`` by its constant-velocity motion, ``p + v (t - t_k)``, which is
+        the filter's own prediction of the mean (a track's covariance, which the law does not
+        use, is not propagated there).
         """
         measurements = []
         if self.radar is not None and self.radar.due(t_s) or self.adsb is not None:
@@ -93,13 +107,15 @@ class TrackedSource:
                     measurements.append(scan)
             if self.adsb is not None:
                 measurements.extend(self.adsb.receive(t_s, truths))
-        if measurements:
+        refresh = bool(measurements) or t_s - self._base_t >= self.REFRESH_S - 1e-9
+        if refresh:
+            # also without measurements: the tracker applies its deletion rules at t_s
             self.tracker.process(t_s, own, measurements)
-        if measurements or t_s - self._base_t >= self.REFRESH_S - 1e-9:
             self._base_t = t_s
+            ests = self.tracker.estimates(t_s)
             self._base = [
-                (self._slot(e), tuple(map(float, e.position_m)), tuple(map(float, e.velocity_mps)))
-                for e in self.tracker.estimates(t_s)
+                (slot, tuple(map(float, e.position_m)), tuple(map(float, e.velocity_mps)))
+                for slot, e in zip(self._slots(ests), ests, strict=True)
             ]
         dt = t_s - self._base_t
         seen: list[AircraftState | None] = [None] * self._next_extra

@@ -62,7 +62,10 @@ MAX_POINTS = 5000
 
 RUN_FIGURES = ("top_view", "altitude", "separation", "acceleration", "mode_timeline")
 COMPARISON_FIGURES = (
-    "comparison_top_view", "comparison_altitude", "comparison_normalized_separation", "comparison_acceleration",
+    "comparison_top_view",
+    "comparison_altitude",
+    "comparison_normalized_separation",
+    "comparison_acceleration",
 )
 
 #: Column triples holding an achieved (measured) ENU acceleration, m/s^2, in order of preference.
@@ -183,27 +186,55 @@ def _fig_top_view(run: RunData) -> Figure:
     ax.plot(own[idx, 0] * _KM, own[idx, 1] * _KM, color="tab:blue", lw=1.5, label="ownship", gid="own_track")
     avoid = np.where(c["mode"][idx] == 1, 1.0, np.nan)
     if np.any(avoid == 1.0):
-        ax.plot(own[idx, 0] * _KM * avoid, own[idx, 1] * _KM * avoid, color="tab:red", lw=3.0, alpha=0.7,
-                label="ownship in avoidance", gid="own_avoidance")
+        ax.plot(
+            own[idx, 0] * _KM * avoid,
+            own[idx, 1] * _KM * avoid,
+            color="tab:red",
+            lw=3.0,
+            alpha=0.7,
+            label="ownship in avoidance",
+            gid="own_avoidance",
+        )
     for i in range(run.n_intruders):
         p = run.intruder_position(i)
         name = run.intruder_name(i)
-        ax.plot(p[idx, 0] * _KM, p[idx, 1] * _KM, ls="--", color=f"C{(i + 3) % 10}", lw=1.2,
-                label=f"{name}", gid=f"int{i}_track")
+        ax.plot(
+            p[idx, 0] * _KM,
+            p[idx, 1] * _KM,
+            ls="--",
+            color=f"C{(i + 3) % 10}",
+            lw=1.2,
+            label=f"{name}",
+            gid=f"int{i}_track",
+        )
         k = _cpa_index(run, i)
-        circle = Circle((p[k, 0] * _KM, p[k, 1] * _KM), run.safety_radius_m * _KM, fill=False,
-                        color=f"C{(i + 3) % 10}", lw=1.2, gid=f"int{i}_safety_circle",
-                        label=f"R_p = {run.safety_radius_m:g} m about {name} at closest approach, t = {run.t[k]:.1f} s")
+        circle = Circle(
+            (p[k, 0] * _KM, p[k, 1] * _KM),
+            run.safety_radius_m * _KM,
+            fill=False,
+            color=f"C{(i + 3) % 10}",
+            lw=1.2,
+            gid=f"int{i}_safety_circle",
+            label=f"R_p = {run.safety_radius_m:g} m about {name} at closest approach, t = {run.t[k]:.1f} s",
+        )
         ax.add_patch(circle)
         ax.plot([p[k, 0] * _KM], [p[k, 1] * _KM], marker="x", color=f"C{(i + 3) % 10}", ls="none")
-        ax.plot([own[k, 0] * _KM], [own[k, 1] * _KM], marker="o", mfc="none", color="tab:blue", ls="none",
-                gid=f"own_at_cpa_int{i}")
+        ax.plot(
+            [own[k, 0] * _KM],
+            [own[k, 1] * _KM],
+            marker="o",
+            mfc="none",
+            color="tab:blue",
+            ls="none",
+            gid=f"own_at_cpa_int{i}",
+        )
     start = run.summary.get("start_m") or own[0].tolist()
     ax.plot([start[0] * _KM], [start[1] * _KM], marker="^", ms=9, color="k", ls="none", label="start", gid="start")
     goal = run.summary.get("goal_m")
     if goal is not None:
-        ax.plot([goal[0] * _KM], [goal[1] * _KM], marker="*", ms=13, color="tab:green", ls="none", label="goal",
-                gid="goal")
+        ax.plot(
+            [goal[0] * _KM], [goal[1] * _KM], marker="*", ms=13, color="tab:green", ls="none", label="goal", gid="goal"
+        )
     ax.set_xlabel("east x [km]")
     ax.set_ylabel("north y [km]")
     ax.set_aspect("equal", adjustable="datalim")
@@ -226,8 +257,14 @@ def _fig_altitude(run: RunData) -> Figure:
         color = f"C{(i + 3) % 10}"
         ax.plot(t[idx], z[idx], ls="--", color=color, lw=1.2, label=run.intruder_name(i), gid=f"int{i}_z")
         if run.law == "3d" and r_h is not None:
-            ax.fill_between(t[idx], z[idx] - r_h, z[idx] + r_h, color=color, alpha=0.12,
-                            label=f"{run.intruder_name(i)} +- R_h = {r_h:g} m")
+            ax.fill_between(
+                t[idx],
+                z[idx] - r_h,
+                z[idx] + r_h,
+                color=color,
+                alpha=0.12,
+                label=f"{run.intruder_name(i)} +- R_h = {r_h:g} m",
+            )
     goal = run.summary.get("goal_m")
     if goal is not None:
         ax.axhline(goal[2], color="tab:green", ls=":", lw=1.0, label="goal altitude")
@@ -251,19 +288,41 @@ def _fig_separation(run: RunData) -> Figure:
         name = run.intruder_name(i)
         color = f"C{(i + 3) % 10}"
         top.plot(t[idx], sep.range_m[idx], color=color, lw=1.4, label=f"range to {name}", gid=f"range:int{i}")
-        top.plot(t[idx], sep.horizontal_m[idx], color=color, lw=1.0, ls="--", label=f"horizontal range to {name}",
-                 gid=f"horizontal:int{i}")
+        top.plot(
+            t[idx],
+            sep.horizontal_m[idx],
+            color=color,
+            lw=1.0,
+            ls="--",
+            label=f"horizontal range to {name}",
+            gid=f"horizontal:int{i}",
+        )
         if run.law == "3d":
-            top.plot(t[idx], np.abs(sep.vertical_m[idx]), color=color, lw=1.0, ls=":",
-                     label=f"vertical separation from {name}", gid=f"vertical:int{i}")
+            top.plot(
+                t[idx],
+                np.abs(sep.vertical_m[idx]),
+                color=color,
+                lw=1.0,
+                ls=":",
+                label=f"vertical separation from {name}",
+                gid=f"vertical:int{i}",
+            )
         bottom.plot(t[idx], sep.normalized[idx], color=color, lw=1.4, label=f"{name}", gid=f"normalized:int{i}")
         k = int(np.argmin(sep.normalized))
-        bottom.plot([t[k]], [sep.normalized[k]], marker="o", color=color, ls="none",
-                    label=f"minimum {sep.normalized[k]:.4f} at t = {t[k]:.1f} s", gid=f"normalized_min:int{i}")
+        bottom.plot(
+            [t[k]],
+            [sep.normalized[k]],
+            marker="o",
+            color=color,
+            ls="none",
+            label=f"minimum {sep.normalized[k]:.4f} at t = {t[k]:.1f} s",
+            gid=f"normalized_min:int{i}",
+        )
     top.axhline(run.safety_radius_m, color="k", ls="-.", lw=1.0, label=f"R_p = {run.safety_radius_m:g} m")
     if run.law == "3d" and run.safety_half_height_m is not None:
-        top.axhline(run.safety_half_height_m, color="grey", ls="-.", lw=1.0,
-                    label=f"R_h = {run.safety_half_height_m:g} m")
+        top.axhline(
+            run.safety_half_height_m, color="grey", ls="-.", lw=1.0, label=f"R_h = {run.safety_half_height_m:g} m"
+        )
     bottom.axhline(1.0, color="k", ls="-.", lw=1.0, label="1.0 (edge of the safety region)", gid="unit_line")
     top.set_ylabel("separation [m]")
     top.set_yscale("log", nonpositive="clip")
@@ -291,8 +350,10 @@ def _fig_acceleration(run: RunData) -> Figure:
     idx = keep_indices(len(t), series=series)
     ax = axes[0, 0]
     _shade_avoidance(ax, run)
-    for name, label in (("a_h_cmd_mps2", "a_h commanded (horizontal normal, + left)"),
-                        ("a_v_cmd_mps2", "a_v commanded (vertical normal, + up)")):
+    for name, label in (
+        ("a_h_cmd_mps2", "a_h commanded (horizontal normal, + left)"),
+        ("a_v_cmd_mps2", "a_v commanded (vertical normal, + up)"),
+    ):
         if name in c:
             ax.plot(t[idx], c[name][idx], lw=1.2, label=label, gid=name)
     ax.set_ylabel("command [m/s^2]")
@@ -303,11 +364,19 @@ def _fig_acceleration(run: RunData) -> Figure:
         if cmd is not None:
             ax.plot(t[idx], cmd[k][idx], lw=1.2, color="tab:blue", label="commanded", gid=f"a_cmd:{axis}")
         if achieved is not None:
-            ax.plot(t[idx], achieved[k][idx], lw=1.0, ls="--", color="tab:orange", label="achieved",
-                    gid=f"a_achieved:{axis}")
+            ax.plot(
+                t[idx],
+                achieved[k][idx],
+                lw=1.0,
+                ls="--",
+                color="tab:orange",
+                label="achieved",
+                gid=f"a_achieved:{axis}",
+            )
         if cmd is None and achieved is None:
-            ax.text(0.5, 0.5, "no ENU acceleration columns in this run", ha="center", va="center",
-                    transform=ax.transAxes)
+            ax.text(
+                0.5, 0.5, "no ENU acceleration columns in this run", ha="center", va="center", transform=ax.transAxes
+            )
         ax.set_ylabel(f"{_AXIS_LABEL[axis]} acceleration [m/s^2]")
         ax.set_title(f"{_AXIS_LABEL[axis]} component" + ("" if achieved is not None else " (commanded only)"))
     for ax in axes[1, :]:
@@ -320,10 +389,12 @@ def _fig_acceleration(run: RunData) -> Figure:
 
 
 def _fig_mode_timeline(run: RunData) -> Figure:
-    rows = [("mode", "mode", {0: "navigation", 1: "avoidance"}),
-            ("plane", "plane", {0: "none", 1: "horizontal", 2: "vertical"}),
-            ("threat", "threat", {-1: "none"}),
-            ("side", "side", {-1: "right", 0: "none", 1: "left"})]
+    rows = [
+        ("mode", "mode", {0: "navigation", 1: "avoidance"}),
+        ("plane", "plane", {0: "none", 1: "horizontal", 2: "vertical"}),
+        ("threat", "threat", {-1: "none"}),
+        ("side", "side", {-1: "right", 0: "none", 1: "left"}),
+    ]
     rows = [r for r in rows if r[0] in run.columns]
     fig, axes = _new_figure(_title(run, "mode timeline"), len(rows), 1, sharex=True)
     t = run.t
@@ -415,19 +486,40 @@ def _fig_cmp_top_view(runs: dict[str, RunData]) -> Figure:
     for j, (label, run) in enumerate(runs.items()):
         own = run.own_position()
         idx = keep_indices(len(run.t), series=(own[:, 0], own[:, 1]))
-        ax.plot(own[idx, 0] * _KM, own[idx, 1] * _KM, color=f"C{j}", lw=1.5, label=f"ownship, {label}",
-                gid=f"own_track:{label}")
+        ax.plot(
+            own[idx, 0] * _KM,
+            own[idx, 1] * _KM,
+            color=f"C{j}",
+            lw=1.5,
+            label=f"ownship, {label}",
+            gid=f"own_track:{label}",
+        )
         for i in range(run.n_intruders):
             k = _cpa_index(run, i)
             p = run.intruder_position(i)
-            ax.add_patch(Circle((p[k, 0] * _KM, p[k, 1] * _KM), run.safety_radius_m * _KM, fill=False,
-                                color=f"C{j}", ls=":", lw=1.0,
-                                label=f"R_p about {run.intruder_name(i)} at closest approach, {label}"))
+            ax.add_patch(
+                Circle(
+                    (p[k, 0] * _KM, p[k, 1] * _KM),
+                    run.safety_radius_m * _KM,
+                    fill=False,
+                    color=f"C{j}",
+                    ls=":",
+                    lw=1.0,
+                    label=f"R_p about {run.intruder_name(i)} at closest approach, {label}",
+                )
+            )
     idx = keep_indices(len(first.t))
     for i in range(first.n_intruders):
         p = first.intruder_position(i)
-        ax.plot(p[idx, 0] * _KM, p[idx, 1] * _KM, ls="--", color="grey", lw=1.0, label=first.intruder_name(i),
-                gid=f"int{i}_track")
+        ax.plot(
+            p[idx, 0] * _KM,
+            p[idx, 1] * _KM,
+            ls="--",
+            color="grey",
+            lw=1.0,
+            label=first.intruder_name(i),
+            gid=f"int{i}_track",
+        )
     start = first.summary.get("start_m")
     goal = first.summary.get("goal_m")
     if start is not None:
@@ -456,8 +548,14 @@ def _fig_cmp_altitude(runs: dict[str, RunData]) -> Figure:
         ax.plot(first.t[idx], z[idx], ls="--", color="grey", lw=1.0, label=first.intruder_name(i), gid=f"int{i}_z")
         if first.law == "3d" and first.safety_half_height_m is not None:
             r_h = first.safety_half_height_m
-            ax.fill_between(first.t[idx], z[idx] - r_h, z[idx] + r_h, color="grey", alpha=0.12,
-                            label=f"{first.intruder_name(i)} +- R_h = {r_h:g} m")
+            ax.fill_between(
+                first.t[idx],
+                z[idx] - r_h,
+                z[idx] + r_h,
+                color="grey",
+                alpha=0.12,
+                label=f"{first.intruder_name(i)} +- R_h = {r_h:g} m",
+            )
     ax.set_xlabel("time t [s]")
     ax.set_ylabel("altitude z [m]")
     ax.grid(True, alpha=0.3)
@@ -480,8 +578,14 @@ def _fig_cmp_normalized(runs: dict[str, RunData]) -> Figure:
         ax.plot(run.t[idx], norm[idx], color=f"C{j}", lw=1.4, label=label, gid=f"normalized:{label}")
         if np.any(np.isfinite(norm)):
             k = int(np.nanargmin(norm))
-            ax.plot([run.t[k]], [norm[k]], marker="o", color=f"C{j}", ls="none",
-                    label=f"minimum {norm[k]:.4f} at t = {run.t[k]:.1f} s, {label}")
+            ax.plot(
+                [run.t[k]],
+                [norm[k]],
+                marker="o",
+                color=f"C{j}",
+                ls="none",
+                label=f"minimum {norm[k]:.4f} at t = {run.t[k]:.1f} s, {label}",
+            )
     ax.axhline(1.0, color="k", ls="-.", lw=1.0, label="1.0 (edge of the safety region)", gid="unit_line")
     first = next(iter(runs.values()))
     definition = "max(d_h / R_p, |d_z| / R_h)" if first.law == "3d" else "d_h / R_p"
@@ -493,8 +597,7 @@ def _fig_cmp_normalized(runs: dict[str, RunData]) -> Figure:
 
 
 def _fig_cmp_acceleration(runs: dict[str, RunData]) -> Figure:
-    fig, axes = _new_figure(_cmp_title(runs, "commanded (solid) vs achieved (dashed) acceleration"), 3, 1,
-                            sharex=True)
+    fig, axes = _new_figure(_cmp_title(runs, "commanded (solid) vs achieved (dashed) acceleration"), 3, 1, sharex=True)
     for k, axis in enumerate(_AXES):
         ax = axes[k, 0]
         for j, (label, run) in enumerate(runs.items()):
@@ -502,11 +605,24 @@ def _fig_cmp_acceleration(runs: dict[str, RunData]) -> Figure:
             ach = _achieved(run)
             idx = keep_indices(len(run.t), series=[s[k] for s in (cmd, ach) if s is not None])
             if cmd is not None:
-                ax.plot(run.t[idx], cmd[k][idx], color=f"C{j}", lw=1.2, label=f"commanded, {label}",
-                        gid=f"a_cmd:{axis}:{label}")
+                ax.plot(
+                    run.t[idx],
+                    cmd[k][idx],
+                    color=f"C{j}",
+                    lw=1.2,
+                    label=f"commanded, {label}",
+                    gid=f"a_cmd:{axis}:{label}",
+                )
             if ach is not None:
-                ax.plot(run.t[idx], ach[k][idx], color=f"C{j}", lw=1.0, ls="--", label=f"achieved, {label}",
-                        gid=f"a_achieved:{axis}:{label}")
+                ax.plot(
+                    run.t[idx],
+                    ach[k][idx],
+                    color=f"C{j}",
+                    lw=1.0,
+                    ls="--",
+                    label=f"achieved, {label}",
+                    gid=f"a_achieved:{axis}:{label}",
+                )
         ax.set_ylabel(f"{_AXIS_LABEL[axis]} [m/s^2]")
         ax.grid(True, alpha=0.3)
         if ax.get_legend_handles_labels()[0]:

@@ -310,8 +310,6 @@ def _validate(summary, columns, where: str) -> None:
         lacking = [f"int{i}_{a}_m" for a in "xyz" if f"int{i}_{a}_m" not in columns]
         if lacking:
             raise PncagError(f"{where}: trajectory lacks {', '.join(lacking)}")
-    stray = sorted(
-        name for name in columns if (m := _INTRUDER_COLUMN.match(name)) and int(m.group(1)) >= n_int
-    )
+    stray = sorted(name for name in columns if (m := _INTRUDER_COLUMN.match(name)) and int(m.group(1)) >= n_int)
     if stray:
         raise PncagError(f"{where}: intruder columns {', '.join(stray)} without the intruders before them")

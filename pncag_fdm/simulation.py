@@ -31,8 +31,15 @@ IntruderSource = Callable[[float, AircraftState], Sequence[AircraftState]]
 
 OWN_COLUMNS = ("t_s", "own_x_m", "own_y_m", "own_z_m", "own_vx_mps", "own_vy_mps", "own_vz_mps")
 COMMAND_COLUMNS = (
-    "mode", "threat", "plane", "side", "a_h_cmd_mps2", "a_v_cmd_mps2",
-    "a_cmd_x_mps2", "a_cmd_y_mps2", "a_cmd_z_mps2",
+    "mode",
+    "threat",
+    "plane",
+    "side",
+    "a_h_cmd_mps2",
+    "a_v_cmd_mps2",
+    "a_cmd_x_mps2",
+    "a_cmd_y_mps2",
+    "a_cmd_z_mps2",
 )
 END_REASONS = ("goal", "duration", "stall", "overspeed", "ground", "non-finite", "trim-failure")
 
@@ -96,8 +103,9 @@ def simulate(
     law = PNCAG(scenario.guidance, scenario.ownship.goal_m)
     source = intruder_source or truth_source(scenario)
     own0 = scenario.ownship
-    own = model.reset(position_m=own0.position_m, speed_mps=own0.speed_mps, psi_rad=own0.psi_rad,
-                      gamma_rad=own0.gamma_rad)
+    own = model.reset(
+        position_m=own0.position_m, speed_mps=own0.speed_mps, psi_rad=own0.psi_rad, gamma_rad=own0.gamma_rad
+    )
     dt = model.dt_s
     per_update = max(1, round(1.0 / (scenario.rate_hz * dt)))
     total = math.ceil(scenario.duration_s / dt - 1e-9)
@@ -123,8 +131,17 @@ def simulate(
                 est.extend(nan6 if e is None else (*e.position_m, *e.velocity_mps))
             seen_rows.append(tuple(est))
         a = command.accel_enu()
-        crow = (int(command.mode), -1 if command.threat is None else command.threat, int(command.plane),
-                command.side, command.a_h_mps2, command.a_v_mps2, a[0], a[1], a[2])
+        crow = (
+            int(command.mode),
+            -1 if command.threat is None else command.threat,
+            int(command.plane),
+            command.side,
+            command.a_h_mps2,
+            command.a_v_mps2,
+            a[0],
+            a[1],
+            a[2],
+        )
         model.set_command(command)
         n = min(per_update, total - k)
         try:
@@ -160,8 +177,7 @@ def simulate(
     result = _result(scenario, model, model_name, rows, np.repeat(per_update, counts, axis=0), end_reason)
     if record and seen_rows:
         est = np.repeat(np.asarray(seen_rows, dtype=float), counts, axis=0)
-        names = [f"int{i}_est_{q}" for i in range(n_int)
-                 for q in ("x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps")]
+        names = [f"int{i}_est_{q}" for i in range(n_int) for q in ("x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps")]
         for j, name in enumerate(names):
             result.columns[name] = est[:, j]
     return result
@@ -226,8 +242,7 @@ def run(
         from .information import information_source
 
         options["intruder_source"] = information_source(scenario, sensor, seed)
-    info = {"information": (sensor or (scenario.sensors.source if scenario.sensors else "truth")),
-            "seed": int(seed)}
+    info = {"information": (sensor or (scenario.sensors.source if scenario.sensors else "truth")), "seed": int(seed)}
     if model == "point-mass":
         from .dynamics.point_mass import PointMass
 
@@ -258,9 +273,14 @@ def run(
             raise
         frame = LocalFrame(scenario.origin_lat_deg, scenario.origin_lon_deg) if aircraft is None else aircraft.frame
         own = JSBSimOwnship(
-            profile, frame=frame, dt_s=1.0 / scenario.jsbsim_rate_hz, along_track=scenario.along_track,
-            wind_enu_mps=scenario.wind_mps, turbulence_severity=scenario.turbulence_severity,
-            turbulence_seed=scenario.turbulence_seed, aircraft=aircraft,
+            profile,
+            frame=frame,
+            dt_s=1.0 / scenario.jsbsim_rate_hz,
+            along_track=scenario.along_track,
+            wind_enu_mps=scenario.wind_mps,
+            turbulence_severity=scenario.turbulence_severity,
+            turbulence_seed=scenario.turbulence_seed,
+            aircraft=aircraft,
         )
         result = simulate(scenario, own, model_name=model, **options)
         result.info.update(info, airframe=profile.name)

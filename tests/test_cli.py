@@ -56,8 +56,10 @@ def test_scenarios_lists_names_first(capsys):
         (["run", "no-such-scenario"], "unknown scenario"),
         (["run", "paper-2d-case1", "--model", "warp"], "invalid choice"),
         (["frobnicate"], "invalid choice"),
-        (["run", "paper-2d-case1", "--model", "point-mass", "--sensor", "radar", "--seed", "-1"],
-         "--seed: expected a non-negative integer, got '-1'"),
+        (
+            ["run", "paper-2d-case1", "--model", "point-mass", "--sensor", "radar", "--seed", "-1"],
+            "--seed: expected a non-negative integer, got '-1'",
+        ),
         (["run", "paper-2d-case1", "--seed", "1.5"], "--seed: expected a non-negative integer"),
         (["compare", "paper-2d-case1", "--seed", "x", "--out", "o"], "--seed: expected a non-negative integer"),
     ],

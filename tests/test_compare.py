@@ -42,8 +42,9 @@ def test_compare_runs_differences(case3):
     (a, sa), (b, sb) = case3
     comp = compare_runs({"fixed": (a.columns, sa), "continuous": (b.columns, sb)})
     d = comp["differences"]["continuous"]
-    assert d["min_range_m"] == pytest.approx(comp["models"]["continuous"]["min_range_m"]
-                                              - comp["models"]["fixed"]["min_range_m"])
+    assert d["min_range_m"] == pytest.approx(
+        comp["models"]["continuous"]["min_range_m"] - comp["models"]["fixed"]["min_range_m"]
+    )
     # the two integrations of the same model: within a metre along the whole flight
     assert comp["deviation"]["continuous"]["max_horizontal_deviation_m"] < 1.0
 

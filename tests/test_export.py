@@ -187,8 +187,11 @@ def test_acmi_parses_and_reproduces_the_flown_positions(case3, frame, tmp_path):
     assert float(marker["props"]["Radius"]) == case3.safety_radius_m
     idx = decimate_indices(case3.t, 0.1)
     assert own["t"] == pytest.approx(case3.t[idx].tolist(), abs=1e-6)
-    for obj, flown in ((own, case3.own_position()), (intr, case3.intruder_position(0)),
-                       (marker, case3.intruder_position(0))):
+    for obj, flown in (
+        (own, case3.own_position()),
+        (intr, case3.intruder_position(0)),
+        (marker, case3.intruder_position(0)),
+    ):
         tr = np.asarray(obj["T"])
         back = _to_local(frame, tr[:, 1] + ref_lat, tr[:, 0] + ref_lon, tr[:, 2])
         assert np.abs(back - flown[idx]).max() < MM

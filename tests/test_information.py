@@ -29,6 +29,56 @@ def test_bad_seed_is_refused(seed):
         information_source(load_scenario("paper-2d-case2"), "radar", seed)
 
 
+def _source(sensors, tracker=None, law="3d"):
+    from types import SimpleNamespace
+
+    from pncag_fdm.information import TrackedSource
+    from pncag_fdm.scenarios.loader import Intruder
+    from pncag_fdm.tracking import TrackerConfig
+
+    intr = Intruder("i0", (5000.0, 0.0, 1000.0), 50.0, np.pi, 0.0)
+    scenario = SimpleNamespace(intruders=[intr], guidance=SimpleNamespace(law=law), path="test")
+    return TrackedSource(scenario, sensors, tracker or TrackerConfig(), np.random.default_rng(0))
+
+
+def test_a_restarted_track_takes_its_intruders_slot_again():
+    """Radar blind for 20 s: the track is deleted (15 s), a new one starts and lands in slot 0 again."""
+    from pncag_fdm.sensors import RadarConfig, SensorSuiteConfig
+
+    src = _source(SensorSuiteConfig(source="radar", radar=RadarConfig(biases=False)))
+    on = src.radar.config
+    own = AircraftState((0.0, 0.0, 1000.0), (1e-3, 0.0, 0.0))
+    ids = {}
+    for k in range(60):
+        t = float(k)
+        src.radar.config = dataclasses.replace(on, detection_probability=0.0) if 10 <= t < 30 else on
+        seen = src(t, own)
+        assert len(seen) == 1  # never an extra slot
+        ids[k] = [e.track_id for e in src.tracker.estimates(t)]
+        if k in (9, 40, 59):
+            assert seen[0] is not None
+        if k == 29:
+            assert seen[0] is None and ids[k] == []
+    assert ids[9] != ids[40]  # a new track, in the old slot
+
+
+def test_a_silent_intruders_track_is_deleted():
+    """ADS-B only, the transponder falls silent at t = 5 s: the track goes after delete_after_s."""
+    from pncag_fdm.sensors import SensorSuiteConfig
+    from pncag_fdm.tracking import TrackerConfig
+
+    src = _source(SensorSuiteConfig(source="adsb"), TrackerConfig(delete_after_s=15.0))
+    own = AircraftState((0.0, 0.0, 1000.0), (50.0, 0.0, 0.0))
+    seen_at = {}
+    for k in range(40):
+        t = float(k)
+        if k == 5:
+            src.adsb.config = dataclasses.replace(src.adsb.config, dropout_probability=1.0)
+        seen_at[k] = src(t, own)[0]
+    assert seen_at[15] is not None  # coasting within delete_after_s of the last report
+    assert all(seen_at[k] is None for k in range(22, 40))
+
+
 def test_the_law_sees_tracks_not_the_truth():
     """The recorded estimates differ from the truth by the sensor noise, and an intruder the sensors
     cannot see (no ADS-B, ADS-B the only sensor) is never avoided."""
@@ -95,11 +145,12 @@ def test_tracks_are_predicted_to_the_guidance_time():
     checked = 0
     for k in range(0, 400):
         t = 0.05 * k
-        own = AircraftState(tuple(p + v * t for p, v in zip(own0.position_m, own0.velocity_mps, strict=True)),
-                            own0.velocity_mps)
+        own = AircraftState(
+            tuple(p + v * t for p, v in zip(own0.position_m, own0.velocity_mps, strict=True)), own0.velocity_mps
+        )
         seen = src(t, own)
         if seen and seen[0] is not None and t - src._base_t > 0.2:
-            est = {src._slot(e): e for e in src.tracker.estimates(t)}[0]
+            est = next(e for e in src.tracker.estimates(t) if src._slot_of.get(e.track_id) == 0)
             assert np.allclose(seen[0].position_m, est.position_m, rtol=0, atol=1e-6)
             assert np.allclose(seen[0].velocity_mps, est.velocity_mps, rtol=0, atol=1e-9)
             checked += 1

@@ -28,9 +28,14 @@ def _profile_with(tmp_path, monkeypatch, name, *changes):
 
 def test_overspeed_ends_the_run_with_its_reason(tmp_path, monkeypatch):
     """A profile whose overspeed limit lies below the case's 150 m/s: the run ends at once, no NaN."""
-    _profile_with(tmp_path, monkeypatch, "f16slow", ("overspeed_mps = 260.0", "overspeed_mps = 140.0"),
-                  ("speed_ref_max_mps = 250.0", "speed_ref_max_mps = 130.0"),
-                  ("speed_max_mps = 250.0", "speed_max_mps = 130.0"))
+    _profile_with(
+        tmp_path,
+        monkeypatch,
+        "f16slow",
+        ("overspeed_mps = 260.0", "overspeed_mps = 140.0"),
+        ("speed_ref_max_mps = 250.0", "speed_ref_max_mps = 130.0"),
+        ("speed_max_mps = 250.0", "speed_max_mps = 130.0"),
+    )
     result = run(load_scenario("paper-2d-case2"), model="jsbsim", airframe="f16slow")
     s = summarize(result)
     assert s["end_reason"] == "overspeed" and not s["reached_goal"]

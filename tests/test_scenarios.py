@@ -134,10 +134,10 @@ def test_readme_documents_every_sensor_and_tracker_key():
 
 
 def test_bad_sensor_parameters_in_a_scenario(tmp_path):
-    base = BASE + "\n[sensors]\nsource = \"radar\"\n\n[sensors.radar]\n"
+    base = BASE + '\n[sensors]\nsource = "radar"\n\n[sensors.radar]\n'
     _expect(tmp_path, base + "range_sigma_m = -1.0\n", "sensors.radar.range_sigma_m", "positive")
     _expect(tmp_path, base + "detection_probability = 1.5\n", "sensors.radar.detection_probability")
     _expect(tmp_path, base + "update_rate_hz = 0.0\n", "sensors.radar.update_rate_hz")
-    _expect(tmp_path, BASE + "\n[tracker]\nfilter = \"pf\"\n", "tracker.filter")
+    _expect(tmp_path, BASE + '\n[tracker]\nfilter = "pf"\n', "tracker.filter")
     sc = load_scenario(_write(tmp_path, base + "range_sigma_m = 30.0\n", "ok.toml"))
     assert sc.sensors.source == "radar" and sc.sensors.radar.range_sigma_m == 30.0

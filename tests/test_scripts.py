@@ -12,8 +12,9 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def _script(name, *args, timeout=600):
-    proc = subprocess.run([sys.executable, str(ROOT / "scripts" / name), *args], capture_output=True, text=True,
-                          timeout=timeout, cwd=ROOT)
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / name), *args], capture_output=True, text=True, timeout=timeout, cwd=ROOT
+    )
     assert proc.returncode == 0, proc.stderr
     return proc.stdout
 
@@ -26,8 +27,7 @@ def test_bench_point_mass_prints_its_figure():
 
 @pytest.mark.slow
 def test_bench_jsbsim_prints_its_ratio():
-    out = _script("bench_jsbsim.py", "--repeat", "1", "--scenario", "paper-2d-case3",
-                  "--scenario-3d", "paper-2d-case1")
+    out = _script("bench_jsbsim.py", "--repeat", "1", "--scenario", "paper-2d-case3", "--scenario-3d", "paper-2d-case1")
     assert re.fullmatch(r"closed-loop/bare ratio: \d+\.\d\d", out.strip().splitlines()[-1])
 
 

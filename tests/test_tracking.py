@@ -347,6 +347,29 @@ def test_fresh_adsb_preferred_over_radar_then_radar_when_stale():
     assert est.source == "radar" and est.truth_id == 0x77
 
 
+def test_non_finite_measurements_are_ignored():
+    """A NaN radar detection neither updates nor starts a track; a NaN ADS-B report is dropped."""
+    cfg = RadarConfig()
+    own = lambda t: AircraftState((50.0 * t, 0.0, 1000.0), (50.0, 0.0, 0.0))  # noqa: E731
+    tr = Tracker(dimension=2)
+    for k in range(6):
+        t = float(k)
+        rng_m = math.nan if k == 2 else 4000.0 - 40.0 * t
+        det = RadarDetection(rng_m, 0.1, 0.0, -90.0, 1)
+        scan = RadarScan(t, own(t).position_m, own(t).velocity_mps, (det,), cfg.noise_sigma, cfg.bias_sigma)
+        tr.process(t, own(t), [scan])
+    (est,) = tr.estimates(5.0, confirmed_only=False)
+    assert np.isfinite(est.state_vector()).all() and np.isfinite(est.covariance).all()
+    assert est.confirmed  # 3 hits of 4 (scans 0, 1, 3): the NaN scan counted as a miss
+    ta = Tracker(dimension=3)
+    for k in range(5):
+        t = float(k)
+        p = (math.nan, 0.0, 1000.0) if k == 2 else (4000.0 - 30 * t, 0.0, 1000.0)
+        ta.process(t, OWN, [_adsb(t, 0x42, p, (-30.0, 0.0, 0.0))])
+    (est,) = ta.estimates(4.0)
+    assert np.isfinite(est.state_vector()).all() and est.last_update_s == 4.0
+
+
 def test_perfect_information_source():
     intr = [_truth((1.0, 2.0, 3.0), (4.0, 5.0, 6.0), tid=3)]
     (e,) = PerfectInformation(dimension=3).estimates(2.0, intr)

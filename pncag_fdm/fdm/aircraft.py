@@ -431,10 +431,19 @@ class JSBSimAircraft:
 
         # autopilot off and every command neutral, so that a reused FDM trims like a fresh one
         for name in (
-            "pncag/engaged", "pncag/cmd/a-east-mps2", "pncag/cmd/a-north-mps2", "pncag/cmd/a-up-mps2",
-            "pncag/dist/elevator", "fcs/aileron-cmd-norm", "fcs/elevator-cmd-norm", "fcs/rudder-cmd-norm",
-            "fcs/pitch-trim-cmd-norm", "fcs/roll-trim-cmd-norm", "fcs/yaw-trim-cmd-norm",
-            "atmosphere/wind-down-fps", "atmosphere/turb-type",
+            "pncag/engaged",
+            "pncag/cmd/a-east-mps2",
+            "pncag/cmd/a-north-mps2",
+            "pncag/cmd/a-up-mps2",
+            "pncag/dist/elevator",
+            "fcs/aileron-cmd-norm",
+            "fcs/elevator-cmd-norm",
+            "fcs/rudder-cmd-norm",
+            "fcs/pitch-trim-cmd-norm",
+            "fcs/roll-trim-cmd-norm",
+            "fcs/yaw-trim-cmd-norm",
+            "atmosphere/wind-down-fps",
+            "atmosphere/turb-type",
             "atmosphere/turbulence/milspec/severity",
         ):
             self._set(name, 0.0)
@@ -490,8 +499,11 @@ class JSBSimAircraft:
         throttle = self._get("fcs/throttle-cmd-norm[0]")
         th = self.profile.throttle
         if not th.cmd_min - 1e-9 <= throttle <= th.cmd_max + 1e-9:
-            extra = " (afterburner, not allowed by the profile)" if th.afterburner_above is not None and (
-                throttle > th.afterburner_above) else ""
+            extra = (
+                " (afterburner, not allowed by the profile)"
+                if th.afterburner_above is not None and (throttle > th.afterburner_above)
+                else ""
+            )
             raise TrimError(
                 f"trim of {where} needs throttle {throttle:.3f}, outside the profile's "
                 f"[{th.cmd_min:g}, {th.cmd_max:g}]{extra}"
@@ -644,10 +656,29 @@ class JSBSimAircraft:
 
     #: Names of the values :meth:`sample` returns after the state (units in the names; flags 0/1).
     SAMPLE_COLUMNS = (
-        "phi_rad", "theta_rad", "psi_rad", "alpha_rad", "beta_rad", "airspeed_mps", "load_factor",
-        "elevator_rad", "aileron_rad", "rudder_rad", "throttle_cmd", "bank_cmd_rad", "load_factor_cmd",
-        "accel_x_mps2", "accel_y_mps2", "accel_z_mps2",
-        "sat_bank", "sat_roll_rate", "sat_load_factor", "sat_throttle", "sat_aileron", "sat_elevator", "sat_rudder",
+        "phi_rad",
+        "theta_rad",
+        "psi_rad",
+        "alpha_rad",
+        "beta_rad",
+        "airspeed_mps",
+        "load_factor",
+        "elevator_rad",
+        "aileron_rad",
+        "rudder_rad",
+        "throttle_cmd",
+        "bank_cmd_rad",
+        "load_factor_cmd",
+        "accel_x_mps2",
+        "accel_y_mps2",
+        "accel_z_mps2",
+        "sat_bank",
+        "sat_roll_rate",
+        "sat_load_factor",
+        "sat_throttle",
+        "sat_aileron",
+        "sat_elevator",
+        "sat_rudder",
     )
 
     def sample(self) -> tuple[AircraftState, tuple[float, ...]]:
@@ -665,13 +696,29 @@ class JSBSimAircraft:
         psi = math.atan2(j[1, 0] * se + j[1, 1] * cn, j[0, 0] * se + j[0, 1] * cn)
         an, ae, ad = g("pncag/acc/north-mps2"), g("pncag/acc/east-mps2"), g("pncag/acc/down-mps2")
         values = (
-            g("attitude/phi-rad"), g("attitude/theta-rad"), psi, g("aero/alpha-rad"), g("aero/beta-rad"),
-            g("velocities/vtrue-fps") * FT, g("accelerations/Nz"), g("fcs/elevator-pos-rad"),
-            g("fcs/left-aileron-pos-rad"), g("fcs/rudder-pos-rad"), g("fcs/throttle-cmd-norm[0]"),
-            g("pncag/roll/bank-cmd-rad"), g("pncag/pitch/n-cmd"),
-            j[0, 0] * ae + j[0, 1] * an, j[1, 0] * ae + j[1, 1] * an, -ad,
-            g("pncag/sat/bank"), g("pncag/sat/roll-rate"), g("pncag/sat/load-factor"), g("pncag/sat/throttle"),
-            g("pncag/sat/aileron"), g("pncag/sat/elevator"), g("pncag/sat/rudder"),
+            g("attitude/phi-rad"),
+            g("attitude/theta-rad"),
+            psi,
+            g("aero/alpha-rad"),
+            g("aero/beta-rad"),
+            g("velocities/vtrue-fps") * FT,
+            g("accelerations/Nz"),
+            g("fcs/elevator-pos-rad"),
+            g("fcs/left-aileron-pos-rad"),
+            g("fcs/rudder-pos-rad"),
+            g("fcs/throttle-cmd-norm[0]"),
+            g("pncag/roll/bank-cmd-rad"),
+            g("pncag/pitch/n-cmd"),
+            j[0, 0] * ae + j[0, 1] * an,
+            j[1, 0] * ae + j[1, 1] * an,
+            -ad,
+            g("pncag/sat/bank"),
+            g("pncag/sat/roll-rate"),
+            g("pncag/sat/load-factor"),
+            g("pncag/sat/throttle"),
+            g("pncag/sat/aileron"),
+            g("pncag/sat/elevator"),
+            g("pncag/sat/rudder"),
         )
         return st, values
 

@@ -62,8 +62,9 @@ class JSBSimOwnship:
     ):
         self.aircraft = aircraft or JSBSimAircraft(profile, frame=frame, dt_s=dt_s, along_track=along_track)
         self.dt_s = self.aircraft.dt_s
-        self._env = dict(wind_enu_mps=tuple(wind_enu_mps), turbulence_severity=turbulence_severity,
-                         turbulence_seed=turbulence_seed)
+        self._env = dict(
+            wind_enu_mps=tuple(wind_enu_mps), turbulence_severity=turbulence_severity, turbulence_seed=turbulence_seed
+        )
         self._samples: list[tuple[float, ...]] = []
         self._sat: list[float] = []
         self._sat_now = 0.0
@@ -73,8 +74,9 @@ class JSBSimOwnship:
 
     def reset(self, *, position_m, speed_mps, psi_rad, gamma_rad) -> AircraftState:
         """Trim at the initial condition (raises :class:`~pncag_fdm.errors.TrimError`)."""
-        self.aircraft.reset(position_m=position_m, speed_mps=speed_mps, psi_rad=psi_rad, gamma_rad=gamma_rad,
-                            **self._env)
+        self.aircraft.reset(
+            position_m=position_m, speed_mps=speed_mps, psi_rad=psi_rad, gamma_rad=gamma_rad, **self._env
+        )
         st, values = self.aircraft.sample()
         self._samples = [values]
         self._sat = [0.0]

@@ -131,10 +131,7 @@ class TrimEnvelope:
         )
 
     def describe(self) -> str:
-        return (
-            f"{self.speed_min_mps:g}-{self.speed_max_mps:g} m/s at "
-            f"{self.altitude_min_m:g}-{self.altitude_max_m:g} m"
-        )
+        return f"{self.speed_min_mps:g}-{self.speed_max_mps:g} m/s at {self.altitude_min_m:g}-{self.altitude_max_m:g} m"
 
 
 @dataclass(frozen=True, slots=True)

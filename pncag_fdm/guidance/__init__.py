@@ -10,8 +10,18 @@ from .law import PNCAG, GuidanceMemory, PNCAGParams
 from .types import AircraftState, GuidanceCommand, Mode, Plane
 
 __all__ = [
-    "PNCAG", "AircraftState", "GuidanceCommand", "GuidanceMemory", "Mode", "PNCAGParams", "Plane",
-    "approach_speed_factor", "final_time", "linear_solution", "stability_check", "vertical_weights",
+    "PNCAG",
+    "AircraftState",
+    "GuidanceCommand",
+    "GuidanceMemory",
+    "Mode",
+    "PNCAGParams",
+    "Plane",
+    "approach_speed_factor",
+    "final_time",
+    "linear_solution",
+    "stability_check",
+    "vertical_weights",
 ]
 
 

@@ -493,9 +493,7 @@ def appendix_b1_c2(range0: float, safety_radius: float, gamma0: float, N: float,
     return (1.0 - 2.0 * safety_radius * gamma0 / range0 * (n - 3.0) / (n - 1.0) ** 2) / Gamma
 
 
-def appendix_b2_gain_at_final_time(
-    v_rel: float, range0: float, safety_radius: float, gamma0: float, N: float
-) -> float:
+def appendix_b2_gain_at_final_time(v_rel: float, range0: float, safety_radius: float, gamma0: float, N: float) -> float:
     r"""``c1 + c2/t_f`` as printed in Appendix B, Eq. (B2).
 
     .. math::

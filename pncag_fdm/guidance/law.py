@@ -206,7 +206,11 @@ class PNCAG:
             cmd = GuidanceCommand(Mode.AVOIDANCE, threat, a_h, 0.0, u, Plane.HORIZONTAL, side)
             return cmd, GuidanceMemory(Mode.AVOIDANCE, threat, side, Plane.HORIZONTAL)
         a_h, a_v, plane, side, vertical = pncag3d.avoidance_command_3d_lean(
-            own, intr, self._p3d, side=side, plane=plane if p.latch_plane and plane != Plane.NONE else None,
+            own,
+            intr,
+            self._p3d,
+            side=side,
+            plane=plane if p.latch_plane and plane != Plane.NONE else None,
             vertical_direction=vertical,
         )
         cmd = GuidanceCommand(Mode.AVOIDANCE, threat, a_h, a_v, u, plane, side)

@@ -628,7 +628,15 @@ def _vertical_frame(g: tuple, radius: float, relative_accel_mps2: Vec3) -> tuple
 
 
 def _edge_values(
-    sigma: float, dz: float, b: float, c: float, s: float, missed: bool, vxy: float, psidot: float, dzdot: float,
+    sigma: float,
+    dz: float,
+    b: float,
+    c: float,
+    s: float,
+    missed: bool,
+    vxy: float,
+    psidot: float,
+    dzdot: float,
     floor: float,
 ) -> tuple[float, float, float, float]:
     """``(Rbar, L, L^2 + dz^2, theta_v_dot)`` of one edge (``sigma = -1`` front, ``+1`` rear)."""
@@ -1063,9 +1071,7 @@ def avoidance_command_3d_lean(
     vxy = math.hypot(ux, uy)
     v2, r2 = vxy * vxy, rxy * rxy
     z, z_t = p[2], q[2]
-    if not (
-        v2 > 0.0 and r2 > 0.0 and side in (-1, 0, 1) and vertical_direction in (-1, 0, 1) and math.isfinite(z_t)
-    ):
+    if not (v2 > 0.0 and r2 > 0.0 and side in (-1, 0, 1) and vertical_direction in (-1, 0, 1) and math.isfinite(z_t)):
         return _evaluate_3d(own, intruder, params, side, plane, vertical_direction, relative_accel_mps2, False)
     radius = params.safety_radius_m
     half = params.safety_half_height_m

@@ -66,8 +66,11 @@ class Intruder:
         vz = self.speed_mps * math.sin(self.gamma_rad)
         psi = self.psi_rad + w * t_s
         r = vh / w
-        pos = (p[0] + r * (math.sin(psi) - math.sin(self.psi_rad)),
-               p[1] - r * (math.cos(psi) - math.cos(self.psi_rad)), p[2] + vz * t_s)
+        pos = (
+            p[0] + r * (math.sin(psi) - math.sin(self.psi_rad)),
+            p[1] - r * (math.cos(psi) - math.cos(self.psi_rad)),
+            p[2] + vz * t_s,
+        )
         return AircraftState(pos, (vh * math.cos(psi), vh * math.sin(psi), vz))
 
     def track(self, t_s):
@@ -84,8 +87,13 @@ class Intruder:
             return p + np.outer(t, v), np.tile(v, (len(t), 1))
         psi = self.psi_rad + w * t
         r = vh / w
-        pos = np.column_stack([p[0] + r * (np.sin(psi) - math.sin(self.psi_rad)),
-                               p[1] - r * (np.cos(psi) - math.cos(self.psi_rad)), p[2] + vz * t])
+        pos = np.column_stack(
+            [
+                p[0] + r * (np.sin(psi) - math.sin(self.psi_rad)),
+                p[1] - r * (np.cos(psi) - math.cos(self.psi_rad)),
+                p[2] + vz * t,
+            ]
+        )
         vel = np.column_stack([vh * np.cos(psi), vh * np.sin(psi), np.full_like(t, vz)])
         return pos, vel
 
@@ -166,9 +174,7 @@ def resolve(name_or_path: str | Path) -> Path:
         return Path(str(resources.files(__package__).joinpath(_DATA, name + ".toml")))
     if p.exists():
         raise ScenarioError(f"{p}: not a regular file")
-    raise ScenarioError(
-        f"{name}: unknown scenario: not a file and not a shipped scenario (see 'pncag scenarios')"
-    )
+    raise ScenarioError(f"{name}: unknown scenario: not a file and not a shipped scenario (see 'pncag scenarios')")
 
 
 def load_scenario(name_or_path: str | Path) -> Scenario:
@@ -296,8 +302,7 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
             if v is None:
                 raise ScenarioError(f"{where}: missing key 'guidance.{k}' (required by law = '3d')")
         if not alt_min < alt_max:
-            raise _fail(where, "guidance.altitude_max_m", f"a value above guidance.altitude_min_m = {alt_min}",
-                        alt_max)
+            raise _fail(where, "guidance.altitude_max_m", f"a value above guidance.altitude_min_m = {alt_min}", alt_max)
     params = PNCAGParams(
         law=law,
         navigation_constant=g["navigation_constant"],
@@ -315,8 +320,12 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
     dt, rate = s["dt_s"], g["rate_hz"]
     ratio = 1.0 / (rate * dt)
     if round(ratio) < 1 or abs(ratio - round(ratio)) > 1e-6 * ratio:
-        raise _fail(where, "guidance.rate_hz",
-                    f"a rate whose period 1/rate_hz is a whole number of simulation.dt_s = {dt} s steps", rate)
+        raise _fail(
+            where,
+            "guidance.rate_hz",
+            f"a rate whose period 1/rate_hz is a whole number of simulation.dt_s = {dt} s steps",
+            rate,
+        )
     if dt > s["duration_s"]:
         raise _fail(where, "simulation.dt_s", f"a step no longer than simulation.duration_s = {s['duration_s']}", dt)
     own = Ownship(
@@ -335,9 +344,13 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
         dz = intr.position_m[2] - own.position_m[2]
         inside_h = math.hypot(dx, dy) <= params.safety_radius_m
         if inside_h and (law == "2d" or abs(dz) <= params.safety_half_height_m):
-            raise _fail(where, f"intruder[{i}].position_m",
-                        "a start outside the ownship's safety region (guidance.safety_radius_m"
-                        + (")" if law == "2d" else ", guidance.safety_half_height_m)"), list(intr.position_m))
+            raise _fail(
+                where,
+                f"intruder[{i}].position_m",
+                "a start outside the ownship's safety region (guidance.safety_radius_m"
+                + (")" if law == "2d" else ", guidance.safety_half_height_m)"),
+                list(intr.position_m),
+            )
     from ..sensors import sensor_suite_from_mapping
     from ..tracking import tracker_config_from_mapping
 

@@ -201,7 +201,8 @@ class ConsistencyResult:
         The model-predicted variance of one run's time-averaged NEES (mean over the runs of
         :func:`nees_sum_variance` ``/ K^2``), to compare with the spread of ``nees_per_run``.
     lost_runs:
-        Runs without exactly one confirmed track on some scored step (excluded).
+        Runs without exactly one confirmed track on some scored step, or whose track was replaced
+        by another (excluded).
     """
 
     filter: str
@@ -285,8 +286,8 @@ def run_consistency(
             if k < first:
                 continue
             ests = tracker.estimates(t)
-            if not ests:
-                ok = False
+            if len(ests) != 1:
+                ok = False  # no track, or a second one (a duplicate): not one filter's run
                 break
             est = ests[0]
             if run_ids and est.track_id != run_ids[-1]:

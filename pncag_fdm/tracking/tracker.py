@@ -5,7 +5,8 @@ Processing (see :class:`Tracker`)
 * **Radar scan** at ``t``: every radar track is predicted to ``t``; each (track, detection) pair
   is gated with the chi-square test ``y' S^-1 y <= chi2.ppf(gate_probability, m)`` on the
   linearised innovation (azimuth wrapped); the gated pairs are assigned by global nearest
-  neighbour (``scipy.optimize.linear_sum_assignment`` on ``y' S^-1 y + ln det S``); assigned
+  neighbour (``scipy.optimize.linear_sum_assignment`` on the negative log-likelihood
+  ``y' S^-1 y + ln det(2 pi S)``); a detection with a non-finite channel is ignored; assigned
   tracks are updated, the others coast. Leftover detections pair with the lone detections of
   earlier scans (within ``init_max_gap_s`` and a speed gate) to start tracks by two-point
   initiation (below); the rest become lone detections.
@@ -69,6 +70,7 @@ from pncag_fdm.tracking.models import (
 __all__ = ["TrackEstimate", "Tracker"]
 
 _BIG = 1e12
+_LOG_2PI = math.log(2.0 * math.pi)
 _EPS_T = 1e-9
 
 
@@ -444,7 +446,8 @@ class Tracker:
         for tr in self._radar:
             tr.filt.predict(scan.t_s - tr.t)
             tr.t = scan.t_s
-        used = np.zeros(len(dets), bool)
+        # a detection with a non-finite channel is neither associated nor used to start a track
+        used = ~np.isfinite(zs).all(axis=1)
         assigned = set()
         if self._radar and len(dets):
             m = len(chans)
@@ -458,13 +461,15 @@ class Tracker:
                 y = zs[:, :mi] - zhat
                 y[:, AZ] = np.mod(y[:, AZ] + np.pi, 2 * np.pi) - np.pi
                 si = np.linalg.inv(s)
-                d2[i] = np.einsum("ij,jk,ik->i", y, si, y)
+                d2[i] = np.where(used, _BIG, np.einsum("ij,jk,ik->i", y, si, y))
                 gate = self._gate(mi)
                 gates[i] = gate
-                cost[i] = np.where(d2[i] <= gate, d2[i] + math.log(np.linalg.det(s)), _BIG)
+                # negative log-likelihood (up to a constant common to all pairs): comparable between
+                # tracks that use the range rate and tracks that do not
+                cost[i] = np.where(d2[i] <= gate, d2[i] + math.log(np.linalg.det(s)) + mi * _LOG_2PI, _BIG)
             rows, cols = linear_sum_assignment(cost)
             for i, j in zip(rows, cols, strict=True):
-                if d2[i, j] > gates[i]:
+                if not d2[i, j] <= gates[i]:  # outside the gate (a forced pair of the assignment)
                     continue
                 tr = self._radar[i]
                 mi = m if use_rr[i] or not rr else m - 1
@@ -567,6 +572,8 @@ class Tracker:
         q = self.config.process_noise_psd_m2ps3
         z = np.array(tuple(rep.position_m[:dim]) + tuple(rep.velocity_mps[:dim]))
         r = np.diag(np.array(tuple(rep.position_sigma_m[:dim]) + tuple(rep.velocity_sigma_mps[:dim])) ** 2)
+        if not (np.isfinite(z).all() and np.isfinite(r).all() and math.isfinite(rep.t_s)):
+            return  # a corrupt report is dropped
         tr = self._adsb.get(rep.truth_id)
         if tr is None:
             kf = KalmanFilter(dim_x=2 * dim, dim_z=2 * dim)
