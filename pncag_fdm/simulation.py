@@ -259,7 +259,7 @@ def run(
         result.info.update(info)
         return result
     if model == "jsbsim":
-        from .errors import ProfileError
+        from .errors import ProfileError, TrimError
         from .fdm.ownship import JSBSimOwnship
         from .fdm.profile import load_profile
         from .geodesy import LocalFrame
@@ -282,7 +282,13 @@ def run(
             turbulence_seed=scenario.turbulence_seed,
             aircraft=aircraft,
         )
-        result = simulate(scenario, own, model_name=model, **options)
+        try:
+            result = simulate(scenario, own, model_name=model, **options)
+        except TrimError as exc:  # the start state the scenario asks for cannot be trimmed
+            raise TrimError(
+                f"{scenario.path}: keys 'ownship.speed_mps', 'ownship.position_m' (altitude), "
+                f"'ownship.flight_path_deg': {exc}"
+            ) from None
         result.info.update(info, airframe=profile.name)
         return result
     raise ValueError(f"unknown model {model!r}")

@@ -89,4 +89,5 @@ def test_trim_failure_is_one_line_exit_2(tmp_path, capsys):
     assert main(["run", str(bad), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
     assert "cannot trim" in err and "f16" in err and "40.0 m/s" in err and err.count("\n") == 1
+    assert str(bad) in err and "'ownship.speed_mps'" in err  # the file and the key to change
     assert not (tmp_path / "o").exists()

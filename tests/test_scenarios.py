@@ -78,6 +78,14 @@ def test_units_converted_at_the_seam():
         ("[simulation]", "[simulatio]", ("unknown key 'simulatio'",)),
         ("[simulation]\nduration_s = 400.0\ndt_s = 0.01", "", ("missing table '[simulation]'",)),
         ("heading_deg = 0.0", "heading_deg = true", ("ownship.heading_deg", "number")),
+        ("origin_lat_deg = 36.0", "origin_lat_deg = 89.5", ("origin_lat_deg", "[-89, 89]")),
+        ("speed_mps = 100.0", "speed_mps = 1e300", ("ownship.speed_mps", "magnitude at most 1e+09")),
+        ("dt_s = 0.01", "dt_s = 1e-310", ("simulation.dt_s", "at most 1e+08 steps")),
+        ("dt_s = 0.01", "dt_s = 500.0", ("simulation.dt_s", "no longer than simulation.duration_s")),
+        ("rate_hz = 20.0", "rate_hz = 1e-300", ("guidance.rate_hz", "whole number")),
+        ("dt_s = 0.01", "dt_s = 0.01\njsbsim_rate_hz = 10.0", ("simulation.jsbsim_rate_hz", "20 to 10000 Hz")),
+        ("dt_s = 0.01", "dt_s = 0.01\njsbsim_rate_hz = 1e5", ("simulation.jsbsim_rate_hz", "20 to 10000 Hz")),
+        ("goal_m = [0.0, 20000.0, 5490.0]", "goal_m = [0.0, 50.0, 5490.0]", ("ownship.goal_m", "goal_radius_m")),
     ],
 )
 def test_bad_values(tmp_path, old, new, fragments):
@@ -96,6 +104,9 @@ def test_bad_files(tmp_path):
         load_scenario("no-such-scenario")
     with pytest.raises(ScenarioError, match="not a regular file"):
         load_scenario(tmp_path)
+    bom = tmp_path / "bom.toml"
+    bom.write_bytes(b"\xef\xbb\xbf" + BASE.encode())  # saved by an editor with a byte-order mark
+    assert load_scenario(bom).name == "paper-2d-case1"
 
 
 def _default_cell(key):
@@ -139,5 +150,13 @@ def test_bad_sensor_parameters_in_a_scenario(tmp_path):
     _expect(tmp_path, base + "detection_probability = 1.5\n", "sensors.radar.detection_probability")
     _expect(tmp_path, base + "update_rate_hz = 0.0\n", "sensors.radar.update_rate_hz")
     _expect(tmp_path, BASE + '\n[tracker]\nfilter = "pf"\n', "tracker.filter")
+    _expect(tmp_path, BASE + "\n[tracker]\ngate_probability = 2\n", "tracker.gate_probability", "(0, 1)")
+    _expect(tmp_path, BASE + "\n[tracker]\nprocess_noise_psd_m2ps3 = 1e300\n", "tracker.process_noise_psd_m2ps3")
+    _expect(tmp_path, base + "range_sigma_m = 1e300\n", "sensors.radar.range_sigma_m", "magnitude")
+    _expect(tmp_path, base + "false_alarm_rate = 1e4\n", "sensors.radar.false_alarm_rate", "at most 50")
+    _expect(tmp_path, base + "enabled = false\n", "sensors.source", "sensors.radar.enabled = true")
+    both = BASE + '\n[sensors]\nsource = "radar+adsb"\n'
+    both += "[sensors.radar]\nenabled = false\n[sensors.adsb]\nenabled = false\n"
+    _expect(tmp_path, both, "sensors.source", "sensors.radar.enabled and sensors.adsb.enabled = true")
     sc = load_scenario(_write(tmp_path, base + "range_sigma_m = 30.0\n", "ok.toml"))
     assert sc.sensors.source == "radar" and sc.sensors.radar.range_sigma_m == 30.0

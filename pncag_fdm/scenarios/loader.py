@@ -181,7 +181,7 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
     """Load, validate and convert a scenario file."""
     path = resolve(name_or_path)
     try:
-        text = path.read_bytes().decode("utf-8")
+        text = path.read_bytes().decode("utf-8-sig")  # a byte-order mark is allowed
     except (OSError, UnicodeDecodeError) as exc:
         raise ScenarioError(f"{path}: cannot read the file: {exc}") from None
     if not text.strip():
@@ -191,6 +191,17 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
     return from_mapping(data, where=str(path))
+
+
+#: largest magnitude of any number in a scenario (SI): far beyond any encounter, small enough that no
+#: product of two values overflows
+MAX_MAGNITUDE = 1e9
+#: most integration steps a run may take
+MAX_STEPS = 1e8
+#: JSBSim frame rates the flight model accepts, Hz (frame 0.05 s to 0.1 ms)
+JSBSIM_RATE_HZ = (20.0, 10000.0)
+#: largest origin latitude, deg: the local frame's projection needs the origin off the poles
+MAX_ORIGIN_LAT_DEG = 89.0
 
 
 def _fail(where: str, key: str, expected: str, got: object = REQUIRED) -> ScenarioError:
@@ -232,6 +243,8 @@ def _number(where: str, dotted: str, key: Key, raw: object, what: str | None) ->
     x = float(raw)
     if not math.isfinite(x):
         raise _fail(where, dotted, what or "a finite number", raw)
+    if abs(x) > MAX_MAGNITUDE:
+        raise _fail(where, dotted, f"a number of magnitude at most {MAX_MAGNITUDE:g}", raw)
     if key.check == "positive" and not x > 0.0:
         raise _fail(where, dotted, "a positive number", raw)
     if key.check == "nonnegative" and not x >= 0.0:
@@ -290,9 +303,11 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
                 turn_rate_rad_s=-it["turn_rate_deg_s"] * DEG,
             )
         )
-    for name in ("origin_lat_deg",):
-        if not -90.0 <= top[name] <= 90.0:
-            raise _fail(where, name, "a latitude in [-90, 90]", top[name])
+    if not -MAX_ORIGIN_LAT_DEG <= top["origin_lat_deg"] <= MAX_ORIGIN_LAT_DEG:
+        raise _fail(
+            where, "origin_lat_deg", f"a latitude in [-{MAX_ORIGIN_LAT_DEG:g}, {MAX_ORIGIN_LAT_DEG:g}]",
+            top["origin_lat_deg"],
+        )  # fmt: skip
     if not -180.0 <= top["origin_lon_deg"] <= 360.0:
         raise _fail(where, "origin_lon_deg", "a longitude in [-180, 360]", top["origin_lon_deg"])
     law = g["law"]
@@ -318,16 +333,22 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
         max_accel_mps2=math.inf if g["max_accel_mps2"] is None else g["max_accel_mps2"],
     )
     dt, rate = s["dt_s"], g["rate_hz"]
+    if dt > s["duration_s"]:
+        raise _fail(where, "simulation.dt_s", f"a step no longer than simulation.duration_s = {s['duration_s']}", dt)
+    if s["duration_s"] / dt > MAX_STEPS:
+        raise _fail(where, "simulation.dt_s", f"a step giving at most {MAX_STEPS:g} steps over simulation.duration_s "
+                    f"= {s['duration_s']}", dt)  # fmt: skip
+    lo, hi = JSBSIM_RATE_HZ
+    if not lo <= s["jsbsim_rate_hz"] <= hi:
+        raise _fail(where, "simulation.jsbsim_rate_hz", f"a frame rate from {lo:g} to {hi:g} Hz", s["jsbsim_rate_hz"])
     ratio = 1.0 / (rate * dt)
-    if round(ratio) < 1 or abs(ratio - round(ratio)) > 1e-6 * ratio:
+    if not ratio < MAX_STEPS or round(ratio) < 1 or abs(ratio - round(ratio)) > 1e-6 * ratio:
         raise _fail(
             where,
             "guidance.rate_hz",
             f"a rate whose period 1/rate_hz is a whole number of simulation.dt_s = {dt} s steps",
             rate,
         )
-    if dt > s["duration_s"]:
-        raise _fail(where, "simulation.dt_s", f"a step no longer than simulation.duration_s = {s['duration_s']}", dt)
     own = Ownship(
         position_m=o["position_m"],
         speed_mps=o["speed_mps"],
@@ -336,6 +357,11 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
         goal_m=o["goal_m"],
         airframe=o["airframe"],
     )
+    if math.dist(own.position_m, own.goal_m) <= g["goal_radius_m"]:
+        raise _fail(
+            where, "ownship.goal_m", f"a goal further than guidance.goal_radius_m = {g['goal_radius_m']:g} m from the "
+            "ownship's start", list(own.goal_m),
+        )  # fmt: skip
     if abs(own.gamma_rad) >= 0.5 * math.pi:
         raise _fail(where, "ownship.flight_path_deg", "an angle strictly between -90 and 90", o["flight_path_deg"])
     for i, intr in enumerate(intruders):

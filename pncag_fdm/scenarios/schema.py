@@ -56,7 +56,7 @@ KEYS: tuple[Key, ...] = (
     Key("", "name", "str", REQUIRED, "Scenario name (shipped scenarios: the file's stem)."),
     Key("", "source", "str", REQUIRED, "Where the numbers come from: what is from the paper, what is reconstructed."),
     Key("", "description", "str", "", "Free text."),
-    Key("", "origin_lat_deg", "float", REQUIRED, "Geodetic latitude of the local frame's origin, deg."),
+    Key("", "origin_lat_deg", "float", REQUIRED, "Geodetic latitude of the local frame's origin, deg, within +-89."),
     Key("", "origin_lon_deg", "float", REQUIRED, "Geodetic longitude of the local frame's origin, deg."),
     Key(
         "guidance", "law", "choice", REQUIRED, "PNCAG law: `2d` (Section 2) or `3d` (Section 6).", choices=("2d", "3d")
@@ -180,7 +180,7 @@ KEYS: tuple[Key, ...] = (
         "jsbsim_rate_hz",
         "float",
         120.0,
-        "JSBSim frame rate, Hz; the guidance period is rounded to a whole number of frames.",
+        "JSBSim frame rate, Hz, 20 to 10000; the guidance period is rounded to a whole number of frames.",
         "positive",
     ),
     Key(

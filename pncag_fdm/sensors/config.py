@@ -263,6 +263,10 @@ SENSOR_KEYS: tuple[KeySpec, ...] = (
 )  # fmt: skip
 
 
+#: largest mean false-alarm count per radar scan a scenario may ask for
+MAX_FALSE_ALARM_RATE = 50.0
+
+
 def sensor_suite_from_mapping(table: Any, *, where: str, prefix: str = "sensors") -> SensorSuiteConfig:
     """Build a :class:`SensorSuiteConfig` from the ``[sensors]`` table of a scenario.
 
@@ -298,6 +302,16 @@ def sensor_suite_from_mapping(table: Any, *, where: str, prefix: str = "sensors"
             f"{where}: key '{prefix}.radar.field_of_regard_elevation_deg': expected a number in (0, 90], "
             f"got {r['field_of_regard_elevation_deg']!r}"
         )
+    if r["false_alarm_rate"] > MAX_FALSE_ALARM_RATE:
+        raise ScenarioError(
+            f"{where}: key '{prefix}.radar.false_alarm_rate': expected at most {MAX_FALSE_ALARM_RATE:g} false alarms "
+            f"per scan, got {r['false_alarm_rate']!r}"
+        )
+    source = t["source"]
+    needs = {"radar": ("radar",), "adsb": ("adsb",), "radar+adsb": ("radar", "adsb")}.get(source, ())
+    if needs and not any((r, a)[("radar", "adsb").index(n)]["enabled"] for n in needs):
+        off = " and ".join(f"{prefix}.{n}.enabled" for n in needs)
+        raise ScenarioError(f"{where}: key '{prefix}.source': {source!r} needs {off} = true")
     radar = RadarConfig(
         enabled=r["enabled"],
         range_sigma_m=r["range_sigma_m"],

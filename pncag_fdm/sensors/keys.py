@@ -18,7 +18,7 @@ from pncag_fdm.errors import ScenarioError
 __all__ = ["KeySpec", "parse_table", "check_fields"]
 
 #: kinds a key value can be checked against
-KINDS = ("positive", "nonnegative", "probability", "bool", "int", "choice", "angle_half_width_deg")
+KINDS = ("positive", "nonnegative", "probability", "open_probability", "bool", "int", "choice", "angle_half_width_deg")
 
 
 @dataclass(frozen=True, slots=True)
@@ -54,6 +54,10 @@ class KeySpec:
         return self.key.rsplit(".", 1)[-1]
 
 
+#: largest magnitude of a sensor or tracker parameter (as in the scenario's other keys)
+MAX_MAGNITUDE = 1e9
+
+
 def _is_number(v: Any) -> bool:
     return isinstance(v, int | float) and not isinstance(v, bool)
 
@@ -75,15 +79,20 @@ def _check(spec: KeySpec, value: Any) -> str | None:
             "positive": "a positive number",
             "nonnegative": "a non-negative number",
             "probability": "a number in [0, 1]",
+            "open_probability": "a number in (0, 1)",
             "angle_half_width_deg": "a number in (0, 180]",
         }
         return "expected " + names[k]
+    if abs(value) > MAX_MAGNITUDE:
+        return f"expected a number of magnitude at most {MAX_MAGNITUDE:g}"
     if k == "positive" and not value > 0:
         return "expected a positive number"
     if k == "nonnegative" and not value >= 0:
         return "expected a non-negative number"
     if k == "probability" and not 0.0 <= value <= 1.0:
         return "expected a number in [0, 1]"
+    if k == "open_probability" and not 0.0 < value < 1.0:
+        return "expected a number in (0, 1)"
     if k == "angle_half_width_deg" and not 0.0 < value <= 180.0:
         return "expected a number in (0, 180]"
     return None

@@ -96,7 +96,7 @@ TRACKER_KEYS: tuple[KeySpec, ...] = (
             FILTERS),
     KeySpec("tracker.process_noise_psd_m2ps3", 10.0, "m^2/s^3",
             "white-noise acceleration spectral density q per axis", "positive"),
-    KeySpec("tracker.gate_probability", 0.999, "-", "chi-square gate probability", "probability"),
+    KeySpec("tracker.gate_probability", 0.999, "-", "chi-square gate probability", "open_probability"),
     KeySpec("tracker.confirm_m", 3, "-", "M of M-of-N confirmation", "int", (2, 100)),
     KeySpec("tracker.confirm_n", 4, "-", "N of M-of-N confirmation", "int", (2, 100)),
     KeySpec("tracker.delete_after_s", 15.0, "s", "delete a track not updated for this long", "positive"),

@@ -466,7 +466,7 @@ class Tracker:
                 gates[i] = gate
                 # negative log-likelihood (up to a constant common to all pairs): comparable between
                 # tracks that use the range rate and tracks that do not
-                cost[i] = np.where(d2[i] <= gate, d2[i] + math.log(np.linalg.det(s)) + mi * _LOG_2PI, _BIG)
+                cost[i] = np.where(d2[i] <= gate, d2[i] + np.linalg.slogdet(s)[1] + mi * _LOG_2PI, _BIG)
             rows, cols = linear_sum_assignment(cost)
             for i, j in zip(rows, cols, strict=True):
                 if not d2[i, j] <= gates[i]:  # outside the gate (a forced pair of the assignment)
