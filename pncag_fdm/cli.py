@@ -9,10 +9,8 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import shutil
+import math
 import sys
-import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
@@ -38,6 +36,24 @@ def _seed(text: str) -> int:
     return value
 
 
+def _out_dir(text: str) -> str:
+    """argparse type of ``--out``: a non-empty folder path."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError(f"expected a folder path, got {text!r}")
+    return text
+
+
+def _seconds(text: str) -> float:
+    """argparse type of ``--every``: a finite positive number of seconds."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"expected a finite positive number of seconds, got {text!r}")
+    return value
+
+
 def _parser() -> argparse.ArgumentParser:
     from . import __version__
 
@@ -59,7 +75,7 @@ def _parser() -> argparse.ArgumentParser:
         "(default: the scenario's [sensors] table, else truth)",
     )
     r.add_argument("--seed", type=_seed, default=0, help="seed of the sensor noise and biases (default 0)")
-    r.add_argument("--out", metavar="DIR", help="write DIR/summary.json and DIR/trajectory.csv")
+    r.add_argument("--out", metavar="DIR", type=_out_dir, help="write DIR/summary.json and DIR/trajectory.csv")
     r.add_argument("--json", action="store_true", help="print the whole summary as JSON")
     c = sub.add_parser("compare", help="fly a scenario on the point-mass model and on JSBSim, and compare")
     c.add_argument("scenario", help="a shipped scenario name or a TOML file")
@@ -73,12 +89,13 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument(
         "--out",
         metavar="DIR",
+        type=_out_dir,
         required=True,
         help="write DIR/comparison.json, DIR/report.md, its figures and DIR/runs/<model>/",
     )
     pl = sub.add_parser("plot", help="make the figures of a finished run folder (no new flight)")
     pl.add_argument("run_dir", help="a folder written by 'pncag run --out'")
-    pl.add_argument("--out", metavar="DIR", help="where to put the PNG files (default: RUN_DIR)")
+    pl.add_argument("--out", metavar="DIR", type=_out_dir, help="where to put the PNG files (default: RUN_DIR)")
     ex = sub.add_parser("export", help="replay files of a finished run: Tacview ACMI, KML, geodetic CSV/Parquet")
     ex.add_argument("run_dir", help="a folder written by 'pncag run --out'")
     ex.add_argument(
@@ -88,14 +105,16 @@ def _parser() -> argparse.ArgumentParser:
     )
     ex.add_argument(
         "--every",
-        type=float,
+        type=_seconds,
         default=None,
         metavar="S",
         help="keep one sample every S seconds (default: all; ACMI at most 10 Hz)",
     )
-    ex.add_argument("--out", metavar="DIR", help="where to put the files (default: RUN_DIR)")
+    ex.add_argument("--out", metavar="DIR", type=_out_dir, help="where to put the files (default: RUN_DIR)")
     pp = sub.add_parser("paper", help="every paper case on the point-mass model and on JSBSim: figures and a table")
-    pp.add_argument("--out", metavar="DIR", default="docs/paper", help="output folder (default: docs/paper)")
+    pp.add_argument(
+        "--out", metavar="DIR", type=_out_dir, default="docs/paper", help="output folder (default: docs/paper)"
+    )
     pp.add_argument(
         "--airframe", action="append", metavar="NAME", help="JSBSim airframe profile; repeat for several (default: f16)"
     )
@@ -113,35 +132,11 @@ def _write_outputs(out: Path, write: Callable[[Path], None]) -> None:
     """Have ``write(folder)`` fill a temporary folder, then move it into place as ``out``.
 
     Nothing is left behind if ``write`` fails. If ``out`` exists, its entries of the same
-    names are replaced and the others kept.
+    names are replaced and the others kept (:func:`pncag_fdm.runio.write_folder`).
     """
-    out = out.resolve()
-    parent = out.parent
-    if out.exists() and not out.is_dir():
-        raise PncagError(f"{out}: --out exists and is not a folder")
-    try:
-        parent.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=parent))
-        umask = os.umask(0)
-        os.umask(umask)
-        tmp.chmod(0o777 & ~umask)  # mkdtemp makes it private; the output folder is an ordinary one
-    except OSError as exc:
-        raise PncagError(f"{out}: cannot create the output folder: {exc.strerror}") from None
-    try:
-        write(tmp)
-        if not out.exists():
-            os.replace(tmp, out)
-        else:
-            for entry in tmp.iterdir():
-                target = out / entry.name
-                if target.is_dir() and not target.is_symlink():
-                    shutil.rmtree(target)
-                os.replace(entry, target)
-    except OSError as exc:
-        raise PncagError(f"{out}: cannot write the output: {exc.strerror}") from None
-    finally:
-        if tmp.exists():
-            shutil.rmtree(tmp, ignore_errors=True)
+    from .runio import write_folder
+
+    write_folder(out, write, what="--out")
 
 
 def _print_summary(summary: dict) -> None:
@@ -219,13 +214,11 @@ def _cmd_compare(args) -> int:
     return 0
 
 
-def _folder(path: str) -> Path:
-    """``path`` as an existing folder (created if needed)."""
-    out = Path(path)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise PncagError(f"{out}: cannot create the output folder: {exc.strerror}") from None
+def _out_folder(args) -> Path:
+    """The output folder of ``plot`` and ``export``: ``--out``, else the run folder."""
+    out = Path(args.out or args.run_dir)
+    if out.exists() and not out.is_dir():
+        raise PncagError(f"{out}: --out exists and is not a folder")
     return out
 
 
@@ -234,8 +227,7 @@ def _cmd_plot(args) -> int:
     from .runio import load_run
 
     run = load_run(args.run_dir)
-    out = _folder(args.out or args.run_dir)
-    for p in plot_run(run, out):
+    for p in plot_run(run, _out_folder(args)):
         print(p)
     return 0
 
@@ -248,11 +240,8 @@ def _cmd_export(args) -> int:
     bad = [f for f in formats if f not in FORMATS]
     if bad or not formats:
         raise PncagError(f"--formats {args.formats}: expected a comma-separated list of {', '.join(FORMATS)}")
-    if args.every is not None and not args.every > 0:
-        raise PncagError(f"--every {args.every}: expected a positive number of seconds")
     run = load_run(args.run_dir)
-    out = _folder(args.out or args.run_dir)
-    for p in export_run(run, out, formats=formats, every_s=args.every):
+    for p in export_run(run, _out_folder(args), formats=formats, every_s=args.every):
         print(p)
     return 0
 

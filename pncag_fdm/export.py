@@ -48,7 +48,11 @@ Geodetic table (CSV, Parquet)
     :class:`~pncag_fdm.errors.PncagError` says so.
 
 Decimation: ``every_s`` keeps the first sample at or after each multiple of
-``every_s`` (and always the last sample); ``None`` keeps every sample.
+``every_s`` (and always the last sample); ``None``, or a spacing no larger than the
+closest two samples', keeps every sample.
+
+:func:`export_run` writes its files to a temporary folder next to the output folder and
+moves them into it only when every format is written: a failure leaves nothing behind.
 """
 
 from __future__ import annotations
@@ -64,7 +68,7 @@ from pyproj import Geod
 from . import __version__
 from .errors import PncagError
 from .geodesy import LocalFrame
-from .runio import RunData
+from .runio import RunData, write_folder
 
 FORMATS = ("acmi", "kml", "csv", "parquet")
 #: File written for each format by :func:`export_run`.
@@ -92,7 +96,8 @@ def decimate_indices(t_s: np.ndarray, every_s: float | None) -> np.ndarray:
     t_s:
         Sample times, s, strictly increasing.
     every_s:
-        Spacing, s, positive; ``None`` keeps every sample.
+        Spacing, s, finite and positive; ``None``, or a spacing no larger than the
+        closest two samples', keeps every sample.
 
     Returns
     -------
@@ -105,9 +110,13 @@ def decimate_indices(t_s: np.ndarray, every_s: float | None) -> np.ndarray:
         return np.arange(n)
     valid = isinstance(every_s, (int, float)) and not isinstance(every_s, bool)
     if not (valid and every_s > 0 and math.isfinite(every_s)):
-        raise PncagError(f"every_s must be a positive number of seconds or None, got {every_s!r}")
+        raise PncagError(f"every_s must be a finite positive number of seconds or None, got {every_s!r}")
+    t_s = np.asarray(t_s, dtype=float)
+    if n < 2 or every_s <= float(np.min(np.diff(t_s))):
+        return np.arange(n)  # no two samples share an interval
     # a small tolerance keeps samples that sit on a multiple up to roundoff
-    slot = np.floor((t_s - t_s[0]) / every_s + 1e-9).astype(np.int64)
+    with np.errstate(over="ignore", invalid="ignore"):
+        slot = np.floor((t_s - t_s[0]) / every_s + 1e-9)
     keep = np.flatnonzero(np.r_[True, np.diff(slot) > 0])
     if keep[-1] != n - 1:
         keep = np.r_[keep, n - 1]
@@ -447,7 +456,8 @@ def export_run(
     run:
         The run.
     out_dir:
-        Output folder; files are named by :data:`FILE_NAMES`.
+        Output folder, created if needed; files are named by :data:`FILE_NAMES`, written to a
+        temporary folder next to it and moved into it only when every format is written.
     formats:
         Any of :data:`FORMATS`.
     every_s:
@@ -463,21 +473,25 @@ def export_run(
     Raises
     ------
     PncagError
-        An unknown format, a folder that cannot be written, or Parquet without pyarrow.
+        An unknown format, a folder that cannot be written, or Parquet without pyarrow;
+        nothing is left in ``out_dir`` then.
     """
     formats = list(formats)
     unknown = [f for f in formats if f not in FORMATS]
     if unknown:
         raise PncagError(f"unknown export format(s) {', '.join(map(repr, unknown))}; choose from {', '.join(FORMATS)}")
     out = Path(out_dir)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise PncagError(f"{out}: cannot create the output folder: {exc.strerror}") from None
     writers = {
         "acmi": lambda p: write_acmi(run, p, every_s=acmi_every_s),
         "kml": lambda p: write_kml(run, p, every_s=every_s),
         "csv": lambda p: write_geodetic_csv(run, p, every_s=every_s),
         "parquet": lambda p: write_geodetic_parquet(run, p, every_s=every_s),
     }
-    return [writers[f](out / FILE_NAMES[f]) for f in dict.fromkeys(formats)]
+    chosen = list(dict.fromkeys(formats))
+
+    def write(folder: Path) -> None:
+        for f in chosen:
+            writers[f](folder / FILE_NAMES[f])
+
+    write_folder(out, write)
+    return [out / FILE_NAMES[f] for f in chosen]

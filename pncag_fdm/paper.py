@@ -91,18 +91,52 @@ def readme_section(rows: list[dict], out: Path, readme: Path) -> str:
     return "\n".join(parts)
 
 
-def update_readme(readme: Path, section: str) -> None:
-    """Replace the part between the markers of ``readme`` by ``section`` (markers included)."""
+def _read_readme(readme: Path) -> tuple[str, int, int]:
+    """The text of ``readme`` and the offsets of its start marker and of the end marker after it.
+
+    Raises
+    ------
+    PncagError
+        The file cannot be read as UTF-8 text, or lacks a marker, or has them out of order.
+    """
+    if not readme.is_file():
+        raise PncagError(f"{readme}: --readme is not a file")
     try:
-        text = readme.read_text()
+        text = readme.read_text(encoding="utf-8")
     except OSError as exc:
-        raise PncagError(f"{readme}: cannot read: {exc.strerror}") from None
-    i, j = text.find(START), text.find(END)
-    if i < 0 or j < i:
-        raise PncagError(f"{readme}: no '{START}' ... '{END}' markers to replace")
-    tmp = readme.with_name(readme.name + ".tmp")
-    tmp.write_text(text[:i] + section + text[j + len(END) :])
-    os.replace(tmp, readme)
+        raise PncagError(f"{readme}: --readme cannot be read: {exc.strerror}") from None
+    except UnicodeDecodeError:
+        raise PncagError(f"{readme}: --readme is not UTF-8 text") from None
+    i = text.find(START)
+    if i < 0:
+        raise PncagError(f"{readme}: --readme lacks the paper-table markers: expected '{START}' ... '{END}'")
+    j = text.find(END, i + len(START))
+    if j < 0:
+        found = "only before it" if END in text else "none"
+        raise PncagError(f"{readme}: --readme paper-table markers: expected '{END}' after '{START}', found {found}")
+    return text, i, j
+
+
+def check_readme(readme: Path) -> None:
+    """Check that ``readme`` is a readable text file with both markers, in order (see :func:`update_readme`)."""
+    _read_readme(readme)
+
+
+def update_readme(readme: Path, section: str) -> None:
+    """Replace the part between the markers of ``readme`` by ``section`` (markers included).
+
+    The new text goes to a temporary file next to ``readme`` that replaces it when complete.
+    """
+    text, i, j = _read_readme(readme)
+    tmp = readme.with_name(f".{readme.name}.tmp")
+    try:
+        tmp.write_text(text[:i] + section + text[j + len(END) :], encoding="utf-8")
+        os.replace(tmp, readme)
+    except OSError as exc:
+        raise PncagError(f"{readme}: --readme cannot be written: {exc.strerror}") from None
+    finally:
+        if tmp.exists():
+            tmp.unlink()
 
 
 def reproduce_paper(
@@ -118,7 +152,8 @@ def reproduce_paper(
 
     ``write_outputs(out, write)`` places the folder (the CLI's, which leaves nothing half
     written); by default the files go straight into ``out``. ``cases`` restricts the run to
-    some of :data:`PAPER_CASES` (the README's section needs them all).
+    some of :data:`PAPER_CASES` (the README's section needs them all). ``readme`` is checked
+    (a readable file with both markers, in order) before any case is flown.
     """
     known = dict(PAPER_CASES)
     if cases:
@@ -127,6 +162,8 @@ def reproduce_paper(
             raise PncagError(f"--case {bad[0]}: not a paper case (one of {', '.join(known)})")
         if readme is not None:
             raise PncagError("--readme needs every paper case: drop --case")
+    if readme is not None:
+        check_readme(readme)  # before anything is flown
     selected = [(c, f) for c, f in PAPER_CASES if not cases or c in cases]
     from .compare import fly_models, write_comparison
     from .fdm.aircraft import JSBSimAircraft
@@ -136,8 +173,6 @@ def reproduce_paper(
     from .scenarios.loader import load_scenario
 
     scenarios = [(load_scenario(case), case, fig) for case, fig in selected]
-    if readme is not None and not readme.is_file():
-        raise PncagError(f"{readme}: --readme is not a file")
     origin = {(s.origin_lat_deg, s.origin_lon_deg) for s, _, _ in scenarios}
     if len(origin) != 1:
         raise PncagError("the paper scenarios do not share one origin")

@@ -51,7 +51,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
 from .errors import PncagError
-from .runio import RunData
+from .runio import RunData, write_folder
 
 DPI = 100
 FIG_SIZE_IN = (12.0, 8.0)
@@ -160,20 +160,15 @@ def _title(run: RunData, what: str) -> str:
 
 
 def _save(figures: dict[str, Figure], out_dir) -> list[Path]:
+    """Save ``figures`` as ``<name>.png`` in ``out_dir``, all or none (through a temporary folder)."""
     out = Path(out_dir)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise PncagError(f"{out}: cannot create the output folder: {exc.strerror}") from None
-    paths = []
-    for name, fig in figures.items():
-        path = out / f"{name}.png"
-        try:
-            fig.savefig(path, dpi=DPI, format="png")
-        except OSError as exc:
-            raise PncagError(f"{path}: cannot write: {exc.strerror}") from None
-        paths.append(path)
-    return paths
+
+    def write(folder: Path) -> None:
+        for name, fig in figures.items():
+            fig.savefig(folder / f"{name}.png", dpi=DPI, format="png")
+
+    write_folder(out, write)
+    return [out / f"{name}.png" for name in figures]
 
 
 # ---------------------------------------------------------------------- one run
@@ -447,7 +442,8 @@ def plot_run(run: RunData, out_dir) -> list[Path]:
     run:
         The run to draw.
     out_dir:
-        Output folder, created if needed; files ``<name>.png`` for ``name`` in :data:`RUN_FIGURES`.
+        Output folder, created if needed; files ``<name>.png`` for ``name`` in :data:`RUN_FIGURES`,
+        written to a temporary folder next to it and moved into it only when all are drawn.
 
     Returns
     -------
@@ -668,7 +664,8 @@ def plot_comparison(runs: dict[str, RunData], out_dir) -> list[Path]:
     runs:
         Label -> run; all of one scenario (for instance ``{"point-mass": a, "jsbsim": b}``).
     out_dir:
-        Output folder, created if needed; files ``<name>.png`` for ``name`` in :data:`COMPARISON_FIGURES`.
+        Output folder, created if needed; files ``<name>.png`` for ``name`` in :data:`COMPARISON_FIGURES`,
+        written to a temporary folder next to it and moved into it only when all are drawn.
 
     Returns
     -------

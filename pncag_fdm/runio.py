@@ -14,14 +14,28 @@ message names the folder (or file) and what is missing or invalid.
 Columns the consumers need (:data:`REQUIRED_COLUMNS`) must be present; every other
 column (the command's ENU vector, velocities, a JSBSim run's attitude, achieved
 accelerations, surfaces, saturation flags) is optional and looked up with
-:meth:`RunData.get`.
+:meth:`RunData.get`. The true states (``own_*`` and ``int{i}_*`` positions and, when
+present, velocities; not the ``int{i}_est_*`` track estimates, which are NaN where the
+law had no track) must be finite and within :data:`MAX_ABS_POSITION_M` and
+:data:`MAX_ABS_SPEED_MPS`, ``t_s`` within :data:`MAX_ABS_TIME_S`, and the law's discrete
+state (:data:`DISCRETE_COLUMNS`) whole numbers; the summary's fields that plots and exports read must have
+the type and range :func:`pncag_fdm.metrics.summarize` gives them.
+
+:func:`write_folder` fills an output folder through a temporary folder next to it, so
+that a failure leaves nothing half written; plots and exports write through it.
 """
 
 from __future__ import annotations
 
+import errno
 import json
 import math
+import os
 import re
+import secrets
+import shutil
+import warnings
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -37,7 +51,19 @@ REQUIRED_COLUMNS = ("t_s", "own_x_m", "own_y_m", "own_z_m", "mode")
 #: Summary keys every run must have.
 REQUIRED_SUMMARY_KEYS = ("scenario", "model", "law", "safety_radius_m", "origin_lat_deg", "origin_lon_deg")
 
+#: Largest magnitude of a position coordinate accepted, m.
+MAX_ABS_POSITION_M = 1e9
+#: Largest magnitude of a velocity component accepted, m/s.
+MAX_ABS_SPEED_MPS = 1e6
+#: Largest magnitude of a sample time accepted, s.
+MAX_ABS_TIME_S = 1e9
+#: Columns of the law's discrete state (``mode`` required, the others optional): whole numbers.
+DISCRETE_COLUMNS = ("mode", "threat", "plane", "side")
+#: Largest magnitude of a discrete state value accepted.
+MAX_ABS_CODE = 1e6
+
 _INTRUDER_COLUMN = re.compile(r"^int(\d+)_([xyz])_m$")
+_COLUMN_NAME = re.compile(r"^\S+$")  # and printable
 
 
 @dataclass(frozen=True)
@@ -84,7 +110,7 @@ class RunData:
     path: Path | None = None
 
     def __post_init__(self):
-        _validate(self.summary, self.columns, self.where)
+        _validate(self.summary, self.columns, self.where, self.path)
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -240,23 +266,51 @@ def _read_trajectory(path: Path) -> dict[str, np.ndarray]:
     try:
         with open(path, encoding="utf-8") as fh:
             header = fh.readline().strip()
-            if not header:
-                raise PncagError(f"{path}: empty file (no header of column names)")
-            names = [h.strip() for h in header.split(",")]
-            if any(not n for n in names) or len(set(names)) != len(names):
-                raise PncagError(f"{path}: header has empty or repeated column names")
-            try:
-                data = np.loadtxt(fh, delimiter=",", dtype=float, ndmin=2)
-            except ValueError as exc:
-                msg = str(exc).splitlines()[0] if str(exc) else "unparsable value"
-                raise PncagError(f"{path}: not a numeric CSV table: {msg}") from None
+            body = fh.read()
     except (OSError, UnicodeDecodeError) as exc:
         raise PncagError(f"{path}: cannot read: {exc}") from None
+    if not header:
+        raise PncagError(f"{path}: empty file (no header of column names)")
+    names = [h.strip() for h in header.split(",")]
+    bad = [n for n in names if not (_COLUMN_NAME.match(n) and n.isprintable())]
+    if bad:
+        raise PncagError(f"{path}: line 1: expected a header of comma-separated column names, got {bad[0]!r}")
+    if len(set(names)) != len(names):
+        raise PncagError(f"{path}: line 1: header has repeated column names")
+    lines = body.splitlines()
+    if not any(ln.strip() for ln in lines):
+        raise PncagError(f"{path}: no data rows after the header")
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # numpy's warnings; a problem is reported below as one line
+            data = np.loadtxt(lines, delimiter=",", dtype=float, ndmin=2)
+    except ValueError:
+        raise PncagError(_bad_row(path, names, lines)) from None
     if data.shape[0] == 0:
-        raise PncagError(f"{path}: no data rows")
+        raise PncagError(f"{path}: no data rows after the header")
     if data.shape[1] != len(names):
-        raise PncagError(f"{path}: {data.shape[1]} values per row but {len(names)} column names in the header")
+        raise PncagError(_bad_row(path, names, lines))
     return {n: data[:, k].copy() for k, n in enumerate(names)}
+
+
+def _bad_row(path: Path, names: list[str], lines: list[str]) -> str:
+    """One-line message naming the first data line of ``lines`` that is not a row of numbers of ``names``."""
+    for k, line in enumerate(lines):
+        if not line.strip():
+            continue
+        fields = line.split(",")
+        where = f"{path}: line {k + 2}"  # line 1 is the header
+        if len(fields) != len(names):
+            return (
+                f"{where}: not a numeric CSV table: {len(fields)} values, "
+                f"expected {len(names)}, one for each of the column names in the header"
+            )
+        for name, field in zip(names, fields, strict=True):
+            try:
+                float(field)
+            except ValueError:
+                return f"{where}: not a numeric CSV table: column {name}: expected a number, got {field.strip()!r}"
+    return f"{path}: not a numeric CSV table"
 
 
 # ---------------------------------------------------------------------- validation
@@ -272,44 +326,175 @@ def _count_intruders(columns) -> int:
     return n
 
 
-def _validate(summary, columns, where: str) -> None:
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _validate(summary, columns, where: str, path: Path | None = None) -> None:
+    """Check what plots and exports read; raise a one-line :class:`PncagError` naming the file and key."""
     if not isinstance(summary, dict):
         raise PncagError(f"{where}: summary must be a dict, got {type(summary).__name__}")
+    _validate_summary(summary, f"{path / SUMMARY_FILE}" if path is not None else f"{where} summary")
+    _validate_columns(columns, f"{path / TRAJECTORY_FILE}" if path is not None else where)
+
+
+def _validate_summary(summary: dict, src: str) -> None:
+    def fail(key: str, expected: str) -> PncagError:
+        return PncagError(f"{src}: key {key!r}: expected {expected}, got {summary[key]!r}")
+
     missing = [k for k in REQUIRED_SUMMARY_KEYS if k not in summary]
     if missing:
-        raise PncagError(f"{where}: summary lacks {', '.join(missing)}")
+        raise PncagError(f"{src}: lacks {', '.join(missing)}")
+    for key in ("scenario", "model"):
+        if not isinstance(summary[key], str) or not summary[key]:
+            raise fail(key, "a non-empty string")
     if summary["law"] not in ("2d", "3d"):
-        raise PncagError(f"{where}: summary law must be '2d' or '3d', got {summary['law']!r}")
-    for key in ("safety_radius_m", "origin_lat_deg", "origin_lon_deg") + (
-        ("safety_half_height_m",) if summary["law"] == "3d" else ()
-    ):
+        raise fail("law", "'2d' or '3d'")
+    positive = ("safety_radius_m",) + (("safety_half_height_m",) if summary["law"] == "3d" else ())
+    if summary["law"] == "3d" and "safety_half_height_m" not in summary:
+        raise PncagError(f"{src}: lacks safety_half_height_m (needed by the 3d law)")
+    for key in positive:
+        v = summary[key]
+        if not (_is_number(v) and math.isfinite(v) and v > 0):
+            raise fail(key, "a finite positive number (m)")
+    ranges = {"origin_lat_deg": (-90.0, 90.0, "a latitude"), "origin_lon_deg": (-180.0, 360.0, "a longitude")}
+    for key, (lo, hi, what) in ranges.items():
+        v = summary[key]
+        if not (_is_number(v) and math.isfinite(v) and lo <= v <= hi):
+            raise fail(key, f"{what} in [{lo:g}, {hi:g}] degrees")
+    for key in ("start_m", "goal_m"):
         v = summary.get(key)
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            raise PncagError(f"{where}: summary {key} must be a finite number, got {v!r}")
-    for key in ("safety_radius_m",) + (("safety_half_height_m",) if summary["law"] == "3d" else ()):
-        if summary[key] <= 0:
-            raise PncagError(f"{where}: summary {key} must be positive, got {summary[key]!r}")
+        if v is None:
+            continue
+        ok = isinstance(v, list) and len(v) == 3 and all(_is_number(x) and math.isfinite(x) for x in v)
+        if not (ok and all(abs(x) <= MAX_ABS_POSITION_M for x in v)):
+            raise fail(key, f"an array of 3 finite numbers [east, north, up] (m, |x| <= {MAX_ABS_POSITION_M:g})")
+    v = summary.get("min_normalized_separation")
+    if v is not None and not (_is_number(v) and math.isfinite(v) and v >= 0):
+        raise fail("min_normalized_separation", "a finite non-negative number or null")
+    per = summary.get("intruders")
+    if per is not None:
+        if not isinstance(per, list):
+            raise fail("intruders", "an array of objects, one per intruder")
+        for i, entry in enumerate(per):
+            if not isinstance(entry, dict):
+                raise PncagError(f"{src}: key 'intruders[{i}]': expected an object, got {entry!r}")
+            name = entry.get("name")
+            if name is not None and not isinstance(name, str):
+                raise PncagError(f"{src}: key 'intruders[{i}].name': expected a string, got {name!r}")
+
+
+def _true_state_columns(columns, n_int: int):
+    """``(name, bound, unit)`` of the true-state columns present: positions, and velocities when present."""
+    for prefix in ["own"] + [f"int{i}" for i in range(n_int)]:
+        for a in "xyz":
+            yield f"{prefix}_{a}_m", MAX_ABS_POSITION_M, "m"
+        for a in "xyz":
+            name = f"{prefix}_v{a}_mps"
+            if name in columns:
+                yield name, MAX_ABS_SPEED_MPS, "m/s"
+
+
+def _validate_columns(columns, src: str) -> None:
     missing = [c for c in REQUIRED_COLUMNS if c not in columns]
     if missing:
-        raise PncagError(f"{where}: trajectory lacks the required column(s) {', '.join(missing)}")
+        raise PncagError(f"{src}: trajectory lacks the required column(s) {', '.join(missing)}")
     n = len(columns["t_s"])
     for name, values in columns.items():
         if not isinstance(values, np.ndarray) or values.ndim != 1:
-            raise PncagError(f"{where}: column {name} must be a 1-D array")
+            raise PncagError(f"{src}: column {name} must be a 1-D array")
         if len(values) != n:
-            raise PncagError(f"{where}: column {name} has {len(values)} samples, t_s has {n}")
+            raise PncagError(f"{src}: column {name} has {len(values)} samples, t_s has {n}")
     if n == 0:
-        raise PncagError(f"{where}: trajectory has no samples")
-    for name in REQUIRED_COLUMNS:
-        if not np.all(np.isfinite(columns[name])):
-            raise PncagError(f"{where}: column {name} holds NaN or infinite values")
-    if n > 1 and np.any(np.diff(columns["t_s"]) <= 0.0):
-        raise PncagError(f"{where}: t_s is not strictly increasing")
+        raise PncagError(f"{src}: trajectory has no samples")
     n_int = _count_intruders(columns)
     for i in range(n_int):
         lacking = [f"int{i}_{a}_m" for a in "xyz" if f"int{i}_{a}_m" not in columns]
         if lacking:
-            raise PncagError(f"{where}: trajectory lacks {', '.join(lacking)}")
+            raise PncagError(f"{src}: trajectory lacks {', '.join(lacking)}")
     stray = sorted(name for name in columns if (m := _INTRUDER_COLUMN.match(name)) and int(m.group(1)) >= n_int)
     if stray:
-        raise PncagError(f"{where}: intruder columns {', '.join(stray)} without the intruders before them")
+        raise PncagError(f"{src}: intruder columns {', '.join(stray)} without the intruders before them")
+    checks = [("t_s", MAX_ABS_TIME_S, "s")]
+    checks += [(name, MAX_ABS_CODE, "") for name in DISCRETE_COLUMNS if name in columns]
+    checks += list(_true_state_columns(columns, n_int))
+    for name, bound, unit in checks:
+        values = columns[name]
+        finite = np.isfinite(values)
+        if not np.all(finite):
+            k = int(np.argmin(finite))
+            raise PncagError(f"{src}: column {name}: expected finite values, got {float(values[k])!r} at sample {k}")
+        if bound is not None and np.any(np.abs(values) > bound):
+            k = int(np.argmax(np.abs(values) > bound))
+            within = f"+-{bound:g} {unit}".rstrip()
+            raise PncagError(
+                f"{src}: column {name}: expected values within {within}, got {float(values[k])!r} at sample {k}"
+            )
+    for name in DISCRETE_COLUMNS:
+        values = columns.get(name)
+        if values is not None and np.any(values != np.round(values)):
+            k = int(np.argmax(values != np.round(values)))
+            raise PncagError(f"{src}: column {name}: expected whole numbers, got {float(values[k])!r} at sample {k}")
+    if n > 1 and np.any(np.diff(columns["t_s"]) <= 0.0):
+        raise PncagError(f"{src}: t_s is not strictly increasing")
+
+
+# ---------------------------------------------------------------------- writing
+def write_folder(out: str | Path, write: Callable[[Path], None], *, what: str = "the output path") -> None:
+    """Have ``write(folder)`` fill a new temporary folder next to ``out``, then move its entries into ``out``.
+
+    Nothing is left behind if ``write`` raises. ``out`` is created if needed; if it
+    exists, its entries of the same names as those written are replaced and the others
+    kept.
+
+    Parameters
+    ----------
+    out:
+        The output folder.
+    write:
+        Called with the temporary folder (empty, already created).
+    what:
+        How messages call ``out`` (for instance a command-line option, ``--out``).
+
+    Raises
+    ------
+    PncagError
+        ``out`` exists and is not a folder, or a folder or file cannot be created or
+        moved; whatever ``write`` raises is passed on.
+    """
+    out = Path(out).resolve()
+    parent = out.parent
+    if out.exists() and not out.is_dir():
+        raise PncagError(f"{out}: {what} exists and is not a folder")
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+        tmp = _new_folder(parent, f".{out.name}.")
+    except OSError as exc:
+        raise PncagError(f"{out}: cannot create the output folder: {exc.strerror}") from None
+    try:
+        write(tmp)
+        if not out.exists():
+            os.replace(tmp, out)
+        else:
+            for entry in tmp.iterdir():
+                target = out / entry.name
+                if target.is_dir() and not target.is_symlink():
+                    shutil.rmtree(target)
+                os.replace(entry, target)
+    except OSError as exc:
+        raise PncagError(f"{out}: cannot write the output: {exc.strerror}") from None
+    finally:
+        if tmp.exists():
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _new_folder(parent: Path, prefix: str) -> Path:
+    """A new empty folder ``parent/prefix<random>``, with the ordinary permissions of the process's umask."""
+    for _ in range(100):
+        path = parent / f"{prefix}{secrets.token_hex(4)}"
+        try:
+            path.mkdir(mode=0o777)
+        except FileExistsError:
+            continue
+        return path
+    raise FileExistsError(errno.EEXIST, "no free temporary name", str(parent))

@@ -7,6 +7,7 @@ import math
 import re
 import subprocess
 import sys
+import warnings
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -106,7 +107,7 @@ def test_load_run_reads_back_a_run_folder(result, case3, tmp_path):
         ("no-trajectory", "no trajectory.csv"),
         ("bad-json", "not valid JSON"),
         ("json-list", "expected a JSON object"),
-        ("summary-key", "summary lacks origin_lat_deg"),
+        ("summary-key", "summary.json: lacks origin_lat_deg"),
         ("bad-csv", "not a numeric CSV table"),
         ("empty-csv", "empty file"),
         ("short-header", "column names in the header"),
@@ -283,3 +284,110 @@ def test_runio_and_export_do_not_load_matplotlib():
     code = "import sys, pncag_fdm.runio, pncag_fdm.export; print('matplotlib' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "False"
+
+
+# ---------------------------------------------------------------------- bad input, all-or-nothing output
+def test_decimate_indices_below_the_sample_spacing_keeps_every_sample():
+    t = np.round(np.arange(0.0, 1.005, 0.01), 10)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for every in (1e-300, 5e-324, 1e-3, float(np.min(np.diff(t)))):
+            assert np.array_equal(decimate_indices(t, every), np.arange(len(t))), every
+    assert np.array_equal(decimate_indices(t[:1], 0.1), [0])
+    for bad in (math.inf, -math.inf):
+        with pytest.raises(PncagError, match="finite positive"):
+            decimate_indices(t, bad)
+
+
+@pytest.mark.parametrize(
+    "column, value, fragment",
+    [
+        ("own_x_m", 1e300, "column own_x_m: expected values within +-1e+09 m, got 1e+300 at sample 7"),
+        ("own_vy_mps", math.nan, "column own_vy_mps: expected finite values, got nan at sample 7"),
+        ("int0_z_m", -math.inf, "column int0_z_m: expected finite values, got -inf at sample 7"),
+        ("int0_vx_mps", 2e6, "column int0_vx_mps: expected values within +-1e+06 m/s"),
+        ("t_s", 1e12, "column t_s: expected values within +-1e+09 s"),
+        ("threat", math.nan, "column threat: expected finite values"),
+        ("side", 0.5, "column side: expected whole numbers, got 0.5"),
+    ],
+)
+def test_true_states_must_be_finite_and_of_sane_magnitude(case3, column, value, fragment):
+    cols = dict(case3.columns)
+    cols[column] = cols[column].copy()
+    cols[column][7] = value
+    with pytest.raises(PncagError) as info:
+        dataclasses.replace(case3, columns=cols)
+    assert fragment in str(info.value) and "in memory" in str(info.value)
+
+
+def test_track_estimates_may_be_nan(case3, tmp_path):
+    cols = dict(case3.columns)
+    for q in ("x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps"):
+        cols[f"int0_est_{q}"] = np.full_like(cols["t_s"], np.nan)  # no track over the whole run
+    run = dataclasses.replace(case3, columns=cols)
+    assert [p.name for p in export_run(run, tmp_path, formats=("csv",), every_s=10.0)] == ["geodetic.csv"]
+
+
+@pytest.mark.parametrize(
+    "key, value, fragment",
+    [
+        ("goal_m", "x", "summary: key 'goal_m': expected an array of 3 finite numbers"),
+        ("start_m", [1], "summary: key 'start_m': expected an array of 3 finite numbers"),
+        ("min_normalized_separation", "x", "summary: key 'min_normalized_separation': expected a finite"),
+        ("model", 3, "summary: key 'model': expected a non-empty string, got 3"),
+        ("intruders", [{"name": 5}], "summary: key 'intruders[0].name': expected a string, got 5"),
+        ("origin_lon_deg", 400.0, "summary: key 'origin_lon_deg': expected a longitude in [-180, 360]"),
+    ],
+)
+def test_summary_fields_read_by_plots_and_exports_are_checked(case3, key, value, fragment):
+    with pytest.raises(PncagError) as info:
+        dataclasses.replace(case3, summary={**case3.summary, key: value})
+    assert fragment in str(info.value) and "\n" not in str(info.value)
+    ok = dataclasses.replace(case3, summary={**case3.summary, "min_normalized_separation": None, "goal_m": None})
+    assert ok.summary["goal_m"] is None
+
+
+@pytest.mark.parametrize(
+    "text, fragment",
+    [
+        ("HEADER\n", "no data rows"),
+        ("HEADER\n\n\n", "no data rows"),
+        ("HEADER\nROW\nROW,1\n", "line 3: not a numeric CSV table"),
+        ("HEADER\nROW\nBADROW\n", "line 3: not a numeric CSV table: column own_y_m: expected a number, got 'abc'"),
+    ],
+)
+def test_load_run_reports_a_bad_trajectory_line_without_warnings(result, case3, tmp_path, text, fragment):
+    folder = _write_folder(tmp_path / "run", result, case3.summary)
+    traj = folder / "trajectory.csv"
+    lines = traj.read_text().splitlines()
+    bad = lines[1].split(",")
+    bad[2] = "abc"
+    traj.write_text(text.replace("HEADER", lines[0]).replace("BADROW", ",".join(bad)).replace("ROW", lines[1]))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(PncagError) as info:
+            load_run(folder)
+    message = str(info.value)
+    assert message.startswith(str(traj)) and fragment in message and "usecols" not in message and "\n" not in message
+
+
+def test_export_run_leaves_nothing_when_a_format_fails(case3, tmp_path, monkeypatch):
+    import pncag_fdm.export as export
+
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "keep.txt").write_text("mine")
+
+    def broken(run, path, **kw):
+        raise PncagError(f"{path}: cannot write")
+
+    monkeypatch.setattr(export, "write_kml", broken)
+    with pytest.raises(PncagError, match="tracks.kml: cannot write"):
+        export_run(case3, out, formats=("acmi", "kml", "csv"), every_s=10.0)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]  # no temporary folder left
+    assert sorted(p.name for p in out.iterdir()) == ["keep.txt"]  # replay.acmi, written first, is not left
+    monkeypatch.undo()
+    paths = export_run(case3, out, formats=("acmi", "csv"), every_s=10.0)
+    assert paths == [out / FILE_NAMES["acmi"], out / FILE_NAMES["csv"]]
+    assert sorted(p.name for p in out.iterdir()) == sorted(["keep.txt", FILE_NAMES["acmi"], FILE_NAMES["csv"]])
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]

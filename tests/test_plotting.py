@@ -167,3 +167,50 @@ def test_keep_indices_preserves_extremes_and_changes_within_budget():
     k = int(np.flatnonzero(np.diff(mode))[0])
     assert k in idx and k + 1 in idx
     assert np.array_equal(keep_indices(10, series=(np.arange(10.0),)), np.arange(10))
+
+
+def test_plot_run_leaves_nothing_when_a_figure_fails(case3, tmp_path, monkeypatch):
+    from matplotlib.figure import Figure
+
+    out = tmp_path / "figs"
+    out.mkdir()
+    (out / "keep.txt").write_text("mine")
+    calls = []
+    savefig = Figure.savefig
+
+    def fail_third(self, *args, **kwargs):
+        calls.append(args[0])
+        if len(calls) == 3:
+            raise OSError(28, "No space left on device")
+        return savefig(self, *args, **kwargs)
+
+    monkeypatch.setattr(Figure, "savefig", fail_third)
+    with pytest.raises(PncagError) as info:
+        plot_run(case3, out)
+    assert "cannot write the output: No space left on device" in str(info.value) and str(out) in str(info.value)
+    assert len(calls) == 3 and all(p.parent != out for p in calls)  # drawn elsewhere, not in place
+    assert sorted(p.name for p in out.iterdir()) == ["keep.txt"]  # the two figures drawn are not left
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["figs"]  # nor the temporary folder
+    monkeypatch.undo()
+    paths = plot_run(case3, out)
+    assert paths == [out / f"{n}.png" for n in RUN_FIGURES]
+    assert sorted(p.name for p in out.iterdir()) == sorted(["keep.txt", *(f"{n}.png" for n in RUN_FIGURES)])
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["figs"]
+
+
+def test_plot_run_refuses_an_output_path_that_is_a_file(case3, tmp_path):
+    target = tmp_path / "figs"
+    target.write_text("not a folder")
+    with pytest.raises(PncagError, match="exists and is not a folder"):
+        plot_run(case3, target)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["figs"] and target.read_text() == "not a folder"
+
+
+def test_runs_with_extreme_but_valid_values_are_drawn(case3, tmp_path):
+    cols = {k: v.copy() for k, v in case3.columns.items()}
+    cols["own_x_m"][100] = 1e9  # the largest coordinate accepted
+    cols["a_cmd_x_mps2"][100] = 1e300  # optional columns are drawn as they are
+    cols["a_h_cmd_mps2"][100] = np.nan
+    paths = plot_run(dataclasses.replace(case3, columns=cols), tmp_path / "figs")
+    for p in paths:
+        _check_png(p)
