@@ -201,11 +201,17 @@ REPORT_FIGURES = (
 def fly_models(scenario, *, models=("point-mass", "jsbsim"), airframe=None, aircraft=None, **options):
     """Fly ``scenario`` on each model; returns ``{label: (SimulationResult, summary)}``.
 
-    The JSBSim label carries the airframe (``jsbsim-f16``). ``options`` go to every run
-    (the information source, e.g. a tracker with its seed, so all models see the same draws).
+    The JSBSim label carries the airframe (``jsbsim-f16``). ``options`` go to every run:
+    ``sensor`` and ``seed`` give each model a fresh information source with the same seed, so
+    all models see the same draws. A ready-made ``intruder_source`` is refused: a tracked
+    source keeps its tracker's state, so a second run would start where the first ended.
     """
     from .metrics import summarize
     from .simulation import run
+
+    if options.get("intruder_source") is not None:
+        raise ValueError("fly_models builds one information source per model: pass sensor= and seed=, "
+                         "not intruder_source=")  # fmt: skip
 
     out = {}
     for model in models:

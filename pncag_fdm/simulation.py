@@ -117,6 +117,7 @@ def simulate(
     n_int = len(scenario.intruders)
     nan6 = (math.nan,) * 6
     seen_rows: list[tuple] = []
+    seen_t: list[float] = []
     memory = GuidanceMemory()
     end_reason = "duration"
     k = 0
@@ -130,6 +131,7 @@ def simulate(
                 e = seen[i] if i < len(seen) else None
                 est.extend(nan6 if e is None else (*e.position_m, *e.velocity_mps))
             seen_rows.append(tuple(est))
+            seen_t.append(t)
         a = command.accel_enu()
         crow = (
             int(command.mode),
@@ -176,7 +178,12 @@ def simulate(
     per_update = np.asarray([c for c, _ in cmds], dtype=float).reshape(len(cmds), len(COMMAND_COLUMNS))
     result = _result(scenario, model, model_name, rows, np.repeat(per_update, counts, axis=0), end_reason)
     if record and seen_rows:
-        est = np.repeat(np.asarray(seen_rows, dtype=float), counts, axis=0)
+        # the estimate the law saw at each update, carried to every sample of its hold by its own
+        # velocity (the constant-velocity prediction), so that it compares with the truth at that time
+        est = np.repeat(np.asarray(seen_rows, dtype=float), counts, axis=0).reshape(-1, n_int, 6)
+        age = result.columns["t_s"] - np.repeat(np.asarray(seen_t, dtype=float), counts)
+        est[:, :, :3] += est[:, :, 3:] * age[:, None, None]
+        est = est.reshape(-1, 6 * n_int)
         names = [f"int{i}_est_{q}" for i in range(n_int) for q in ("x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps")]
         for j, name in enumerate(names):
             result.columns[name] = est[:, j]
@@ -255,6 +262,13 @@ def run(
 
         if options.pop("intruder_source") is not None:
             raise ValueError("the continuous law flies on perfect information only")
+        if any(scenario.wind_mps):
+            from .errors import ScenarioError
+
+            raise ScenarioError(
+                f"{scenario.path}: key 'environment.wind_mps': the point-mass-continuous model flies in still air "
+                f"only, got {list(scenario.wind_mps)} (use the point-mass or jsbsim model)"
+            )
         result = simulate_continuous(scenario, **options)
         result.info.update(info)
         return result

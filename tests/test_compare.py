@@ -101,3 +101,13 @@ def test_cli_paper_one_case(tmp_path, capsys):
     assert "| paper-2d-case2 | Fig. 5 | jsbsim-A4 |" in (out / "table.md").read_text()
     assert main(["paper", "--out", str(tmp_path / "x"), "--case", "nope"]) == 2
     assert not (tmp_path / "x").exists()
+
+
+def test_fly_models_refuses_a_shared_information_source():
+    """A tracked source keeps its tracker's state: a second model would start where the first ended."""
+    from pncag_fdm.compare import fly_models
+    from pncag_fdm.information import information_source
+
+    sc = load_scenario("paper-2d-case1")
+    with pytest.raises(ValueError, match="sensor= and seed="):
+        fly_models(sc, models=("point-mass",), intruder_source=information_source(sc, "radar", 0))

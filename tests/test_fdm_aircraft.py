@@ -96,6 +96,24 @@ def test_ground_contact_raises_envelope_exit():
     assert "f16" in str(info.value)
 
 
+def test_a_shallow_descent_to_the_ground_ends_the_run():
+    """The 2D law holds no altitude: from 800 m at -0.06 rad the f16 reaches the ground at about 133 s.
+
+    With the gear holding the reference point about 0.4 m up, a margin of 0 never fired: the aircraft
+    rolled along the ground until the run's duration. The profile's 5 m margin ends it.
+    """
+    import dataclasses
+
+    from pncag_fdm.scenarios.loader import load_scenario
+    from pncag_fdm.simulation import run
+
+    sc = load_scenario("paper-2d-case1")
+    own = dataclasses.replace(sc.ownship, position_m=(0.0, 0.0, 800.0), goal_m=(0.0, 20000.0, 800.0), gamma_rad=-0.06)
+    r = run(dataclasses.replace(sc, ownship=own, intruders=()), model="jsbsim")
+    assert r.end_reason == "ground"
+    assert 100.0 < r.t[-1] < 160.0 and r.columns["own_z_m"][-1] < 5.5
+
+
 def test_zero_command_holds_speed_and_autothrottle_follows_along_track():
     ac = _make(along_track="autothrottle")
     s = _reset(ac, speed=150.0)

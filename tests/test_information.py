@@ -129,6 +129,40 @@ def test_jsbsim_on_radar_tracks():
     assert s["intruders"][0]["track_position_error_at_cpa_m"] is not None
 
 
+@pytest.mark.parametrize("model", ["point-mass", "jsbsim"])
+def test_recorded_estimates_are_carried_to_each_sample(model):
+    """A source that reports the exact truth at each guidance update: the recorded estimate, carried
+    by its velocity to every sample of the hold, equals the truth at every sample (the intruder flies
+    straight), so its error at closest approach is zero to rounding, not the distance flown since
+    the update (1.5 m on the point-mass model before, about 5 m on JSBSim)."""
+    from pncag_fdm.simulation import truth_source
+
+    sc = load_scenario("paper-2d-case1")
+
+    class Perfect:
+        records_estimates = True
+
+        def __init__(self):
+            self.f = truth_source(sc)
+
+        def __call__(self, t, own):
+            return self.f(t, own)
+
+    r = run(sc, model=model, intruder_source=Perfect())
+    c = r.columns
+    err = np.hypot(c["int0_est_x_m"] - c["int0_x_m"], c["int0_est_y_m"] - c["int0_y_m"])
+    assert err.max() < 1e-6
+    assert summarize(r)["intruders"][0]["track_position_error_at_cpa_m"] < 1e-6
+
+
+def test_continuous_law_refuses_wind():
+    from pncag_fdm.errors import ScenarioError
+
+    sc = dataclasses.replace(load_scenario("paper-2d-case1"), wind_mps=(0.0, -30.0, 0.0))
+    with pytest.raises(ScenarioError, match="environment.wind_mps"):
+        run(sc, model="point-mass-continuous")
+
+
 def test_continuous_law_refuses_sensors():
     with pytest.raises(ValueError, match="perfect information"):
         run(load_scenario("paper-2d-case1"), model="point-mass-continuous", sensor="radar")

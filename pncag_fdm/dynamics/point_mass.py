@@ -66,10 +66,12 @@ class PointMass:
     dt_s:
         Integration step, s.
     wind_enu_mps:
-        Constant wind (velocity of the air, ENU), m/s. The ownship flies in the air mass:
-        the speed and angles given to :meth:`reset` are relative to the air, and its ground
-        velocity is that plus the wind. A constant wind adds no acceleration, so the
-        equations of motion are unchanged in ground terms.
+        Constant wind (velocity of the air, ENU), m/s. The speed and angles given to
+        :meth:`reset` are relative to the air, and the ground velocity is that plus the wind.
+        A constant wind adds no acceleration, so the equations of motion are unchanged in
+        ground terms: each command turns the velocity relative to its reference frame (the
+        ownship's ground velocity in navigation mode, so the ground speed is held there, not
+        the airspeed as on JSBSim).
     """
 
     def __init__(self, dt_s: float, wind_enu_mps: Vec3 = (0.0, 0.0, 0.0)):

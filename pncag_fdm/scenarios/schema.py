@@ -197,7 +197,10 @@ KEYS: tuple[Key, ...] = (
         "wind_mps",
         "vec3",
         [0.0, 0.0, 0.0],
-        "Constant wind, the velocity of the air (east, north, up), m/s; both models fly in the air mass.",
+        "Constant wind, the velocity of the air (east, north, up), m/s. Both models start with the speed and "
+        "heading relative to the air; JSBSim then holds the airspeed, the point-mass model turns its ground "
+        "velocity (the ground speed held in navigation mode, |v_rel| in avoidance); the continuous model refuses "
+        "a wind.",
     ),
     Key(
         "environment",
