@@ -97,6 +97,8 @@ def simulate_continuous(
             next_k += 1
         if sol.status == 0:
             break
+        if sol.status < 0:  # the integrator failed (not an event): stop rather than restart it
+            raise RuntimeError(f"the continuous model's integrator failed at t = {t_end:.3f} s: {sol.message}")
         y = sol.y[:, -1].copy()
         t = t_end
         if len(sol.t_events[1]):

@@ -55,9 +55,10 @@ class SimulationResult:
     model:
         ``"point-mass"``, ``"point-mass-continuous"`` or ``"jsbsim"``.
     columns:
-        Column name -> array over the samples (one per integration step, the
-        initial state first). Command columns hold the command in force over the
-        step that ends at the sample.
+        Column name -> array over the samples, the initial state first: one per
+        integration step on the point-mass model, one per ``simulation.dt_s`` grid
+        point on the continuous one, one per guidance update on JSBSim. Command
+        columns hold the command in force over the interval that ends at the sample.
     end_reason:
         One of :data:`END_REASONS`.
     info:

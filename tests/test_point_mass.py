@@ -93,3 +93,18 @@ def test_convergence_in_rate_and_step(paper_2d):
     vrel = 300.0
     for dt, m in zip((0.05, 0.01, 0.005), by_dt, strict=True):
         assert abs(m - by_dt[-1]) <= vrel**2 * dt**2 / (8 * 1000.0) + 1e-6
+
+
+def test_continuous_model_stops_when_its_integrator_fails(monkeypatch):
+    """A solve_ivp failure (status -1) is an error, not a mode switch to restart from."""
+    import pncag_fdm.continuous as cont
+    from pncag_fdm.scenarios.loader import load_scenario
+
+    def failing(fun, t_span, y0, **kw):
+        sol = solve_ivp(fun, (t_span[0], t_span[0] + 1.0), y0, **kw)
+        sol.status, sol.message = -1, "Required step size is less than spacing between numbers."
+        return sol
+
+    monkeypatch.setattr(cont, "solve_ivp", failing)
+    with pytest.raises(RuntimeError, match="integrator failed at t = 1.000 s"):
+        run(load_scenario("paper-2d-case1"), model="point-mass-continuous")
