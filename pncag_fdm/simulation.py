@@ -58,7 +58,8 @@ class SimulationResult:
         Column name -> array over the samples, the initial state first: one per
         integration step on the point-mass model, one per ``simulation.dt_s`` grid
         point on the continuous one, one per guidance update on JSBSim. Command
-        columns hold the command in force over the interval that ends at the sample.
+        columns hold the command in force over the interval that ends at the sample
+        (on the continuous model: the law evaluated at the sample itself).
     end_reason:
         One of :data:`END_REASONS`.
     info:
