@@ -118,7 +118,7 @@ class LocalFrame:
         )
 
     def convergence_rad(self, lat_rad: float, lon_rad: float) -> float:
-        """Angle from true north to grid north, rad, positive counter-clockwise seen from above.
+        """Angle from grid north to the grid image of true north, rad, positive counter-clockwise seen from above.
 
         A true-north direction appears in the grid rotated by this angle toward -x (west).
         """

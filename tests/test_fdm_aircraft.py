@@ -96,6 +96,32 @@ def test_ground_contact_raises_envelope_exit():
     assert "f16" in str(info.value)
 
 
+def test_a_reused_fdm_flies_like_a_fresh_one_after_a_turbulent_run():
+    """JSBSim's reset with turbulence still on left NaN in the f16's control filters: no trim after it.
+
+    A fresh FDM and one that first flew 20 s in severity-4 turbulence fly the same 20 s afterwards;
+    their states agree to 1e-6 (the no-turbulence reuse tests' tolerance; measured 2e-7 m/s at most).
+    """
+
+    def fly(ac):
+        _reset(ac)
+        ac.set_command(accel_enu_mps2=(-5.0, 0.0, 1.0))
+        out = []
+        for _ in range(100):
+            ac.run(24)
+            st = ac.state()
+            out.append((*st.position_m, *st.velocity_mps))
+        return np.array(out)
+
+    fresh = fly(_make())
+    ac = _make()
+    ac.reset(position_m=(0.0, 0.0, 4500.0), speed_mps=170.0, psi_rad=0.3, gamma_rad=0.0, turbulence_severity=4,
+             turbulence_seed=11)  # fmt: skip
+    ac.set_command()
+    ac.run(2400)
+    assert np.abs(fly(ac) - fresh).max() < 1e-6
+
+
 def test_a_shallow_descent_to_the_ground_ends_the_run():
     """The 2D law holds no altitude: from 800 m at -0.06 rad the f16 reaches the ground at about 133 s.
 

@@ -379,7 +379,8 @@ class JSBSimAircraft:
         Parameters
         ----------
         position_m:
-            Local ENU position, m (z is geodetic height).
+            Local ENU position, m (z is geodetic height, set as JSBSim's ``ic/h-sl-ft``, which
+            differs from the WGS84 ellipsoidal height by up to 3 cm).
         speed_mps:
             True airspeed, m/s.
         psi_rad:
@@ -416,6 +417,11 @@ class JSBSimAircraft:
 
         fdm = self._fdm
         if self._ever_reset:
+            # turbulence off before the reset: JSBSim's reset runs one initial-condition pass with the
+            # turbulence model cleared, which with turbulence still on makes its velocities NaN, and
+            # the NaN stays in the airframe's own control filters (no later trim succeeds)
+            for name in ("atmosphere/turb-type", "atmosphere/turbulence/milspec/severity", "pncag/engaged"):
+                self._set(name, 0.0)
             fdm.reset_to_initial_conditions(0)
             # the reset also restores the system's declared interface values: set the profile again
             self._set_gains()
