@@ -192,6 +192,15 @@ def _fmt_t(lon, lat, alt, roll, pitch, yaw) -> str:
     return f"T={_DEG_FMT.format(lon)}|{_DEG_FMT.format(lat)}|{_ALT_FMT.format(alt)}|{roll:.3f}|{pitch:.3f}|{yaw:.3f}"
 
 
+def _wrap_deg(a):
+    """Angles in degrees wrapped to [-180, 180)."""
+    return (
+        np.remainder(np.asarray(a, dtype=float) + 180.0, 360.0) - 180.0
+        if np.ndim(a)
+        else ((float(a) + 180.0) % 360.0 - 180.0)
+    )
+
+
 def write_acmi(
     run: RunData,
     path: str | Path,
@@ -221,7 +230,7 @@ def write_acmi(
     t = run.t
     idx = decimate_indices(t, every_s)
     ref_lat = float(run.summary["origin_lat_deg"])
-    ref_lon = float(run.summary["origin_lon_deg"])
+    ref_lon = _wrap_deg(float(run.summary["origin_lon_deg"]))
     law = run.law
     r_p = run.safety_radius_m
     r_h = run.safety_half_height_m
@@ -230,7 +239,8 @@ def write_acmi(
     for k, (prefix, label, pos) in enumerate(_tracks(run)):
         lat, lon, alt = _geodetic_deg(frame, pos[idx])
         roll, pitch, yaw = _attitude_deg(run, frame, prefix, idx, pos)
-        rows = np.column_stack([lon - ref_lon, lat - ref_lat, alt, roll, pitch, yaw])
+        # longitude offsets wrapped to [-180, 180): a track across the antimeridian stays continuous
+        rows = np.column_stack([_wrap_deg(lon - ref_lon), lat - ref_lat, alt, roll, pitch, yaw])
         if prefix == "own":
             props = f"Name={_acmi_text('ownship (' + run.model + ')')},Type=Air+FixedWing,Color=Blue,Coalition=Allies"
             objects.append((OWN_ID, rows, props))

@@ -200,6 +200,24 @@ def test_acmi_parses_and_reproduces_the_flown_positions(case3, frame, tmp_path):
     assert len(events) == case3.summary["mode_switches"] + (1 if case3.columns["mode"][0] == 1 else 0)
 
 
+def test_acmi_longitudes_stay_continuous_across_the_antimeridian(tmp_path):
+    """Origin at 179.98 deg E: the intruder flies from about 179.94 E to 179.98 W. The ACMI offsets
+    from the reference longitude stay within a degree, and the positions round-trip to the flown ones."""
+    sc = dataclasses.replace(load_scenario("paper-2d-case3"), origin_lon_deg=179.98)
+    res = simulate(sc, model="point-mass")
+    rd = RunData.from_result(res, summarize(res))
+    fr = LocalFrame(sc.origin_lat_deg, sc.origin_lon_deg)
+    _, lon, _ = fr.to_geodetic(rd.intruder_position(0)[:, 0], rd.intruder_position(0)[:, 1], 0.0 * rd.t)
+    assert np.degrees(lon).max() > 179.0 and np.degrees(lon).min() < -179.0  # it does cross
+    _, glob, objects, _ = read_acmi(write_acmi(rd, tmp_path / "r.acmi", every_s=1.0))
+    ref_lon, ref_lat = float(glob["ReferenceLongitude"]), float(glob["ReferenceLatitude"])
+    tr = np.asarray(objects[f"{INTRUDER_ID0:x}"]["T"])
+    assert np.abs(tr[:, 0]).max() < 1.0
+    back = _to_local(fr, tr[:, 1] + ref_lat, tr[:, 0] + ref_lon, tr[:, 2])
+    idx = decimate_indices(rd.t, 1.0)
+    assert np.abs(back - rd.intruder_position(0)[idx]).max() < MM
+
+
 def test_acmi_yaw_is_the_true_heading_of_the_velocity(case3, frame, tmp_path):
     _, glob, objects, _ = read_acmi(write_acmi(case3, tmp_path / "r.acmi", every_s=5.0))
     ref_lon, ref_lat = float(glob["ReferenceLongitude"]), float(glob["ReferenceLatitude"])
