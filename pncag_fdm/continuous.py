@@ -17,6 +17,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .dynamics.point_mass import command_accel, rhs_continuous
+from .errors import ScenarioError
 from .frames import velocity_from_angles
 from .guidance.law import PNCAG, GuidanceMemory
 from .guidance.types import AircraftState
@@ -31,7 +32,18 @@ def _own(y) -> AircraftState:
 def simulate_continuous(
     scenario: Scenario, *, rtol: float = 1e-10, atol: float = 1e-8, max_step_s: float = 1.0
 ) -> SimulationResult:
-    """Fly ``scenario`` with the continuous law; samples every ``scenario.dt_s``."""
+    """Fly ``scenario`` with the continuous law; samples every ``scenario.dt_s``.
+
+    Raises
+    ------
+    ScenarioError
+        For a scenario with wind: this model flies in still air only.
+    """
+    if any(scenario.wind_mps):
+        raise ScenarioError(
+            f"{scenario.path}: key 'environment.wind_mps': the point-mass-continuous model flies in still air "
+            f"only, got {list(scenario.wind_mps)} (use the point-mass or jsbsim model)"
+        )
     law = PNCAG(scenario.guidance, scenario.ownship.goal_m)
     intruders = scenario.intruders
     o = scenario.ownship

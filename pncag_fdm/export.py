@@ -193,12 +193,8 @@ def _fmt_t(lon, lat, alt, roll, pitch, yaw) -> str:
 
 
 def _wrap_deg(a):
-    """Angles in degrees wrapped to [-180, 180)."""
-    return (
-        np.remainder(np.asarray(a, dtype=float) + 180.0, 360.0) - 180.0
-        if np.ndim(a)
-        else ((float(a) + 180.0) % 360.0 - 180.0)
-    )
+    """Angles in degrees wrapped to [-180, 180) (scalars or arrays)."""
+    return np.remainder(np.asarray(a, dtype=float) + 180.0, 360.0) - 180.0
 
 
 def write_acmi(
@@ -230,7 +226,7 @@ def write_acmi(
     t = run.t
     idx = decimate_indices(t, every_s)
     ref_lat = float(run.summary["origin_lat_deg"])
-    ref_lon = _wrap_deg(float(run.summary["origin_lon_deg"]))
+    ref_lon = float(_wrap_deg(run.summary["origin_lon_deg"]))
     law = run.law
     r_p = run.safety_radius_m
     r_h = run.safety_half_height_m

@@ -42,6 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import PncagError
+from .scenarios.schema import MAX_MAGNITUDE
 
 SUMMARY_FILE = "summary.json"
 TRAJECTORY_FILE = "trajectory.csv"
@@ -51,8 +52,8 @@ REQUIRED_COLUMNS = ("t_s", "own_x_m", "own_y_m", "own_z_m", "mode")
 #: Summary keys every run must have.
 REQUIRED_SUMMARY_KEYS = ("scenario", "model", "law", "safety_radius_m", "origin_lat_deg", "origin_lon_deg")
 
-#: Largest magnitude of a position coordinate accepted, m.
-MAX_ABS_POSITION_M = 1e9
+#: Largest magnitude of a position coordinate accepted, m (the scenario format's limit).
+MAX_ABS_POSITION_M = MAX_MAGNITUDE
 #: Largest magnitude of a velocity component accepted, m/s.
 MAX_ABS_SPEED_MPS = 1e6
 #: Largest magnitude of a sample time accepted, s.

@@ -264,13 +264,6 @@ def run(
 
         if options.pop("intruder_source") is not None:
             raise ValueError("the continuous law flies on perfect information only")
-        if any(scenario.wind_mps):
-            from .errors import ScenarioError
-
-            raise ScenarioError(
-                f"{scenario.path}: key 'environment.wind_mps': the point-mass-continuous model flies in still air "
-                f"only, got {list(scenario.wind_mps)} (use the point-mass or jsbsim model)"
-            )
         result = simulate_continuous(scenario, **options)
         result.info.update(info)
         return result

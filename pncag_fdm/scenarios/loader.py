@@ -18,7 +18,7 @@ from ..frames import heading_deg_to_psi, velocity_from_angles
 from ..guidance.law import PNCAGParams
 from ..guidance.types import AircraftState, Vec3
 from ..units import DEG
-from .schema import INFORMATION_SECTIONS, KEYS, REQUIRED, SECTIONS, Key
+from .schema import INFORMATION_SECTIONS, KEYS, MAX_MAGNITUDE, REQUIRED, SECTIONS, Key
 
 _DATA = "data"
 
@@ -193,9 +193,6 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
     return from_mapping(data, where=str(path))
 
 
-#: largest magnitude of any number in a scenario (SI): far beyond any encounter, small enough that no
-#: product of two values overflows
-MAX_MAGNITUDE = 1e9
 #: most integration steps a run may take
 MAX_STEPS = 1e8
 #: JSBSim frame rates the flight model accepts, Hz (frame 0.05 s to 0.1 ms)

@@ -12,6 +12,10 @@ from dataclasses import dataclass
 
 REQUIRED = object()  #: marker of a key without a default
 
+#: largest magnitude of any number in a scenario, its sensor and tracker tables included (SI): far
+#: beyond any encounter, small enough that no product of two values overflows
+MAX_MAGNITUDE = 1e9
+
 
 @dataclass(frozen=True)
 class Key:

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from pncag_fdm.errors import ScenarioError
+from pncag_fdm.scenarios.schema import MAX_MAGNITUDE
 
 __all__ = ["KeySpec", "parse_table", "check_fields"]
 
@@ -52,10 +53,6 @@ class KeySpec:
     def name(self) -> str:
         """The last component of the dotted key."""
         return self.key.rsplit(".", 1)[-1]
-
-
-#: largest magnitude of a sensor or tracker parameter (as in the scenario's other keys)
-MAX_MAGNITUDE = 1e9
 
 
 def _is_number(v: Any) -> bool:
