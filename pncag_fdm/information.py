@@ -2,12 +2,13 @@
 
 An information source is called by the simulation loop at every guidance update with
 the time and the ownship's state, and returns one entry per *slot*: the estimated
-state of an intruder, or ``None`` where there is no confirmed track. Slots keep a
-track's place in the list from one update to the next, which is what the law's memory
-of its threat refers to. A track scored against intruder ``i`` (its ``truth_id``, which
-the tracker itself never uses for radar association) takes slot ``i``, so that the
-result's threat column and the per-intruder figures line up with the truth; other
-tracks (false alarms, a second track of one intruder) take the slots after them.
+state of an intruder, or ``None`` where there is no confirmed track. On tracks a slot
+is a track identity, what a real system knows: each radar track (the tracker's track
+number) and each ADS-B track (the aircraft's broadcast address) gets a slot of its own
+when it first appears, in that order, and keeps it; a slot is never given to another
+track. A track lost and started again is a new track, in a new slot, to the law. Which
+intruder a track followed is the evaluation's business, not the law's
+(:func:`pncag_fdm.simulation.associate_tracks`, recorded in the result).
 
 :class:`TrackedSource` runs the sensors (:mod:`pncag_fdm.sensors`) on the true states
 and the tracker (:mod:`pncag_fdm.tracking`) on their measurements. Its random draws
@@ -56,33 +57,24 @@ class TrackedSource:
         self.radar, self.adsb = build_sensors(sensors, rng)
         self.tracker = Tracker(tracker, dimension=3 if scenario.guidance.law == "3d" else 2)
         self.n = len(self.intruders)
-        self._slot_of: dict[int, int] = {}
-        self._next_extra = self.n
+        self._slot_of: dict[tuple, int] = {}
+        self._next_slot = 0
         self._base_t = -math.inf
         self._base: list[tuple[int, tuple, tuple]] = []
 
     def _slots(self, estimates) -> list[int]:
-        """Slot of each estimate; slots of tracks no longer reported are given back first.
+        """Slot of each estimate: its track identity's, a new slot for an identity never seen before.
 
-        A track keeps its slot while it is reported. A new track scored against intruder ``i``
-        takes slot ``i`` unless a live track holds it (a track restarted after a loss, or the
-        radar track taking over from a stale ADS-B one, thus finds its intruder's slot again);
-        other new tracks take a fresh slot after the intruders'.
+        The identity is ``("adsb", address)`` for an ADS-B track (the address is broadcast) and
+        ``("radar", track number)`` for a radar track; the detections' scoring labels are not used.
         """
-        live = {e.track_id for e in estimates}
-        self._slot_of = {tid: s for tid, s in self._slot_of.items() if tid in live}
-        used = set(self._slot_of.values())
         out = []
         for e in estimates:
-            slot = self._slot_of.get(e.track_id)
+            key = ("adsb", e.truth_id) if e.source == "adsb" else ("radar", e.track_id)
+            slot = self._slot_of.get(key)
             if slot is None:
-                if e.truth_id is not None and 0 <= e.truth_id < self.n and e.truth_id not in used:
-                    slot = e.truth_id
-                else:
-                    slot = self._next_extra
-                    self._next_extra += 1
-                self._slot_of[e.track_id] = slot
-                used.add(slot)
+                slot = self._slot_of[key] = self._next_slot
+                self._next_slot += 1
             out.append(slot)
         return out
 
@@ -118,7 +110,7 @@ class TrackedSource:
                 for slot, e in zip(self._slots(ests), ests, strict=True)
             ]
         dt = t_s - self._base_t
-        seen: list[AircraftState | None] = [None] * self._next_extra
+        seen: list[AircraftState | None] = [None] * self._next_slot
         for slot, p, v in self._base:
             if slot >= len(seen):
                 seen.extend([None] * (slot + 1 - len(seen)))

@@ -5,6 +5,14 @@ separation is ``max(d_h / R_p, |d_z| / R_h)`` for the 3D law and ``d_h / R_p`` f
 2D law; its minimum over time is at least 1 exactly when the ownship never entered
 the safety region. NMAC: horizontal < 500 ft and vertical < 100 ft at the same time.
 
+Alerting (per intruder): ``first_track_time_s`` is the first sample at which the law had
+an entry associated with the intruder (:func:`pncag_fdm.simulation.associate_tracks`; 0 on
+perfect information), ``time_tracked_s`` the time it had one, ``tracks`` the track slots
+associated with it over the run; ``time_to_cpa_at_first_track_s`` and
+``time_to_cpa_at_first_avoidance_s`` (the alerting time) count back from the time of closest
+approach to the first track and to the first update at which it was the law's threat. Each
+is ``None`` where there was none (the intruder never tracked, or never avoided).
+
 Deviations are measured from the straight course from the start to the goal: the
 lateral one horizontally, normal to that course; the vertical one from the straight
 altitude profile between start and goal altitudes along the course.
@@ -44,8 +52,20 @@ def intruder_figures(result, i: int) -> dict:
     else:
         norm = dh / p.safety_radius_m
     k = int(np.argmin(rng))
-    w = _step_weights(c["t_s"])
-    threat = (c["mode"] == Mode.AVOIDANCE) & (c["threat"] == i)
+    t = c["t_s"]
+    w = _step_weights(t)
+    # on tracks the law's threat is a track: the evaluation's association says which intruder it followed
+    owner = c["threat_intruder"] if "threat_intruder" in c else c["threat"]
+    threat = (c["mode"] == Mode.AVOIDANCE) & (owner == i)
+    if f"int{i}_track" in c:
+        tracked = c[f"int{i}_track"] >= 0
+        tracks = sorted({int(v) for v in c[f"int{i}_track"][tracked]})
+    else:  # perfect information: known throughout
+        tracked = np.ones_like(t, dtype=bool)
+        tracks = None
+    t_cpa = float(t[k])
+    first_track = float(t[np.argmax(tracked)]) if tracked.any() else None
+    first_avoid = float(t[np.argmax(threat)]) if threat.any() else None
     nmac = (dh < NMAC_HORIZONTAL_M) & (np.abs(dz) < NMAC_VERTICAL_M)
     from .information import track_errors_at
 
@@ -55,12 +75,17 @@ def intruder_figures(result, i: int) -> dict:
         "track_position_error_at_cpa_m": pos_err,
         "track_velocity_error_at_cpa_mps": vel_err,
         "min_range_m": float(rng[k]),
-        "t_cpa_s": float(c["t_s"][k]),
+        "t_cpa_s": t_cpa,
         "min_horizontal_range_m": float(dh.min()),
         "vertical_separation_at_cpa_m": float(abs(dz[k])),
         "min_normalized_separation": float(norm.min()),
         "t_min_normalized_separation_s": float(c["t_s"][int(np.argmin(norm))]),
         "time_as_threat_s": float(w[threat].sum()),
+        "tracks": tracks,
+        "first_track_time_s": first_track,
+        "time_tracked_s": float(w[tracked].sum()),
+        "time_to_cpa_at_first_track_s": None if first_track is None else t_cpa - first_track,
+        "time_to_cpa_at_first_avoidance_s": None if first_avoid is None else t_cpa - first_avoid,
         "nmac": bool(nmac.any()),
     }
 

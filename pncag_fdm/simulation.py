@@ -94,6 +94,36 @@ def truth_source(scenario: Scenario) -> IntruderSource:
     return source
 
 
+def associate_tracks(
+    seen: Sequence[AircraftState | None], truths: Sequence[AircraftState], horizontal: bool = False
+) -> tuple[list[int], list[int]]:
+    """Evaluation-side association of the law's entries (tracks) with the true intruders.
+
+    The law sees only track identities (its entries' slots); scoring a run needs to know
+    which intruder a track followed. The rule: each entry is associated with the true
+    intruder nearest to its estimated position at that time (horizontal distance when
+    ``horizontal``, the 2D law's view), and the entry recorded for intruder ``i`` is the
+    nearest of the entries associated with it. Returns ``(slot_of_intruder, owner_of_slot)``:
+    the entry recorded for each intruder (-1: none) and the intruder of each entry (-1:
+    empty slot, or no intruder at all).
+    """
+    owner = [-1] * len(seen)
+    best = [(-1, math.inf)] * len(truths)
+    for k, e in enumerate(seen):
+        if e is None or not truths:
+            continue
+        p = e.position_m
+        d2 = []
+        for q in truths:
+            dx, dy, dz = p[0] - q.position_m[0], p[1] - q.position_m[1], p[2] - q.position_m[2]
+            d2.append(dx * dx + dy * dy + (0.0 if horizontal else dz * dz))
+        i = min(range(len(truths)), key=d2.__getitem__)
+        owner[k] = i
+        if d2[i] < best[i][1]:
+            best[i] = (k, d2[i])
+    return [k for k, _ in best], owner
+
+
 def simulate(
     scenario: Scenario,
     model,
@@ -120,19 +150,23 @@ def simulate(
     nan6 = (math.nan,) * 6
     seen_rows: list[tuple] = []
     seen_t: list[float] = []
+    threat_owner: list[int] = []
+    horizontal = scenario.guidance.law == "2d"
     memory = GuidanceMemory()
     end_reason = "duration"
     k = 0
     while k < total:
         t = rows[-1][0]
         seen = source(t, own)
-        command, memory = law.step(own, seen, memory)
+        command, memory = law.step(own, seen, memory, t_s=t)
         if record:
+            slots, owner = associate_tracks(seen, [intr.state_at(t) for intr in scenario.intruders], horizontal)
             est = []
             for i in range(n_int):
-                e = seen[i] if i < len(seen) else None
+                e = None if slots[i] < 0 else seen[slots[i]]
                 est.extend(nan6 if e is None else (*e.position_m, *e.velocity_mps))
-            seen_rows.append(tuple(est))
+            seen_rows.append(tuple(est) + tuple(slots))
+            threat_owner.append(-1 if command.threat is None or command.threat >= len(owner) else owner[command.threat])
             seen_t.append(t)
         a = command.accel_enu()
         crow = (
@@ -182,7 +216,12 @@ def simulate(
     if record and seen_rows:
         # the estimate the law saw at each update, carried to every sample of its hold by its own
         # velocity (the constant-velocity prediction), so that it compares with the truth at that time
-        est = np.repeat(np.asarray(seen_rows, dtype=float), counts, axis=0).reshape(-1, n_int, 6)
+        per_update = np.asarray(seen_rows, dtype=float)
+        slot_cols = np.repeat(per_update[:, 6 * n_int :], counts, axis=0)
+        for i in range(n_int):
+            result.columns[f"int{i}_track"] = slot_cols[:, i]
+        result.columns["threat_intruder"] = np.repeat(np.asarray(threat_owner, dtype=float), counts)
+        est = np.repeat(per_update[:, : 6 * n_int], counts, axis=0).reshape(-1, n_int, 6)
         age = result.columns["t_s"] - np.repeat(np.asarray(seen_t, dtype=float), counts)
         est[:, :, :3] += est[:, :, 3:] * age[:, None, None]
         est = est.reshape(-1, 6 * n_int)

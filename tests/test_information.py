@@ -41,8 +41,12 @@ def _source(sensors, tracker=None, law="3d"):
     return TrackedSource(scenario, sensors, tracker or TrackerConfig(), np.random.default_rng(0))
 
 
-def test_a_restarted_track_takes_its_intruders_slot_again():
-    """Radar blind for 20 s: the track is deleted (15 s), a new one starts and lands in slot 0 again."""
+def test_a_restarted_track_is_a_new_slot_to_the_law():
+    """Radar blind for 20 s: the track is deleted (15 s); the new one gets a new slot, the old stays empty.
+
+    The slots are track identities: nothing of the simulator's truth (the detections' scoring labels)
+    reaches the law, so a track started again is a new track to it.
+    """
     from pncag_fdm.sensors import RadarConfig, SensorSuiteConfig
 
     src = _source(SensorSuiteConfig(source="radar", radar=RadarConfig(biases=False)))
@@ -53,13 +57,14 @@ def test_a_restarted_track_takes_its_intruders_slot_again():
         t = float(k)
         src.radar.config = dataclasses.replace(on, detection_probability=0.0) if 10 <= t < 30 else on
         seen = src(t, own)
-        assert len(seen) == 1  # never an extra slot
         ids[k] = [e.track_id for e in src.tracker.estimates(t)]
-        if k in (9, 40, 59):
-            assert seen[0] is not None
+        if k == 9:
+            assert len(seen) == 1 and seen[0] is not None
         if k == 29:
-            assert seen[0] is None and ids[k] == []
-    assert ids[9] != ids[40]  # a new track, in the old slot
+            assert all(e is None for e in seen) and ids[k] == []
+        if k in (40, 59):
+            assert len(seen) == 2 and seen[0] is None and seen[1] is not None
+    assert ids[9] != ids[40]  # a new track, in a new slot
 
 
 def test_a_silent_intruders_track_is_deleted():
@@ -184,7 +189,7 @@ def test_tracks_are_predicted_to_the_guidance_time():
         )
         seen = src(t, own)
         if seen and seen[0] is not None and t - src._base_t > 0.2:
-            est = next(e for e in src.tracker.estimates(t) if src._slot_of.get(e.track_id) == 0)
+            est = next(e for e in src.tracker.estimates(t) if src._slot_of.get(("radar", e.track_id)) == 0)
             assert np.allclose(seen[0].position_m, est.position_m, rtol=0, atol=1e-6)
             assert np.allclose(seen[0].velocity_mps, est.velocity_mps, rtol=0, atol=1e-9)
             checked += 1

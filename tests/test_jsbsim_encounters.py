@@ -40,7 +40,9 @@ def test_paper_case_on_jsbsim(aircraft, name, airframe):
     js = summarize(run(sc, model="jsbsim", aircraft=aircraft[airframe]))
     pm = summarize(run(sc, model="point-mass"))
     assert js["end_reason"] == "goal" and js["reached_goal"]
-    assert js["min_normalized_separation"] >= 0.95
+    # PN grazes the safety region by design (1.0); the airframe's lag must not take the ownship in by more
+    # than the 1 % the point-mass tests allow. Measured 1.000-1.016 on f16 and A4 (README table).
+    assert js["min_normalized_separation"] >= 0.99
     assert not js["nmac"]
     if sc.guidance.law == "3d":
         # most of the avoidance in the same plane as on the point-mass model

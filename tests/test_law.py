@@ -45,11 +45,49 @@ def test_more_urgent_conflict_preempts_with_hysteresis():
     assert law.step(OWN, [HEAD_ON, urgent], mem)[1].threat == 1
 
 
-def test_lost_track_releases_the_threat():
+def test_lost_track_is_coasted_then_released():
+    """A threat whose entry goes missing is carried forward for threat_coast_s (5 s), then released."""
     law = PNCAG(PNCAGParams(), GOAL)
-    _, mem = law.step(OWN, [HEAD_ON], GuidanceMemory())
-    cmd, mem2 = law.step(OWN, [None], mem)
-    assert cmd.mode == Mode.NAVIGATION and mem2.threat is None
+    cmd0, mem = law.step(OWN, [HEAD_ON], GuidanceMemory(), t_s=0.0)
+    cmd, mem2 = law.step(OWN, [None], mem, t_s=0.05)
+    assert cmd.mode == Mode.AVOIDANCE and mem2.threat == 0 and mem2.side == mem.side
+    # the coasted estimate is the last one carried at its velocity: the same command as the truth there
+    moved = AircraftState((0.0, 16667.0 - 100.0 * 4.0, 5000.0), HEAD_ON.velocity_mps)
+    cmd4, _ = law.step(OWN, [None], mem2, t_s=4.0)
+    assert cmd4 == law.step(OWN, [moved], mem, t_s=4.0)[0]
+    cmd6, mem6 = law.step(OWN, [None], mem2, t_s=5.01)
+    assert cmd6.mode == Mode.NAVIGATION and mem6.threat is None
+    # without the time there is no coasting
+    assert law.step(OWN, [None], mem)[1].threat is None
+    # no coasting asked for
+    nocoast = PNCAG(PNCAGParams(threat_coast_s=0.0), GOAL)
+    _, m = nocoast.step(OWN, [HEAD_ON], GuidanceMemory(), t_s=0.0)
+    assert nocoast.step(OWN, [None], m, t_s=0.05)[1].threat is None
+
+
+def test_dropped_updates_do_not_reset_the_avoidance():
+    """A source that drops every intruder one update in seven: the same mode switches as the truth.
+
+    Before threat coasting, two-intruders-2d switched modes 347 times instead of 3 with such a source.
+    """
+    from pncag_fdm.metrics import summarize
+    from pncag_fdm.scenarios.loader import load_scenario
+    from pncag_fdm.simulation import run, truth_source
+
+    sc = load_scenario("two-intruders-2d")
+    truth = truth_source(sc)
+    calls = []
+
+    def dropping(t, own):
+        calls.append(t)
+        seen = truth(t, own)
+        return [None] * len(seen) if len(calls) % 7 == 0 else seen
+
+    ref = summarize(run(sc, model="point-mass"))
+    got = summarize(run(sc, model="point-mass", intruder_source=dropping))
+    assert ref["mode_switches"] == 3
+    assert got["mode_switches"] == ref["mode_switches"]
+    assert got["min_normalized_separation"] >= 0.99
 
 
 def test_command_bound():

@@ -237,7 +237,7 @@ def test_eq69_matches_derivative_of_eq68_on_straight_relative_motion(edge):
         return straight_intruder(-900.0, t)
 
     c = p3.edge_candidates(straight_own(0.0), intr_at(0.0), params())[edge]
-    assert c.horizontal_distance_m > params().aim_floor_m
+    assert c.horizontal_distance_m > 0.0  # the edge ahead
     fd = fd_theta_v(straight_own, intr_at, edge)
     assert c.theta_v_dot_rad_s == pytest.approx(fd, rel=1e-6)
     assert c.theta_v_dot_eq69_rad_s == pytest.approx(fd, rel=1e-6)
@@ -262,7 +262,7 @@ def test_exact_theta_v_rate_on_a_turning_trajectory_and_size_of_eq69_error(x0, m
     cands = p3.edge_candidates(own, intr_at(0.0), params(), relative_accel_mps2=acc)
     errors = []
     for edge, c in cands.items():
-        assert c.horizontal_distance_m > params().aim_floor_m
+        assert c.horizontal_distance_m > 0.0  # the edge ahead
         fd = fd_theta_v(own_at, intr_at, edge)
         assert c.theta_v_dot_rad_s == pytest.approx(fd, rel=1e-6)
         errors.append(abs(c.theta_v_dot_eq69_rad_s - fd) / abs(fd))
@@ -374,12 +374,13 @@ def test_plane_latch_parameter():
 
 
 def test_inside_circle_forces_vertical_and_holds_the_face():
-    """Over the cylinder (R_Txy < R_p) a kept horizontal plane becomes vertical, on the upper rear edge."""
+    """Over the cylinder (R_Txy < R_p) a kept horizontal plane becomes vertical, on the upper face, in the hold."""
     own = AircraftState((0.0, 0.0, 1000.0 + R_H + 5.0), (0.0, 100.0, -1.0))
     intr = AircraftState((0.0, 200.0, 1000.0), (0.0, 0.0, 0.0))
     a_h, a_v, plane, _, r = p3.avoidance_command_3d(own, intr, params(), plane=Plane.HORIZONTAL, vertical_direction=-1)
     assert plane == Plane.VERTICAL and r.plane_forced and r.inside_circle
     assert r.chosen_edge == p3.Edge.UR
+    assert r.vertical_phase is p3.VerticalPhase.HOLD
     assert a_h == 0.0 and a_v > 0.0  # sinking toward the face: pull up
     # the straight ray clears the top (no conflict), yet the vertical avoidance must stay active
     level = AircraftState(own.position_m, (0.0, 100.0, 0.0))
@@ -388,15 +389,64 @@ def test_inside_circle_forces_vertical_and_holds_the_face():
     assert not p3.avoidance_active_3d(level, intr, params(), Plane.HORIZONTAL)
 
 
-def test_aim_floor_removes_terminal_blow_up():
-    """Near the exit edge (Rbar < floor) the aim point stops approaching: only dz_dot is damped."""
-    intr = AircraftState((0.0, 0.0, 1000.0), (0.0, 0.0, 0.0))
-    own = AircraftState((0.0, R_P - 10.0, 1000.0 + R_H + 0.01), (0.0, 100.0, 0.0))
-    c = p3.edge_candidates(own, intr, params())[p3.Edge.UR]
-    assert c.horizontal_distance_m == pytest.approx(10.0, abs=1e-9)
-    assert c.aim_distance_m == R_H
-    assert c.theta_v_dot_rad_s == 0.0  # level: no vertical relative rate, no command
-    assert abs(c.theta_v_dot_eq69_rad_s) > 0.0
+TAU = 2.0  # the default vertical_hold_time_s
+
+
+def _phase_case(z_own: float, vz_own: float, y_own: float, y_int: float = 0.0, x_int: float = 0.0):
+    """Ownship flying north at 100 m/s toward a still intruder at height 1000 m."""
+    own = AircraftState((0.0, y_own, z_own), (0.0, 100.0, vz_own))
+    intr = AircraftState((x_int, y_int, 1000.0), (0.0, 0.0, 0.0))
+    return p3.avoidance_command_3d(own, intr, params(), plane=Plane.VERTICAL, vertical_direction=1)
+
+
+def test_reach_is_the_papers_pn_on_the_front_edge_without_a_floor():
+    """Short of the face and outside the circle: a_v = N |v_rel| theta_v_dot of the front edge (Eqs. 40, 68).
+
+    The case of the fault this replaces: 280 m before the edge, 19 m short of its height and on the
+    straight line to it. PN on the edge point asks for nothing (the line of sight does not turn); the old
+    floor of the aim distance (R_h) froze the aim point there and arrested the climb 19 m short.
+    """
+    rbar = 280.0
+    climb = 100.0 * 19.0 / rbar  # on the straight line to the edge
+    _, a_v, _, _, r = _phase_case(1000.0 + R_H - 19.0, climb, -(R_P + rbar))
+    assert r.vertical_phase is p3.VerticalPhase.REACH
+    uf = r.candidates[p3.Edge.UF]
+    assert uf.horizontal_distance_m == pytest.approx(rbar, abs=1e-9)
+    assert a_v == pytest.approx(N * r.geometry.speed_mps * uf.theta_v_dot_rad_s, abs=1e-15)
+    assert abs(a_v) < 1e-9  # on the line of sight to the edge: no command
+    # a little below that line: climb harder, toward the edge
+    _, a_v_low, _, _, _ = _phase_case(1000.0 + R_H - 19.0, climb - 1.0, -(R_P + rbar))
+    assert a_v_low > 0.0
+
+
+def test_hold_levels_off_beyond_the_face():
+    """Beyond the face and moving away from it: h_ddot = -h_dot / tau, a_v = that / cos(elevation of v_rel)."""
+    _, a_v, _, _, r = _phase_case(1000.0 + R_H + 10.0, 5.0, -(R_P + 500.0))
+    assert r.vertical_phase is p3.VerticalPhase.HOLD
+    assert r.clearance_m == pytest.approx(10.0, abs=1e-9) and r.clearance_rate_mps == 5.0
+    cos_el = 100.0 / math.hypot(100.0, 5.0)
+    assert a_v == pytest.approx(-5.0 / TAU / cos_el, rel=1e-12)
+
+
+def test_edge_phase_is_the_papers_pn_on_the_rear_edge_until_the_barrier():
+    """Beyond the face, closing on it, outside the circle: PN on the rear edge (Table 4) while it is the larger.
+
+    Far above and sinking slowly the PN term is kept to the bit; near the face and sinking fast the barrier
+    b = -2 (h_dot + h / tau) / tau takes over.
+    """
+    _, a_v, _, _, r = _phase_case(1000.0 + R_H + 200.0, -1.0, -(R_P + 20000.0))
+    assert r.vertical_phase is p3.VerticalPhase.EDGE and r.chosen_edge == p3.Edge.UR
+    assert a_v == N * r.geometry.speed_mps * r.candidates[p3.Edge.UR].theta_v_dot_rad_s
+    _, a_v, _, _, r = _phase_case(1000.0 + R_H + 2.0, -10.0, -(R_P + 3000.0))
+    assert r.vertical_phase is p3.VerticalPhase.EDGE
+    barrier = -2.0 * (-10.0 + 2.0 / TAU) / TAU
+    assert a_v == pytest.approx(barrier / (100.0 / math.hypot(100.0, 10.0)), rel=1e-12)
+
+
+def test_no_vertical_command_where_the_ray_misses_the_circle():
+    """The horizontal ray passes 1.5 R_p from the centre: no face to clear, no vertical command."""
+    _, a_v, _, _, r = _phase_case(1000.0, 0.0, -5000.0, x_int=1.5 * R_P)
+    assert r.vertical_phase is p3.VerticalPhase.CLEAR and a_v == 0.0
 
 
 # ---------------------------------------------------------------------------------------
@@ -597,7 +647,7 @@ def test_side_choice_survives_rotation_of_a_clear_geometry():
         ({"safety_half_height_m": math.nan}, "safety_half_height_m"),
         ({"altitude_min_m": 5000.0, "altitude_max_m": 4000.0}, "altitude_min_m"),
         ({"tie_tolerance_rad": -1e-6}, "tie_tolerance_rad"),
-        ({"min_aim_distance_m": 0.0}, "min_aim_distance_m"),
+        ({"vertical_hold_time_s": 0.0}, "vertical_hold_time_s"),
         ({"latch_plane": 1}, "latch_plane"),
     ],
 )
@@ -613,3 +663,21 @@ def test_bad_side_and_direction_raise():
         p3.avoidance_command_3d(OWN_3D, INTRUDER_3D_I, params(), side=2)
     with pytest.raises(ValueError, match="vertical_direction"):
         p3.avoidance_command_3d(OWN_3D, INTRUDER_3D_I, params(), vertical_direction=5)
+
+
+def test_blind_phase_just_before_the_front_edge():
+    """Within blind_time_s V_xy of the front edge and still short of the face: no command.
+
+    The sampled law's last update before the edge met PN's ZEM / t_go^2 singularity: 2400 m/s^2 measured
+    on a random conflict (scripts/random_conflicts.py --seed 0 --only 269 with blind_time_s = 0).
+    """
+    rbar = 0.25 * 100.0 * 0.5  # half the blind distance at 100 m/s
+    _, a_v, _, _, r = _phase_case(1000.0 + R_H - 0.01, 0.0, -(R_P + rbar))
+    assert r.vertical_phase is p3.VerticalPhase.BLIND and a_v == 0.0
+    pn = N * r.geometry.speed_mps * r.candidates[p3.Edge.UF].theta_v_dot_rad_s
+    assert pn > 1.0  # what PN would have asked for, 1 cm short at 12.5 m: far above any other command here
+    no_blind = p3.PNCAG3DParams(N, R_P, R_H, blind_time_s=0.0)
+    own = AircraftState((0.0, -(R_P + rbar), 1000.0 + R_H - 0.01), (0.0, 100.0, 0.0))
+    intr = AircraftState((0.0, 0.0, 1000.0), (0.0, 0.0, 0.0))
+    _, a_v0, _, _, r0 = p3.avoidance_command_3d(own, intr, no_blind, plane=Plane.VERTICAL, vertical_direction=1)
+    assert r0.vertical_phase is p3.VerticalPhase.REACH and a_v0 == pytest.approx(pn, rel=1e-12)

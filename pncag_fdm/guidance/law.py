@@ -67,6 +67,14 @@ class PNCAGParams:
         Hysteresis of the threat ranking (see module docstring), in (0, 1].
     latch_plane:
         3D: keep the plane chosen by Eq. (73) for the rest of one avoidance.
+    vertical_hold_time_s:
+        3D: time constant of the vertical hold, the terminal phase of a vertical avoidance
+        (:func:`.pncag3d.vertical_command`), s.
+    blind_time_s:
+        3D: the vertical PN is switched off this long before the front edge of the cylinder, s.
+    threat_coast_s:
+        A threat whose entry goes missing (no track: a lost track, a dropped update) is kept for this
+        long, its last estimate carried forward at constant velocity, before it is released, s.
     max_accel_mps2:
         Bound on the magnitude of every command, m/s^2 (direction kept); ``inf`` (the default,
         as in the paper) leaves the law unbounded. The law is singular on the safety
@@ -85,17 +93,30 @@ class PNCAGParams:
     lookahead_s: float = math.inf
     preempt_ratio: float = 0.8
     latch_plane: bool = True
+    vertical_hold_time_s: float = 2.0
+    blind_time_s: float = 0.25
+    threat_coast_s: float = 5.0
     max_accel_mps2: float = math.inf
 
     def __post_init__(self) -> None:
         if self.law not in LAWS:
             raise ValueError(f"law must be one of {LAWS}, got {self.law!r}")
-        for name in ("navigation_constant", "safety_radius_m", "safety_half_height_m", "navigation_gain"):
+        for name in (
+            "navigation_constant",
+            "safety_radius_m",
+            "safety_half_height_m",
+            "navigation_gain",
+            "vertical_hold_time_s",
+        ):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0.0):
                 raise ValueError(f"{name} must be a positive finite number, got {value!r}")
         if not self.altitude_min_m < self.altitude_max_m:
             raise ValueError("altitude_min_m must be below altitude_max_m")
+        if not (math.isfinite(self.threat_coast_s) and self.threat_coast_s >= 0.0):
+            raise ValueError(f"threat_coast_s must be a non-negative finite number, got {self.threat_coast_s!r}")
+        if not (math.isfinite(self.blind_time_s) and self.blind_time_s >= 0.0):
+            raise ValueError(f"blind_time_s must be a non-negative finite number, got {self.blind_time_s!r}")
         if not self.max_accel_mps2 > 0.0:
             raise ValueError(f"max_accel_mps2 must be positive, got {self.max_accel_mps2!r}")
         if not (self.tie_tolerance_rad >= 0.0 and self.lookahead_s > 0.0 and 0.0 < self.preempt_ratio <= 1.0):
@@ -111,6 +132,8 @@ class GuidanceMemory:
     side: int = 0
     plane: Plane = Plane.NONE
     vertical: int = 0  #: 3D: +1 over, -1 under the cylinder once chosen (Table 4), 0 not yet
+    last_seen: AircraftState | None = None  #: the threat's last estimate (for coasting it)
+    last_seen_t_s: float = -math.inf  #: when it was seen, s
 
 
 @dataclass(frozen=True)
@@ -134,6 +157,9 @@ class PNCAG:
                     altitude_min_m=p.altitude_min_m,
                     altitude_max_m=p.altitude_max_m,
                     tie_tolerance_rad=p.tie_tolerance_rad,
+                    latch_plane=p.latch_plane,
+                    vertical_hold_time_s=p.vertical_hold_time_s,
+                    blind_time_s=p.blind_time_s,
                 ),
             )
 
@@ -149,14 +175,37 @@ class PNCAG:
         return geom.range_rate_mps >= 0.0 and geom.range_m >= self.params.safety_radius_m
 
     def step(
-        self, own: AircraftState, intruders: Sequence[AircraftState], memory: GuidanceMemory
+        self,
+        own: AircraftState,
+        intruders: Sequence[AircraftState | None],
+        memory: GuidanceMemory,
+        t_s: float | None = None,
     ) -> tuple[GuidanceCommand, GuidanceMemory]:
-        """One guidance update: the command and the memory for the next update.
+        """One guidance update at time ``t_s``: the command and the memory for the next update.
 
         ``intruders`` may hold ``None`` where an intruder is not known (no track); the law
-        then ignores that entry, and releases a threat that has lost its track.
+        then ignores that entry. A *threat* whose entry goes missing is coasted: its last
+        estimate, carried forward at constant velocity, stands in for it for up to
+        ``params.threat_coast_s`` after it was last seen; then it is released. Coasting needs
+        the time: without ``t_s`` a missing threat is released at once.
         """
+        if memory.threat is not None and t_s is not None:
+            i = memory.threat
+            entry = intruders[i] if i < len(intruders) else None
+            if entry is not None:
+                memory = replace(memory, last_seen=entry, last_seen_t_s=t_s)
+            elif memory.last_seen is not None and t_s - memory.last_seen_t_s <= self.params.threat_coast_s:
+                dt = t_s - memory.last_seen_t_s
+                p, v = memory.last_seen.position_m, memory.last_seen.velocity_mps
+                coasted = AircraftState((p[0] + v[0] * dt, p[1] + v[1] * dt, p[2] + v[2] * dt), v)
+                intruders = list(intruders) + [None] * max(0, i + 1 - len(intruders))
+                intruders[i] = coasted
         cmd, mem = self._step(own, intruders, memory)
+        if t_s is not None and mem.threat is not None:
+            if mem.threat == memory.threat and mem.threat < len(intruders) and memory.last_seen is not None:
+                mem = replace(mem, last_seen=memory.last_seen, last_seen_t_s=memory.last_seen_t_s)
+            else:  # a new threat: seen now
+                mem = replace(mem, last_seen=intruders[mem.threat], last_seen_t_s=t_s)
         limit = self.params.max_accel_mps2
         mag = math.hypot(cmd.a_h_mps2, cmd.a_v_mps2)
         if mag > limit:

@@ -91,6 +91,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from ..frames import wrap_pi
 from ..units import FT
 from .types import AircraftState, Plane, Vec3
 
@@ -180,9 +181,13 @@ class PNCAG3DParams:
         ``|theta_h_dot|`` and ``eta |theta_v_dot|`` are close, where the plane flips every
         update and neither PN loop converges, and it stops a vertical avoidance from
         being abandoned for a horizontal one after the ownship has committed to it.
-    min_aim_distance_m:
-        Floor of the horizontal aim distance of the vertical candidates, m (> 0);
-        ``None`` means ``safety_half_height_m``. See the module docstring.
+    vertical_hold_time_s:
+        Time constant ``tau`` of the vertical hold (the terminal phase of a vertical
+        avoidance, not in the paper), s, > 0. See "Terminal phase" in the module docstring.
+    blind_time_s:
+        Within this time of the front edge (``Rbar < blind_time_s V_xy``) the vertical PN is
+        switched off (no command), s, >= 0: PN's command grows as ``ZEM / t_go^2`` there and
+        a sampled law meets that singularity at its last update before the edge.
     """
 
     navigation_constant: float
@@ -192,7 +197,8 @@ class PNCAG3DParams:
     altitude_max_m: float = math.inf
     tie_tolerance_rad: float = DEFAULT_TIE_TOLERANCE_RAD
     latch_plane: bool = True
-    min_aim_distance_m: float | None = None
+    vertical_hold_time_s: float = 2.0
+    blind_time_s: float = 0.25
 
     def __post_init__(self) -> None:
         _check_finite_positive("navigation_constant", self.navigation_constant)
@@ -208,13 +214,11 @@ class PNCAG3DParams:
             raise ValueError(f"tie_tolerance_rad must be in [0, pi), got {self.tie_tolerance_rad!r}")
         if not isinstance(self.latch_plane, bool):
             raise ValueError(f"latch_plane must be a bool, got {self.latch_plane!r}")
-        if self.min_aim_distance_m is not None:
-            _check_finite_positive("min_aim_distance_m", self.min_aim_distance_m)
-
-    @property
-    def aim_floor_m(self) -> float:
-        """The floor of the aim distance actually used, m."""
-        return self.safety_half_height_m if self.min_aim_distance_m is None else self.min_aim_distance_m
+        _check_finite_positive("vertical_hold_time_s", self.vertical_hold_time_s)
+        if not (
+            isinstance(self.blind_time_s, int | float) and math.isfinite(self.blind_time_s) and self.blind_time_s >= 0
+        ):
+            raise ValueError(f"blind_time_s must be a non-negative finite number, got {self.blind_time_s!r}")
 
 
 # --------------------------------------------------------------------------------------
@@ -545,23 +549,20 @@ class EdgeCandidate:
     horizontal_distance_m:
         ``Rbar(delta)`` of Eq. (66) (sin^2, root clamped at 0 when the ray misses the
         circle): distance along ``v_rel,xy`` to the circle, m; negative when behind.
-    aim_distance_m:
-        ``L = max(Rbar, min_aim_distance_m)``, the distance actually used, m.
     dz_m:
         ``dz = z_T +- R_h - z`` (Eq. 68), m (positive when the edge is above).
     aim_point_m:
-        ENU position of the aim point, m: ``p_xy + L e``, height ``z_T +- R_h``.
+        ENU position of the edge point, m: ``p_xy + Rbar e``, height ``z_T +- R_h``.
     theta_v_rad:
-        ``theta_v = atan2(dz, L)`` (Eq. 68).
+        ``theta_v = atan2(dz, Rbar)`` (Eq. 68).
     theta_v_dot_rad_s:
         Exact time derivative of ``theta_v`` (see :func:`edge_candidates`), rad/s.
     theta_v_dot_eq69_rad_s:
-        Eq. (69) as printed, ``((v_Tz - v_z) L + dz V_xy)/(L^2 + dz^2)``, rad/s.
+        Eq. (69) as printed, ``((v_Tz - v_z) Rbar + dz V_xy)/(Rbar^2 + dz^2)``, rad/s.
     """
 
     edge: Edge
     horizontal_distance_m: float
-    aim_distance_m: float
     dz_m: float
     aim_point_m: Vec3
     theta_v_rad: float
@@ -590,20 +591,21 @@ def edge_candidates(
     .. math:: \bar R = R_{Txy}\cos\delta \mp S,\qquad S = \sqrt{R_p^2 - R_{Txy}^2\sin^2\delta}
 
     (minus: front edge, plus: rear), and at height ``z_T +- R_h``. These two near-linear
-    approximations are what this function uses. With ``L = max(Rbar, L_min)``:
+    approximations are what this function uses:
 
     .. math::
 
-        \tan\theta_v = \frac{\Delta z}{L}\ (68),\qquad
-        \dot\theta_v = \frac{\dot{\Delta z}\,L - \Delta z\,\dot L}{L^2 + \Delta z^2},\qquad
+        \tan\theta_v = \frac{\Delta z}{\bar R}\ (68),\qquad
+        \dot\theta_v = \frac{\dot{\Delta z}\,\bar R - \Delta z\,\dot{\bar R}}{\bar R^2 + \Delta z^2},\qquad
         \dot{\Delta z} = v_{Tz} - v_z,
 
     with the exact ``dRbar/dt = -V_xy - sigma c Rbar psi_rel_dot / S`` (``c = R_Txy
     sin(delta)``, ``sigma = -1`` front, ``+1`` rear), ``psi_rel_dot = (v_rel,xy x
-    a_rel,xy)_z / V_xy^2`` from ``relative_accel_mps2 = a_own - a_intruder``; ``L_dot =
-    0`` on the floor. Where the ray misses the circle (``S`` clamped at 0) ``Rbar =
-    R_Txy cos(delta)`` (the closest horizontal approach) and ``dRbar/dt = -V_xy - c
-    psi_rel_dot``. The printed (69) is the case ``dL/dt = -V_xy``.
+    a_rel,xy)_z / V_xy^2`` from ``relative_accel_mps2 = a_own - a_intruder``. Where the ray
+    misses the circle (``S`` clamped at 0) ``Rbar = R_Txy cos(delta)`` (the closest horizontal
+    approach) and ``dRbar/dt = -V_xy - c psi_rel_dot``. The printed (69) is the case
+    ``dRbar/dt = -V_xy``. At the edge itself (``Rbar = dz = 0``) ``theta_v`` is undefined and
+    the rate is reported as 0.
     """
     g = _geometry_values(own, intruder)
     frame = _vertical_frame(g, params.safety_radius_m, relative_accel_mps2)
@@ -637,20 +639,20 @@ def _edge_values(
     vxy: float,
     psidot: float,
     dzdot: float,
-    floor: float,
-) -> tuple[float, float, float, float]:
-    """``(Rbar, L, L^2 + dz^2, theta_v_dot)`` of one edge (``sigma = -1`` front, ``+1`` rear)."""
+) -> tuple[float, float, float]:
+    """``(Rbar, Rbar^2 + dz^2, theta_v_dot)`` of one edge (``sigma = -1`` front, ``+1`` rear).
+
+    ``theta_v_dot`` is 0 where ``theta_v`` is undefined (``Rbar = dz = 0``, at the edge itself).
+    """
     rbar = -b + sigma * s
     if missed or s == 0.0:
         rbar_dot = -vxy - c * psidot
     else:
         rbar_dot = -vxy - sigma * c * rbar * psidot / s
-    if rbar >= floor:
-        aim, aim_dot = rbar, rbar_dot
-    else:
-        aim, aim_dot = floor, 0.0
-    den = aim * aim + dz * dz
-    return rbar, aim, den, (dzdot * aim - dz * aim_dot) / den
+    den = rbar * rbar + dz * dz
+    if not den > 0.0:
+        return rbar, den, 0.0
+    return rbar, den, (dzdot * rbar - dz * rbar_dot) / den
 
 
 def _candidates(
@@ -662,21 +664,19 @@ def _candidates(
     dzdot = -g[1][2]
     px, py, z_own = own.position_m[0], own.position_m[1], own.position_m[2]
     z_t = intruder.position_m[2]
-    floor = params.aim_floor_m
     half = params.safety_half_height_m
     out: dict[Edge, EdgeCandidate] = {}
     for edge, sigma, upper in _EDGE_TABLE:
         dz = z_t + (half if upper else -half) - z_own
-        rbar, aim, den, tvd = _edge_values(sigma, dz, b, c, s, missed, vxy, psidot, dzdot, floor)
+        rbar, den, tvd = _edge_values(sigma, dz, b, c, s, missed, vxy, psidot, dzdot)
         out[edge] = EdgeCandidate(
             edge=edge,
             horizontal_distance_m=rbar,
-            aim_distance_m=aim,
             dz_m=dz,
-            aim_point_m=(px + aim * ex, py + aim * ey, z_own + dz),
-            theta_v_rad=math.atan2(dz, aim),
+            aim_point_m=(px + rbar * ex, py + rbar * ey, z_own + dz),
+            theta_v_rad=math.atan2(dz, rbar),
             theta_v_dot_rad_s=tvd,
-            theta_v_dot_eq69_rad_s=(dzdot * aim + dz * vxy) / den,
+            theta_v_dot_eq69_rad_s=(dzdot * rbar + dz * vxy) / den if den > 0.0 else 0.0,
         )
     return out
 
@@ -820,6 +820,16 @@ def select_plane(theta_h_dot: float | None, theta_v_dot: float, eta: float) -> P
     return Plane.VERTICAL if abs(theta_h_dot) > eta * abs(theta_v_dot) else Plane.HORIZONTAL
 
 
+class VerticalPhase(enum.Enum):
+    """Phase of a vertical avoidance over or under the chosen face (see the module docstring)."""
+
+    REACH = "reach"  #: short of the face, outside the circle: PN on the face's front edge (the paper)
+    BLIND = "blind"  #: as REACH, within ``blind_time_s`` of the front edge: no command
+    EDGE = "edge"  #: beyond the face, outside the circle, closing on it: PN on its rear edge (Table 4), guarded
+    HOLD = "hold"  #: inside the circle, or beyond the face and not closing on it: hold the clearance
+    CLEAR = "clear"  #: the horizontal ray misses the circle, or the circle is behind: no vertical command
+
+
 @dataclass(frozen=True, slots=True)
 class AvoidanceRates3D:
     """Every intermediate of one evaluation of the 3D law.
@@ -839,7 +849,7 @@ class AvoidanceRates3D:
     vertical_direction:
         +1 if ``chosen_edge`` is upper, -1 if lower (pass back to keep it).
     theta_v_dot_rad_s:
-        Rate of the chosen vertical candidate, rad/s.
+        Rate of the chosen vertical candidate, rad/s (the rate Eq. 73 compares).
     alt_est_m:
         Eq. (65).
     eta_up, eta_down:
@@ -854,6 +864,13 @@ class AvoidanceRates3D:
         The plane of the command.
     plane_forced:
         True when the plane is vertical because no horizontal candidate exists.
+    vertical_phase:
+        The phase of the vertical command (:class:`VerticalPhase`).
+    clearance_m, clearance_rate_mps:
+        ``h``, the ownship's height beyond the chosen face (positive clear of the cylinder),
+        and its rate ``h_dot``, m and m/s.
+    a_h_mps2, a_v_mps2:
+        The command, Eqs. (39)-(40) in the chosen plane.
     """
 
     geometry: Geometry3D
@@ -872,6 +889,11 @@ class AvoidanceRates3D:
     theta_h_dot_rad_s: float | None
     plane: Plane
     plane_forced: bool
+    vertical_phase: VerticalPhase
+    clearance_m: float
+    clearance_rate_mps: float
+    a_h_mps2: float
+    a_v_mps2: float
 
 
 def avoidance_rates_3d(
@@ -883,7 +905,7 @@ def avoidance_rates_3d(
     vertical_direction: int = 0,
     relative_accel_mps2: Vec3 = (0.0, 0.0, 0.0),
 ) -> AvoidanceRates3D:
-    """Evaluate Eqs. (63)-(73) and Table 4 for one intruder.
+    """Evaluate Eqs. (63)-(73) and Table 4 for one intruder, with every intermediate.
 
     Parameters
     ----------
@@ -907,6 +929,47 @@ def avoidance_rates_3d(
     return _evaluate_3d(own, intruder, params, side, plane, vertical_direction, relative_accel_mps2, True)
 
 
+def vertical_command(
+    phase: VerticalPhase,
+    sigma: int,
+    clearance_m: float,
+    clearance_rate_mps: float,
+    pn_accel_mps2: float,
+    cos_elevation: float,
+    hold_time_s: float,
+) -> float:
+    r"""The vertical component ``a_v`` of a vertical avoidance in each :class:`VerticalPhase`.
+
+    ``sigma`` is +1 over the cylinder, -1 under it; ``h = clearance_m`` and ``h_dot =
+    clearance_rate_mps`` the height beyond the face and its rate (relative to the
+    intruder); ``pn_accel_mps2 = N |v_rel| theta_v_dot`` the paper's command (39) on the
+    phase's edge; ``cos_elevation`` that of ``v_rel`` (``a_v`` moves the height at
+    ``a_v cos``); ``tau = hold_time_s``. In terms of ``h_ddot``:
+
+    * ``REACH``: the paper's PN, ``a_v = pn_accel_mps2``; ``BLIND``: 0;
+    * ``HOLD``: ``h_ddot = max(-h_dot / tau, b)``, a level-off, and
+    * ``EDGE``: ``h_ddot = max(h_ddot_PN, b)``, the paper's PN on the rear edge,
+
+    both with the barrier ``b = -2 (h_dot + h / tau) / tau``, which holds ``h_dot >= -h /
+    tau`` (the face is approached no faster than ``h`` decays in ``tau``) and pushes the
+    ownship out of the cylinder when ``h < 0``. Where the PN term is the larger, ``a_v`` is
+    exactly the paper's. ``CLEAR``: 0.
+    """
+    if phase is VerticalPhase.CLEAR or phase is VerticalPhase.BLIND:
+        return 0.0
+    if phase is VerticalPhase.REACH:
+        return pn_accel_mps2
+    cg = cos_elevation if cos_elevation > 1e-6 else 1e-6
+    barrier = -2.0 * (clearance_rate_mps + clearance_m / hold_time_s) / hold_time_s
+    if phase is VerticalPhase.EDGE:
+        nominal = sigma * pn_accel_mps2 * cg
+        if nominal >= barrier:
+            return pn_accel_mps2
+    else:
+        nominal = -clearance_rate_mps / hold_time_s
+    return sigma * max(nominal, barrier) / cg
+
+
 def _evaluate_3d(
     own: AircraftState,
     intruder: AircraftState,
@@ -917,12 +980,12 @@ def _evaluate_3d(
     relative_accel_mps2: Vec3,
     full: bool,
 ) -> AvoidanceRates3D | tuple[float, float, Plane, int, int]:
-    """The one implementation of :func:`avoidance_rates_3d` and of the command (39)-(40).
+    """The one implementation of the 3D law: :func:`avoidance_rates_3d` and the command (39)-(40).
 
     Computes the geometry once. With ``full`` it returns :class:`AvoidanceRates3D` (every
-    candidate built); otherwise ``(a_h, a_v, plane, side, vertical_direction)`` of
-    :func:`avoidance_command_3d`, evaluating only the candidates and weights the choice
-    needs (same branches, same values).
+    candidate built); otherwise ``(a_h, a_v, plane, side, vertical_direction)``,
+    evaluating only the candidates and weights the choice needs (same branches, same
+    values).
     """
     if side not in (-1, 0, 1):
         raise ValueError(f"side must be -1, 0 or +1, got {side!r}")
@@ -931,6 +994,8 @@ def _evaluate_3d(
     radius = params.safety_radius_m
     half = params.safety_half_height_m
     frame = _vertical_frame(g, radius, relative_accel_mps2)
+    b, c, s_ray, missed, psidot = frame[:5]
+    dzdot = -g[1][2]
     z, z_t = own.position_m[2], intruder.position_m[2]
     if z > z_t + half:
         band = _ABOVE
@@ -941,25 +1006,27 @@ def _evaluate_3d(
     inside = rxy < radius
     if full:
         cands = _candidates(own, intruder, params, g, frame)
-        edge = _choose_edge(lambda e: cands[e].theta_v_dot_rad_s, band, inside, z >= z_t, vertical_direction)
-        tvd = cands[edge].theta_v_dot_rad_s
+
+        def rate(e: Edge) -> float:
+            return cands[e].theta_v_dot_rad_s
+
     else:
-        b, c, s_ray, missed, psidot = frame[:5]
-        dzdot = -g[1][2]
-        floor = params.aim_floor_m
 
         def rate(e: Edge) -> float:
             dz = z_t + (half if (e is _UF or e is _UR) else -half) - z
             sigma = -1.0 if (e is _UF or e is _DF) else 1.0
-            return _edge_values(sigma, dz, b, c, s_ray, missed, vxy, psidot, dzdot, floor)[3]
+            return _edge_values(sigma, dz, b, c, s_ray, missed, vxy, psidot, dzdot)[2]
 
-        edge = _choose_edge(rate, band, inside, z >= z_t, vertical_direction)
-        tvd = rate(edge)
+    edge = _choose_edge(rate, band, inside, z >= z_t, vertical_direction)
+    tvd = rate(edge)
     upper = edge is _UF or edge is _UR
     s = side if side else (1 if g[7] > params.tie_tolerance_rad else -1)
     hor = _horizontal_rate(rxy, g[8], g[5], g[9], radius, s)
     th, thd = (None, None) if hor is None else hor
-    forced = thd is None
+    # inside the cylinder itself during a horizontal avoidance: keep escaping horizontally (the 2D law's
+    # escape inside the circle); over or under it, or in a vertical one, the vertical hold
+    escape = thd is None and band is _MIDDLE and params.latch_plane and plane == _HORIZONTAL
+    forced = thd is None and not escape
     latched = not forced and params.latch_plane and plane in (_HORIZONTAL, _VERTICAL)
     # Eq. (65) and the weights (64), (63), only where they are used (always when full). alt_est is
     # finite unless z_T is not, and vertical_weights raises on a non-finite one: keep that error.
@@ -976,6 +1043,29 @@ def _evaluate_3d(
         chosen = plane if type(plane) is Plane else Plane(plane)
     else:
         chosen = select_plane(thd, tvd, eta)
+    n = params.navigation_constant
+    speed = g[4]
+    sigma = 1 if upper else -1
+    h = sigma * (z - (z_t + sigma * half))
+    hdot = -sigma * dzdot
+    if full or chosen is _VERTICAL:
+        blind = params.blind_time_s * vxy
+        phase, pn_edge = _vertical_phase(inside, missed, b, s_ray, h, hdot, upper, blind)
+        pn = 0.0
+        if pn_edge is not None:
+            pn = n * speed * (tvd if pn_edge is edge else rate(pn_edge))
+        a_v_vertical = vertical_command(
+            phase, sigma, h, hdot, pn, vxy / speed if speed > 0.0 else 0.0, params.vertical_hold_time_s
+        )
+    if escape:
+        err = wrap_pi(g[5] + math.pi - g[6])
+        if abs(abs(err) - math.pi) < 1e-9:
+            err = s * math.pi
+        a_h, a_v = n * vxy * vxy * err / radius, 0.0
+    elif chosen is _HORIZONTAL:
+        a_h, a_v = n * vxy * thd, 0.0
+    else:
+        a_h, a_v = 0.0, a_v_vertical
     if full:
         return AvoidanceRates3D(
             geometry=Geometry3D(*g),
@@ -983,7 +1073,7 @@ def _evaluate_3d(
             band=band,
             inside_circle=inside,
             chosen_edge=edge,
-            vertical_direction=1 if upper else -1,
+            vertical_direction=sigma,
             theta_v_dot_rad_s=tvd,
             alt_est_m=alt_est,
             eta_up=eta_u,
@@ -994,11 +1084,30 @@ def _evaluate_3d(
             theta_h_dot_rad_s=thd,
             plane=chosen,
             plane_forced=forced,
+            vertical_phase=phase,
+            clearance_m=h,
+            clearance_rate_mps=hdot,
+            a_h_mps2=a_h,
+            a_v_mps2=a_v,
         )
-    n = params.navigation_constant
-    if chosen == _HORIZONTAL:
-        return n * vxy * thd, 0.0, chosen, s, 1 if upper else -1
-    return 0.0, n * g[4] * tvd, chosen, s, 1 if upper else -1
+    return a_h, a_v, chosen, s, sigma
+
+
+def _vertical_phase(
+    inside: bool, missed: bool, b: float, s_ray: float, h: float, hdot: float, upper: bool, blind_m: float
+) -> tuple[VerticalPhase, Edge | None]:
+    """The :class:`VerticalPhase` and the edge its PN term aims at (``None``: no PN term)."""
+    if inside:
+        return VerticalPhase.HOLD, None
+    if missed or -b - s_ray <= 0.0:  # the ray misses the circle, or the circle is behind
+        return VerticalPhase.CLEAR, None
+    if h < 0.0:
+        if -b - s_ray <= blind_m:  # the last instants before the edge: PN's terminal singularity
+            return VerticalPhase.BLIND, None
+        return VerticalPhase.REACH, (_UF if upper else _DF)
+    if hdot < 0.0:
+        return VerticalPhase.EDGE, (_UR if upper else _DR)
+    return VerticalPhase.HOLD, None
 
 
 def avoidance_command_3d(
@@ -1016,7 +1125,8 @@ def avoidance_command_3d(
 
         a_h = B\,N\,|v_{rel,xy}|\,\dot\theta_h,\qquad a_v = A\,N\,|v_{rel}|\,\dot\theta_v,
 
-    only the chosen plane's component non-zero. Components in the convention of
+    only the chosen plane's component non-zero; ``a_v`` in the terminal phases as
+    :func:`vertical_command`. Components in the convention of
     :class:`~pncag_fdm.guidance.types.GuidanceCommand` with reference velocity
     ``v_rel``: ``a_h > 0`` turns ``v_rel`` counter-clockwise (left), ``a_v > 0`` pitches it
     up; ``normal_accel_enu(v_rel, a_h, a_v)`` is the ENU acceleration to apply to the
@@ -1032,15 +1142,7 @@ def avoidance_command_3d(
         ``side`` and ``rates.vertical_direction`` back at the next update.
     """
     rates = _evaluate_3d(own, intruder, params, side, plane, vertical_direction, relative_accel_mps2, True)
-    n = params.navigation_constant
-    g = rates.geometry
-    if rates.plane == Plane.HORIZONTAL:
-        a_h = n * g.speed_xy_mps * rates.theta_h_dot_rad_s  # type: ignore[operator]
-        a_v = 0.0
-    else:
-        a_h = 0.0
-        a_v = n * g.speed_mps * rates.theta_v_dot_rad_s
-    return a_h, a_v, rates.plane, rates.side, rates
+    return rates.a_h_mps2, rates.a_v_mps2, rates.plane, rates.side, rates
 
 
 def avoidance_command_3d_lean(
@@ -1055,69 +1157,8 @@ def avoidance_command_3d_lean(
     """:func:`avoidance_command_3d` without the intermediates, for the guidance loop.
 
     Returns ``(a_h_mps2, a_v_mps2, plane, side, vertical_direction)``: the same values
-    as ``avoidance_command_3d`` with ``rates.vertical_direction`` in place of ``rates``
-    (only the candidates and weights the choice needs are evaluated).
-
-    The regular case (``V_xy > 0``, ``R_Txy > 0``, valid arguments, finite ``z_T``) is
-    evaluated here in scalar form, with the same expressions in the same order as
-    :func:`_geometry_values`, :func:`_vertical_frame` and :func:`_evaluate_3d` (so the same
-    floats); every other case goes through :func:`_evaluate_3d`.
+    as ``avoidance_command_3d`` with ``rates.vertical_direction`` in place of ``rates``,
+    from the same implementation (:func:`_evaluate_3d`), which skips the candidates and
+    weights the choice does not need.
     """
-    p, q = own.position_m, intruder.position_m
-    v, w = own.velocity_mps, intruder.velocity_mps
-    rx, ry = q[0] - p[0], q[1] - p[1]
-    ux, uy = v[0] - w[0], v[1] - w[1]
-    rxy = math.hypot(rx, ry)
-    vxy = math.hypot(ux, uy)
-    v2, r2 = vxy * vxy, rxy * rxy
-    z, z_t = p[2], q[2]
-    if not (v2 > 0.0 and r2 > 0.0 and side in (-1, 0, 1) and vertical_direction in (-1, 0, 1) and math.isfinite(z_t)):
-        return _evaluate_3d(own, intruder, params, side, plane, vertical_direction, relative_accel_mps2, False)
-    radius = params.safety_radius_m
-    half = params.safety_half_height_m
-    b, c, s_ray, missed = _ray_circle_xy(rx, ry, ux / vxy, uy / vxy, radius)
-    psidot = (ux * relative_accel_mps2[1] - uy * relative_accel_mps2[0]) / v2
-    dzdot = -(v[2] - w[2])
-    floor = params.aim_floor_m
-    if z > z_t + half:
-        band = _ABOVE
-    elif z < z_t - half:
-        band = _BELOW
-    else:
-        band = _MIDDLE
-
-    def rate(e: Edge) -> float:
-        dz = z_t + (half if (e is _UF or e is _UR) else -half) - z
-        sigma = -1.0 if (e is _UF or e is _DF) else 1.0
-        return _edge_values(sigma, dz, b, c, s_ray, missed, vxy, psidot, dzdot, floor)[3]
-
-    edge = _choose_edge(rate, band, rxy < radius, z >= z_t, vertical_direction)
-    tvd = rate(edge)
-    upper = edge is _UF or edge is _UR
-    cross = rx * uy - ry * ux
-    if side:
-        s = side
-    else:
-        s = 1 if math.atan2(cross, rx * ux + ry * uy) > params.tie_tolerance_rad else -1
-    excess = r2 - radius * radius
-    if not excess > 0.0:
-        chosen = _VERTICAL  # no horizontal tangent: forced
-    else:
-        # (70)-(72) as in horizontal_rate
-        rdot = -(rx * ux + ry * uy) / rxy
-        phidot = -cross / r2
-        thd = phidot + s * (-(rdot / rxy) * (radius / math.sqrt(excess)))
-        if params.latch_plane and plane in (_HORIZONTAL, _VERTICAL):
-            chosen = plane if type(plane) is Plane else Plane(plane)
-        else:
-            alt_est = _altitude_estimate(b, s_ray, vxy, w[2], z_t)
-            if upper:
-                eta = _weight(params.altitude_max_m - alt_est - half)
-            else:
-                eta = _weight(alt_est - params.altitude_min_m - half)
-            chosen = select_plane(thd, tvd, eta)
-    n = params.navigation_constant
-    if chosen == _HORIZONTAL:
-        return n * vxy * thd, 0.0, chosen, s, 1 if upper else -1
-    uz = v[2] - w[2]
-    return 0.0, n * math.sqrt(vxy * vxy + uz * uz) * tvd, chosen, s, 1 if upper else -1
+    return _evaluate_3d(own, intruder, params, side, plane, vertical_direction, relative_accel_mps2, False)

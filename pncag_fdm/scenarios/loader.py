@@ -327,6 +327,9 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
         lookahead_s=math.inf if g["lookahead_s"] is None else g["lookahead_s"],
         preempt_ratio=g["preempt_ratio"],
         latch_plane=g["latch_plane"],
+        vertical_hold_time_s=g["vertical_hold_time_s"],
+        blind_time_s=g["blind_time_s"],
+        threat_coast_s=g["threat_coast_s"],
         max_accel_mps2=math.inf if g["max_accel_mps2"] is None else g["max_accel_mps2"],
     )
     dt, rate = s["dt_s"], g["rate_hz"]

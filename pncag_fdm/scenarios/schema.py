@@ -141,6 +141,33 @@ KEYS: tuple[Key, ...] = (
         "fraction",
     ),
     Key("guidance", "latch_plane", "bool", True, "3D: keep the plane chosen by Eq. (73) for the rest of an avoidance."),
+    Key(
+        "guidance",
+        "vertical_hold_time_s",
+        "float",
+        2.0,
+        "3D: time constant of the vertical hold over or under the cylinder (the terminal phase of a vertical "
+        "avoidance, not in the paper), s.",
+        "positive",
+    ),
+    Key(
+        "guidance",
+        "threat_coast_s",
+        "float",
+        5.0,
+        "A threat whose track goes missing is kept this long, its last estimate carried forward at constant "
+        "velocity, before it is released, s.",
+        "nonnegative",
+    ),
+    Key(
+        "guidance",
+        "blind_time_s",
+        "float",
+        0.25,
+        "3D: the vertical PN is switched off this long before the cylinder's front edge, where its command is "
+        "singular (not in the paper), s.",
+        "nonnegative",
+    ),
     Key("guidance", "goal_radius_m", "float", 100.0, "The goal is reached within this distance, m.", "positive"),
     Key(
         "guidance",
