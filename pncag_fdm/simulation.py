@@ -151,6 +151,7 @@ def simulate(
     seen_rows: list[tuple] = []
     seen_t: list[float] = []
     threat_owner: list[int] = []
+    slot_owner: dict[int, int] = {}
     horizontal = scenario.guidance.law == "2d"
     memory = GuidanceMemory()
     end_reason = "duration"
@@ -166,7 +167,9 @@ def simulate(
                 e = None if slots[i] < 0 else seen[slots[i]]
                 est.extend(nan6 if e is None else (*e.position_m, *e.velocity_mps))
             seen_rows.append(tuple(est) + tuple(slots))
-            threat_owner.append(-1 if command.threat is None or command.threat >= len(owner) else owner[command.threat])
+            # a track keeps its intruder: the threat's owner also while the law coasts it (no entry now)
+            slot_owner.update((k, i) for k, i in enumerate(owner) if i >= 0)
+            threat_owner.append(-1 if command.threat is None else slot_owner.get(command.threat, -1))
             seen_t.append(t)
         a = command.accel_enu()
         crow = (

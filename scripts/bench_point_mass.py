@@ -59,8 +59,10 @@ def main(argv=None) -> int:
         rtf = sim_s / wall
         law = sc.guidance.law
         worst[law] = min(worst[law], rtf)
-        print(f"{name:24s} simulated {sim_s:8.1f} s  wall {wall * 1e3:8.1f} ms  real-time factor {rtf:8.0f}  "
-              f"bare integrator {sim_s / base:8.0f}  full/bare {base / wall:5.2f}")
+        print(
+            f"{name:24s} simulated {sim_s:8.1f} s  wall {wall * 1e3:8.1f} ms  real-time factor {rtf:8.0f}  "
+            f"bare integrator {sim_s / base:8.0f}  full/bare {base / wall:5.2f}"
+        )
     if worst["3d"] < float("inf"):
         print(f"point-mass 3D real-time factor: {worst['3d']:.0f}")
     if worst["2d"] < float("inf"):

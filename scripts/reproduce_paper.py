@@ -1,6 +1,6 @@
 """Every paper case on the point-mass model and on JSBSim, with figures and one table: ``pncag paper``.
 
-    python scripts/reproduce_paper.py [--out docs/paper] [--airframe f16 --airframe A4] [--readme README.md]
+python scripts/reproduce_paper.py [--out docs/paper] [--airframe f16 --airframe A4] [--readme README.md]
 """
 
 import sys

@@ -194,3 +194,95 @@ def test_tracks_are_predicted_to_the_guidance_time():
             assert np.allclose(seen[0].velocity_mps, est.velocity_mps, rtol=0, atol=1e-9)
             checked += 1
     assert checked > 50
+
+
+class _BlindedRadar:
+    """The run's tracked source with the radar blind (detection probability 0) over ``[t0, t1)``."""
+
+    records_estimates = True
+
+    def __init__(self, source, t0, t1):
+        self.source, self.t0, self.t1 = source, t0, t1
+        self.on = source.radar.config
+
+    def __call__(self, t, own):
+        blind = self.t0 <= t < self.t1
+        self.source.radar.config = dataclasses.replace(self.on, detection_probability=0.0) if blind else self.on
+        return self.source(t, own)
+
+
+def test_a_lost_and_restarted_track_is_a_new_threat_and_the_summary_names_both_tracks():
+    """two-intruders-2d on radar, blind from 6 s to 24 s while the head-on intruder is the threat.
+
+    Its track is deleted after 15 s without detections (21 s), the law coasts it 5 s and releases it; the
+    track restarted after the blind period is a new slot, which the law takes as a new threat. The
+    evaluation associates both tracks with the one intruder.
+    """
+    from pncag_fdm.dynamics.point_mass import PointMass
+    from pncag_fdm.information import information_source
+    from pncag_fdm.simulation import simulate
+
+    sc = load_scenario("two-intruders-2d")
+    src = _BlindedRadar(information_source(sc, "radar", seed=0), 6.0, 24.0)
+    result = simulate(sc, PointMass(sc.dt_s), model_name="point-mass", intruder_source=src)
+    s = summarize(result)
+    head_on = s["intruders"][0]
+    assert head_on["tracks"] == [0, 1]
+    c = result.columns
+    avoid = c["mode"] == Mode.AVOIDANCE
+    slots = set(c["threat"][avoid & (c["threat_intruder"] == 0)].astype(int))
+    assert slots == {0, 1}  # the law avoided it under both track numbers, one after the other
+    first_new = c["t_s"][np.argmax(avoid & (c["threat"] == 1))]
+    assert first_new > c["t_s"][avoid & (c["threat"] == 0)].max() > 21.0  # coasted after the deletion
+    assert not s["nmac"] and head_on["min_normalized_separation"] >= 0.99
+
+
+def _overtaking(cooperative: bool):
+    from pncag_fdm.scenarios.loader import from_mapping
+
+    return from_mapping(
+        {
+            "name": "overtaken-from-behind",
+            "source": "test",
+            "origin_lat_deg": 36.0,
+            "origin_lon_deg": 127.0,
+            "guidance": {"law": "2d", "safety_radius_m": 1000.0},
+            "ownship": {"position_m": [0.0, 0.0, 5000.0], "speed_mps": 100.0, "heading_deg": 0.0,
+                        "goal_m": [0.0, 60000.0, 5000.0]},
+            "intruder": [{"position_m": [0.0, -4000.0, 5000.0], "speed_mps": 150.0, "heading_deg": 0.0,
+                          "cooperative": cooperative}],
+            "simulation": {"duration_s": 120.0},
+        },
+        where="<overtaking>",
+    )  # fmt: skip
+
+
+@pytest.mark.parametrize(("sensor", "cooperative", "seen"), [("radar", True, False), ("adsb", False, False),
+                                                             ("adsb", True, True)])  # fmt: skip
+def test_an_intruder_never_seen_leaves_a_trace_in_the_summary(sensor, cooperative, seen):
+    """Overtaken from behind, outside the radar's field of regard (+-110 deg) until it has passed: no alert.
+
+    On ADS-B a non-cooperative intruder is never seen either; a cooperative one is tracked, and the alerting
+    time (time to closest approach at the first avoidance update) is reported.
+    """
+    s = summarize(run(_overtaking(cooperative), model="point-mass", sensor=sensor, seed=1))
+    i = s["intruders"][0]
+    if not seen:
+        assert s["nmac"] and i["time_to_cpa_at_first_avoidance_s"] is None
+        if sensor == "adsb":  # never seen at all
+            assert i["first_track_time_s"] is None and i["time_to_cpa_at_first_track_s"] is None
+            assert i["time_tracked_s"] == 0.0 and i["tracks"] == []
+        else:  # the radar sees it only once it is ahead, after the closest approach
+            assert i["first_track_time_s"] > i["t_cpa_s"] and i["time_to_cpa_at_first_track_s"] < 0.0
+    else:
+        assert not s["nmac"]
+        assert i["first_track_time_s"] is not None and i["first_track_time_s"] < 5.0
+        assert i["time_to_cpa_at_first_avoidance_s"] > 20.0
+        assert len(i["tracks"]) == 1
+
+
+def test_perfect_information_alerting_figures():
+    s = summarize(run(load_scenario("paper-2d-case1"), model="point-mass"))
+    i = s["intruders"][0]
+    assert i["first_track_time_s"] == 0.0 and i["tracks"] is None
+    assert i["time_to_cpa_at_first_avoidance_s"] == pytest.approx(i["t_cpa_s"], abs=1e-9)  # avoiding from t = 0

@@ -93,3 +93,26 @@ def test_trim_failure_is_one_line_exit_2(tmp_path, capsys):
     assert "cannot trim" in err and "f16" in err and "40.0 m/s" in err and err.count("\n") == 1
     assert str(bad) in err and "'ownship.speed_mps'" in err  # the file and the key to change
     assert not (tmp_path / "o").exists()
+
+
+def test_a_reused_fdm_flies_the_scenarios_along_track_choice(aircraft):
+    """simulation.along_track reaches a reused FDM: each run repeats a fresh FDM's run with the same choice.
+
+    Reused FDMs (campaigns, sweeps) once kept the choice they were built with and ignored the scenario's.
+    """
+    from dataclasses import replace
+
+    sc = load_scenario("paper-2d-case1")
+    runs = {}
+    for choice in ("drop", "autothrottle"):
+        s = replace(sc, along_track=choice)
+        reused = run(s, model="jsbsim", aircraft=aircraft["f16"]).columns
+        fresh = run(s, model="jsbsim").columns
+        # a reused FDM repeats a fresh one to a few micrometres (measured 3e-7 to 6e-6 m: some state outlives
+        # the reset); the two choices differ by hundreds of metres
+        assert len(reused["own_x_m"]) == len(fresh["own_x_m"])
+        assert np.max(np.abs(reused["own_x_m"] - fresh["own_x_m"])) < 1e-3
+        runs[choice] = reused
+    # the autothrottle flies the command's along-track part: the speed changes, as on the point mass (Eq. 37)
+    speed = {k: np.hypot(c["own_vx_mps"], c["own_vy_mps"]) for k, c in runs.items()}
+    assert np.ptp(speed["autothrottle"]) > 5.0 * np.ptp(speed["drop"])

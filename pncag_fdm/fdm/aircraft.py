@@ -244,7 +244,7 @@ class JSBSimAircraft:
         *,
         frame: LocalFrame,
         dt_s: float = 1.0 / 120.0,
-        along_track: str = "drop",
+        along_track: str = "autothrottle",
         extra_telemetry: Sequence[str] = (),
     ):
         if along_track not in ("drop", "autothrottle"):

@@ -54,13 +54,17 @@ class JSBSimOwnship:
         *,
         frame: LocalFrame,
         dt_s: float = 1.0 / 120.0,
-        along_track: str = "drop",
+        along_track: str = "autothrottle",
         wind_enu_mps: Sequence[float] = (0.0, 0.0, 0.0),
         turbulence_severity: int = 0,
         turbulence_seed: int = 0,
         aircraft: JSBSimAircraft | None = None,
     ):
+        if along_track not in ("drop", "autothrottle"):
+            raise ValueError(f"along_track must be 'drop' or 'autothrottle', got {along_track!r}")
         self.aircraft = aircraft or JSBSimAircraft(profile, frame=frame, dt_s=dt_s, along_track=along_track)
+        # a reused FDM flies this run's choice: JSBSimAircraft.reset reads it
+        self.aircraft.along_track = along_track
         self.dt_s = self.aircraft.dt_s
         self._env = dict(
             wind_enu_mps=tuple(wind_enu_mps), turbulence_severity=turbulence_severity, turbulence_seed=turbulence_seed

@@ -145,7 +145,7 @@ class Scenario:
     duration_s: float
     dt_s: float
     jsbsim_rate_hz: float = 120.0
-    along_track: str = "drop"
+    along_track: str = "autothrottle"
     wind_mps: Vec3 = (0.0, 0.0, 0.0)
     turbulence_severity: int = 0
     turbulence_seed: int = 0

@@ -218,9 +218,9 @@ KEYS: tuple[Key, ...] = (
         "simulation",
         "along_track",
         "choice",
-        "drop",
-        "JSBSim: the command's along-track part is `drop`ped (the autothrottle holds the airspeed) or flown "
-        "by the `autothrottle` as an airspeed change.",
+        "autothrottle",
+        "JSBSim: the command's along-track part is flown by the `autothrottle` as an airspeed change (the "
+        "paper's Eq. 37), or `drop`ped (the autothrottle holds the airspeed).",
         choices=("drop", "autothrottle"),
     ),
     Key(
