@@ -681,3 +681,20 @@ def test_blind_phase_just_before_the_front_edge():
     intr = AircraftState((0.0, 0.0, 1000.0), (0.0, 0.0, 0.0))
     _, a_v0, _, _, r0 = p3.avoidance_command_3d(own, intr, no_blind, plane=Plane.VERTICAL, vertical_direction=1)
     assert r0.vertical_phase is p3.VerticalPhase.REACH and a_v0 == pytest.approx(pn, rel=1e-12)
+
+
+@settings(max_examples=400, deadline=None, database=None)
+@given(
+    own=states,
+    intr=states,
+    side=st.sampled_from([-1, 0, 1]),
+    plane=st.sampled_from([None, Plane.HORIZONTAL, Plane.VERTICAL]),
+    vdir=st.sampled_from([-1, 0, 1]),
+    acc=st.tuples(accel, accel, accel),
+)
+def test_the_flown_command_equals_the_diagnostic_one_to_the_bit(own, intr, side, plane, vdir, acc):
+    """The guidance loop's path (avoidance_command_3d_lean) and the diagnostic one (avoidance_rates_3d)
+    are the same function with and without the intermediates: their commands agree exactly."""
+    lean = p3.avoidance_command_3d_lean(own, intr, params(5000.0, 1000.0), side, plane, vdir, acc)
+    a_h, a_v, pl, s, r = p3.avoidance_command_3d(own, intr, params(5000.0, 1000.0), side, plane, vdir, acc)
+    assert lean == (a_h, a_v, pl, s, r.vertical_direction)
