@@ -2,6 +2,7 @@
 
 import json
 import os
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -87,7 +88,7 @@ def test_cli_jsbsim_is_quiet_and_writes_only_out(tmp_path, capfd, monkeypatch):
 def test_trim_failure_is_one_line_exit_2(tmp_path, capsys):
     text = load_scenario("paper-2d-case1").path
     bad = tmp_path / "slow.toml"
-    bad.write_text(open(text).read().replace("speed_mps = 100.0", "speed_mps = 40.0", 1))
+    bad.write_text(Path(text).read_text().replace("speed_mps = 100.0", "speed_mps = 40.0", 1))
     assert main(["run", str(bad), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
     assert "cannot trim" in err and "f16" in err and "40.0 m/s" in err and err.count("\n") == 1
