@@ -15,6 +15,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from .errors import PncagError
+from .laws import AVOIDANCE_LAWS
 
 MODELS = ("point-mass", "point-mass-continuous", "jsbsim")
 DEFAULT_MODEL = "jsbsim"
@@ -73,6 +74,12 @@ def _parser() -> argparse.ArgumentParser:
         choices=("truth", "radar", "adsb", "radar+adsb"),
         help="what the law knows of the intruders: the truth, or tracks from these sensors "
         "(default: the scenario's [sensors] table, else truth)",
+    )
+    r.add_argument(
+        "--avoidance",
+        choices=AVOIDANCE_LAWS,
+        help="avoidance law: pncag, or none (unequipped: navigation only) (default: the scenario's "
+        "guidance.avoidance, pncag)",
     )
     r.add_argument("--seed", type=_seed, default=0, help="seed of the sensor noise and biases (default 0)")
     r.add_argument("--out", metavar="DIR", type=_out_dir, help="write DIR/summary.json and DIR/trajectory.csv")
@@ -143,12 +150,14 @@ def _print_summary(summary: dict) -> None:
     keys = (
         "scenario",
         "model",
+        "avoidance",
         "end_reason",
         "reached_goal",
         "min_normalized_separation",
         "min_range_m",
         "min_horizontal_range_m",
         "t_cpa_s",
+        "nmac",
         "max_accel_cmd_mps2",
         "mode_switches",
         "time_in_avoidance_s",
@@ -170,7 +179,9 @@ def _cmd_run(args) -> int:
         raise PncagError(f"--airframe {args.airframe}: only the jsbsim model flies an airframe")
     if args.model == "point-mass-continuous" and args.sensor not in (None, "truth"):
         raise PncagError(f"--sensor {args.sensor}: the continuous law flies on perfect information only")
-    result = run(scenario, model=args.model, airframe=args.airframe, sensor=args.sensor, seed=args.seed)
+    result = run(
+        scenario, model=args.model, airframe=args.airframe, sensor=args.sensor, seed=args.seed, avoidance=args.avoidance
+    )
     summary = summarize(result)
     if args.out:
 

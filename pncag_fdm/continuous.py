@@ -1,4 +1,4 @@
-"""The continuous PNCAG law on the point-mass model, integrated with :func:`scipy.integrate.solve_ivp`.
+"""A guidance law evaluated continuously on the point-mass model, integrated with :func:`scipy.integrate.solve_ivp`.
 
 The law is evaluated at every right-hand-side call (no zero-order hold) on the state
 ``(x, y, z, v, psi, gamma)`` of :func:`~pncag_fdm.dynamics.point_mass.rhs_continuous`.
@@ -19,10 +19,10 @@ from scipy.integrate import solve_ivp
 from .dynamics.point_mass import command_accel, rhs_continuous
 from .errors import ScenarioError
 from .frames import velocity_from_angles
-from .guidance.law import PNCAG, GuidanceMemory
+from .guidance.protocol import GuidanceLaw
 from .guidance.types import AircraftState
+from .result import SimulationResult, build_result
 from .scenarios.loader import Scenario
-from .simulation import SimulationResult, _result
 
 
 def _own(y) -> AircraftState:
@@ -30,9 +30,9 @@ def _own(y) -> AircraftState:
 
 
 def simulate_continuous(
-    scenario: Scenario, *, rtol: float = 1e-10, atol: float = 1e-8, max_step_s: float = 1.0
+    scenario: Scenario, law: GuidanceLaw, *, rtol: float = 1e-10, atol: float = 1e-8, max_step_s: float = 1.0
 ) -> SimulationResult:
-    """Fly ``scenario`` with the continuous law; samples every ``scenario.dt_s``.
+    """Fly ``scenario`` with ``law`` evaluated continuously, on perfect information; samples every ``scenario.dt_s``.
 
     Raises
     ------
@@ -44,7 +44,6 @@ def simulate_continuous(
             f"{scenario.path}: key 'environment.wind_mps': the point-mass-continuous model flies in still air "
             f"only, got {list(scenario.wind_mps)} (use the point-mass or jsbsim model)"
         )
-    law = PNCAG(scenario.guidance, scenario.ownship.goal_m)
     intruders = scenario.intruders
     o = scenario.ownship
 
@@ -53,7 +52,7 @@ def simulate_continuous(
 
     y = np.array([*o.position_m, o.speed_mps, o.psi_rad, o.gamma_rad], dtype=float)
     t = 0.0
-    memory = law.step(_own(y), truth(0.0), GuidanceMemory())[1]
+    memory = law.step(_own(y), truth(0.0), law.initial_memory())[1]
     gx, gy, gz = o.goal_m
     grid_dt = scenario.dt_s
     rows: list[tuple] = []
@@ -128,4 +127,6 @@ def simulate_continuous(
             new = law.step(_own(y), truth(t), mem)[1]
         memory = new
     # one command row per sample: the law evaluated at the sample itself
-    return _result(scenario, None, "point-mass-continuous", rows, np.asarray(cmds, dtype=float), end_reason)
+    result = build_result(scenario, "point-mass-continuous", rows, np.asarray(cmds, dtype=float), end_reason)
+    result.info["avoidance"] = law.name
+    return result

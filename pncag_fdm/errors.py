@@ -27,6 +27,8 @@ class TrimError(PncagError):
 class EnvelopeExit(PncagError):
     """The aircraft left its flight envelope (stall, overspeed, ground, non-finite state)."""
 
-    def __init__(self, reason: str, message: str):
+    def __init__(self, reason: str, message: str, rows=()):
         super().__init__(message)
         self.reason = reason
+        #: the samples flown before the exit, ``(t, x, y, z, vx, vy, vz)`` each
+        self.rows = list(rows)

@@ -1,97 +1,43 @@
 """One simulation loop for every ownship model.
 
-Data flow: scenario -> (intruder information -> guidance -> ownship model) -> result.
+Data flow: scenario -> (intruder information -> guidance law -> ownship model) -> result.
 The loop never prints, plots or writes files: it returns a :class:`SimulationResult`,
-which the metrics, the CLI and the exporters consume.
-
-An ownship model (the point-mass model, or the JSBSim aircraft in :mod:`pncag_fdm.fdm`)
-provides ``dt_s``, ``reset(...)``, ``state()``, ``set_command(command)`` and
-``advance(n_steps)``, which integrates ``n_steps`` steps and returns one row
-``(t, x, y, z, vx, vy, vz)`` per step; a model that leaves its flight envelope raises
-:class:`~pncag_fdm.errors.EnvelopeExit` carrying the rows flown so far as ``rows``.
-Models may add telemetry columns through ``telemetry_columns()``.
+which the metrics, the CLI and the exporters consume. Its three parts meet at the
+protocols :class:`~pncag_fdm.guidance.protocol.GuidanceLaw`,
+:class:`~pncag_fdm.protocols.IntruderSource` and :class:`~pncag_fdm.protocols.OwnshipModel`;
+:func:`run` builds them from a scenario and the names of a model and a law.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
-from pathlib import Path
+from collections.abc import Sequence
 
 import numpy as np
 
 from .errors import EnvelopeExit
-from .guidance.law import PNCAG, GuidanceMemory
+from .guidance.protocol import GuidanceLaw
 from .guidance.types import AircraftState
+from .protocols import IntruderSource, OwnshipModel, TruthSource
+from .result import COMMAND_COLUMNS, END_REASONS, OWN_COLUMNS, SimulationResult, build_result
 from .scenarios.loader import Scenario
 
-#: Information source: ``(t_s, ownship) -> intruder states`` seen by the law.
-IntruderSource = Callable[[float, AircraftState], Sequence[AircraftState]]
-
-OWN_COLUMNS = ("t_s", "own_x_m", "own_y_m", "own_z_m", "own_vx_mps", "own_vy_mps", "own_vz_mps")
-COMMAND_COLUMNS = (
-    "mode",
-    "threat",
-    "plane",
-    "side",
-    "a_h_cmd_mps2",
-    "a_v_cmd_mps2",
-    "a_cmd_x_mps2",
-    "a_cmd_y_mps2",
-    "a_cmd_z_mps2",
-)
-END_REASONS = ("goal", "duration", "stall", "overspeed", "ground", "non-finite", "trim-failure")
+__all__ = [
+    "COMMAND_COLUMNS",
+    "END_REASONS",
+    "OWN_COLUMNS",
+    "IntruderSource",
+    "SimulationResult",
+    "associate_tracks",
+    "run",
+    "simulate",
+    "truth_source",
+]
 
 
-@dataclass
-class SimulationResult:
-    """The time histories of one encounter.
-
-    Attributes
-    ----------
-    scenario:
-        The scenario flown.
-    model:
-        ``"point-mass"``, ``"point-mass-continuous"`` or ``"jsbsim"``.
-    columns:
-        Column name -> array over the samples, the initial state first: one per
-        integration step on the point-mass model, one per ``simulation.dt_s`` grid
-        point on the continuous one, one per guidance update on JSBSim. Command
-        columns hold the command in force over the interval that ends at the sample
-        (on the continuous model: the law evaluated at the sample itself).
-    end_reason:
-        One of :data:`END_REASONS`.
-    info:
-        Extra facts about the run (airframe, seeds, ...).
-    """
-
-    scenario: Scenario
-    model: str
-    columns: dict[str, np.ndarray]
-    end_reason: str
-    info: dict = field(default_factory=dict)
-
-    @property
-    def t(self) -> np.ndarray:
-        return self.columns["t_s"]
-
-    def to_csv(self, path: str | Path) -> None:
-        """Write the columns as CSV, one row per sample, with a header of column names."""
-        names = list(self.columns)
-        data = np.column_stack([np.asarray(self.columns[n], dtype=float) for n in names])
-        with open(path, "w", newline="") as fh:
-            np.savetxt(fh, data, delimiter=",", fmt="%.12g", header=",".join(names), comments="")
-
-
-def truth_source(scenario: Scenario) -> IntruderSource:
+def truth_source(scenario: Scenario) -> TruthSource:
     """Perfect information: the intruders' true states."""
-    intruders = scenario.intruders
-
-    def source(t_s: float, own: AircraftState) -> list[AircraftState]:
-        return [i.state_at(t_s) for i in intruders]
-
-    return source
+    return TruthSource(scenario.intruders)
 
 
 def associate_tracks(
@@ -126,14 +72,17 @@ def associate_tracks(
 
 def simulate(
     scenario: Scenario,
-    model,
+    model: OwnshipModel,
     *,
+    law: GuidanceLaw,
     model_name: str,
     intruder_source: IntruderSource | None = None,
 ) -> SimulationResult:
-    """Fly ``scenario`` with ``model`` and the PNCAG law; see the module docstring."""
-    law = PNCAG(scenario.guidance, scenario.ownship.goal_m)
-    source = intruder_source or truth_source(scenario)
+    """Fly ``scenario`` with the ownship ``model`` and the guidance ``law``; see the module docstring.
+
+    ``intruder_source`` is what the law knows of the intruders (default: the truth).
+    """
+    source = intruder_source if intruder_source is not None else truth_source(scenario)
     own0 = scenario.ownship
     own = model.reset(
         position_m=own0.position_m, speed_mps=own0.speed_mps, psi_rad=own0.psi_rad, gamma_rad=own0.gamma_rad
@@ -145,7 +94,7 @@ def simulate(
     goal_r2 = scenario.goal_radius_m**2
     rows = [(0.0, *own.position_m, *own.velocity_mps)]
     cmds: list[tuple] = []
-    record = getattr(source, "records_estimates", False)
+    record = source.records_estimates
     n_int = len(scenario.intruders)
     nan6 = (math.nan,) * 6
     seen_rows: list[tuple] = []
@@ -153,7 +102,7 @@ def simulate(
     threat_owner: list[int] = []
     slot_owner: dict[int, int] = {}
     horizontal = scenario.guidance.law == "2d"
-    memory = GuidanceMemory()
+    memory = law.initial_memory()
     end_reason = "duration"
     k = 0
     while k < total:
@@ -188,7 +137,7 @@ def simulate(
         try:
             block = model.advance(n)
         except EnvelopeExit as exc:
-            block = list(getattr(exc, "rows", []))
+            block = list(exc.rows)
             end_reason = exc.reason
         reached = None
         # the goal can only be reached in this block if it is within the distance flown
@@ -215,7 +164,10 @@ def simulate(
     if len(counts):
         counts[0] += 1
     per_update = np.asarray([c for c, _ in cmds], dtype=float).reshape(len(cmds), len(COMMAND_COLUMNS))
-    result = _result(scenario, model, model_name, rows, np.repeat(per_update, counts, axis=0), end_reason)
+    result = build_result(
+        scenario, model_name, rows, np.repeat(per_update, counts, axis=0), end_reason, model.telemetry_columns()
+    )
+    result.info["avoidance"] = law.name
     if record and seen_rows:
         # the estimate the law saw at each update, carried to every sample of its hold by its own
         # velocity (the constant-velocity prediction), so that it compares with the truth at that time
@@ -234,28 +186,6 @@ def simulate(
     return result
 
 
-def _result(scenario, model, model_name, rows, command_rows: np.ndarray, end_reason) -> SimulationResult:
-    """The result of a flight: ``rows`` of the ownship and ``command_rows``, one per sample."""
-    arr = np.asarray(rows, dtype=float)
-    cols = {name: arr[:, i] for i, name in enumerate(OWN_COLUMNS)}
-    if len(command_rows) == 0:  # no guidance update before the flight ended
-        command_rows = np.zeros((len(arr), len(COMMAND_COLUMNS)))
-    for i, name in enumerate(COMMAND_COLUMNS):
-        cols[name] = command_rows[:, i]
-    t = cols["t_s"]
-    for i, intr in enumerate(scenario.intruders):
-        pos, vel = intr.track(t)
-        for c, axis in enumerate("xyz"):
-            cols[f"int{i}_{axis}_m"] = pos[:, c]
-        for c, axis in enumerate("xyz"):
-            cols[f"int{i}_v{axis}_mps"] = vel[:, c]
-    extra = getattr(model, "telemetry_columns", None)
-    if extra is not None:
-        for name, values in extra().items():
-            cols[name] = np.asarray(values, dtype=float)[: len(t)]
-    return SimulationResult(scenario=scenario, model=model_name, columns=cols, end_reason=end_reason)
-
-
 def run(
     scenario: Scenario,
     *,
@@ -264,9 +194,10 @@ def run(
     aircraft=None,
     sensor: str | None = None,
     seed: int = 0,
+    avoidance: str | None = None,
     **options,
 ) -> SimulationResult:
-    """Fly ``scenario`` on the named model.
+    """Fly ``scenario`` on the named model with the named avoidance law.
 
     Parameters
     ----------
@@ -286,9 +217,15 @@ def run(
         (:func:`pncag_fdm.information.information_source`).
     seed:
         Seed of the run's random generator (sensor noise and biases).
+    avoidance:
+        The avoidance law (:data:`pncag_fdm.laws.AVOIDANCE_LAWS`), overriding the scenario's
+        ``guidance.avoidance``.
     options:
         Passed to :func:`simulate` (``intruder_source``, which overrides ``sensor``).
     """
+    from .laws import build_law
+
+    law = build_law(scenario, avoidance)
     if "intruder_source" not in options:
         from .information import information_source
 
@@ -298,7 +235,7 @@ def run(
         from .dynamics.point_mass import PointMass
 
         pm = PointMass(scenario.dt_s, wind_enu_mps=scenario.wind_mps)
-        result = simulate(scenario, pm, model_name=model, **options)
+        result = simulate(scenario, pm, law=law, model_name=model, **options)
         result.info.update(info)
         return result
     if model == "point-mass-continuous":
@@ -306,7 +243,7 @@ def run(
 
         if options.pop("intruder_source") is not None:
             raise ValueError("the continuous law flies on perfect information only")
-        result = simulate_continuous(scenario, **options)
+        result = simulate_continuous(scenario, law, **options)
         result.info.update(info)
         return result
     if model == "jsbsim":
@@ -334,7 +271,7 @@ def run(
             aircraft=aircraft,
         )
         try:
-            result = simulate(scenario, own, model_name=model, **options)
+            result = simulate(scenario, own, law=law, model_name=model, **options)
         except TrimError as exc:  # the start state the scenario asks for cannot be trimmed
             raise TrimError(
                 f"{scenario.path}: keys 'ownship.speed_mps', 'ownship.position_m' (altitude), "

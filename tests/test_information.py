@@ -220,11 +220,13 @@ def test_a_lost_and_restarted_track_is_a_new_threat_and_the_summary_names_both_t
     """
     from pncag_fdm.dynamics.point_mass import PointMass
     from pncag_fdm.information import information_source
+    from pncag_fdm.laws import build_law
     from pncag_fdm.simulation import simulate
 
     sc = load_scenario("two-intruders-2d")
     src = _BlindedRadar(information_source(sc, "radar", seed=0), 6.0, 24.0)
-    result = simulate(sc, PointMass(sc.dt_s), model_name="point-mass", intruder_source=src)
+    law = build_law(sc)
+    result = simulate(sc, PointMass(sc.dt_s), law=law, model_name="point-mass", intruder_source=src)
     s = summarize(result)
     head_on = s["intruders"][0]
     assert head_on["tracks"] == [0, 1]

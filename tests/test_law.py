@@ -75,13 +75,19 @@ def test_dropped_updates_do_not_reset_the_avoidance():
     from pncag_fdm.simulation import run, truth_source
 
     sc = load_scenario("two-intruders-2d")
-    truth = truth_source(sc)
-    calls = []
 
-    def dropping(t, own):
-        calls.append(t)
-        seen = truth(t, own)
-        return [None] * len(seen) if len(calls) % 7 == 0 else seen
+    class Dropping:
+        records_estimates = False
+
+        def __init__(self):
+            self.truth, self.calls = truth_source(sc), 0
+
+        def __call__(self, t, own):
+            self.calls += 1
+            seen = self.truth(t, own)
+            return [None] * len(seen) if self.calls % 7 == 0 else seen
+
+    dropping = Dropping()
 
     ref = summarize(run(sc, model="point-mass"))
     got = summarize(run(sc, model="point-mass", intruder_source=dropping))

@@ -53,7 +53,7 @@ import math
 import numpy as np
 
 from ..frames import velocity_from_angles
-from ..guidance.types import AircraftState, GuidanceCommand, Vec3, normal_accel_enu
+from ..guidance.types import AircraftState, GuidanceCommand, Vec3
 
 _COS_FLOOR = 1e-9
 
@@ -87,6 +87,7 @@ class PointMass:
         self._u_gamma = 0.0
         self._a_h = 0.0
         self._a_v = 0.0
+        self._a_along = 0.0
 
     def reset(self, *, position_m: Vec3, speed_mps: float, psi_rad: float, gamma_rad: float) -> AircraftState:
         """Start a new flight at the given air-relative state, with no command."""
@@ -99,6 +100,7 @@ class PointMass:
         self._u_gamma = float(gamma_rad)
         self._a_h = 0.0
         self._a_v = 0.0
+        self._a_along = 0.0
         return self.state()
 
     def velocity(self) -> Vec3:
@@ -122,6 +124,11 @@ class PointMass:
         self._u_gamma = math.atan2(uz, uxy)
         self._a_h = float(command.a_h_mps2)
         self._a_v = float(command.a_v_mps2)
+        self._a_along = float(command.a_along_mps2)
+
+    def telemetry_columns(self) -> dict[str, np.ndarray]:
+        """The point-mass model records no columns beyond the state."""
+        return {}
 
     def advance(self, n_steps: int) -> list[tuple[float, float, float, float, float, float, float]]:
         """Integrate ``n_steps`` steps; returns ``(t, x, y, z, vx, vy, vz)`` after each step."""
@@ -136,6 +143,8 @@ class PointMass:
         t = self.time_s
         out = []
         cos, sin = math.cos, math.sin
+        if self._a_along != 0.0:
+            return self._advance_general(n_steps)
         if U <= 0.0:
             kh = kv = 0.0
             U = 0.0
@@ -177,6 +186,49 @@ class PointMass:
         self._pos = [x, y, z]
         self._u_psi = psi
         self._u_gamma = gam
+        self.time_s = t
+        return out
+
+    def _advance_general(self, n_steps: int) -> list[tuple]:
+        """Classical RK4 steps of ``u``'s polar state with the along-track channel.
+
+        ``U_dot = a_along``, ``psi_u_dot = a_h / (U cos gamma_u)``, ``gamma_u_dot = a_v / U``, the
+        position moving at ``v_T + u``. A speed that would fall to zero stops at zero.
+        """
+        h = self.dt_s
+        x, y, z = self._pos
+        vtx, vty, vtz = self._vt
+        U, psi, gam = self._u_speed, self._u_psi, self._u_gamma
+        a_h, a_v, a_t = self._a_h, self._a_v, self._a_along
+        t = self.time_s
+        cos, sin = math.cos, math.sin
+
+        def deriv(uu, pp, gg):
+            cg = cos(gg)
+            uu = max(uu, 1e-9)
+            return (
+                vtx + uu * cg * cos(pp),
+                vty + uu * cg * sin(pp),
+                vtz + uu * sin(gg),
+                a_t,
+                a_h / (uu * max(cg, _COS_FLOOR)),
+                a_v / uu,
+            )
+
+        out = []
+        for _ in range(n_steps):
+            k1 = deriv(U, psi, gam)
+            k2 = deriv(U + 0.5 * h * k1[3], psi + 0.5 * h * k1[4], gam + 0.5 * h * k1[5])
+            k3 = deriv(U + 0.5 * h * k2[3], psi + 0.5 * h * k2[4], gam + 0.5 * h * k2[5])
+            k4 = deriv(U + h * k3[3], psi + h * k3[4], gam + h * k3[5])
+            inc = [h / 6.0 * (a + 2.0 * b + 2.0 * c + d) for a, b, c, d in zip(k1, k2, k3, k4, strict=True)]
+            x, y, z = x + inc[0], y + inc[1], z + inc[2]
+            U, psi, gam = max(U + inc[3], 0.0), psi + inc[4], gam + inc[5]
+            t += h
+            cg = cos(gam)
+            out.append((t, x, y, z, vtx + U * cg * cos(psi), vty + U * cg * sin(psi), vtz + U * sin(gam)))
+        self._pos = [x, y, z]
+        self._u_speed, self._u_psi, self._u_gamma = U, psi, gam
         self.time_s = t
         return out
 
@@ -277,4 +329,4 @@ def rhs_continuous(state: np.ndarray | list[float], a_enu: Vec3) -> list[float]:
 
 def command_accel(command: GuidanceCommand) -> Vec3:
     """ENU acceleration of a command evaluated at the current state (continuous law)."""
-    return normal_accel_enu(command.reference_velocity_mps, command.a_h_mps2, command.a_v_mps2)
+    return command.accel_enu()

@@ -33,6 +33,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
+from typing import ClassVar
 
 from . import pncag2d, pncag3d
 from .navigation import navigation_accel
@@ -143,6 +144,12 @@ class PNCAG:
     params: PNCAGParams
     goal_m: Vec3
     _p3d: object = field(default=None, init=False, repr=False, compare=False)
+    #: the law's name in ``guidance.avoidance`` (:class:`~pncag_fdm.guidance.protocol.GuidanceLaw`)
+    name: ClassVar[str] = "pncag"
+
+    def initial_memory(self) -> GuidanceMemory:
+        """The memory at the start of an encounter: navigation, no threat."""
+        return GuidanceMemory()
 
     def __post_init__(self) -> None:
         if self.params.law == "3d":

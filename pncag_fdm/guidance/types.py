@@ -62,7 +62,12 @@ class GuidanceCommand:
       horizontal direction of ``u`` at ``a_h / |u_xy|`` rad/s.
     * ``a_v_mps2`` along the vertical normal
       ``n_v = (-u_x u_z, -u_y u_z, |u_xy|^2) / (|u| |u_xy|)``, positive up; it turns
-      the elevation of ``u`` at ``a_v / |u|`` rad/s.
+      the elevation of ``u`` at ``a_v / |u|`` rad/s;
+    * ``a_along_mps2`` along ``u`` itself: it changes ``|u|`` at that rate. A law whose
+      reference is the ownship's own velocity changes its speed with it; PNCAG leaves it
+      zero (its command is normal to ``v_rel``, Eqs. 1, 39-40).
+
+    :meth:`accel_enu` is the command as one ENU acceleration, what a flight model flies.
 
     Attributes
     ----------
@@ -79,6 +84,8 @@ class GuidanceCommand:
     side:
         +1 for an avoidance to the left of the line of sight, -1 to the right,
         0 when no horizontal side applies.
+    a_along_mps2:
+        The component along ``u``, m/s^2 (0 for PNCAG).
     """
 
     mode: Mode
@@ -88,10 +95,19 @@ class GuidanceCommand:
     reference_velocity_mps: Vec3
     plane: Plane = Plane.NONE
     side: int = 0
+    a_along_mps2: float = 0.0
 
     def accel_enu(self) -> Vec3:
         """The command as an ENU acceleration vector, m/s^2."""
-        return normal_accel_enu(self.reference_velocity_mps, self.a_h_mps2, self.a_v_mps2)
+        a = normal_accel_enu(self.reference_velocity_mps, self.a_h_mps2, self.a_v_mps2)
+        if self.a_along_mps2 == 0.0:
+            return a
+        ux, uy, uz = self.reference_velocity_mps
+        un = math.sqrt(ux * ux + uy * uy + uz * uz)
+        if un == 0.0:
+            return a
+        k = self.a_along_mps2 / un
+        return (a[0] + k * ux, a[1] + k * uy, a[2] + k * uz)
 
 
 def normal_accel_enu(u: Vec3, a_h: float, a_v: float) -> Vec3:

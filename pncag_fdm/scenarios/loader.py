@@ -111,7 +111,9 @@ class Scenario:
     origin_lat_deg, origin_lon_deg:
         Origin of the local frame (geodetic output).
     guidance:
-        Parameters of the law.
+        Parameters of the PNCAG law.
+    avoidance:
+        The avoidance law flown (``guidance.avoidance``: ``pncag`` or ``none``).
     rate_hz:
         Guidance update rate, Hz.
     goal_radius_m:
@@ -138,6 +140,7 @@ class Scenario:
     origin_lat_deg: float
     origin_lon_deg: float
     guidance: PNCAGParams
+    avoidance: str
     rate_hz: float
     goal_radius_m: float
     ownship: Ownship
@@ -390,6 +393,7 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
         origin_lat_deg=top["origin_lat_deg"],
         origin_lon_deg=top["origin_lon_deg"],
         guidance=params,
+        avoidance=g["avoidance"],
         rate_hz=rate,
         goal_radius_m=g["goal_radius_m"],
         ownship=own,

@@ -140,6 +140,15 @@ KEYS: tuple[Key, ...] = (
         "fraction of the threat's.",
         "fraction",
     ),
+    Key(
+        "guidance",
+        "avoidance",
+        "choice",
+        "pncag",
+        "Avoidance law: `pncag` (the paper's) or `none` (unequipped: navigation only, the baseline of a risk "
+        "ratio); `pncag run --avoidance` overrides it.",
+        choices=("pncag", "none"),
+    ),
     Key("guidance", "latch_plane", "bool", True, "3D: keep the plane chosen by Eq. (73) for the rest of an avoidance."),
     Key(
         "guidance",

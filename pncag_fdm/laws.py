@@ -1,0 +1,26 @@
+"""The guidance laws a scenario or a campaign can fly, by name.
+
+``guidance.avoidance`` in a scenario (and ``pncag run --avoidance``) names one of
+:data:`AVOIDANCE_LAWS`; ``guidance.law`` names the PNCAG variant (``2d``, ``3d``), which
+also sets the navigation of the unequipped ownship (vertical steering in 3D).
+"""
+
+from __future__ import annotations
+
+from .guidance.law import PNCAG
+from .guidance.protocol import GuidanceLaw
+from .guidance.unequipped import Unequipped
+
+#: the avoidance laws by name: ``pncag`` (the paper's law) and ``none`` (unequipped: navigation only)
+AVOIDANCE_LAWS = ("pncag", "none")
+
+
+def build_law(scenario, avoidance: str | None = None) -> GuidanceLaw:
+    """The guidance law of ``scenario``: its ``guidance.avoidance``, or ``avoidance`` when given."""
+    name = scenario.avoidance if avoidance is None else avoidance
+    if name not in AVOIDANCE_LAWS:
+        raise ValueError(f"avoidance must be one of {', '.join(AVOIDANCE_LAWS)}, got {name!r}")
+    p = scenario.guidance
+    if name == "none":
+        return Unequipped(scenario.ownship.goal_m, p.navigation_gain, vertical=p.law == "3d")
+    return PNCAG(p, scenario.ownship.goal_m)
