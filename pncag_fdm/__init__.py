@@ -13,8 +13,7 @@ from .errors import EnvelopeExit, PncagError, ProfileError, ScenarioError, TrimE
 from .metrics import summarize
 from .scenarios.loader import Scenario, load_scenario, shipped_scenarios
 from .simulation import SimulationResult, run
-
-__version__ = "0.1.0"
+from .version import __version__
 
 __all__ = [
     "EnvelopeExit",
@@ -28,4 +27,5 @@ __all__ = [
     "run",
     "shipped_scenarios",
     "summarize",
+    "__version__",
 ]

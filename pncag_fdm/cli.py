@@ -56,7 +56,7 @@ def _seconds(text: str) -> float:
 
 
 def _parser() -> argparse.ArgumentParser:
-    from . import __version__
+    from .version import __version__
 
     p = _Parser(prog="pncag", description="PN-based collision avoidance (PNCAG) encounters.")
     p.add_argument("--version", action="version", version=f"pncag_fdm {__version__}")

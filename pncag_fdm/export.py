@@ -65,10 +65,10 @@ from xml.sax.saxutils import escape
 import numpy as np
 from pyproj import Geod
 
-from . import __version__
 from .errors import PncagError
 from .geodesy import LocalFrame
 from .runio import RunData, write_folder
+from .version import __version__
 
 FORMATS = ("acmi", "kml", "csv", "parquet")
 #: File written for each format by :func:`export_run`.

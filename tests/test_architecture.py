@@ -33,3 +33,96 @@ def test_only_the_fdm_package_imports_jsbsim():
         if "import jsbsim" in p.read_text() and p.relative_to(root).parts[0] != "fdm"
     ]
     assert offenders == []
+
+
+# The package's layers, lowest first. A module may import from its own layer's modules and from lower
+# layers, never from a higher one; within a layer the imports must not form a cycle.
+LAYERS = (
+    {"units", "errors", "version", "limits", "frames"},
+    {"guidance", "geodesy"},
+    {"dynamics", "sensors", "tracking"},
+    {"scenarios"},
+    {"fdm", "information", "protocols", "result", "laws", "progress"},
+    {"continuous"},
+    {"simulation", "metrics"},
+    {"conflicts", "runio"},
+    {"plotting", "export"},
+    {"compare"},
+    {"paper"},
+    {"cli", "__init__", "__main__"},
+)
+
+
+def _import_graph():
+    """``(importer, imported)`` pairs of the package's modules, from their source (every import, lazy ones too)."""
+    import ast
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1] / "pncag_fdm"
+    edges = set()
+    for p in root.rglob("*.py"):
+        parts = list(p.with_suffix("").relative_to(root.parent).parts)
+        if parts[-1] == "__init__":
+            parts = parts[:-1]
+        mod = ".".join(parts)
+        for node in ast.walk(ast.parse(p.read_text())):
+            if isinstance(node, ast.ImportFrom):
+                if node.level:
+                    pkg = parts if p.name == "__init__.py" else parts[:-1]
+                    pkg = pkg[: len(pkg) - (node.level - 1)]
+                    target = ".".join(pkg + ([node.module] if node.module else []))
+                else:
+                    target = node.module or ""
+                names = [a.name for a in node.names]
+            elif isinstance(node, ast.Import):
+                target, names = None, []
+                for a in node.names:
+                    if a.name.startswith("pncag_fdm"):
+                        edges.add((mod, a.name, ()))
+                continue
+            else:
+                continue
+            if target.startswith("pncag_fdm"):
+                edges.add((mod, target, tuple(names)))
+    return edges
+
+
+def _component(module: str) -> str:
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 else "__init__"
+
+
+def test_every_module_is_in_a_layer():
+    rank = {c: i for i, layer in enumerate(LAYERS) for c in layer}
+    missing = {_component(m) for m, _, _ in _import_graph()} - set(rank)
+    assert missing == set()
+
+
+def test_nothing_imports_upward():
+    """The guidance law imports nothing above it (units, frames, errors only); fdm imports no simulation."""
+    rank = {c: i for i, layer in enumerate(LAYERS) for c in layer}
+    upward = sorted(f"{a} -> {b}" for a, b, _ in _import_graph() if rank[_component(b)] > rank[_component(a)])
+    assert upward == []
+
+
+def test_no_import_cycle_between_components():
+    graph: dict[str, set[str]] = {}
+    for a, b, _ in _import_graph():
+        if _component(a) != _component(b):
+            graph.setdefault(_component(a), set()).add(_component(b))
+
+    def reaches(start, goal, seen=()):
+        return any(n == goal or (n not in seen and reaches(n, goal, (*seen, n))) for n in graph.get(start, ()))
+
+    cycles = sorted(c for c in graph if reaches(c, c))
+    assert cycles == []
+
+
+def test_no_private_name_is_imported_across_modules():
+    private = sorted(
+        f"{a} <- {b}.{n}"
+        for a, b, names in _import_graph()
+        for n in names
+        if n.startswith("_") and not n.startswith("__")
+    )
+    assert private == []

@@ -10,11 +10,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-REQUIRED = object()  #: marker of a key without a default
+from ..limits import MAX_MAGNITUDE
 
-#: largest magnitude of any number in a scenario, its sensor and tracker tables included (SI): far
-#: beyond any encounter, small enough that no product of two values overflows
-MAX_MAGNITUDE = 1e9
+__all__ = ["KEYS", "MAX_MAGNITUDE", "REQUIRED", "Key"]
+
+REQUIRED = object()  #: marker of a key without a default
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from pncag_fdm.errors import ScenarioError
-from pncag_fdm.scenarios.schema import MAX_MAGNITUDE
+from pncag_fdm.limits import MAX_MAGNITUDE
 
 __all__ = ["KeySpec", "parse_table", "check_fields"]
 
