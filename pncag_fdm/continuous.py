@@ -20,9 +20,10 @@ from .dynamics.point_mass import command_accel, rhs_continuous
 from .errors import ScenarioError
 from .frames import velocity_from_angles
 from .guidance.protocol import GuidanceLaw
-from .guidance.types import AircraftState
+from .protocols import TruthSource
 from .result import SimulationResult, build_result
 from .scenarios.loader import Scenario
+from .state import AircraftState
 
 
 def _own(y) -> AircraftState:
@@ -44,11 +45,11 @@ def simulate_continuous(
             f"{scenario.path}: key 'environment.wind_mps': the point-mass-continuous model flies in still air "
             f"only, got {list(scenario.wind_mps)} (use the point-mass or jsbsim model)"
         )
-    intruders = scenario.intruders
+    source = TruthSource(scenario.intruders)
     o = scenario.ownship
 
     def truth(t):
-        return [i.state_at(t) for i in intruders]
+        return source(t, None)
 
     y = np.array([*o.position_m, o.speed_mps, o.psi_rad, o.gamma_rad], dtype=float)
     t = 0.0

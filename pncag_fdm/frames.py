@@ -16,12 +16,20 @@ from .units import DEG
 TWO_PI = 2.0 * math.pi
 
 
-def wrap_pi(angle_rad: float) -> float:
-    """Wrap an angle to the interval (-pi, pi]."""
-    a = math.fmod(angle_rad + math.pi, TWO_PI)
-    if a <= 0.0:
-        a += TWO_PI
-    return a - math.pi
+def wrap_pi(angle_rad):
+    """Wrap an angle (a number or an array), rad, to the interval (-pi, pi].
+
+    A number is wrapped exactly (:func:`math.remainder` rounds nothing); an array with numpy.
+    """
+    if isinstance(angle_rad, float | int):
+        w = math.remainder(float(angle_rad), TWO_PI)  # in [-pi, pi]
+        return math.pi if w <= -math.pi else w
+    import numpy as np
+
+    a = np.asarray(angle_rad, dtype=float)
+    w = np.mod(a + np.pi, TWO_PI) - np.pi  # in [-pi, pi)
+    w = np.where(w <= -np.pi, w + TWO_PI, w)
+    return float(w) if np.ndim(w) == 0 else w
 
 
 def heading_deg_to_psi(heading_deg: float) -> float:

@@ -24,7 +24,7 @@ import numbers
 
 import numpy as np
 
-from .guidance.types import AircraftState
+from .state import AircraftState
 
 SENSOR_CHOICES = ("truth", "radar", "adsb", "radar+adsb")
 

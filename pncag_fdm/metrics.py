@@ -31,6 +31,17 @@ NMAC_HORIZONTAL_M = 500.0 * FT
 NMAC_VERTICAL_M = 100.0 * FT
 
 
+def normalized_separation(dh_m, dz_m, law: str, safety_radius_m: float, safety_half_height_m: float):
+    """``max(d_h / R_p, |d_z| / R_h)`` for the 3D law, ``d_h / R_p`` for the 2D law (arrays or scalars).
+
+    At least 1 exactly when the ownship is outside the safety region (REFERENCE: a single figure
+    that works for a cylinder). The one implementation of the concept in the package.
+    """
+    if law == "3d":
+        return np.maximum(np.asarray(dh_m) / safety_radius_m, np.abs(dz_m) / safety_half_height_m)
+    return np.asarray(dh_m) / safety_radius_m
+
+
 def _step_weights(t: np.ndarray) -> np.ndarray:
     """Duration each sample's command was in force (the step ending at the sample)."""
     w = np.zeros_like(t)
@@ -47,10 +58,7 @@ def intruder_figures(result, i: int) -> dict:
     dz = c[f"int{i}_z_m"] - c["own_z_m"]
     dh = np.hypot(dx, dy)
     rng = np.hypot(dh, dz)
-    if p.law == "3d":
-        norm = np.maximum(dh / p.safety_radius_m, np.abs(dz) / p.safety_half_height_m)
-    else:
-        norm = dh / p.safety_radius_m
+    norm = normalized_separation(dh, dz, p.law, p.safety_radius_m, p.safety_half_height_m)
     k = int(np.argmin(rng))
     t = c["t_s"]
     w = _step_weights(t)

@@ -12,7 +12,8 @@ from typing import Protocol
 
 import numpy as np
 
-from .guidance.types import AircraftState, GuidanceCommand
+from .guidance.types import GuidanceCommand
+from .state import AircraftState
 
 #: one sample of the ownship: ``(t, x, y, z, vx, vy, vz)``, s, m and m/s (ENU)
 Row = tuple[float, float, float, float, float, float, float]

@@ -42,6 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import PncagError
+from .metrics import normalized_separation
 from .scenarios.schema import MAX_MAGNITUDE
 
 SUMMARY_FILE = "summary.json"
@@ -209,10 +210,7 @@ class RunData:
         dy = c[f"int{i}_y_m"] - c["own_y_m"]
         dz = c[f"int{i}_z_m"] - c["own_z_m"]
         dh = np.hypot(dx, dy)
-        if self.law == "3d":
-            norm = np.maximum(dh / self.safety_radius_m, np.abs(dz) / self.safety_half_height_m)
-        else:
-            norm = dh / self.safety_radius_m
+        norm = normalized_separation(dh, dz, self.law, self.safety_radius_m, self.safety_half_height_m)
         return Separation(range_m=np.hypot(dh, dz), horizontal_m=dh, vertical_m=dz, normalized=norm)
 
 

@@ -17,10 +17,10 @@ import numpy as np
 
 from .errors import EnvelopeExit
 from .guidance.protocol import GuidanceLaw
-from .guidance.types import AircraftState
 from .protocols import IntruderSource, OwnshipModel, TruthSource
 from .result import COMMAND_COLUMNS, END_REASONS, OWN_COLUMNS, SimulationResult, build_result
 from .scenarios.loader import Scenario
+from .state import AircraftState
 
 __all__ = [
     "COMMAND_COLUMNS",

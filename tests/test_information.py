@@ -5,10 +5,11 @@ import dataclasses
 import numpy as np
 import pytest
 
-from pncag_fdm.guidance.types import AircraftState, Mode
+from pncag_fdm.guidance.types import Mode
 from pncag_fdm.metrics import summarize
 from pncag_fdm.scenarios.loader import load_scenario
 from pncag_fdm.simulation import run
+from pncag_fdm.state import AircraftState
 
 
 def test_seeded_runs_repeat_and_differ():

@@ -3,7 +3,8 @@
 import pytest
 
 from pncag_fdm.guidance.law import PNCAG, GuidanceMemory, PNCAGParams
-from pncag_fdm.guidance.types import AircraftState, Mode
+from pncag_fdm.guidance.types import Mode
+from pncag_fdm.state import AircraftState
 
 GOAL = (0.0, 40000.0, 5000.0)
 OWN = AircraftState((0.0, 0.0, 5000.0), (0.0, 150.0, 0.0))

@@ -8,7 +8,8 @@ from hypothesis import strategies as st
 
 from pncag_fdm.guidance import pncag2d
 from pncag_fdm.guidance.law import PNCAG, GuidanceMemory, PNCAGParams
-from pncag_fdm.guidance.types import AircraftState, Mode, normal_accel_enu
+from pncag_fdm.guidance.types import Mode, normal_accel_enu
+from pncag_fdm.state import AircraftState
 
 R_P = 1000.0
 

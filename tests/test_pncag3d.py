@@ -14,7 +14,8 @@ from hypothesis import strategies as st
 from scipy.optimize import brentq
 
 from pncag_fdm.guidance import pncag3d as p3
-from pncag_fdm.guidance.types import AircraftState, Plane, normal_accel_enu
+from pncag_fdm.guidance.types import Plane, normal_accel_enu
+from pncag_fdm.state import AircraftState
 
 FT = 0.3048
 R_P = 1000.0  # REFERENCE.md section 2: R_p = 1 km
@@ -315,10 +316,11 @@ def test_horizontal_rate_undefined_inside_circle():
 
 
 @pytest.mark.parametrize(
-    ("delta", "expected"), [(1e-3, 1), (-1e-3, -1), (0.0, -1), (9e-7, -1), (-9e-7, -1), (1.1e-6, 1)]
+    ("delta", "expected"), [(1e-3, 1), (-1e-3, -1), (0.0, -1), (1.7e-6, -1), (-1.7e-6, -1), (1.8e-6, 1)]
 )
 def test_side_rule_left_if_ccw_ties_right(delta, expected):
-    """Section 6.5 side rule; |delta| <= 1e-6 rad is a head-on tie, turned right (14 CFR 91.113(e))."""
+    """Section 6.5 side rule; |delta| <= 1e-4 deg (1.745e-6 rad, the scenario default) is a head-on tie,
+    turned right (14 CFR 91.113(e))."""
     assert p3.choose_side(delta) == expected
 
 

@@ -9,7 +9,6 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from pncag_fdm.errors import ScenarioError
-from pncag_fdm.guidance.types import AircraftState
 from pncag_fdm.sensors import (
     SENSOR_KEYS,
     AdsbConfig,
@@ -26,6 +25,7 @@ from pncag_fdm.sensors import (
     wrap_pi,
 )
 from pncag_fdm.sensors.geometry import body_to_enu, line_of_sight, polar_to_enu, polar_to_enu_jacobian
+from pncag_fdm.state import AircraftState
 from pncag_fdm.units import DEG
 
 OWN = AircraftState(position_m=(0.0, 0.0, 1000.0), velocity_mps=(50.0, 0.0, 0.0))

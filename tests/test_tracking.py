@@ -8,13 +8,12 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from pncag_fdm.errors import ScenarioError
-from pncag_fdm.guidance.types import AircraftState
 from pncag_fdm.sensors import AdsbConfig, AdsbReceiver, IntruderTruth, Radar, RadarConfig
 from pncag_fdm.sensors.adsb import AdsbReport
 from pncag_fdm.sensors.radar import RadarDetection, RadarScan
+from pncag_fdm.state import AircraftState
 from pncag_fdm.tracking import (
     TRACKER_KEYS,
-    PerfectInformation,
     Tracker,
     TrackerConfig,
     TrackEstimate,
@@ -368,15 +367,6 @@ def test_non_finite_measurements_are_ignored():
         ta.process(t, OWN, [_adsb(t, 0x42, p, (-30.0, 0.0, 0.0))])
     (est,) = ta.estimates(4.0)
     assert np.isfinite(est.state_vector()).all() and est.last_update_s == 4.0
-
-
-def test_perfect_information_source():
-    intr = [_truth((1.0, 2.0, 3.0), (4.0, 5.0, 6.0), tid=3)]
-    (e,) = PerfectInformation(dimension=3).estimates(2.0, intr)
-    assert e.source == "truth" and e.track_id == 3 and e.to_aircraft_state() == intr[0].state
-    assert not e.covariance.any()
-    (e2,) = PerfectInformation(dimension=2).estimates(2.0, intr)
-    assert e2.covariance.shape == (4, 4) and e2.state_vector().tolist() == [1.0, 2.0, 4.0, 5.0]
 
 
 def test_track_estimate_validation():

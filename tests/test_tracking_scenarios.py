@@ -8,8 +8,8 @@ import pytest
 from scipy.stats import chi2
 
 import pncag_fdm.tracking.tracker as tracker_mod
-from pncag_fdm.guidance.types import AircraftState
 from pncag_fdm.sensors import IntruderTruth, Radar, RadarConfig
+from pncag_fdm.state import AircraftState
 from pncag_fdm.tracking import Tracker, TrackerConfig
 from pncag_fdm.tracking.consistency import nees, run_turn
 

@@ -53,7 +53,8 @@ import math
 import numpy as np
 
 from ..frames import velocity_from_angles
-from ..guidance.types import AircraftState, GuidanceCommand, Vec3
+from ..guidance.types import GuidanceCommand
+from ..state import AircraftState, Vec3
 
 _COS_FLOOR = 1e-9
 

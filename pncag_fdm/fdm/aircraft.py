@@ -32,7 +32,8 @@ from pathlib import Path
 from pncag_fdm.errors import EnvelopeExit, ProfileError, TrimError
 from pncag_fdm.fdm.profile import AirframeProfile, find_aircraft_file
 from pncag_fdm.geodesy import LocalFrame
-from pncag_fdm.guidance.types import AircraftState, GuidanceCommand
+from pncag_fdm.guidance.types import GuidanceCommand
+from pncag_fdm.state import AircraftState
 from pncag_fdm.units import FT
 
 AUTOPILOT_SYSTEM = "pncag_autopilot"

@@ -23,7 +23,8 @@ from collections.abc import Sequence
 
 from ..errors import EnvelopeExit
 from ..geodesy import LocalFrame
-from ..guidance.types import AircraftState, GuidanceCommand
+from ..guidance.types import GuidanceCommand
+from ..state import AircraftState
 from ..units import G0
 from .aircraft import JSBSimAircraft
 from .profile import AirframeProfile

@@ -37,7 +37,7 @@ from typing import ClassVar
 
 from . import pncag2d, pncag3d
 from .navigation import navigation_accel
-from .types import AircraftState, GuidanceCommand, Mode, Plane, Vec3
+from .types import DEFAULT_TIE_TOLERANCE_RAD, AircraftState, GuidanceCommand, Mode, Plane, Vec3
 
 LAWS = ("2d", "3d")
 
@@ -90,7 +90,7 @@ class PNCAGParams:
     altitude_min_m: float = -math.inf
     altitude_max_m: float = math.inf
     navigation_gain: float = 3.0
-    tie_tolerance_rad: float = pncag2d.DEFAULT_TIE_TOLERANCE_RAD
+    tie_tolerance_rad: float = DEFAULT_TIE_TOLERANCE_RAD
     lookahead_s: float = math.inf
     preempt_ratio: float = 0.8
     latch_plane: bool = True
@@ -176,7 +176,7 @@ class PNCAG:
             hit = pncag2d.in_obstacle_cone(geom, self.params.safety_radius_m)
         else:
             hit = pncag3d.in_conflict_3d(own, intruder, self._p3d)
-        return hit and _time_to_cpa(own, intruder, self.params.law == "3d") <= self.params.lookahead_s
+        return hit and time_to_cpa_s(own, intruder, self.params.law == "3d") <= self.params.lookahead_s
 
     def _is_past(self, geom: pncag2d.Geometry2D) -> bool:
         return geom.range_rate_mps >= 0.0 and geom.range_m >= self.params.safety_radius_m
@@ -237,11 +237,11 @@ class PNCAG:
         for i, (intr, g) in enumerate(zip(intruders, geoms, strict=True)):
             if i == threat or g is None or not self._in_conflict(own, intr, g):
                 continue
-            t = _time_to_cpa(own, intr, p.law == "3d")
+            t = time_to_cpa_s(own, intr, p.law == "3d")
             if t < best_t:
                 best, best_t = i, t
         if best is not None and (
-            threat is None or best_t < p.preempt_ratio * _time_to_cpa(own, intruders[threat], p.law == "3d")
+            threat is None or best_t < p.preempt_ratio * time_to_cpa_s(own, intruders[threat], p.law == "3d")
         ):
             threat, side, plane, vertical = best, 0, Plane.NONE, 0
         if threat is None:
@@ -273,9 +273,12 @@ class PNCAG:
         return cmd, GuidanceMemory(Mode.AVOIDANCE, threat, side, plane, vertical)
 
 
-def _time_to_cpa(own: AircraftState, intruder: AircraftState, vertical: bool) -> float:
-    """Time to the closest point of approach in straight relative motion (inf if opening);
-    horizontal only for the 2D law, which ignores altitude."""
+def time_to_cpa_s(own: AircraftState, intruder: AircraftState, vertical: bool) -> float:
+    """Time to the closest point of approach in straight relative motion, s (inf if opening).
+
+    Horizontal only when not ``vertical`` (the 2D law, which ignores altitude). The one
+    implementation of the concept in the package.
+    """
     rx = intruder.position_m[0] - own.position_m[0]
     ry = intruder.position_m[1] - own.position_m[1]
     ux = own.velocity_mps[0] - intruder.velocity_mps[0]

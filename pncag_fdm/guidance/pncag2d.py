@@ -48,10 +48,7 @@ import math
 from dataclasses import dataclass
 
 from ..frames import wrap_pi
-from .types import AircraftState
-
-#: Default near-tie tolerance of the side choice, rad (relative bearing).
-DEFAULT_TIE_TOLERANCE_RAD = 1e-6
+from .types import DEFAULT_TIE_TOLERANCE_RAD, AircraftState
 
 
 @dataclass(frozen=True, slots=True)
@@ -99,14 +96,6 @@ class Geometry2D:
         if self.range_m <= safety_radius_m:
             return 0.5 * math.pi
         return math.asin(safety_radius_m / self.range_m)
-
-    def time_to_cpa_s(self) -> float:
-        """Time to the closest point of approach in straight relative motion (inf if not closing)."""
-        v2 = self.vrx_mps * self.vrx_mps + self.vry_mps * self.vry_mps
-        closing = self.rx_m * self.vrx_mps + self.ry_m * self.vry_mps
-        if v2 <= 0.0 or closing <= 0.0:
-            return math.inf
-        return closing / v2
 
 
 def los_rate(rx: float, ry: float, rdx: float, rdy: float) -> float:

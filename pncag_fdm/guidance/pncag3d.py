@@ -93,10 +93,7 @@ from dataclasses import dataclass
 
 from ..frames import wrap_pi
 from ..units import FT
-from .types import AircraftState, Plane, Vec3
-
-#: Default near-tie tolerance of the side choice, rad (same as the 2D law).
-DEFAULT_TIE_TOLERANCE_RAD = 1e-6
+from .types import DEFAULT_TIE_TOLERANCE_RAD, AircraftState, Plane, Vec3
 
 #: Length scale of the weights (63)-(64): the paper's "1000" is feet, m.
 WEIGHT_SCALE_M = 1000.0 * FT

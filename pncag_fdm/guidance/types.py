@@ -11,27 +11,24 @@ import enum
 import math
 from dataclasses import dataclass
 
-Vec3 = tuple[float, float, float]
+from ..state import AircraftState, Vec3
+from ..units import DEG
 
+__all__ = [
+    "DEFAULT_TIE_TOLERANCE_DEG",
+    "DEFAULT_TIE_TOLERANCE_RAD",
+    "AircraftState",
+    "GuidanceCommand",
+    "Mode",
+    "Plane",
+    "Vec3",
+    "normal_accel_enu",
+]
 
-@dataclass(frozen=True, slots=True)
-class AircraftState:
-    """Position and velocity of one aircraft in the local ENU frame.
-
-    Attributes
-    ----------
-    position_m:
-        (east, north, up) position, m.
-    velocity_mps:
-        (east, north, up) inertial velocity, m/s.
-    """
-
-    position_m: Vec3
-    velocity_mps: Vec3
-
-    def __post_init__(self) -> None:
-        if len(self.position_m) != 3 or len(self.velocity_mps) != 3:
-            raise ValueError("AircraftState needs 3-component position and velocity")
+#: relative bearings within this of zero are a head-on tie, broken to the right (14 CFR 91.113(e)), deg;
+#: the scenario key ``guidance.tie_tolerance_deg`` and both laws' parameters default to it
+DEFAULT_TIE_TOLERANCE_DEG = 1e-4
+DEFAULT_TIE_TOLERANCE_RAD = DEFAULT_TIE_TOLERANCE_DEG * DEG
 
 
 class Mode(enum.IntEnum):

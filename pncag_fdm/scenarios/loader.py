@@ -16,7 +16,7 @@ from pathlib import Path
 from ..errors import ScenarioError
 from ..frames import heading_deg_to_psi, velocity_from_angles
 from ..guidance.law import PNCAGParams
-from ..guidance.types import AircraftState, Vec3
+from ..state import AircraftState, Vec3
 from ..units import DEG
 from .schema import INFORMATION_SECTIONS, KEYS, MAX_MAGNITUDE, REQUIRED, SECTIONS, Key
 

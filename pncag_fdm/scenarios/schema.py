@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ..guidance.types import DEFAULT_TIE_TOLERANCE_DEG
 from ..limits import MAX_MAGNITUDE
 
 __all__ = ["KEYS", "MAX_MAGNITUDE", "REQUIRED", "Key"]
@@ -119,7 +120,7 @@ KEYS: tuple[Key, ...] = (
         "guidance",
         "tie_tolerance_deg",
         "float",
-        1e-4,
+        DEFAULT_TIE_TOLERANCE_DEG,
         "Relative bearings within this of zero are a head-on tie, broken to the right, deg.",
         "nonnegative",
     ),

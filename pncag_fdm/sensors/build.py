@@ -14,8 +14,8 @@ __all__ = ["build_sensors"]
 def build_sensors(config: SensorSuiteConfig, rng: np.random.Generator) -> tuple[Radar | None, AdsbReceiver | None]:
     """The radar and ADS-B receiver the configured source uses (``None`` for one not used).
 
-    ``source = "truth"`` uses neither (feed the guidance law from
-    :class:`pncag_fdm.tracking.PerfectInformation`); ``"radar"`` / ``"adsb"`` use one;
+    ``source = "truth"`` uses neither (the law is fed by
+    :class:`pncag_fdm.protocols.TruthSource`); ``"radar"`` / ``"adsb"`` use one;
     ``"radar+adsb"`` both. A sensor whose ``enabled`` is false is ``None`` too. The radar draws its
     per-run biases from ``rng`` here, so build the sensors once per run.
     """

@@ -29,6 +29,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from pncag_fdm.frames import wrap_pi
+
 __all__ = [
     "Attitude",
     "wrap_pi",
@@ -38,19 +40,6 @@ __all__ = [
     "polar_to_enu",
     "polar_to_enu_jacobian",
 ]
-
-
-def wrap_pi(angle):
-    """Wrap an angle (scalar or array), rad, to (-pi, pi]."""
-    if isinstance(angle, float | int):
-        w = math.remainder(float(angle), 2.0 * math.pi)  # in [-pi, pi]
-        return math.pi if w <= -math.pi else w
-    a = np.asarray(angle, dtype=float)
-    w = np.mod(a + np.pi, 2.0 * np.pi) - np.pi  # in [-pi, pi)
-    w = np.where(w <= -np.pi, w + 2.0 * np.pi, w)
-    if np.ndim(w) == 0:
-        return float(w)
-    return w
 
 
 @dataclass(frozen=True, slots=True)

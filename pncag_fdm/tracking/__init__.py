@@ -1,7 +1,8 @@
-"""Intruder tracking: filterpy EKF / UKF radar tracks, ADS-B tracks, and perfect information.
+"""Intruder tracking: filterpy EKF / UKF radar tracks and ADS-B tracks.
 
-Use :class:`Tracker` (``process`` then ``estimates``) or :class:`PerfectInformation`; both give
-:class:`TrackEstimate` objects in ENU that turn into the guidance law's ``AircraftState``.
+Use :class:`Tracker` (``process`` then ``estimates``): it gives :class:`TrackEstimate` objects in
+ENU that turn into the guidance law's ``AircraftState``. Perfect information is
+:class:`pncag_fdm.protocols.TruthSource`.
 """
 
 from pncag_fdm.tracking.config import (
@@ -12,13 +13,11 @@ from pncag_fdm.tracking.config import (
     tracker_config_from_mapping,
 )
 from pncag_fdm.tracking.tracker import Tracker, TrackEstimate
-from pncag_fdm.tracking.truth import PerfectInformation
 
 __all__ = [
     "BIAS_HANDLING",
     "FILTERS",
     "TRACKER_KEYS",
-    "PerfectInformation",
     "TrackEstimate",
     "Tracker",
     "TrackerConfig",
