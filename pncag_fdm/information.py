@@ -20,10 +20,8 @@ point-mass model has.
 from __future__ import annotations
 
 import math
-import numbers
 
-import numpy as np
-
+from .randomness import RunSeeds
 from .state import AircraftState
 
 SENSOR_CHOICES = ("truth", "radar", "adsb", "radar+adsb")
@@ -40,21 +38,22 @@ class TrackedSource:
         :class:`~pncag_fdm.sensors.SensorSuiteConfig`, with a source other than ``truth``.
     tracker:
         :class:`~pncag_fdm.tracking.TrackerConfig`.
-    rng:
-        The run's random generator.
+    seeds:
+        The run's :class:`~pncag_fdm.randomness.RunSeeds`: the radar and the ADS-B receiver each
+        draw from a stream of their own.
     """
 
     records_estimates = True
     #: Longest time the source extrapolates the last estimates before asking the tracker again, s.
     REFRESH_S = 1.0
 
-    def __init__(self, scenario, sensors, tracker, rng: np.random.Generator):
+    def __init__(self, scenario, sensors, tracker, seeds: RunSeeds):
         from .sensors import IntruderTruth, build_sensors
         from .tracking import Tracker
 
         self._truth_type = IntruderTruth
         self.intruders = scenario.intruders
-        self.radar, self.adsb = build_sensors(sensors, rng)
+        self.radar, self.adsb = build_sensors(sensors, seeds.generator("radar"), seeds.generator("adsb"))
         self.tracker = Tracker(tracker, dimension=3 if scenario.guidance.law == "3d" else 2)
         self.n = len(self.intruders)
         self._slot_of: dict[tuple, int] = {}
@@ -118,7 +117,7 @@ class TrackedSource:
         return seen
 
 
-def information_source(scenario, sensor: str | None = None, seed: int = 0):
+def information_source(scenario, sensor: str | None = None, seed: int | RunSeeds = 0):
     """The information source of a run: ``None`` for perfect information, else a :class:`TrackedSource`.
 
     ``sensor`` overrides the scenario's ``sensors.source``; a scenario without a ``[sensors]``
@@ -128,8 +127,7 @@ def information_source(scenario, sensor: str | None = None, seed: int = 0):
 
     if sensor is not None and sensor not in SENSOR_CHOICES:
         raise ValueError(f"sensor must be one of {SENSOR_CHOICES}, got {sensor!r}")
-    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
-        raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+    seeds = seed if isinstance(seed, RunSeeds) else RunSeeds(seed)
     suite = scenario.sensors
     if suite is None:
         if sensor in (None, "truth"):
@@ -141,8 +139,7 @@ def information_source(scenario, sensor: str | None = None, seed: int = 0):
         suite = replace(suite, source=sensor)
     if suite.source == "truth":
         return None
-    rng = np.random.default_rng(np.random.SeedSequence(int(seed)))
-    return TrackedSource(scenario, suite, scenario.tracker, rng)
+    return TrackedSource(scenario, suite, scenario.tracker, seeds)
 
 
 def track_errors_at(result, i: int, k: int) -> tuple[float | None, float | None]:

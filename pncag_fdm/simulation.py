@@ -18,6 +18,7 @@ import numpy as np
 from .errors import EnvelopeExit
 from .guidance.protocol import GuidanceLaw
 from .protocols import IntruderSource, OwnshipModel, TruthSource
+from .randomness import RunSeeds
 from .result import COMMAND_COLUMNS, END_REASONS, OWN_COLUMNS, SimulationResult, build_result
 from .scenarios.loader import Scenario
 from .state import AircraftState
@@ -194,6 +195,7 @@ def run(
     aircraft=None,
     sensor: str | None = None,
     seed: int = 0,
+    spawn_key: tuple[int, ...] = (),
     avoidance: str | None = None,
     **options,
 ) -> SimulationResult:
@@ -215,8 +217,10 @@ def run(
         Information source: ``truth``, ``radar``, ``adsb`` or ``radar+adsb``; ``None`` takes the
         scenario's ``[sensors]`` table, or perfect information without one
         (:func:`pncag_fdm.information.information_source`).
-    seed:
-        Seed of the run's random generator (sensor noise and biases).
+    seed, spawn_key:
+        The run's :class:`~pncag_fdm.randomness.RunSeeds`: one stream each for the radar, the
+        ADS-B receiver and JSBSim's turbulence (unless the scenario fixes
+        ``environment.turbulence_seed``). Both are recorded in ``info``.
     avoidance:
         The avoidance law (:data:`pncag_fdm.laws.AVOIDANCE_LAWS`), overriding the scenario's
         ``guidance.avoidance``.
@@ -226,11 +230,16 @@ def run(
     from .laws import build_law
 
     law = build_law(scenario, avoidance)
+    seeds = RunSeeds(seed, tuple(spawn_key))
     if "intruder_source" not in options:
         from .information import information_source
 
-        options["intruder_source"] = information_source(scenario, sensor, seed)
-    info = {"information": (sensor or (scenario.sensors.source if scenario.sensors else "truth")), "seed": int(seed)}
+        options["intruder_source"] = information_source(scenario, sensor, seeds)
+    info = {
+        "information": (sensor or (scenario.sensors.source if scenario.sensors else "truth")),
+        "seed": int(seed),
+        "spawn_key": [int(k) for k in spawn_key],
+    }
     if model == "point-mass":
         from .dynamics.point_mass import PointMass
 
@@ -267,7 +276,9 @@ def run(
             along_track=scenario.along_track,
             wind_enu_mps=scenario.wind_mps,
             turbulence_severity=scenario.turbulence_severity,
-            turbulence_seed=scenario.turbulence_seed,
+            turbulence_seed=(
+                seeds.integer_seed("turbulence") if scenario.turbulence_seed is None else scenario.turbulence_seed
+            ),
             aircraft=aircraft,
         )
         try:

@@ -127,6 +127,9 @@ def test_printed_gamma_versions_disagree_by_documented_amounts(gamma0, d5_expect
     assert d34 == pytest.approx(d34_expected, rel=1e-4)
 
 
+# the quadratures below are asked for 1e-13, at rounding: quad may warn that round-off stops it short of
+# that; the assertions check what it reached
+@pytest.mark.filterwarnings("ignore::scipy.integrate.IntegrationWarning")
 @settings(max_examples=25, deadline=None)
 @given(
     g0=st.floats(-0.6, 0.6),

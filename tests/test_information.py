@@ -34,12 +34,13 @@ def _source(sensors, tracker=None, law="3d"):
     from types import SimpleNamespace
 
     from pncag_fdm.information import TrackedSource
+    from pncag_fdm.randomness import RunSeeds
     from pncag_fdm.scenarios.loader import Intruder
     from pncag_fdm.tracking import TrackerConfig
 
     intr = Intruder("i0", (5000.0, 0.0, 1000.0), 50.0, np.pi, 0.0)
     scenario = SimpleNamespace(intruders=[intr], guidance=SimpleNamespace(law=law), path="test")
-    return TrackedSource(scenario, sensors, tracker or TrackerConfig(), np.random.default_rng(0))
+    return TrackedSource(scenario, sensors, tracker or TrackerConfig(), RunSeeds(0))
 
 
 def test_a_restarted_track_is_a_new_slot_to_the_law():
@@ -213,7 +214,7 @@ class _BlindedRadar:
 
 
 def test_a_lost_and_restarted_track_is_a_new_threat_and_the_summary_names_both_tracks():
-    """two-intruders-2d on radar, blind from 6 s to 24 s while the head-on intruder is the threat.
+    """two-intruders-2d on radar (seed 1), blind from 6 s to 24 s while the head-on intruder is the threat.
 
     Its track is deleted after 15 s without detections (21 s), the law coasts it 5 s and releases it; the
     track restarted after the blind period is a new slot, which the law takes as a new threat. The
@@ -225,7 +226,7 @@ def test_a_lost_and_restarted_track_is_a_new_threat_and_the_summary_names_both_t
     from pncag_fdm.simulation import simulate
 
     sc = load_scenario("two-intruders-2d")
-    src = _BlindedRadar(information_source(sc, "radar", seed=0), 6.0, 24.0)
+    src = _BlindedRadar(information_source(sc, "radar", seed=1), 6.0, 24.0)
     law = build_law(sc)
     result = simulate(sc, PointMass(sc.dt_s), law=law, model_name="point-mass", intruder_source=src)
     s = summarize(result)
@@ -289,3 +290,33 @@ def test_perfect_information_alerting_figures():
     i = s["intruders"][0]
     assert i["first_track_time_s"] == 0.0 and i["tracks"] is None
     assert i["time_to_cpa_at_first_avoidance_s"] == pytest.approx(i["t_cpa_s"], abs=1e-9)  # avoiding from t = 0
+
+
+def test_each_component_draws_from_its_own_stream():
+    """Switching ADS-B on leaves the radar's noise as it was; the run records its seed and spawn key."""
+    sc = load_scenario("paper-2d-case2")
+    radar = run(sc, model="point-mass", sensor="radar", seed=4)
+    both = run(sc, model="point-mass", sensor="radar+adsb", seed=4)
+    from pncag_fdm.information import information_source
+
+    r1 = information_source(sc, "radar", 4).radar
+    r2 = information_source(sc, "radar+adsb", 4).radar
+    assert r1.bias == r2.bias  # the same per-run biases, drawn from the radar's stream
+    assert radar.info["seed"] == 4 and radar.info["spawn_key"] == []
+    assert both.info["information"] == "radar+adsb"
+    other = run(sc, model="point-mass", sensor="radar", seed=4, spawn_key=(7,))
+    assert other.info["spawn_key"] == [7]
+    assert not np.array_equal(other.columns["int0_est_x_m"], radar.columns["int0_est_x_m"], equal_nan=True)
+
+
+def test_run_seeds_streams_are_independent_and_checked():
+    from pncag_fdm.randomness import COMPONENTS, RunSeeds
+
+    s = RunSeeds(3, (2,))
+    draws = {c: s.generator(c).random() for c in COMPONENTS}
+    assert len(set(draws.values())) == len(COMPONENTS)
+    assert s.generator("radar").random() == draws["radar"]  # a fresh generator repeats its stream
+    assert RunSeeds(3, (2,)).integer_seed("turbulence") != RunSeeds(3, (3,)).integer_seed("turbulence")
+    for bad in ({"seed": -1}, {"seed": 1.5}, {"seed": 0, "spawn_key": (-1,)}):
+        with pytest.raises(ValueError):
+            RunSeeds(**bad)

@@ -151,7 +151,7 @@ class Scenario:
     along_track: str = "autothrottle"
     wind_mps: Vec3 = (0.0, 0.0, 0.0)
     turbulence_severity: int = 0
-    turbulence_seed: int = 0
+    turbulence_seed: int | None = None
     sensors: object = None
     tracker: object = None
 

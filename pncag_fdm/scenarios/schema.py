@@ -251,7 +251,14 @@ KEYS: tuple[Key, ...] = (
         "JSBSim turbulence (MIL-HDBK-1797 Tustin model), probability-of-exceedance index 0 (none) to 7.",
         "severity",
     ),
-    Key("environment", "turbulence_seed", "int", 0, "Seed of JSBSim's turbulence generator.", "nonnegative"),
+    Key(
+        "environment",
+        "turbulence_seed",
+        "int",
+        None,
+        "Seed of JSBSim's turbulence generator (default: drawn from the run's seed, a stream of its own).",
+        "nonnegative",
+    ),
 )
 
 SECTIONS = ("", "guidance", "ownship", "intruder", "simulation", "environment")

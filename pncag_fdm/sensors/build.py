@@ -11,18 +11,23 @@ from pncag_fdm.sensors.radar import Radar
 __all__ = ["build_sensors"]
 
 
-def build_sensors(config: SensorSuiteConfig, rng: np.random.Generator) -> tuple[Radar | None, AdsbReceiver | None]:
+def build_sensors(
+    config: SensorSuiteConfig, radar_rng: np.random.Generator, adsb_rng: np.random.Generator | None = None
+) -> tuple[Radar | None, AdsbReceiver | None]:
     """The radar and ADS-B receiver the configured source uses (``None`` for one not used).
 
     ``source = "truth"`` uses neither (the law is fed by
     :class:`pncag_fdm.protocols.TruthSource`); ``"radar"`` / ``"adsb"`` use one;
-    ``"radar+adsb"`` both. A sensor whose ``enabled`` is false is ``None`` too. The radar draws its
-    per-run biases from ``rng`` here, so build the sensors once per run.
+    ``"radar+adsb"`` both. A sensor whose ``enabled`` is false is ``None`` too. Each sensor draws
+    from its own generator (``adsb_rng`` defaults to ``radar_rng``); the radar draws its per-run
+    biases here, so build the sensors once per run.
     """
+    if adsb_rng is None:
+        adsb_rng = radar_rng
     radar = None
     adsb = None
     if config.source in ("radar", "radar+adsb") and config.radar.enabled:
-        radar = Radar(config.radar, rng)
+        radar = Radar(config.radar, radar_rng)
     if config.source in ("adsb", "radar+adsb") and config.adsb.enabled:
-        adsb = AdsbReceiver(config.adsb, rng)
+        adsb = AdsbReceiver(config.adsb, adsb_rng)
     return radar, adsb
