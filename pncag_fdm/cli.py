@@ -171,6 +171,7 @@ def _print_summary(summary: dict) -> None:
 
 def _cmd_run(args) -> int:
     from .metrics import summarize
+    from .runio import write_run_files
     from .scenarios.loader import load_scenario
     from .simulation import run
 
@@ -186,8 +187,7 @@ def _cmd_run(args) -> int:
     if args.out:
 
         def write(folder: Path) -> None:
-            (folder / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-            result.to_csv(folder / "trajectory.csv")
+            write_run_files(folder, result, summary)
 
         _write_outputs(Path(args.out), write)
     if args.json:
@@ -221,7 +221,9 @@ def _cmd_compare(args) -> int:
             f"{label:16s} min_normalized_separation {fig['min_normalized_separation']:.4f}  "
             f"min_range_m {fig['min_range_m']:.1f}  time_in_avoidance_s {fig['time_in_avoidance_s']:.1f}"
         )
-    print(f"report: {Path(args.out) / 'report.md'}")
+    from .runio import REPORT_FILE
+
+    print(f"report: {Path(args.out) / REPORT_FILE}")
     return 0
 
 

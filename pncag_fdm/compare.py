@@ -286,11 +286,10 @@ def write_comparison(flown: dict, out_dir, *, trajectories: bool = True) -> dict
     """Write ``comparison.json``, ``report.md``, the comparison figures and each run's folder
     (``runs/<label>/summary.json`` and, with ``trajectories``, ``trajectory.csv`` and the run's
     own figures) into ``out_dir`` (which must exist)."""
-    import json
     from pathlib import Path
 
     from .plotting import plot_comparison, plot_run
-    from .runio import RunData
+    from .runio import COMPARISON_FILE, REPORT_FILE, RunData, write_json, write_run_files
 
     out = Path(out_dir)
     comp = comparison_of(flown)
@@ -298,14 +297,12 @@ def write_comparison(flown: dict, out_dir, *, trajectories: bool = True) -> dict
     for label, (res, summ) in flown.items():
         run_dir = out / "runs" / label
         run_dir.mkdir(parents=True, exist_ok=True)
-        (run_dir / "summary.json").write_text(json.dumps(summ, indent=2) + "\n")
-        if trajectories:
-            res.to_csv(run_dir / "trajectory.csv")
+        write_run_files(run_dir, res, summ, trajectory=trajectories)
         data[label] = RunData.from_result(res, summ)
     figs = [p.name for p in plot_comparison(data, out)]
     if trajectories:
         for label, run_data in data.items():
             figs += [p.relative_to(out).as_posix() for p in plot_run(run_data, out / "runs" / label)]
-    (out / "comparison.json").write_text(json.dumps(comp, indent=2) + "\n")
-    (out / "report.md").write_text(report_markdown(comp, figs))
+    write_json(out / COMPARISON_FILE, comp)
+    (out / REPORT_FILE).write_text(report_markdown(comp, figs))
     return comp

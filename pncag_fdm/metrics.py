@@ -161,3 +161,41 @@ def summarize(result) -> dict:
         summary["min_normalized_separation"] = min(p["min_normalized_separation"] for p in per)
     summary.update(result.info)
     return summary
+
+
+def flatten_summary(summary: dict) -> dict:
+    """A nested summary as one flat row of scalars (``str``, ``int``, ``float``, ``bool`` or ``None``).
+
+    A vector ``key = [x, y, z]`` becomes ``key_x``, ``key_y``, ``key_z``; intruder ``i``'s figures
+    become ``int{i}_<figure>``; a list of integers (an intruder's ``tracks``) becomes a string of
+    them joined by ``;``; ``n_intruders`` counts the intruders. The campaigns store one such row
+    per flight.
+    """
+    row: dict = {}
+
+    def put(key, value):
+        if isinstance(value, dict):
+            raise TypeError(f"nested table under {key!r}")
+        if isinstance(value, list | tuple):
+            if len(value) == 3 and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value):
+                for axis, v in zip("xyz", value, strict=True):
+                    row[f"{key}_{axis}"] = float(v)
+            else:
+                row[key] = ";".join(str(v) for v in value)
+        else:
+            row[key] = value
+
+    for key, value in summary.items():
+        if key == "intruders":
+            row["n_intruders"] = len(value)
+            for i, figures in enumerate(value):
+                for k, v in figures.items():
+                    put(f"int{i}_{k}", v)
+        else:
+            put(key, value)
+    return row
+
+
+def summary_row(result) -> dict:
+    """:func:`summarize` as one flat row of scalars (:func:`flatten_summary`)."""
+    return flatten_summary(summarize(result))

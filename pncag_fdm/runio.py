@@ -47,6 +47,9 @@ from .scenarios.schema import MAX_MAGNITUDE
 
 SUMMARY_FILE = "summary.json"
 TRAJECTORY_FILE = "trajectory.csv"
+#: the files of a comparison folder (:func:`pncag_fdm.compare.write_comparison`)
+COMPARISON_FILE = "comparison.json"
+REPORT_FILE = "report.md"
 
 #: Columns every run must have (SI units, ENU frame).
 REQUIRED_COLUMNS = ("t_s", "own_x_m", "own_y_m", "own_z_m", "mode")
@@ -439,6 +442,27 @@ def _validate_columns(columns, src: str) -> None:
 
 
 # ---------------------------------------------------------------------- writing
+def write_run_files(folder: str | Path, result, summary: dict, *, trajectory: bool = True) -> None:
+    """Write a run folder's files into ``folder`` (which must exist): the summary and the trajectory.
+
+    The one writer of run folders: ``pncag run --out``, the comparisons and the paper command
+    all write through it, and :func:`load_run` reads what it writes.
+    """
+    import json
+
+    folder = Path(folder)
+    (folder / SUMMARY_FILE).write_text(json.dumps(summary, indent=2) + "\n")
+    if trajectory:
+        result.to_csv(folder / TRAJECTORY_FILE)
+
+
+def write_json(path: str | Path, data) -> None:
+    """Write ``data`` as indented JSON with a final newline."""
+    import json
+
+    Path(path).write_text(json.dumps(data, indent=2) + "\n")
+
+
 def write_folder(out: str | Path, write: Callable[[Path], None], *, what: str = "the output path") -> None:
     """Have ``write(folder)`` fill a new temporary folder next to ``out``, then move its entries into ``out``.
 

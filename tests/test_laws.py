@@ -89,3 +89,25 @@ def test_a_law_that_changes_speed_flies_through_the_along_track_channel():
     assert c["own_x_m"][-1] == pytest.approx(x_expected, rel=1e-9)
     assert result.info["avoidance"] == "speed-up"
     assert np.allclose(c["a_cmd_x_mps2"][1:], 2.0 * math.sin(math.radians(30.0)))  # the ENU command recorded
+
+
+def test_summary_row_is_flat_and_holds_the_summary():
+    from pncag_fdm.metrics import summary_row
+
+    result = run(load_scenario("two-intruders-2d"), model="point-mass", sensor="radar", seed=1)
+    s, row = summarize(result), summary_row(result)
+    assert all(v is None or isinstance(v, str | int | float | bool) for v in row.values())
+    assert row["min_normalized_separation"] == s["min_normalized_separation"]
+    assert (row["goal_m_x"], row["goal_m_y"], row["goal_m_z"]) == tuple(s["goal_m"])
+    assert row["n_intruders"] == 2
+    assert row["int1_t_cpa_s"] == s["intruders"][1]["t_cpa_s"]
+    assert row["int0_tracks"] == ";".join(str(k) for k in s["intruders"][0]["tracks"])
+    assert row["avoidance"] == "pncag" and row["seed"] == 1 and row["spawn_key"] == ""
+
+
+def test_the_result_is_frozen():
+    import dataclasses
+
+    result = run(load_scenario("paper-2d-case1"), model="point-mass")
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        result.model = "jsbsim"
