@@ -40,7 +40,7 @@ def test_only_the_fdm_package_imports_jsbsim():
 LAYERS = (
     {"units", "errors", "version", "limits", "frames", "state", "randomness"},
     {"guidance", "geodesy"},
-    {"dynamics", "sensors", "tracking"},
+    {"dynamics", "sensors", "tracking", "intruders"},
     {"scenarios"},
     {"fdm", "information", "protocols", "result", "laws", "progress"},
     {"continuous"},

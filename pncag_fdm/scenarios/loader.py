@@ -16,6 +16,7 @@ from pathlib import Path
 from ..errors import ScenarioError
 from ..frames import heading_deg_to_psi, velocity_from_angles
 from ..guidance.law import PNCAGParams
+from ..intruders import Intruder, IntruderMotion
 from ..state import AircraftState, Vec3
 from ..units import DEG
 from .schema import INFORMATION_SECTIONS, KEYS, MAX_MAGNITUDE, REQUIRED, SECTIONS, Key
@@ -36,66 +37,6 @@ class Ownship:
 
     def initial_state(self) -> AircraftState:
         return AircraftState(self.position_m, velocity_from_angles(self.speed_mps, self.psi_rad, self.gamma_rad))
-
-
-@dataclass(frozen=True)
-class Intruder:
-    """A constant-velocity intruder (SI, radians)."""
-
-    name: str
-    position_m: Vec3
-    speed_mps: float
-    psi_rad: float
-    gamma_rad: float
-    cooperative: bool = True
-    turn_rate_rad_s: float = 0.0
-
-    @property
-    def velocity_mps(self) -> Vec3:
-        """Initial velocity (the velocity throughout, without a turn)."""
-        return velocity_from_angles(self.speed_mps, self.psi_rad, self.gamma_rad)
-
-    def state_at(self, t_s: float) -> AircraftState:
-        """Truth state at time ``t_s``: straight, or a steady turn at ``turn_rate_rad_s`` (positive left)."""
-        p = self.position_m
-        w = self.turn_rate_rad_s
-        if w == 0.0:
-            v = self.velocity_mps
-            return AircraftState((p[0] + v[0] * t_s, p[1] + v[1] * t_s, p[2] + v[2] * t_s), v)
-        vh = self.speed_mps * math.cos(self.gamma_rad)
-        vz = self.speed_mps * math.sin(self.gamma_rad)
-        psi = self.psi_rad + w * t_s
-        r = vh / w
-        pos = (
-            p[0] + r * (math.sin(psi) - math.sin(self.psi_rad)),
-            p[1] - r * (math.cos(psi) - math.cos(self.psi_rad)),
-            p[2] + vz * t_s,
-        )
-        return AircraftState(pos, (vh * math.cos(psi), vh * math.sin(psi), vz))
-
-    def track(self, t_s):
-        """Positions and velocities at the times ``t_s`` (array): two arrays of shape (n, 3)."""
-        import numpy as np
-
-        t = np.asarray(t_s, dtype=float)
-        p = np.asarray(self.position_m)
-        w = self.turn_rate_rad_s
-        vh = self.speed_mps * math.cos(self.gamma_rad)
-        vz = self.speed_mps * math.sin(self.gamma_rad)
-        if w == 0.0:
-            v = np.asarray(self.velocity_mps)
-            return p + np.outer(t, v), np.tile(v, (len(t), 1))
-        psi = self.psi_rad + w * t
-        r = vh / w
-        pos = np.column_stack(
-            [
-                p[0] + r * (np.sin(psi) - math.sin(self.psi_rad)),
-                p[1] - r * (np.cos(psi) - math.cos(self.psi_rad)),
-                p[2] + vz * t,
-            ]
-        )
-        vel = np.column_stack([vh * np.cos(psi), vh * np.sin(psi), np.full_like(t, vz)])
-        return pos, vel
 
 
 @dataclass(frozen=True)
@@ -144,7 +85,7 @@ class Scenario:
     rate_hz: float
     goal_radius_m: float
     ownship: Ownship
-    intruders: tuple[Intruder, ...]
+    intruders: tuple[IntruderMotion, ...]
     duration_s: float
     dt_s: float
     jsbsim_rate_hz: float = 120.0
@@ -196,6 +137,8 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
     return from_mapping(data, where=str(path))
 
 
+#: the keys of a straight or steadily turning intruder, which a trajectory intruder does without
+STEADY_KEYS = ("position_m", "speed_mps", "heading_deg", "flight_path_deg", "turn_rate_deg_s")
 #: most integration steps a run may take
 MAX_STEPS = 1e8
 #: JSBSim frame rates the flight model accepts, Hz (frame 0.05 s to 0.1 ms)
@@ -286,12 +229,46 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
     o = _table(where, "ownship", "ownship", data["ownship"])
     s = _table(where, "simulation", "simulation", data["simulation"])
     env = _table(where, "environment", "environment", data.get("environment", {}))
+    if not -MAX_ORIGIN_LAT_DEG <= top["origin_lat_deg"] <= MAX_ORIGIN_LAT_DEG:
+        raise _fail(
+            where, "origin_lat_deg", f"a latitude in [-{MAX_ORIGIN_LAT_DEG:g}, {MAX_ORIGIN_LAT_DEG:g}]",
+            top["origin_lat_deg"],
+        )  # fmt: skip
+    if not -180.0 <= top["origin_lon_deg"] <= 360.0:
+        raise _fail(where, "origin_lon_deg", "a longitude in [-180, 360]", top["origin_lon_deg"])
     raw_intruders = data.get("intruder", [])
     if not isinstance(raw_intruders, list):
         raise _fail(where, "intruder", "an array of tables [[intruder]]")
     intruders = []
     for i, t in enumerate(raw_intruders):
         it = _table(where, f"intruder[{i}]", "intruder", t)
+        if it["trajectory_csv"] is not None:
+            clash = [k for k in STEADY_KEYS if k in t]
+            if clash:
+                raise _fail(
+                    where, f"intruder[{i}].{clash[0]}", "no steady-motion key beside trajectory_csv", t[clash[0]]
+                )
+            from .trajectory import load_trajectory_csv
+
+            csv = Path(it["trajectory_csv"])
+            if not csv.is_absolute():
+                csv = (Path(where).parent if not where.startswith("<") else Path.cwd()) / csv
+            intruders.append(
+                load_trajectory_csv(
+                    csv,
+                    key=f"intruder[{i}].trajectory_csv",
+                    name=it["name"] or f"intruder{i}",
+                    cooperative=it["cooperative"],
+                    origin_lat_deg=top["origin_lat_deg"],
+                    origin_lon_deg=top["origin_lon_deg"],
+                )
+            )
+            continue
+        for k in ("position_m", "speed_mps", "heading_deg"):
+            if it[k] is None:
+                raise ScenarioError(
+                    f"{where}: missing key 'intruder[{i}].{k}' (or give 'intruder[{i}].trajectory_csv')"
+                )
         intruders.append(
             Intruder(
                 name=it["name"] or f"intruder{i}",
@@ -303,13 +280,6 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
                 turn_rate_rad_s=-it["turn_rate_deg_s"] * DEG,
             )
         )
-    if not -MAX_ORIGIN_LAT_DEG <= top["origin_lat_deg"] <= MAX_ORIGIN_LAT_DEG:
-        raise _fail(
-            where, "origin_lat_deg", f"a latitude in [-{MAX_ORIGIN_LAT_DEG:g}, {MAX_ORIGIN_LAT_DEG:g}]",
-            top["origin_lat_deg"],
-        )  # fmt: skip
-    if not -180.0 <= top["origin_lon_deg"] <= 360.0:
-        raise _fail(where, "origin_lon_deg", "a longitude in [-180, 360]", top["origin_lon_deg"])
     law = g["law"]
     alt_min, alt_max = g["altitude_min_m"], g["altitude_max_m"]
     if law == "3d":

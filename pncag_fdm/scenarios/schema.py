@@ -195,9 +195,31 @@ KEYS: tuple[Key, ...] = (
     Key("ownship", "goal_m", "vec3", REQUIRED, "Goal (east, north, altitude), m."),
     Key("ownship", "airframe", "str", "f16", "Airframe profile flown by the JSBSim model (a file in `aircraft/`)."),
     Key("intruder", "name", "str", "", "Label of the intruder (default: `intruder<i>`)."),
-    Key("intruder", "position_m", "vec3", REQUIRED, "Start (east, north, altitude), m."),
-    Key("intruder", "speed_mps", "float", REQUIRED, "Constant ground speed, m/s.", "nonnegative"),
-    Key("intruder", "heading_deg", "float", REQUIRED, "Constant heading, from north, clockwise, deg."),
+    Key("intruder", "position_m", "vec3", None, "Start (east, north, altitude), m; required without `trajectory_csv`."),
+    Key(
+        "intruder",
+        "speed_mps",
+        "float",
+        None,
+        "Constant ground speed, m/s; required without `trajectory_csv`.",
+        "nonnegative",
+    ),
+    Key(
+        "intruder",
+        "heading_deg",
+        "float",
+        None,
+        "Constant heading, from north, clockwise, deg; required without `trajectory_csv`.",
+    ),
+    Key(
+        "intruder",
+        "trajectory_csv",
+        "str",
+        None,
+        "A CSV file (relative to the scenario's folder) of times and positions the intruder flies (`t_s,x_m,y_m,z_m`, "
+        "optionally `vx_mps,vy_mps,vz_mps`, or `t_s,lat_deg,lon_deg,alt_m`), instead of `position_m`, `speed_mps`, "
+        "`heading_deg`, `flight_path_deg` and `turn_rate_deg_s`.",
+    ),
     Key("intruder", "flight_path_deg", "float", 0.0, "Constant flight-path angle, deg."),
     Key("intruder", "cooperative", "bool", True, "Broadcasts ADS-B (seen by an ADS-B receiver)."),
     Key(
