@@ -43,6 +43,7 @@ drawn from the figures returned by :func:`make_run_figures` and
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -475,9 +476,54 @@ def _cmp_title(runs: dict[str, RunData], what: str) -> str:
     return f"{first.scenario} ({first.law} law): {what}, " + " vs ".join(runs)
 
 
+def _closest_intruder(run: RunData) -> int:
+    """The intruder of the run's minimum normalized separation."""
+    return int(np.argmin([np.min(run.separation(i).normalized) for i in range(run.n_intruders)]))
+
+
+def _zoom_window(run: RunData, i: int) -> tuple[float, float]:
+    """A time window about the minimum normalized separation from intruder ``i``: +-4 R_p at the relative speed."""
+    sep = run.separation(i).normalized
+    k = int(np.argmin(sep))
+    rel = np.column_stack([run.columns[f"own_v{a}_mps"] - run.columns[f"int{i}_v{a}_mps"] for a in "xy"])
+    speed = max(float(np.hypot(*rel[k])), 1.0)
+    half = max(20.0, 4.0 * run.safety_radius_m / speed)
+    return float(run.t[k] - half), float(run.t[k] + half)
+
+
 def _fig_cmp_top_view(runs: dict[str, RunData]) -> Figure:
-    fig, axes = _new_figure(_cmp_title(runs, "top view"))
-    ax = axes[0, 0]
+    fig, axes = _new_figure(_cmp_title(runs, "top view"), 1, 2)
+    _draw_cmp_top_view(axes[0, 0], runs)
+    _draw_cmp_relative_top_view(axes[0, 1], runs)
+    return fig
+
+
+def _draw_cmp_relative_top_view(ax, runs: dict[str, RunData]) -> None:
+    """The ownship relative to the intruder it came closest to, near the closest approach (zoom)."""
+    first = next(iter(runs.values()))
+    if first.n_intruders == 0:
+        ax.set_axis_off()
+        return
+    i = _closest_intruder(first)
+    r_p = first.safety_radius_m
+    for j, (label, run) in enumerate(runs.items()):
+        rel = run.own_position()[:, :2] - run.intruder_position(i)[:, :2]
+        near = np.hypot(rel[:, 0], rel[:, 1]) <= 4.0 * r_p
+        ax.plot(rel[near, 0], rel[near, 1], ".", ms=1.5, color=f"C{j}", label=f"ownship, {label}",
+                gid=f"zoom_rel_track:{label}")  # fmt: skip
+    ax.add_patch(Circle((0.0, 0.0), r_p, fill=False, color="k", ls=":", lw=1.2, label=f"R_p = {r_p:g} m"))
+    ax.plot([0.0], [0.0], marker="x", color="grey", ls="none", label=first.intruder_name(i))
+    ax.set_xlim(-3.0 * r_p, 3.0 * r_p)
+    ax.set_ylim(-3.0 * r_p, 3.0 * r_p)
+    ax.set_aspect("equal", adjustable="box")
+    ax.set_xlabel(f"east of {first.intruder_name(i)} [m]")
+    ax.set_ylabel(f"north of {first.intruder_name(i)} [m]")
+    ax.set_title("relative to the intruder, near the closest approach", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+
+
+def _draw_cmp_top_view(ax, runs: dict[str, RunData]) -> None:
     first = next(iter(runs.values()))
     for j, (label, run) in enumerate(runs.items()):
         own = run.own_position()
@@ -527,12 +573,49 @@ def _fig_cmp_top_view(runs: dict[str, RunData]) -> Figure:
     ax.set_aspect("equal", adjustable="datalim")
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=8)
-    return fig
 
 
 def _fig_cmp_altitude(runs: dict[str, RunData]) -> Figure:
-    fig, axes = _new_figure(_cmp_title(runs, "altitude"))
-    ax = axes[0, 0]
+    fig, axes = _new_figure(_cmp_title(runs, "altitude"), 1, 2)
+    _draw_cmp_altitude(axes[0, 0], runs)
+    _draw_cmp_relative_altitude(axes[0, 1], runs)
+    return fig
+
+
+def _draw_cmp_relative_altitude(ax, runs: dict[str, RunData]) -> None:
+    """Height above the closest intruder about the closest approach, with its +-R_h band (zoom)."""
+    first = next(iter(runs.values()))
+    if first.n_intruders == 0:
+        ax.set_axis_off()
+        return
+    i = _closest_intruder(first)
+    t0, t1 = _zoom_window(first, i)
+    lo, hi = math.inf, -math.inf
+    for j, (label, run) in enumerate(runs.items()):
+        keep = (run.t >= t0) & (run.t <= t1)
+        dz = run.columns["own_z_m"] - run.columns[f"int{i}_z_m"]
+        ax.plot(run.t[keep], dz[keep], color=f"C{j}", lw=1.5, label=f"ownship, {label}", gid=f"zoom_dz:{label}")
+        if keep.any():
+            lo, hi = min(lo, float(dz[keep].min())), max(hi, float(dz[keep].max()))
+    if first.law == "3d" and first.safety_half_height_m is not None and math.isfinite(lo):
+        r_h = first.safety_half_height_m
+        ax.axhspan(-r_h, r_h, color="grey", alpha=0.12, label=f"inside +- R_h = {r_h:g} m")
+        for y in (-r_h, r_h):
+            ax.axhline(y, color="k", ls=":", lw=1.0)
+        # the ownship's path and the face it passes, not the whole band
+        face = r_h if 0.5 * (lo + hi) >= 0.0 else -r_h
+        lo, hi = min(lo, face), max(hi, face)
+        pad = max(0.05 * r_h, 0.1 * (hi - lo))
+        ax.set_ylim(lo - pad, hi + pad)
+    ax.set_xlim(t0, t1)
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel(f"height above {first.intruder_name(i)} [m]")
+    ax.set_title("relative to the intruder, near the closest approach", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+
+
+def _draw_cmp_altitude(ax, runs: dict[str, RunData]) -> None:
     first = next(iter(runs.values()))
     for j, (label, run) in enumerate(runs.items()):
         z = run.columns["own_z_m"]
@@ -556,7 +639,6 @@ def _fig_cmp_altitude(runs: dict[str, RunData]) -> Figure:
     ax.set_ylabel("altitude z [m]")
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=8)
-    return fig
 
 
 def _min_normalized(run: RunData) -> np.ndarray:
@@ -566,8 +648,37 @@ def _min_normalized(run: RunData) -> np.ndarray:
 
 
 def _fig_cmp_normalized(runs: dict[str, RunData]) -> Figure:
-    fig, axes = _new_figure(_cmp_title(runs, "normalized separation (minimum over the intruders)"))
-    ax = axes[0, 0]
+    fig, axes = _new_figure(_cmp_title(runs, "normalized separation (minimum over the intruders)"), 1, 2)
+    _draw_cmp_normalized(axes[0, 0], runs)
+    _draw_cmp_normalized_zoom(axes[0, 1], runs)
+    return fig
+
+
+def _draw_cmp_normalized_zoom(ax, runs: dict[str, RunData]) -> None:
+    """The same curves about their minimum, on an axis from 0.9 (or below the minimum) to 1.5 (zoom)."""
+    first = next(iter(runs.values()))
+    if first.n_intruders == 0:
+        ax.set_axis_off()
+        return
+    t0, t1 = _zoom_window(first, _closest_intruder(first))
+    low = 0.9
+    for j, (label, run) in enumerate(runs.items()):
+        norm = _min_normalized(run)
+        keep = (run.t >= t0) & (run.t <= t1)
+        ax.plot(run.t[keep], norm[keep], color=f"C{j}", lw=1.4, label=label, gid=f"zoom_normalized:{label}")
+        low = min(low, float(np.nanmin(norm)) - 0.02)
+    ax.axhline(1.0, color="k", ls="-.", lw=1.0, label="1.0 (edge of the safety region)")
+    ax.axhline(0.95, color="tab:red", ls=":", lw=0.8, label="0.95")
+    ax.set_xlim(t0, t1)
+    ax.set_ylim(max(low, 0.0), 1.5)
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel("normalized separation [-]")
+    ax.set_title("about the minimum", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+
+
+def _draw_cmp_normalized(ax, runs: dict[str, RunData]) -> None:
     for j, (label, run) in enumerate(runs.items()):
         norm = _min_normalized(run)
         idx = keep_indices(len(run.t), series=(norm,))
@@ -589,7 +700,6 @@ def _fig_cmp_normalized(runs: dict[str, RunData]) -> Figure:
     ax.set_ylabel(f"normalized separation {definition} [-]")
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=8)
-    return fig
 
 
 def _fig_cmp_acceleration(runs: dict[str, RunData]) -> Figure:

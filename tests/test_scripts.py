@@ -64,3 +64,13 @@ def test_readme_python_examples_run(tmp_path, monkeypatch):
         path = tmp_path / f"readme_{i}.py"
         path.write_text(code)
         runpy.run_path(str(path), run_name="__main__")
+
+
+def test_every_figure_the_readme_shows_is_in_the_repository():
+    """The README's images are committed (pncag paper writes them): a clone shows no broken image."""
+    text = (ROOT / "README.md").read_text()
+    images = re.findall(r"!\[[^\]]*\]\(([^)]+\.png)\)", text)
+    assert images, "the README shows no figure"
+    tracked = subprocess.run(["git", "ls-files", "docs"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
+    missing = [p for p in images if p not in tracked.split()]
+    assert missing == []
