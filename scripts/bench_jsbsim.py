@@ -12,8 +12,11 @@ In one process:
     (:func:`run_autopilot_only`), which separates the autopilot's cost from the loop's;
 (d) the encounter of (b) on tracks (``--sensor``, default radar, seed 0), for the cost of the
     sensors and the tracker.
-It prints the rates, the wall time of one 3D paper case end to end, and last
-``closed-loop/bare ratio: R`` (rate of (b) over rate of (a)).
+The four are timed in turns, ``--repeat`` rounds of (a), (b), (c), (d), so that a change of the
+machine's load cannot tilt a ratio; each ratio is the median over the rounds with its spread
+``[min, max]``. Then a real ``pncag run`` of a 3D paper case in a new process, end to end
+(interpreter start, imports, model load, trim, the flight and the writing of its folder). The
+last line is ``closed-loop/bare ratio: R`` (rate of (b) over rate of (a), the median).
 """
 
 from __future__ import annotations
@@ -22,10 +25,14 @@ import argparse
 import cProfile
 import math
 import pstats
+import statistics
+import subprocess
 import sys
+import tempfile
 import time
+from pathlib import Path
 
-from pncag_fdm.fdm.aircraft import JSBSimAircraft, _jsbsim
+from pncag_fdm.fdm.aircraft import JSBSimAircraft, jsbsim_module
 from pncag_fdm.fdm.profile import load_profile
 from pncag_fdm.geodesy import LocalFrame
 from pncag_fdm.units import FT
@@ -38,7 +45,7 @@ GUIDANCE_STEPS = 6  # 20 Hz
 
 def run_bare(model: str, seconds: float, speed_mps: float = SPEED_MPS, alt_m: float = ALT_M) -> float:
     """Wall time of bare ``run()`` steps for ``seconds`` of simulated time, trimmed at ``speed_mps``, ``alt_m``."""
-    jsbsim = _jsbsim()
+    jsbsim = jsbsim_module()
     fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir())
     fdm.load_model(model)
     fdm.disable_output()
@@ -92,50 +99,71 @@ def run_encounter(aircraft: JSBSimAircraft, name: str, sensor: str | None = None
     return time.perf_counter() - t0, float(result.t[-1])
 
 
+def _ratio(num: list[float], den: list[float]) -> str:
+    """Median and spread over the rounds of the rate ratio whose wall times are ``den`` / ``num``."""
+    r = [d / n for n, d in zip(num, den, strict=True)]
+    return f"{statistics.median(r):.2f} [{min(r):.2f}, {max(r):.2f}]"
+
+
+def run_cli_end_to_end(name: str) -> float:
+    """Wall time of ``pncag run NAME --out DIR`` in a new Python process."""
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        subprocess.run(
+            [sys.executable, "-m", "pncag_fdm", "run", name, "--out", str(Path(tmp) / "run")],
+            check=True,
+            capture_output=True,
+        )
+        return time.perf_counter() - t0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--profile", default="f16", help="airframe profile (default f16)")
     parser.add_argument("--scenario", default="paper-2d-case2", help="encounter of (b) (default paper-2d-case2)")
-    parser.add_argument("--scenario-3d", default="paper-3d-case1-fig16", help="3D case timed end to end")
-    parser.add_argument("--repeat", type=int, default=3, help="runs of (a) and (b), best taken (default 3)")
+    parser.add_argument("--scenario-3d", default="paper-3d-case1-fig16", help="3D case run end to end")
+    parser.add_argument("--repeat", type=int, default=3, help="rounds of (a)-(d) (default 3)")
     parser.add_argument("--profile-hot", action="store_true", help="cProfile the closed-loop encounter")
     parser.add_argument("--sensor", default="radar", help="information source of the tracked run (d) (default radar)")
     args = parser.parse_args(argv)
+    if args.repeat < 1:
+        parser.error("--repeat must be at least 1")
     from pncag_fdm.scenarios.loader import load_scenario
 
     profile = load_profile(args.profile)
     sc = load_scenario(args.scenario)
     aircraft = JSBSimAircraft(profile, frame=LocalFrame(sc.origin_lat_deg, sc.origin_lon_deg), dt_s=DT_S)
-    t_cl, sim_s = min(run_encounter(aircraft, args.scenario) for _ in range(args.repeat))
+    _, sim_s = run_encounter(aircraft, args.scenario)  # warm-up, and the simulated time
     steps = int(round(sim_s / DT_S))
-    t_bare = min(
-        run_bare(profile.jsbsim_model, sim_s, sc.ownship.speed_mps, sc.ownship.position_m[2])
-        for _ in range(args.repeat)
-    )
-    t_ap = min(run_autopilot_only(aircraft, sim_s) for _ in range(args.repeat))
-    t_tr, sim_tr = min(run_encounter(aircraft, args.scenario, args.sensor) for _ in range(args.repeat))
+    t_bare, t_cl, t_ap, t_tr = [], [], [], []
+    for _ in range(args.repeat):
+        t_bare.append(run_bare(profile.jsbsim_model, sim_s, sc.ownship.speed_mps, sc.ownship.position_m[2]))
+        t_cl.append(run_encounter(aircraft, args.scenario)[0])
+        t_ap.append(run_autopilot_only(aircraft, sim_s))
+        wall, sim_tr = run_encounter(aircraft, args.scenario, args.sensor)
+        t_tr.append(wall)
     if args.profile_hot:
         prof = cProfile.Profile()
         prof.enable()
         run_encounter(aircraft, args.scenario)
         prof.disable()
         pstats.Stats(prof, stream=sys.stdout).sort_stats("tottime").print_stats(12)
-    t_3d, sim_3d = run_encounter(aircraft, args.scenario_3d)
-
+    t_e2e = run_cli_end_to_end(args.scenario_3d)
+    sim_3d = load_scenario(args.scenario_3d)
     for label, t in (("(a) bare JSBSim", t_bare), ("(b) closed loop", t_cl), ("(c) autopilot only", t_ap)):
         print(
-            f"{label:20s}: {steps / t:9.0f} steps/s, {sim_s / t:7.0f} x real time "
-            f"({profile.name}, {args.scenario}, {sim_s:.1f} s simulated)"
+            f"{label:20s}: {steps / min(t):9.0f} steps/s, {sim_s / min(t):7.0f} x real time "
+            f"({profile.name}, {args.scenario}, {sim_s:.1f} s simulated, best of {args.repeat})"
         )
     label = f"(d) on {args.sensor} tracks"
-    print(f"{label:20s}: {sim_tr / DT_S / t_tr:9.0f} steps/s, {sim_tr / t_tr:7.0f} x real time")
-    print(f"autopilot-only/bare ratio: {t_bare / t_ap:.2f}")
+    print(f"{label:20s}: {sim_tr / DT_S / min(t_tr):9.0f} steps/s, {sim_tr / min(t_tr):7.0f} x real time")
+    print(f"autopilot-only/bare ratio: {_ratio(t_ap, t_bare)}")
+    print(f"tracked/perfect-information closed loop: {_ratio(t_tr, t_cl)}")
     print(
-        f"tracked/perfect-information closed loop: {(sim_tr / t_tr) / (sim_s / t_cl):.2f} "
-        f"(closed-loop/bare on tracks: {(sim_tr / t_tr) / (sim_s / t_bare):.2f})"
+        f"pncag run {args.scenario_3d} --out DIR, end to end in a new process: {t_e2e:.2f} s wall "
+        f"(up to {sim_3d.duration_s:.0f} s simulated)"
     )
-    print(f"3D case {args.scenario_3d} end to end: {t_3d:.2f} s wall for {sim_3d:.1f} s simulated")
-    print(f"closed-loop/bare ratio: {t_bare / t_cl:.2f}")
+    print(f"closed-loop/bare ratio: {_ratio(t_cl, t_bare).split()[0]} (spread {_ratio(t_cl, t_bare).split(' ', 1)[1]})")
     return 0
 
 

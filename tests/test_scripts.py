@@ -28,7 +28,8 @@ def test_bench_point_mass_prints_its_figure():
 @pytest.mark.slow
 def test_bench_jsbsim_prints_its_ratio():
     out = _script("bench_jsbsim.py", "--repeat", "1", "--scenario", "paper-2d-case3", "--scenario-3d", "paper-2d-case1")
-    assert re.fullmatch(r"closed-loop/bare ratio: \d+\.\d\d", out.strip().splitlines()[-1])
+    last = out.strip().splitlines()[-1]
+    assert re.fullmatch(r"closed-loop/bare ratio: \d+\.\d\d \(spread \[\d+\.\d\d, \d+\.\d\d\]\)", last)
 
 
 def test_tracker_consistency_script_small():

@@ -52,7 +52,7 @@ class MissingPropertyError(ProfileError):
     """A JSBSim property the adapter reads or writes does not exist in the loaded model."""
 
 
-def _jsbsim():
+def jsbsim_module():
     """Import jsbsim silenced (JSBSIM_DEBUG=0 before the first FGFDMExec, logger at FATAL)."""
     os.environ["JSBSIM_DEBUG"] = "0"
     import jsbsim
@@ -271,7 +271,7 @@ class JSBSimAircraft:
 
     # ------------------------------------------------------------------ construction
     def _load(self, profile: AirframeProfile):
-        jsbsim = _jsbsim()
+        jsbsim = jsbsim_module()
         root = Path(jsbsim.get_default_root_dir())
         model = profile.jsbsim_model
         src_dir = root / "aircraft" / model
@@ -483,7 +483,7 @@ class JSBSimAircraft:
             f"{self.profile.name} ({self.profile.jsbsim_model}) at {speed:.1f} m/s, {h:.0f} m, "
             f"gamma {gamma_rad:+.4f} rad (profile trim envelope {envelope.describe()})"
         )
-        jsbsim = _jsbsim()
+        jsbsim = jsbsim_module()
         try:
             fdm.run_ic()
             fdm.get_propulsion().init_running(-1)
