@@ -384,11 +384,18 @@ def test_inside_circle_forces_vertical_and_holds_the_face():
     assert r.chosen_edge == p3.Edge.UR
     assert r.vertical_phase is p3.VerticalPhase.HOLD
     assert a_h == 0.0 and a_v > 0.0  # sinking toward the face: pull up
-    # the straight ray clears the top (no conflict), yet the vertical avoidance must stay active
+    # the straight ray clears the top (no conflict), yet the law keeps the vertical avoidance until past
+    from pncag_fdm.guidance.law import PNCAG, GuidanceMemory, PNCAGParams
+    from pncag_fdm.guidance.types import Mode
+
     level = AircraftState(own.position_m, (0.0, 100.0, 0.0))
     assert not p3.in_conflict_3d(level, intr, params())
-    assert p3.avoidance_active_3d(level, intr, params(), Plane.VERTICAL)
-    assert not p3.avoidance_active_3d(level, intr, params(), Plane.HORIZONTAL)
+    law = PNCAG(PNCAGParams(law="3d", safety_radius_m=R_P, safety_half_height_m=R_H), (0.0, 1e5, 1000.0))
+    memory = GuidanceMemory(Mode.AVOIDANCE, 0, -1, Plane.VERTICAL, 1)
+    cmd, after = law.step(level, [intr], memory)
+    assert cmd.mode == Mode.AVOIDANCE and after.plane == Plane.VERTICAL  # closing, inside the circle: kept
+    past = AircraftState((0.0, 200.0 + R_P + 10.0, level.position_m[2]), level.velocity_mps)
+    assert law.step(past, [intr], after)[0].mode == Mode.NAVIGATION  # horizontally clear and opening
 
 
 TAU = 2.0  # the default vertical_hold_time_s
@@ -483,21 +490,25 @@ def test_paper_cases_choice_at_t0(intruder, figure, plane, theta_h_quoted, weigh
 
 
 def simulate(intruder0: AircraftState, figure: int, dt: float = 0.5, t_end: float = 380.0):
-    """Point-mass relative kinematics: avoidance while active, else relax to the initial velocity (20 s)."""
-    p = params(*FIG_LIMITS[figure])
-    v0 = OWN_3D.velocity_mps
-    po, vo = list(OWN_3D.position_m), list(v0)
+    """The PNCAG law itself (mode logic included) on Euler-stepped point-mass kinematics at 2 Hz."""
+    from pncag_fdm.guidance.law import PNCAG, PNCAGParams
+
+    hi, lo = FIG_LIMITS[figure]  # (max, min), feet
+    law = PNCAG(
+        PNCAGParams(
+            law="3d", safety_radius_m=R_P, safety_half_height_m=R_H, altitude_min_m=lo * FT, altitude_max_m=hi * FT
+        ),
+        (0.0, 74030.0, 4310.0),
+    )
+    po, vo = list(OWN_3D.position_m), list(OWN_3D.velocity_mps)
     pt, vt = list(intruder0.position_m), intruder0.velocity_mps
-    plane, side, vdir, sep, planes = None, 0, 0, math.inf, set()
-    for _ in range(int(t_end / dt)):
+    memory, sep, planes = law.initial_memory(), math.inf, set()
+    for k in range(int(t_end / dt)):
         own, intr = AircraftState(tuple(po), tuple(vo)), AircraftState(tuple(pt), vt)
-        if p3.avoidance_active_3d(own, intr, p, plane):
-            a_h, a_v, plane, side, r = p3.avoidance_command_3d(own, intr, p, side, plane, vdir)
-            vdir = r.vertical_direction
-            planes.add(plane)
-            acc = normal_accel_enu(r.geometry.v_rel_mps, a_h, a_v)
-        else:
-            acc = tuple((v0[i] - vo[i]) / 20.0 for i in range(3))
+        cmd, memory = law.step(own, [intr], memory, t_s=k * dt)
+        if cmd.plane != Plane.NONE:
+            planes.add(cmd.plane)
+        acc = cmd.accel_enu()
         for i in range(3):
             po[i] += vo[i] * dt + 0.5 * acc[i] * dt * dt
             vo[i] += acc[i] * dt
