@@ -491,19 +491,28 @@ def _zoom_window(run: RunData, i: int) -> tuple[float, float]:
     return float(run.t[k] - half), float(run.t[k] + half)
 
 
-def _fig_cmp_top_view(runs: dict[str, RunData]) -> Figure:
-    fig, axes = _new_figure(_cmp_title(runs, "top view"), 1, 2)
-    _draw_cmp_top_view(axes[0, 0], runs)
-    _draw_cmp_relative_top_view(axes[0, 1], runs)
-    return fig
+def _two_panel(what: str, overview, zoom):
+    """A comparison figure: ``overview(ax, runs)`` on the left, ``zoom(ax, runs)`` on the right.
+
+    The zoom is about the closest approach to the intruder the first run came closest to; without
+    intruders the right panel stays empty.
+    """
+
+    def build(runs: dict[str, RunData]) -> Figure:
+        fig, axes = _new_figure(_cmp_title(runs, what), 1, 2)
+        overview(axes[0, 0], runs)
+        if next(iter(runs.values())).n_intruders:
+            zoom(axes[0, 1], runs)
+        else:
+            axes[0, 1].set_axis_off()
+        return fig
+
+    return build
 
 
 def _draw_cmp_relative_top_view(ax, runs: dict[str, RunData]) -> None:
     """The ownship relative to the intruder it came closest to, near the closest approach (zoom)."""
     first = next(iter(runs.values()))
-    if first.n_intruders == 0:
-        ax.set_axis_off()
-        return
     i = _closest_intruder(first)
     r_p = first.safety_radius_m
     for j, (label, run) in enumerate(runs.items()):
@@ -575,19 +584,9 @@ def _draw_cmp_top_view(ax, runs: dict[str, RunData]) -> None:
     ax.legend(loc="best", fontsize=8)
 
 
-def _fig_cmp_altitude(runs: dict[str, RunData]) -> Figure:
-    fig, axes = _new_figure(_cmp_title(runs, "altitude"), 1, 2)
-    _draw_cmp_altitude(axes[0, 0], runs)
-    _draw_cmp_relative_altitude(axes[0, 1], runs)
-    return fig
-
-
 def _draw_cmp_relative_altitude(ax, runs: dict[str, RunData]) -> None:
     """Height above the closest intruder about the closest approach, with its +-R_h band (zoom)."""
     first = next(iter(runs.values()))
-    if first.n_intruders == 0:
-        ax.set_axis_off()
-        return
     i = _closest_intruder(first)
     t0, t1 = _zoom_window(first, i)
     lo, hi = math.inf, -math.inf
@@ -647,19 +646,9 @@ def _min_normalized(run: RunData) -> np.ndarray:
     return np.min(np.vstack([run.separation(i).normalized for i in range(run.n_intruders)]), axis=0)
 
 
-def _fig_cmp_normalized(runs: dict[str, RunData]) -> Figure:
-    fig, axes = _new_figure(_cmp_title(runs, "normalized separation (minimum over the intruders)"), 1, 2)
-    _draw_cmp_normalized(axes[0, 0], runs)
-    _draw_cmp_normalized_zoom(axes[0, 1], runs)
-    return fig
-
-
 def _draw_cmp_normalized_zoom(ax, runs: dict[str, RunData]) -> None:
     """The same curves about their minimum, on an axis from 0.9 (or below the minimum) to 1.5 (zoom)."""
     first = next(iter(runs.values()))
-    if first.n_intruders == 0:
-        ax.set_axis_off()
-        return
     t0, t1 = _zoom_window(first, _closest_intruder(first))
     low = 0.9
     for j, (label, run) in enumerate(runs.items()):
@@ -736,6 +725,12 @@ def _fig_cmp_acceleration(runs: dict[str, RunData]) -> Figure:
     axes[-1, 0].set_xlabel("time t [s]")
     return fig
 
+
+_fig_cmp_top_view = _two_panel("top view", _draw_cmp_top_view, _draw_cmp_relative_top_view)
+_fig_cmp_altitude = _two_panel("altitude", _draw_cmp_altitude, _draw_cmp_relative_altitude)
+_fig_cmp_normalized = _two_panel(
+    "normalized separation (minimum over the intruders)", _draw_cmp_normalized, _draw_cmp_normalized_zoom
+)
 
 _CMP_BUILDERS = {
     "comparison_top_view": _fig_cmp_top_view,

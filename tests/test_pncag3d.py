@@ -548,17 +548,19 @@ accel = st.floats(-20.0, 20.0, allow_nan=False)
 states = st.builds(
     lambda x, y, z, u, v, w: AircraftState((x, y, z), (u, v, w)), coord, coord, height, speed, speed, speed
 )
+#: every input of the 3D law's command: two states, a kept side, plane and face, a relative acceleration
+LAW_INPUTS = {
+    "own": states,
+    "intr": states,
+    "side": st.sampled_from([-1, 0, 1]),
+    "plane": st.sampled_from([None, Plane.HORIZONTAL, Plane.VERTICAL]),
+    "vdir": st.sampled_from([-1, 0, 1]),
+    "acc": st.tuples(accel, accel, accel),
+}
 
 
 @settings(max_examples=300, deadline=None, database=None)
-@given(
-    own=states,
-    intr=states,
-    side=st.sampled_from([-1, 0, 1]),
-    plane=st.sampled_from([None, Plane.HORIZONTAL, Plane.VERTICAL]),
-    vdir=st.sampled_from([-1, 0, 1]),
-    acc=st.tuples(accel, accel, accel),
-)
+@given(**LAW_INPUTS)
 def test_commands_finite_for_finite_geometries(own, intr, side, plane, vdir, acc):
     """Finite for every finite geometry, zero range and zero relative velocity included."""
     p = params(20000.0, 10000.0)
@@ -697,14 +699,7 @@ def test_blind_phase_just_before_the_front_edge():
 
 
 @settings(max_examples=400, deadline=None, database=None)
-@given(
-    own=states,
-    intr=states,
-    side=st.sampled_from([-1, 0, 1]),
-    plane=st.sampled_from([None, Plane.HORIZONTAL, Plane.VERTICAL]),
-    vdir=st.sampled_from([-1, 0, 1]),
-    acc=st.tuples(accel, accel, accel),
-)
+@given(**LAW_INPUTS)
 def test_the_flown_command_equals_the_diagnostic_one_to_the_bit(own, intr, side, plane, vdir, acc):
     """The guidance loop's path (avoidance_command_3d_lean) and the diagnostic one (avoidance_rates_3d)
     are the same function with and without the intermediates: their commands agree exactly."""
