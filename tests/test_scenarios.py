@@ -56,7 +56,7 @@ def test_units_converted_at_the_seam():
     "old, new, fragments",
     [
         ("speed_mps = 100.0", "", ("missing key 'ownship.speed_mps'",)),
-        ("rate_hz = 20.0", "rate_hz = 20.0\nbogus = 1", ("unknown key 'guidance.bogus'",)),
+        ("rate_hz = 20.0", "rate_hz = 20.0\nbogus = 1", ("key 'guidance.bogus': unknown key",)),
         ("speed_mps = 100.0", 'speed_mps = "fast"', ("ownship.speed_mps", "expected a number")),
         ("speed_mps = 100.0", "speed_mps = -100.0", ("ownship.speed_mps", "positive")),
         ("speed_mps = 50.0", "speed_mps = -5.0", ("intruder[0].speed_mps", ">= 0")),
@@ -75,7 +75,7 @@ def test_units_converted_at_the_seam():
         ("position_m = [5000.0, 10000.0, 5490.0]", "position_m = [1.0, 2.0]", ("intruder[0].position_m", "3")),
         ("goal_m = [0.0, 20000.0, 5490.0]", "goal_m = [0.0, nan, 5490.0]", ("ownship.goal_m", "finite")),
         ("origin_lat_deg = 36.0", "origin_lat_deg = 100.0", ("origin_lat_deg", "latitude")),
-        ("[simulation]", "[simulatio]", ("unknown key 'simulatio'",)),
+        ("[simulation]", "[simulatio]", ("key 'simulatio': unknown key",)),
         ("[simulation]\nduration_s = 400.0\ndt_s = 0.01", "", ("missing table '[simulation]'",)),
         ("heading_deg = 0.0", "heading_deg = true", ("ownship.heading_deg", "number")),
         ("origin_lat_deg = 36.0", "origin_lat_deg = 89.5", ("origin_lat_deg", "[-89, 89]")),
@@ -141,7 +141,7 @@ def test_readme_documents_every_sensor_and_tracker_key():
 
     text = (ROOT / "README.md").read_text()
     rows = set(re.findall(r"^\| `((?:sensors|tracker)\.[a-z0-9_.]+)` \|", text, flags=re.M))
-    assert rows == {k.key for k in SENSOR_KEYS + TRACKER_KEYS}
+    assert rows == {k.dotted for k in SENSOR_KEYS + TRACKER_KEYS}
 
 
 def test_bad_sensor_parameters_in_a_scenario(tmp_path):

@@ -48,9 +48,9 @@ def test_nac_sigmas_match_reference():
 def test_key_table_defaults_match_dataclass_defaults():
     cfg = sensor_suite_from_mapping({}, where="t.toml")
     assert cfg == SensorSuiteConfig()
-    keys = [k.key for k in SENSOR_KEYS]
+    keys = [k.dotted for k in SENSOR_KEYS]
     assert len(keys) == len(set(keys))
-    assert all(k.unit and k.meaning for k in SENSOR_KEYS)
+    assert all(k.unit and k.doc for k in SENSOR_KEYS)
     assert RadarConfig().range_sigma_m == 21.34 and RadarConfig().azimuth_sigma_rad == pytest.approx(1.0 * DEG)
 
 

@@ -69,7 +69,7 @@ def test_tracker_keys_defaults_match_dataclass():
     assert tracker_config_from_mapping({}, where="t.toml") == TrackerConfig()
     cfg = tracker_config_from_mapping({"filter": "ukf", "confirm_m": 2, "confirm_n": 3}, where="t.toml")
     assert (cfg.filter, cfg.confirm_m, cfg.confirm_n) == ("ukf", 2, 3)
-    assert {k.key.split(".")[0] for k in TRACKER_KEYS} == {"tracker"}
+    assert {k.section for k in TRACKER_KEYS} == {"tracker"}
 
 
 @pytest.mark.parametrize(

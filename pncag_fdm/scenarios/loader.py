@@ -17,9 +17,10 @@ from ..errors import ScenarioError
 from ..frames import heading_deg_to_psi, velocity_from_angles
 from ..guidance.law import PNCAGParams
 from ..intruders import Intruder, IntruderMotion
+from ..keys import key_error, parse_table
 from ..state import AircraftState, Vec3
 from ..units import DEG
-from .schema import INFORMATION_SECTIONS, KEYS, MAX_MAGNITUDE, REQUIRED, SECTIONS, Key
+from .schema import INFORMATION_SECTIONS, KEYS, SECTIONS
 
 _DATA = "data"
 
@@ -147,72 +148,12 @@ JSBSIM_RATE_HZ = (20.0, 10000.0)
 MAX_ORIGIN_LAT_DEG = 89.0
 
 
-def _fail(where: str, key: str, expected: str, got: object = REQUIRED) -> ScenarioError:
-    tail = "" if got is REQUIRED else f", got {got!r}"
-    return ScenarioError(f"{where}: key '{key}': expected {expected}{tail}")
-
-
-def _value(where: str, dotted: str, key: Key, raw: object) -> object:
-    if key.kind == "str":
-        if not isinstance(raw, str):
-            raise _fail(where, dotted, "a string", raw)
-        return raw
-    if key.kind == "bool":
-        if not isinstance(raw, bool):
-            raise _fail(where, dotted, "true or false", raw)
-        return raw
-    if key.kind == "choice":
-        if raw not in key.choices:
-            raise _fail(where, dotted, "one of " + ", ".join(repr(c) for c in key.choices), raw)
-        return raw
-    if key.kind == "vec3":
-        if not (isinstance(raw, list) and len(raw) == 3):
-            raise _fail(where, dotted, "an array of 3 numbers [east, north, up]", raw)
-        return tuple(_number(where, dotted, key, x, "an array of 3 finite numbers") for x in raw)
-    if key.kind == "int":
-        if isinstance(raw, bool) or not isinstance(raw, int):
-            raise _fail(where, dotted, "a whole number", raw)
-        if key.check == "nonnegative" and raw < 0:
-            raise _fail(where, dotted, "a whole number >= 0", raw)
-        if key.check == "severity" and not 0 <= raw <= 7:
-            raise _fail(where, dotted, "a whole number from 0 to 7", raw)
-        return raw
-    return _number(where, dotted, key, raw, None)
-
-
-def _number(where: str, dotted: str, key: Key, raw: object, what: str | None) -> float:
-    if isinstance(raw, bool) or not isinstance(raw, int | float):
-        raise _fail(where, dotted, what or "a number", raw)
-    x = float(raw)
-    if not math.isfinite(x):
-        raise _fail(where, dotted, what or "a finite number", raw)
-    if abs(x) > MAX_MAGNITUDE:
-        raise _fail(where, dotted, f"a number of magnitude at most {MAX_MAGNITUDE:g}", raw)
-    if key.check == "positive" and not x > 0.0:
-        raise _fail(where, dotted, "a positive number", raw)
-    if key.check == "nonnegative" and not x >= 0.0:
-        raise _fail(where, dotted, "a number >= 0", raw)
-    if key.check == "fraction" and not 0.0 < x <= 1.0:
-        raise _fail(where, dotted, "a number in (0, 1]", raw)
-    return x
+_fail = key_error
 
 
 def _table(where: str, label: str, section: str, table: object) -> dict[str, object]:
-    if not isinstance(table, dict):
-        raise _fail(where, label, "a table")
-    keys = {k.name: k for k in KEYS if k.section == section}
-    out: dict[str, object] = {}
-    for name, raw in table.items():
-        dotted = f"{label}.{name}" if label else name
-        if name not in keys:
-            raise ScenarioError(f"{where}: unknown key '{dotted}'")
-        out[name] = _value(where, dotted, keys[name], raw)
-    for name, key in keys.items():
-        if name not in out:
-            if key.required:
-                raise ScenarioError(f"{where}: missing key '{label + '.' if label else ''}{name}'")
-            out[name] = key.default
-    return out
+    """The scenario table ``section`` (named ``label``) checked against its rows of :data:`KEYS`."""
+    return parse_table(where, label, table, [k for k in KEYS if k.section == section])
 
 
 def from_mapping(data: dict, *, where: str) -> Scenario:

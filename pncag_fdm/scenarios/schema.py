@@ -8,53 +8,11 @@ when the scenario is loaded.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 from ..guidance.types import DEFAULT_TIE_TOLERANCE_DEG
+from ..keys import REQUIRED, Key
 from ..limits import MAX_MAGNITUDE
 
 __all__ = ["KEYS", "MAX_MAGNITUDE", "REQUIRED", "Key"]
-
-REQUIRED = object()  #: marker of a key without a default
-
-
-@dataclass(frozen=True)
-class Key:
-    """One scenario key.
-
-    Attributes
-    ----------
-    section:
-        ``""`` for the top level, else the table name (``intruder`` is an array of tables).
-    name:
-        The key.
-    kind:
-        ``str``, ``float``, ``int``, ``bool``, ``vec3`` or ``choice``.
-    default:
-        The default value, or :data:`REQUIRED`.
-    doc:
-        Meaning, for the README.
-    check:
-        ``""``, ``"positive"``, ``"nonnegative"``, ``"fraction"`` (``(0, 1]``) or ``"severity"`` (0 to 7).
-    choices:
-        Allowed values of a ``choice`` key.
-    """
-
-    section: str
-    name: str
-    kind: str
-    default: object
-    doc: str
-    check: str = ""
-    choices: tuple[str, ...] = ()
-
-    @property
-    def dotted(self) -> str:
-        return f"{self.section}.{self.name}" if self.section else self.name
-
-    @property
-    def required(self) -> bool:
-        return self.default is REQUIRED
 
 
 KEYS: tuple[Key, ...] = (

@@ -17,7 +17,6 @@ from pncag_fdm.sensors.config import (
     sensor_suite_from_mapping,
 )
 from pncag_fdm.sensors.geometry import Attitude, attitude_from_velocity, wrap_pi
-from pncag_fdm.sensors.keys import KeySpec
 from pncag_fdm.sensors.radar import Radar, RadarDetection, RadarScan
 from pncag_fdm.sensors.truth import IntruderTruth
 
@@ -29,7 +28,6 @@ __all__ = [
     "AdsbReport",
     "Attitude",
     "IntruderTruth",
-    "KeySpec",
     "Radar",
     "RadarConfig",
     "RadarDetection",

@@ -20,7 +20,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from pncag_fdm.sensors.keys import KeySpec, check_fields, parse_table
+from pncag_fdm.keys import Key, check_fields, parse_table
 from pncag_fdm.units import DEG, FT, NMI
 
 __all__ = [
@@ -223,44 +223,119 @@ class SensorSuiteConfig:
 
 
 #: every sensor scenario key with its default (scenario units), unit and meaning
-SENSOR_KEYS: tuple[KeySpec, ...] = (
-    KeySpec("sensors.source", "radar+adsb", "-", "what feeds the guidance law: radar, adsb, radar+adsb "
-            "(tracked) or truth (perfect information)", "choice", SOURCES),
-    KeySpec("sensors.radar.enabled", True, "-", "radar on/off", "bool"),
-    KeySpec("sensors.radar.range_sigma_m", 21.34, "m", "range noise sigma (DO-365 App. Q proxy)", "positive"),
-    KeySpec("sensors.radar.range_bias_m", 15.24, "m", "sigma of the per-run range bias", "nonnegative"),
-    KeySpec("sensors.radar.range_rate_sigma_mps", 3.0, "m/s", "range-rate noise sigma", "positive"),
-    KeySpec("sensors.radar.range_rate_bias_mps", 2.4, "m/s", "sigma of the per-run range-rate bias",
-            "nonnegative"),
-    KeySpec("sensors.radar.azimuth_sigma_deg", 1.0, "deg", "local-level azimuth noise sigma", "positive"),
-    KeySpec("sensors.radar.azimuth_bias_deg", 0.5, "deg", "sigma of the per-run azimuth bias", "nonnegative"),
-    KeySpec("sensors.radar.elevation_sigma_deg", 1.0, "deg", "elevation noise sigma", "positive"),
-    KeySpec("sensors.radar.elevation_bias_deg", 0.5, "deg", "sigma of the per-run elevation bias",
-            "nonnegative"),
-    KeySpec("sensors.radar.biases", True, "-", "draw one constant bias per channel per run, N(0, bias^2)",
-            "bool"),
-    KeySpec("sensors.radar.range_rate", True, "-", "report range rate with each detection", "bool"),
-    KeySpec("sensors.radar.field_of_regard_azimuth_deg", 110.0, "deg",
-            "half-width of the field of regard in body azimuth", "angle_half_width_deg"),
-    KeySpec("sensors.radar.field_of_regard_elevation_deg", 15.0, "deg",
-            "half-width of the field of regard in body elevation (at most 90)", "angle_half_width_deg"),
-    KeySpec("sensors.radar.max_range_m", 15_000.0, "m", "maximum detection range (assumed)",
-            "positive"),
-    KeySpec("sensors.radar.update_rate_hz", 1.0, "Hz", "scan rate", "positive"),
-    KeySpec("sensors.radar.detection_probability", 0.95, "-", "probability of detection per scan inside "
-            "the field of regard", "probability"),
-    KeySpec("sensors.radar.false_alarm_rate", 0.0, "1/scan", "mean Poisson count of false alarms per scan",
-            "nonnegative"),
-    KeySpec("sensors.adsb.enabled", True, "-", "ADS-B In on/off (cooperative intruders only)", "bool"),
-    KeySpec("sensors.adsb.nacp", 8, "-", "NACp 1..11 (8: 92.6 m 95 % -> 37.8 m per axis)", "int", (1, 11)),
-    KeySpec("sensors.adsb.nacv", 1, "-", "NACv 1..4 (1: 10 m/s 95 % -> 4.09 m/s per axis)", "int", (1, 4)),
-    KeySpec("sensors.adsb.altitude_sigma_m", 23.0, "m", "geometric altitude noise sigma (GVA 2: 45 m 95 %)",
-            "positive"),
-    KeySpec("sensors.adsb.latency_s", 0.0, "s", "delay from time of applicability to reception",
-            "nonnegative"),
-    KeySpec("sensors.adsb.dropout_probability", 0.02, "-", "probability a report is lost", "probability"),
-    KeySpec("sensors.adsb.update_rate_hz", 1.0, "Hz", "report rate", "positive"),
-)  # fmt: skip
+SENSOR_KEYS: tuple[Key, ...] = (
+    Key(
+        "sensors",
+        "source",
+        "choice",
+        "radar+adsb",
+        "what feeds the guidance law: radar, adsb, radar+adsb (tracked) or truth (perfect information)",
+        choices=SOURCES,
+    ),
+    Key("sensors.radar", "enabled", "bool", True, "radar on/off"),
+    Key(
+        "sensors.radar",
+        "range_sigma_m",
+        "float",
+        21.34,
+        "range noise sigma (DO-365 App. Q proxy)",
+        "positive",
+        unit="m",
+    ),
+    Key("sensors.radar", "range_bias_m", "float", 15.24, "sigma of the per-run range bias", "nonnegative", unit="m"),
+    Key("sensors.radar", "range_rate_sigma_mps", "float", 3.0, "range-rate noise sigma", "positive", unit="m/s"),
+    Key(
+        "sensors.radar",
+        "range_rate_bias_mps",
+        "float",
+        2.4,
+        "sigma of the per-run range-rate bias",
+        "nonnegative",
+        unit="m/s",
+    ),
+    Key("sensors.radar", "azimuth_sigma_deg", "float", 1.0, "local-level azimuth noise sigma", "positive", unit="deg"),
+    Key(
+        "sensors.radar",
+        "azimuth_bias_deg",
+        "float",
+        0.5,
+        "sigma of the per-run azimuth bias",
+        "nonnegative",
+        unit="deg",
+    ),
+    Key("sensors.radar", "elevation_sigma_deg", "float", 1.0, "elevation noise sigma", "positive", unit="deg"),
+    Key(
+        "sensors.radar",
+        "elevation_bias_deg",
+        "float",
+        0.5,
+        "sigma of the per-run elevation bias",
+        "nonnegative",
+        unit="deg",
+    ),
+    Key("sensors.radar", "biases", "bool", True, "draw one constant bias per channel per run, N(0, bias^2)"),
+    Key("sensors.radar", "range_rate", "bool", True, "report range rate with each detection"),
+    Key(
+        "sensors.radar",
+        "field_of_regard_azimuth_deg",
+        "float",
+        110.0,
+        "half-width of the field of regard in body azimuth",
+        "half_width_deg",
+        unit="deg",
+    ),
+    Key(
+        "sensors.radar",
+        "field_of_regard_elevation_deg",
+        "float",
+        15.0,
+        "half-width of the field of regard in body elevation (at most 90)",
+        "half_width_deg",
+        unit="deg",
+    ),
+    Key("sensors.radar", "max_range_m", "float", 15000.0, "maximum detection range (assumed)", "positive", unit="m"),
+    Key("sensors.radar", "update_rate_hz", "float", 1.0, "scan rate", "positive", unit="Hz"),
+    Key(
+        "sensors.radar",
+        "detection_probability",
+        "float",
+        0.95,
+        "probability of detection per scan inside the field of regard",
+        "probability",
+    ),
+    Key(
+        "sensors.radar",
+        "false_alarm_rate",
+        "float",
+        0.0,
+        "mean Poisson count of false alarms per scan",
+        "nonnegative",
+        unit="1/scan",
+    ),
+    Key("sensors.adsb", "enabled", "bool", True, "ADS-B In on/off (cooperative intruders only)"),
+    Key("sensors.adsb", "nacp", "int", 8, "NACp 1..11 (8: 92.6 m 95 % -> 37.8 m per axis)", choices=(1, 11)),
+    Key("sensors.adsb", "nacv", "int", 1, "NACv 1..4 (1: 10 m/s 95 % -> 4.09 m/s per axis)", choices=(1, 4)),
+    Key(
+        "sensors.adsb",
+        "altitude_sigma_m",
+        "float",
+        23.0,
+        "geometric altitude noise sigma (GVA 2: 45 m 95 %)",
+        "positive",
+        unit="m",
+    ),
+    Key(
+        "sensors.adsb",
+        "latency_s",
+        "float",
+        0.0,
+        "delay from time of applicability to reception",
+        "nonnegative",
+        unit="s",
+    ),
+    Key("sensors.adsb", "dropout_probability", "float", 0.02, "probability a report is lost", "probability"),
+    Key("sensors.adsb", "update_rate_hz", "float", 1.0, "report rate", "positive", unit="Hz"),
+)
 
 
 #: largest mean false-alarm count per radar scan a scenario may ask for
@@ -288,15 +363,12 @@ def sensor_suite_from_mapping(table: Any, *, where: str, prefix: str = "sensors"
     """
     from pncag_fdm.errors import ScenarioError
 
-    if not isinstance(table, dict):
-        raise ScenarioError(f"{where}: key '{prefix}': expected a table, got {table!r}")
-    top = {k: v for k, v in table.items() if k not in ("radar", "adsb")}
-    specs = tuple(
-        KeySpec(prefix + s.key[len("sensors") :], s.default, s.unit, s.meaning, s.kind, s.choices) for s in SENSOR_KEYS
-    )
-    t = parse_table(top, specs, prefix, where=where)
-    r = parse_table(table.get("radar", {}), specs, prefix + ".radar", where=where)
-    a = parse_table(table.get("adsb", {}), specs, prefix + ".adsb", where=where)
+    def keys(section: str) -> list[Key]:
+        return [k for k in SENSOR_KEYS if k.section == section]
+
+    t = parse_table(where, prefix, table, keys("sensors"), skip=("radar", "adsb"))
+    r = parse_table(where, prefix + ".radar", table.get("radar", {}), keys("sensors.radar"))
+    a = parse_table(where, prefix + ".adsb", table.get("adsb", {}), keys("sensors.adsb"))
     if r["field_of_regard_elevation_deg"] > 90.0:
         raise ScenarioError(
             f"{where}: key '{prefix}.radar.field_of_regard_elevation_deg': expected a number in (0, 90], "

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from pncag_fdm.sensors.keys import KeySpec, check_fields, parse_table
+from pncag_fdm.keys import Key, check_fields, parse_table
 
 __all__ = ["TrackerConfig", "TRACKER_KEYS", "FILTERS", "BIAS_HANDLING", "tracker_config_from_mapping"]
 
@@ -91,27 +91,67 @@ class TrackerConfig:
 
 
 #: every tracker scenario key with its default, unit and meaning
-TRACKER_KEYS: tuple[KeySpec, ...] = (
-    KeySpec("tracker.filter", "ekf", "-", "radar track filter: ekf or ukf (filterpy 2.0.0)", "choice",
-            FILTERS),
-    KeySpec("tracker.process_noise_psd_m2ps3", 10.0, "m^2/s^3",
-            "white-noise acceleration spectral density q per axis", "positive"),
-    KeySpec("tracker.gate_probability", 0.999, "-", "chi-square gate probability", "open_probability"),
-    KeySpec("tracker.confirm_m", 3, "-", "M of M-of-N confirmation", "int", (2, 100)),
-    KeySpec("tracker.confirm_n", 4, "-", "N of M-of-N confirmation", "int", (2, 100)),
-    KeySpec("tracker.delete_after_s", 15.0, "s", "delete a track not updated for this long", "positive"),
-    KeySpec("tracker.max_position_sigma_m", 3000.0, "m", "delete a track whose position sigma exceeds this",
-            "positive"),
-    KeySpec("tracker.bias_handling", "states", "-", "radar biases: states (bias states), inflate "
-            "(R + bias^2) or none", "choice", BIAS_HANDLING),
-    KeySpec("tracker.use_range_rate", True, "-", "use the radar range rate", "bool"),
-    KeySpec("tracker.adsb_fresh_s", 3.0, "s", "ADS-B track preferred over radar when updated within this",
-            "nonnegative"),
-    KeySpec("tracker.max_speed_mps", 400.0, "m/s", "largest intruder speed for two-point initiation",
-            "positive"),
-    KeySpec("tracker.init_max_gap_s", 2.5, "s", "how long a lone detection waits for its second point",
-            "positive"),
-)  # fmt: skip
+TRACKER_KEYS: tuple[Key, ...] = (
+    Key("tracker", "filter", "choice", "ekf", "radar track filter: ekf or ukf (filterpy 2.0.0)", choices=FILTERS),
+    Key(
+        "tracker",
+        "process_noise_psd_m2ps3",
+        "float",
+        10.0,
+        "white-noise acceleration spectral density q per axis",
+        "positive",
+        unit="m^2/s^3",
+    ),
+    Key("tracker", "gate_probability", "float", 0.999, "chi-square gate probability", "open_probability"),
+    Key("tracker", "confirm_m", "int", 3, "M of M-of-N confirmation", choices=(2, 100)),
+    Key("tracker", "confirm_n", "int", 4, "N of M-of-N confirmation", choices=(2, 100)),
+    Key("tracker", "delete_after_s", "float", 15.0, "delete a track not updated for this long", "positive", unit="s"),
+    Key(
+        "tracker",
+        "max_position_sigma_m",
+        "float",
+        3000.0,
+        "delete a track whose position sigma exceeds this",
+        "positive",
+        unit="m",
+    ),
+    Key(
+        "tracker",
+        "bias_handling",
+        "choice",
+        "states",
+        "radar biases: states (bias states), inflate (R + bias^2) or none",
+        choices=BIAS_HANDLING,
+    ),
+    Key("tracker", "use_range_rate", "bool", True, "use the radar range rate"),
+    Key(
+        "tracker",
+        "adsb_fresh_s",
+        "float",
+        3.0,
+        "ADS-B track preferred over radar when updated within this",
+        "nonnegative",
+        unit="s",
+    ),
+    Key(
+        "tracker",
+        "max_speed_mps",
+        "float",
+        400.0,
+        "largest intruder speed for two-point initiation",
+        "positive",
+        unit="m/s",
+    ),
+    Key(
+        "tracker",
+        "init_max_gap_s",
+        "float",
+        2.5,
+        "how long a lone detection waits for its second point",
+        "positive",
+        unit="s",
+    ),
+)
 
 
 def tracker_config_from_mapping(table: Any, *, where: str, prefix: str = "tracker") -> TrackerConfig:
@@ -126,10 +166,7 @@ def tracker_config_from_mapping(table: Any, *, where: str, prefix: str = "tracke
     """
     from pncag_fdm.errors import ScenarioError
 
-    specs = tuple(
-        KeySpec(prefix + s.key[len("tracker") :], s.default, s.unit, s.meaning, s.kind, s.choices) for s in TRACKER_KEYS
-    )
-    v = parse_table(table, specs, prefix, where=where)
+    v = parse_table(where, prefix, table, TRACKER_KEYS)
     if not 0.0 < v["gate_probability"] < 1.0:
         raise ScenarioError(
             f"{where}: key '{prefix}.gate_probability': expected a number in (0, 1), got {v['gate_probability']!r}"
