@@ -19,7 +19,7 @@ class Progress:
         self.enabled = enabled
         self.done = 0
         self._t0 = time.perf_counter()
-        self._tty = bool(getattr(self.stream, "isatty", lambda: False)())
+        self._tty = bool(self.stream.isatty())
 
     def advance(self, label: str = "") -> None:
         """One more item finished."""

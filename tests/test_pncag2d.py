@@ -133,7 +133,9 @@ def test_translation_and_rotation_invariance(x, y, vx, vy, xt, yt, vxt, vyt, dx,
     assume(math.hypot(xt - x, yt - y) > 1.2 * R_P and math.hypot(vx - vxt, vy - vyt) > 1.0)
     own, intr = _state(x, y, vx, vy), _state(xt, yt, vxt, vyt)
     g = pncag2d.geometry_2d(own, intr)
-    assume(abs(g.relative_bearing_rad) > 1e-3)  # away from the tie, whose side is a convention
+    # away from the tie at 0 and from +-pi (straight away from the intruder), where the side is a convention:
+    # a rotation's rounding moves a bearing of exactly pi to -pi + 1 ulp and flips it
+    assume(1e-3 < abs(g.relative_bearing_rad) < math.pi - 1e-3)
     side = pncag2d.choose_side(g)
     a, vec = _avoid_vector(own, intr, side)
     # the side chosen is itself invariant
