@@ -40,7 +40,7 @@ def test_only_the_fdm_package_imports_jsbsim():
 LAYERS = (
     {"units", "errors", "version", "limits", "frames", "state", "randomness", "keys"},
     {"guidance", "geodesy"},
-    {"dynamics", "sensors", "tracking", "intruders"},
+    {"dynamics", "sensors", "tracking", "intruders", "encounters"},
     {"scenarios"},
     {"fdm", "information", "protocols", "result", "laws", "progress"},
     {"continuous"},
