@@ -227,8 +227,7 @@ class EncounterModel:
         n = len(VARIABLES)
         full = state + [0] * len(dyn)
         for t in range(duration_s):
-            for k, i in enumerate(dyn):
-                out[k, t] = values[k]
+            out[:, t] = values
             # next second: draw each (t+1) variable from the current (partly updated) state
             for k, node in enumerate(self.transition):
                 j = node.configuration(full)
