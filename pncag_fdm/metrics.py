@@ -5,6 +5,11 @@ separation is ``max(d_h / R_p, |d_z| / R_h)`` for the 3D law and ``d_h / R_p`` f
 2D law; its minimum over time is at least 1 exactly when the ownship never entered
 the safety region. NMAC: horizontal < 500 ft and vertical < 100 ft at the same time.
 
+Well clear (per intruder, and with any intruder at the top): ``lowc_do365`` and ``lowc_f3442`` (lost at
+some sample), ``t_first_lowc_<name>_s`` and ``time_in_lowc_<name>_s``, by :data:`DO365` and :data:`F3442`
+(:func:`loss_of_well_clear`); ``hmd_m`` and ``vmd_m`` are the horizontal and vertical separations at the
+closest approach.
+
 Alerting (per intruder): ``first_track_time_s`` is the first sample at which the law had
 an entry associated with the intruder (:func:`pncag_fdm.simulation.associate_tracks`; 0 on
 perfect information), ``time_tracked_s`` the time it had one, ``tracks`` the track slots
@@ -21,6 +26,7 @@ altitude profile between start and goal altitudes along the course.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -40,6 +46,51 @@ def normalized_separation(dh_m, dz_m, law: str, safety_radius_m: float, safety_h
     if law == "3d":
         return np.maximum(np.asarray(dh_m) / safety_radius_m, np.abs(dz_m) / safety_half_height_m)
     return np.asarray(dh_m) / safety_radius_m
+
+
+@dataclass(frozen=True)
+class WellClear:
+    """A well-clear definition (REFERENCE.md section 3; NASA/TM-2014-218280, DAIDALUS).
+
+    Loss of well clear iff ``|dz| <= ZTHR`` and (``|s| <= DMOD`` or (``s . v < 0`` and
+    ``0 <= tau_mod <= TAUMOD`` and ``HMD <= HMD*``)), with ``s``, ``v`` the horizontal relative position
+    and velocity, ``tau_mod = (DMOD^2 - |s|^2) / (s . v)`` and ``HMD`` the horizontal miss distance of
+    the straight relative motion; TCOA 0. Comparisons inclusive. Without a time term (``taumod_s``
+    ``None``) it is a cylinder.
+    """
+
+    name: str
+    dmod_m: float
+    zthr_m: float
+    hmd_star_m: float | None = None
+    taumod_s: float | None = None
+
+
+#: RTCA DO-365 (Phase I) well clear: DMOD = HMD* = 4000 ft, ZTHR 450 ft, modified tau 35 s, TCOA 0. The
+#: standard's 4000 ft, not DAIDALUS's 0.66 nmi (4010.2 ft)
+DO365 = WellClear("do365", 4000.0 * FT, 450.0 * FT, 4000.0 * FT, 35.0)
+#: ASTM F3442 (small UAS) well clear: a cylinder of 2000 ft and 250 ft
+F3442 = WellClear("f3442", 2000.0 * FT, 250.0 * FT)
+WELL_CLEAR = (DO365, F3442)
+
+
+def loss_of_well_clear(sx, sy, vx, vy, dz, wc: WellClear) -> np.ndarray:
+    """Where well clear ``wc`` is lost (arrays over the samples, relative intruder minus ownship, m and m/s)."""
+    sx, sy, vx, vy, dz = (np.asarray(a, dtype=float) for a in (sx, sy, vx, vy, dz))
+    s2 = sx * sx + sy * sy
+    near = np.abs(dz) <= wc.zthr_m
+    inside = s2 <= wc.dmod_m * wc.dmod_m
+    if wc.taumod_s is None:
+        return near & inside
+    sv = sx * vx + sy * vy
+    closing = sv < 0.0
+    v2 = vx * vx + vy * vy
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tau_mod = np.where(closing, (wc.dmod_m * wc.dmod_m - s2) / sv, np.inf)
+        t_cpa = np.where(closing & (v2 > 0.0), -sv / v2, 0.0)
+    hmd = np.hypot(sx + vx * t_cpa, sy + vy * t_cpa)
+    soon = closing & (tau_mod >= 0.0) & (tau_mod <= wc.taumod_s) & (hmd <= wc.hmd_star_m)
+    return near & (inside | soon)
 
 
 def _step_weights(t: np.ndarray) -> np.ndarray:
@@ -74,6 +125,14 @@ def intruder_figures(result, i: int) -> dict:
     t_cpa = float(t[k])
     first_track = float(t[np.argmax(tracked)]) if tracked.any() else None
     first_avoid = float(t[np.argmax(threat)]) if threat.any() else None
+    vx = c[f"int{i}_vx_mps"] - c["own_vx_mps"]
+    vy = c[f"int{i}_vy_mps"] - c["own_vy_mps"]
+    well_clear = {}
+    for wc in WELL_CLEAR:
+        loss = loss_of_well_clear(dx, dy, vx, vy, dz, wc)
+        well_clear[f"lowc_{wc.name}"] = bool(loss.any())
+        well_clear[f"t_first_lowc_{wc.name}_s"] = float(t[np.argmax(loss)]) if loss.any() else None
+        well_clear[f"time_in_lowc_{wc.name}_s"] = float(w[loss].sum())
     nmac = (dh < NMAC_HORIZONTAL_M) & (np.abs(dz) < NMAC_VERTICAL_M)
     from .information import track_errors_at
 
@@ -86,6 +145,8 @@ def intruder_figures(result, i: int) -> dict:
         "t_cpa_s": t_cpa,
         "min_horizontal_range_m": float(dh.min()),
         "vertical_separation_at_cpa_m": float(abs(dz[k])),
+        "hmd_m": float(dh[k]),
+        "vmd_m": float(abs(dz[k])),
         "min_normalized_separation": float(norm.min()),
         "t_min_normalized_separation_s": float(c["t_s"][int(np.argmin(norm))]),
         "time_as_threat_s": float(w[threat].sum()),
@@ -95,6 +156,7 @@ def intruder_figures(result, i: int) -> dict:
         "time_to_cpa_at_first_track_s": None if first_track is None else t_cpa - first_track,
         "time_to_cpa_at_first_avoidance_s": None if first_avoid is None else t_cpa - first_avoid,
         "nmac": bool(nmac.any()),
+        **well_clear,
     }
 
 
@@ -159,6 +221,14 @@ def summarize(result) -> dict:
         summary["t_cpa_s"] = closest["t_cpa_s"]
         summary["min_horizontal_range_m"] = min(p["min_horizontal_range_m"] for p in per)
         summary["min_normalized_separation"] = min(p["min_normalized_separation"] for p in per)
+    for wc in WELL_CLEAR:  # with any intruder: the union of the losses
+        loss = np.zeros(len(t), dtype=bool)
+        for i in range(len(sc.intruders)):
+            rel = [c[f"int{i}_{q}"] - c[f"own_{q}"] for q in ("x_m", "y_m", "vx_mps", "vy_mps", "z_m")]
+            loss |= loss_of_well_clear(rel[0], rel[1], rel[2], rel[3], rel[4], wc)
+        summary[f"lowc_{wc.name}"] = bool(loss.any())
+        summary[f"t_first_lowc_{wc.name}_s"] = float(t[np.argmax(loss)]) if loss.any() else None
+        summary[f"time_in_lowc_{wc.name}_s"] = float(w[loss].sum())
     summary.update(result.info)
     return summary
 
