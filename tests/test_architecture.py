@@ -38,7 +38,7 @@ def test_only_the_fdm_package_imports_jsbsim():
 # The package's layers, lowest first. A module may import from its own layer's modules and from lower
 # layers, never from a higher one; within a layer the imports must not form a cycle.
 LAYERS = (
-    {"units", "errors", "version", "limits", "frames", "state", "randomness", "keys"},
+    {"units", "errors", "version", "limits", "frames", "state", "randomness", "keys", "statistics"},
     {"guidance", "geodesy"},
     {"dynamics", "sensors", "tracking", "intruders", "encounters"},
     {"scenarios"},
