@@ -75,3 +75,12 @@ def test_every_figure_the_readme_shows_is_in_the_repository():
     tracked = subprocess.run(["git", "ls-files", "docs"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
     missing = [p for p in images if p not in tracked.split()]
     assert missing == []
+
+
+def test_random_conflicts_script_prints_its_distribution(tmp_path):
+    out = _script("random_conflicts.py", "--law", "3d", "--count", "3", "--seed", "5", "--workers", "1")
+    assert re.search(r"^3d: min \d+\.\d{6}, below 0\.99: \d+ of 3$", out.strip().splitlines()[-1])
+    one = _script(
+        "random_conflicts.py", "--law", "2d", "--seed", "5", "--only", "1", "--write-scenario", str(tmp_path / "c.toml")
+    )
+    assert "2d min_normalized_separation:" in one and (tmp_path / "c.toml").exists()
