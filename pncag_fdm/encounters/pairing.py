@@ -1,0 +1,212 @@
+"""Encounters from the encounter model: an ownship cruising to its goal and a sampled intruder track placed
+at a chosen miss distance, with its importance-sampling weight.
+
+The method follows MIT Lincoln Laboratory's pairing of uncorrelated tracks
+(``shared/data/encounter-models/README.md`` section 6), with the ownship flying straight and level
+at its cruise speed instead of a second sampled track:
+
+1. **VMD** (signed, intruder above: +) is drawn from a piecewise-uniform proposal over the edges
+   ``VMD_EDGES_FT`` with bin weights ``VMD_PROPOSAL``; the intruder's altitude layer ``L`` is then
+   fixed to the layer of the intruder's altitude at closest approach (with ``G`` and ``A`` fixed, its
+   parents; an altitude outside the model's layers takes the nearest one). The nominal VMD density
+   is taken uniform on ``[-VMD_max, VMD_max]``: the altitude densities of uncorrelated traffic are
+   smooth over a few thousand feet, so near the ownship's altitude the intruder's is locally uniform
+   (a modelling choice; the pairing tool uses rejection against the natural VMD of two sampled
+   altitudes instead). Weight ``w_v = (1 / (2 VMD_max)) / q(v)``.
+2. **The intruder's track** is drawn from the model (:class:`~pncag_fdm.encounters.model.EncounterModel`).
+3. **Its heading at closest approach** is drawn with density proportional to the horizontal relative
+   speed ``|V_int(psi) - V_own|`` (the encounter flux), by rejection against the head-on maximum.
+4. **HMD** (signed) is drawn from the piecewise-uniform proposal ``HMD_EDGES_FT`` / ``HMD_PROPOSAL``
+   against a nominal uniform on ``[-HMD_max, HMD_max]`` (the miss vector of uncorrelated traffic is
+   uniform across the relative velocity): ``w_h = (1 / (2 HMD_max)) / q(h)``.
+5. **Placement.** The intruder's track is rotated about its position at ``t_cpa`` so that its heading
+   there is the one drawn, and translated so that at ``t_cpa`` it lies ``HMD`` across the horizontal
+   relative velocity (positive to its right) and ``VMD`` above the ownship.
+6. **Weight** ``w = vrel_norm w_h w_v`` with ``vrel_norm = integral over psi of |V_int(psi) - V_own|`` =
+   ``4 S E(m)``, ``S = s_own + s_int``, ``m = 4 s_own s_int / S^2`` and ``E`` the complete elliptic
+   integral of the second kind *in the parameter m* (the upstream code passes the modulus
+   ``sqrt(m)``, which underweights unequal speeds; README section 6). Heading sampling in proportion to
+   the relative speed makes each pair's heading distribution right; ``vrel_norm`` gives back the higher
+   encounter rate of pairs that are faster relative to each other.
+
+Only ratios of weights matter. HMD and VMD are exact at ``t_cpa`` for the unequipped flight: the
+actual closest approach of a manoeuvring intruder may fall slightly elsewhere.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.special import ellipe
+
+from ..units import FT
+from .model import EncounterModel
+
+__all__ = ["HMD_EDGES_FT", "HMD_PROPOSAL", "VMD_EDGES_FT", "VMD_PROPOSAL", "ModelEncounter", "pair_encounter"]
+
+#: the pairing tool's proposal of HMD: bin edges, ft, and relative bin probabilities (README section 6)
+HMD_EDGES_FT = (-18240.0, -1500.0, -500.0, 0.0, 500.0, 1500.0, 18240.0)
+HMD_PROPOSAL = (1 / 1.5, 1 / 1.25, 1.0, 1.0, 1 / 1.25, 1 / 1.5)
+#: the proposal of VMD: the pairing tool's bins, ft, and its relative factors as probabilities
+VMD_EDGES_FT = (-1500.0, -500.0, -100.0, 0.0, 100.0, 500.0, 1500.0)
+VMD_PROPOSAL = (1 / 2, 1 / 1.5, 1.0, 1.0, 1 / 1.5, 1 / 2)
+#: the altitude layers the model's L indexes, ft AGL (its file's edges)
+_FT_PER_MIN = FT / 60.0
+
+
+@dataclass(frozen=True)
+class ModelEncounter:
+    """One encounter drawn from the model, before it is flown.
+
+    Attributes
+    ----------
+    times_s, positions_m, velocities_mps:
+        The intruder's table (ENU, the ownship starting at the origin heading north), for a
+        :class:`~pncag_fdm.intruders.TrajectoryIntruder`.
+    weight:
+        The importance-sampling weight ``vrel_norm w_h w_v``.
+    hmd_m, vmd_m, t_cpa_s:
+        The drawn geometry at closest approach (signed).
+    intruder_heading_deg:
+        The intruder's heading at ``t_cpa``, clockwise from north (the ownship's is 0).
+    intruder_initial_speed_mps, intruder_initial_altitude_m, intruder_vertical_rate_mps, intruder_turn_rate_deg_s:
+        The intruder's drawn initial speed, altitude (the ownship's frame) and its initial rates.
+    bins:
+        The intruder's initial model bins.
+    """
+
+    times_s: tuple[float, ...]
+    positions_m: tuple[tuple[float, float, float], ...]
+    velocities_mps: tuple[tuple[float, float, float], ...]
+    weight: float
+    hmd_m: float
+    vmd_m: float
+    t_cpa_s: float
+    intruder_heading_deg: float
+    intruder_initial_speed_mps: float
+    intruder_initial_altitude_m: float
+    intruder_vertical_rate_mps: float
+    intruder_turn_rate_deg_s: float
+    bins: tuple[int, ...]
+
+
+def piecewise_uniform(rng: np.random.Generator, edges, probabilities) -> tuple[float, float]:
+    """A draw from the piecewise-uniform proposal and its density there."""
+    p = np.asarray(probabilities, dtype=float)
+    p = p / p.sum()
+    k = int(rng.choice(len(p), p=p))
+    lo, hi = edges[k], edges[k + 1]
+    return float(rng.uniform(lo, hi)), float(p[k] / (hi - lo))
+
+
+def relative_heading(rng: np.random.Generator, own_speed: float, intruder_speed: float) -> float:
+    """An intruder heading (rad, clockwise from the ownship's) with density proportional to the relative speed.
+
+    By rejection against the head-on maximum ``own_speed + intruder_speed``.
+    """
+    top = own_speed + intruder_speed
+    if top <= 0.0:
+        return float(rng.uniform(0.0, 2.0 * math.pi))
+    while True:
+        chi = float(rng.uniform(0.0, 2.0 * math.pi))
+        rel = math.hypot(intruder_speed * math.sin(chi), intruder_speed * math.cos(chi) - own_speed)
+        if rng.uniform(0.0, top) <= rel:
+            return chi
+
+
+def vrel_norm(own_speed: float, intruder_speed: float) -> float:
+    """``integral over 0..2 pi of |V_int(psi) - V_own| d psi`` for horizontal speeds, closed form ``4 S E(m)``."""
+    s = own_speed + intruder_speed
+    if s == 0.0:
+        return 0.0
+    return float(4.0 * s * ellipe(4.0 * own_speed * intruder_speed / (s * s)))
+
+
+def pair_encounter(
+    model: EncounterModel,
+    rng: np.random.Generator,
+    *,
+    own_speed_mps: float,
+    own_altitude_m: float,
+    t_cpa_s: float = 150.0,
+    duration_s: float = 180.0,
+    hmd_max_m: float = 10.0 * 1852.0,
+    vmd_max_m: float = 1500.0 * FT,
+    ground_m: float = 0.0,
+    fixed: dict[str, int] | None = None,
+) -> ModelEncounter:
+    """Draw one encounter (module docstring). ``ground_m`` is the terrain height under the encounter."""
+    if not 0.0 < t_cpa_s < duration_s:
+        raise ValueError(f"t_cpa_s must lie in (0, duration_s), got {t_cpa_s!r} and {duration_s!r}")
+    fixed = dict(fixed or {"G": 1, "A": 4})  # the pairing tool's defaults; L is set below
+    vmd_ft, q_v = piecewise_uniform(rng, VMD_EDGES_FT, VMD_PROPOSAL)
+    vmd = vmd_ft * FT
+    w_v = (1.0 / (2.0 * vmd_max_m / FT)) / q_v
+    agl_ft = (own_altitude_m + vmd - ground_m) / FT
+    edges_l = model.boundaries[2]
+    layer = int(np.clip(np.searchsorted(edges_l, agl_ft, side="right") - 1, 0, len(edges_l) - 2))
+    fixed["L"] = layer + 1
+    n = int(math.ceil(duration_s))
+    track = model.sample_track(rng, n, fixed)
+    si = track.to_si()
+    from ..intruders import TrajectoryIntruder
+
+    raw = TrajectoryIntruder.from_rates(
+        "intruder",
+        (0.0, 0.0, 0.0),
+        si["speed_mps"],
+        math.pi / 2.0,
+        0.0,
+        np.arange(n + 1, dtype=float),
+        si["speed_rate_mps2"],
+        si["vertical_rate_mps"],
+        si["turn_rate_rad_s"],
+        substeps=10,
+    )
+    p_cpa = np.asarray(raw.state_at(t_cpa_s).position_m)
+    v_cpa = np.asarray(raw.state_at(t_cpa_s).velocity_mps)
+    s_int = float(np.hypot(v_cpa[0], v_cpa[1]))
+    s_own = float(own_speed_mps)
+    chi = relative_heading(rng, s_own, s_int)
+    hmd_ft, q_h = piecewise_uniform(rng, HMD_EDGES_FT, HMD_PROPOSAL)
+    hmd = hmd_ft * FT
+    w_h = (1.0 / (2.0 * hmd_max_m / FT)) / q_h
+    # rotate the track about its CPA point so its heading there is chi (raw heading at CPA: its own)
+    raw_heading = math.atan2(v_cpa[0], v_cpa[1])  # clockwise from north
+    turn = chi - raw_heading  # clockwise rotation
+    c, s = math.cos(turn), math.sin(turn)
+
+    def rot(x, y):  # clockwise by `turn` (east, north)
+        return x * c + y * s, -x * s + y * c
+
+    own_cpa = np.array([0.0, s_own * t_cpa_s, own_altitude_m])
+    v_int_cpa = np.array([*rot(v_cpa[0], v_cpa[1]), v_cpa[2]])
+    rel_v = np.array([0.0, s_own]) - v_int_cpa[:2]
+    norm = float(np.hypot(*rel_v))
+    right = np.array([rel_v[1], -rel_v[0]]) / norm if norm > 0.0 else np.array([1.0, 0.0])
+    target = own_cpa + np.array([hmd * right[0], hmd * right[1], vmd])
+    times = raw.times_s
+    pos, vel = raw.track(np.asarray(times))
+    d = pos - p_cpa
+    rx, ry = rot(d[:, 0], d[:, 1])
+    positions = np.column_stack([rx + target[0], ry + target[1], d[:, 2] + target[2]])
+    vx, vy = rot(vel[:, 0], vel[:, 1])
+    velocities = np.column_stack([vx, vy, vel[:, 2]])
+    weight = vrel_norm(s_own, s_int) * w_h * w_v
+    return ModelEncounter(
+        times_s=tuple(float(t) for t in times),
+        positions_m=tuple(tuple(float(x) for x in row) for row in positions),
+        velocities_mps=tuple(tuple(float(x) for x in row) for row in velocities),
+        weight=float(weight),
+        hmd_m=float(hmd),
+        vmd_m=float(vmd),
+        t_cpa_s=float(t_cpa_s),
+        intruder_heading_deg=math.degrees(chi) % 360.0,
+        intruder_initial_speed_mps=float(si["speed_mps"]),
+        intruder_initial_altitude_m=float(positions[0, 2]),
+        intruder_vertical_rate_mps=float(si["vertical_rate_mps"][0]),
+        intruder_turn_rate_deg_s=float(-math.degrees(si["turn_rate_rad_s"][0])),
+        bins=track.bins,
+    )
