@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -118,6 +119,11 @@ def _parser() -> argparse.ArgumentParser:
         help="keep one sample every S seconds (default: all; ACMI at most 10 Hz)",
     )
     ex.add_argument("--out", metavar="DIR", type=_out_dir, help="where to put the files (default: RUN_DIR)")
+    cp = sub.add_parser("campaign", help="fly a Monte Carlo campaign (resumable): rows, campaign.json, a table")
+    cp.add_argument("config", help="a campaign TOML file ([campaign], [encounters] and scenario tables)")
+    cp.add_argument("--out", metavar="DIR", type=_out_dir, required=True, help="the campaign folder (resumed)")
+    cp.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="worker processes (default: all cores)")
+    cp.add_argument("--quiet", action="store_true", help="no progress bar")
     pp = sub.add_parser("paper", help="every paper case on the point-mass model and on JSBSim: figures and a table")
     pp.add_argument(
         "--out", metavar="DIR", type=_out_dir, default="docs/paper", help="output folder (default: docs/paper)"
@@ -259,6 +265,28 @@ def _cmd_export(args) -> int:
     return 0
 
 
+def _cmd_campaign(args) -> int:
+    from .campaign import load_campaign, run_campaign
+
+    if args.workers < 1:
+        raise PncagError(f"--workers {args.workers}: expected at least 1")
+    cfg = load_campaign(args.config)
+    stats = run_campaign(cfg, args.out, workers=args.workers, progress=not args.quiet)
+    print(f"campaign {cfg.name}: {stats['encounters']} encounters, {stats['failed']} failed")
+    for law, e in stats["avoidance"].items():
+        line = f"{law:8s} P(NMAC) {e['p_nmac']:.3e} [{e['p_nmac_ci95'][0]:.3e}, {e['p_nmac_ci95'][1]:.3e}]"
+        line += f"  P(LoWC DO-365) {e['p_lowc_do365']:.3e}"
+        if "risk_ratio" in e:
+            rr = "n/a" if e["risk_ratio"] is None else f"{e['risk_ratio']:.3f}"
+            ci = e["risk_ratio_ci95"]
+            line += f"  risk ratio {rr}" + (f" [{ci[0]:.3f}, {ci[1]:.3f}]" if ci else "")
+            line += f" (induced {e['induced_nmac']}, resolved {e['resolved_nmac']})"
+        print(line)
+        for w in e.get("warnings", []):
+            print(f"  warning: {w}")
+    return 0
+
+
 def _cmd_paper(args) -> int:
     from .paper import reproduce_paper
 
@@ -283,6 +311,7 @@ def main(argv: list[str] | None = None) -> int:
             "plot": _cmd_plot,
             "export": _cmd_export,
             "paper": _cmd_paper,
+            "campaign": _cmd_campaign,
             "scenarios": _cmd_scenarios,
         }
         return commands[args.command](args)

@@ -45,7 +45,7 @@ LAYERS = (
     {"fdm", "information", "protocols", "result", "laws", "progress"},
     {"continuous"},
     {"simulation", "metrics"},
-    {"conflicts", "runio"},
+    {"conflicts", "runio", "campaign"},
     {"plotting", "export"},
     {"compare"},
     {"paper"},

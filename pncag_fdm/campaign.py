@@ -1,0 +1,325 @@
+"""Monte Carlo campaigns: many encounters, each flown unequipped and with avoidance, and their statistics.
+
+A campaign is a TOML file:
+
+* ``[campaign]``: ``name``, ``encounters`` (how many), ``seed``, ``avoidance`` (a list of laws, e.g.
+  ``["none", "pncag"]``; ``none`` is the baseline of the ratios), ``model`` (``point-mass`` or
+  ``jsbsim``), ``sensor`` (``truth`` or a tracked source);
+* ``[encounters]``: ``source = "mit-ll-uncor"`` (:func:`pncag_fdm.encounters.pairing.pair_encounter`,
+  keys ``own_speed_mps``, ``own_altitude_m``, ``t_cpa_s``, ``duration_s``) or ``"parametric"``
+  (:mod:`pncag_fdm.encounters.parametric` and its keys);
+* the scenario tables (``[guidance]``, ``[simulation]``, ...) as defaults for every flight, and the
+  scenario's top-level ``origin_lat_deg``, ``origin_lon_deg``.
+
+Encounter ``i`` is drawn from ``SeedSequence(seed, spawn_key=(i,))`` alone, so results do not depend
+on the number of workers or on the order flights finish. Rows are written as chunks finish, as Parquet
+part files written atomically under ``DIR/flights/``; run again on the same folder, the campaign flies
+only the encounters that have no rows (a folder of another campaign is refused). ``DIR/campaign.json``
+holds the statistics (:mod:`pncag_fdm.statistics`) per avoidance law.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import tomllib
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+from .errors import PncagError, ScenarioError
+from .laws import AVOIDANCE_LAWS
+
+__all__ = ["CampaignConfig", "load_campaign", "run_campaign", "summarize_campaign"]
+
+SOURCES = ("mit-ll-uncor", "parametric")
+MODELS = ("point-mass", "jsbsim")
+#: encounters per part file (and per job of a worker)
+CHUNK = 50
+#: the well-clear and NMAC events the statistics are computed for
+EVENTS = ("nmac", "lowc_do365", "lowc_f3442")
+
+
+@dataclasses.dataclass(frozen=True)
+class CampaignConfig:
+    """A checked campaign file."""
+
+    path: str
+    name: str
+    encounters: int
+    seed: int
+    avoidance: tuple[str, ...]
+    model: str
+    sensor: str
+    source: str
+    source_keys: dict
+    template: dict
+    text: str  #: the file's text, which identifies the campaign in its folder
+
+
+def load_campaign(path: str | Path) -> CampaignConfig:
+    """Read and check a campaign file; every mistake is a one-line :class:`ScenarioError`."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+        data = tomllib.loads(text)
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ScenarioError(f"{path}: cannot read the campaign file: {exc}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
+    c = data.get("campaign")
+    e = data.get("encounters")
+    if not isinstance(c, dict) or not isinstance(e, dict):
+        raise ScenarioError(f"{path}: expected the tables [campaign] and [encounters]")
+    known = {"name", "encounters", "seed", "avoidance", "model", "sensor"}
+    for k in c:
+        if k not in known:
+            raise ScenarioError(f"{path}: key 'campaign.{k}': unknown key (known: {', '.join(sorted(known))})")
+
+    def need(key, ok, expected):
+        v = c.get(key)
+        if v is None or not ok(v):
+            raise ScenarioError(f"{path}: key 'campaign.{key}': expected {expected}, got {v!r}")
+        return v
+
+    def is_int(v):
+        return isinstance(v, int) and not isinstance(v, bool)
+
+    name = need("name", lambda v: isinstance(v, str) and v, "a name")
+    n = need("encounters", lambda v: is_int(v) and 1 <= v <= 10**8, "a whole number from 1 to 1e8")
+    seed = need("seed", lambda v: is_int(v) and v >= 0, "a whole number >= 0")
+    avoid = need(
+        "avoidance",
+        lambda v: isinstance(v, list) and v and len(set(v)) == len(v) and all(a in AVOIDANCE_LAWS for a in v),
+        f"a list of distinct laws from {', '.join(AVOIDANCE_LAWS)}",
+    )
+    model = c.get("model", "point-mass")
+    if model not in MODELS:
+        raise ScenarioError(f"{path}: key 'campaign.model': expected one of {', '.join(MODELS)}, got {model!r}")
+    sensor = c.get("sensor", "truth")
+    from .information import SENSOR_CHOICES
+
+    if sensor not in SENSOR_CHOICES:
+        raise ScenarioError(f"{path}: key 'campaign.sensor': expected one of {', '.join(SENSOR_CHOICES)}")
+    source = e.get("source")
+    if source not in SOURCES:
+        raise ScenarioError(f"{path}: key 'encounters.source': expected one of {', '.join(SOURCES)}, got {source!r}")
+    keys = {k: v for k, v in e.items() if k != "source"}
+    template = {k: v for k, v in data.items() if k not in ("campaign", "encounters")}
+    template.setdefault("origin_lat_deg", 40.0)
+    template.setdefault("origin_lon_deg", -75.0)
+    cfg = CampaignConfig(str(path), name, n, seed, tuple(avoid), model, sensor, source, keys, template, text)
+    _draw(cfg, 0)  # the encounter tables and the scenario tables are checked on the first encounter
+    return cfg
+
+
+def _draw(cfg: CampaignConfig, index: int):
+    """Encounter ``index``: its scenario and its row of drawn values (including ``weight``)."""
+    from .scenarios.loader import from_mapping
+
+    rng = np.random.default_rng(np.random.SeedSequence(cfg.seed, spawn_key=(index,)))
+    where = cfg.path
+    if cfg.source == "parametric":
+        from .encounters.parametric import check_parametric, parametric_encounter
+
+        ranges = check_parametric(cfg.source_keys, where=where)
+        mapping, drawn = parametric_encounter(rng, ranges, cfg.template, name=f"{cfg.name}-{index}")
+        return from_mapping(mapping, where=where), {"weight": 1.0, **drawn}
+    from .encounters.pairing import pair_encounter
+    from .intruders import TrajectoryIntruder
+
+    keys = {"own_speed_mps": 60.0, "own_altitude_m": 1500.0, "t_cpa_s": 150.0, "duration_s": 180.0}
+    for k, v in cfg.source_keys.items():
+        if k not in keys:
+            raise ScenarioError(f"{where}: key 'encounters.{k}': unknown key (known: {', '.join(sorted(keys))})")
+        if isinstance(v, bool) or not isinstance(v, int | float) or not v > 0:
+            raise ScenarioError(f"{where}: key 'encounters.{k}': expected a positive number, got {v!r}")
+        keys[k] = float(v)
+    if not keys["t_cpa_s"] < keys["duration_s"]:
+        raise ScenarioError(f"{where}: key 'encounters.t_cpa_s': expected a time before encounters.duration_s")
+    enc = pair_encounter(
+        _model(), rng, own_speed_mps=keys["own_speed_mps"], own_altitude_m=keys["own_altitude_m"],
+        t_cpa_s=keys["t_cpa_s"], duration_s=keys["duration_s"],
+    )  # fmt: skip
+    alt, v = keys["own_altitude_m"], keys["own_speed_mps"]
+    mapping = {k: (dict(x) if isinstance(x, dict) else x) for k, x in cfg.template.items()}
+    mapping.update(name=f"{cfg.name}-{index}", source="pncag_fdm.encounters.pairing (drawn)")
+    mapping["ownship"] = {**mapping.get("ownship", {}), "position_m": [0.0, 0.0, alt], "speed_mps": v,
+                          "heading_deg": 0.0, "goal_m": [0.0, v * (keys["duration_s"] + 120.0), alt]}  # fmt: skip
+    mapping["simulation"] = {**mapping.get("simulation", {}), "duration_s": keys["duration_s"]}
+    mapping.pop("intruder", None)
+    sc = from_mapping(mapping, where=where)
+    intruder = TrajectoryIntruder("intruder", enc.times_s, enc.positions_m, enc.velocities_mps)
+    drawn = {
+        "weight": enc.weight,
+        "drawn_hmd_m": enc.hmd_m,
+        "drawn_vmd_m": enc.vmd_m,
+        "drawn_t_cpa_s": enc.t_cpa_s,
+        "intruder_heading_at_cpa_deg": enc.intruder_heading_deg,
+        "intruder_initial_speed_mps": enc.intruder_initial_speed_mps,
+        "intruder_initial_altitude_m": enc.intruder_initial_altitude_m,
+        "intruder_vertical_rate_mps": enc.intruder_vertical_rate_mps,
+        "intruder_turn_rate_deg_s": enc.intruder_turn_rate_deg_s,
+    }
+    return dataclasses.replace(sc, intruders=(intruder,)), drawn
+
+
+_MODEL = []
+
+
+def _model():
+    """The shipped encounter model, parsed once per process."""
+    from .encounters import EncounterModel
+
+    if not _MODEL:
+        _MODEL.append(EncounterModel.shipped())
+    return _MODEL[0]
+
+
+def fly_encounter(cfg: CampaignConfig, index: int) -> list[dict]:
+    """Encounter ``index`` flown with every avoidance law: one flat row per flight."""
+    from .metrics import summary_row
+    from .simulation import run
+
+    rows = []
+    try:
+        sc, drawn = _draw(cfg, index)
+    except Exception as exc:  # a draw that fails is a row with its error; the campaign goes on
+        return [{"encounter": index, "avoidance": a, "error": f"{type(exc).__name__}: {exc}"} for a in cfg.avoidance]
+    for a in cfg.avoidance:
+        row = {"encounter": index, "avoidance": a, "model": cfg.model, "seed": cfg.seed, **drawn, "error": ""}
+        try:
+            sensor = None if cfg.sensor == "truth" else cfg.sensor
+            result = run(sc, model=cfg.model, avoidance=a, sensor=sensor, seed=cfg.seed, spawn_key=(index,))
+            row.update({k: v for k, v in summary_row(result).items() if k not in ("avoidance", "model", "seed")})
+        except Exception as exc:
+            row["error"] = f"{type(exc).__name__}: {exc}"
+        rows.append(row)
+    return rows
+
+
+def _fly_chunk(job) -> tuple[int, list[dict]]:
+    cfg, start, stop = job
+    rows = []
+    for i in range(start, stop):
+        rows.extend(fly_encounter(cfg, i))
+    return start, rows
+
+
+def _write_part(folder: Path, start: int, rows: list[dict]) -> None:
+    """``part-<start>.parquet``, written to a temporary name and moved into place (atomic)."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    cols = sorted({k for r in rows for k in r})
+    # a figure that can be missing (None) is a float column, NaN where missing, so that every part has the
+    # same types and the folder reads as one table
+    fixed = [{k: _cell(k, r.get(k)) for k in cols} for r in rows]
+    table = pa.Table.from_pylist(fixed)
+    tmp = folder / f".part-{start:09d}.parquet.tmp"
+    pq.write_table(table, tmp)
+    os.replace(tmp, folder / f"part-{start:09d}.parquet")
+
+
+_TEXT_COLUMNS = ("error", "avoidance", "model", "scenario", "law", "end_reason", "information", "airframe")
+
+
+def _cell(key: str, value):
+    if value is None:
+        return "" if key in _TEXT_COLUMNS or key.endswith("_tracks") or key == "spawn_key" else float("nan")
+    if isinstance(value, bool) or isinstance(value, str):
+        return value
+    return float(value) if key not in ("encounter", "seed", "n_intruders", "mode_switches") else int(value)
+
+
+def _done_chunks(folder: Path) -> set[int]:
+    return {int(p.stem.split("-")[1]) for p in folder.glob("part-*.parquet")}
+
+
+def run_campaign(
+    cfg: CampaignConfig, out: str | Path, *, workers: int = 1, progress: bool = True, chunk: int = CHUNK
+) -> dict:
+    """Fly what ``out`` lacks of the campaign, then write and return ``campaign.json``'s contents."""
+    out = Path(out)
+    flights = out / "flights"
+    marker = out / "campaign.toml"
+    if marker.exists():
+        if marker.read_text(encoding="utf-8") != cfg.text:
+            raise PncagError(f"{out}: the folder holds another campaign (its campaign.toml differs)")
+    else:
+        flights.mkdir(parents=True, exist_ok=True)
+        tmp = out / ".campaign.toml.tmp"
+        tmp.write_text(cfg.text, encoding="utf-8")
+        os.replace(tmp, marker)
+    flights.mkdir(parents=True, exist_ok=True)
+    done = _done_chunks(flights)
+    jobs = [(cfg, s, min(s + chunk, cfg.encounters)) for s in range(0, cfg.encounters, chunk) if s not in done]
+    from .progress import Progress
+
+    bar = Progress(len(jobs), enabled=progress)
+    if workers <= 1:
+        for job in jobs:
+            start, rows = _fly_chunk(job)
+            _write_part(flights, start, rows)
+            bar.advance(f"encounters {start}-{job[2] - 1}")
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            for start, rows in pool.map(_fly_chunk, jobs):
+                _write_part(flights, start, rows)
+                bar.advance(f"encounters {start}-")
+    stats = summarize_campaign(out)
+    tmp = out / ".campaign.json.tmp"
+    tmp.write_text(json.dumps(stats, indent=2) + "\n")
+    os.replace(tmp, out / "campaign.json")
+    return stats
+
+
+def read_rows(out: str | Path) -> list[dict]:
+    """Every flight's row of a campaign folder."""
+    import pyarrow.parquet as pq
+
+    parts = sorted((Path(out) / "flights").glob("part-*.parquet"))
+    rows = []
+    for p in parts:
+        rows.extend(pq.read_table(p).to_pylist())
+    return rows
+
+
+def summarize_campaign(out: str | Path, *, bootstrap: int = 2000) -> dict:
+    """The statistics of a campaign folder (module docstring), per avoidance law against ``none``."""
+    from .statistics import ratio, weighted_proportion
+
+    rows = read_rows(out)
+    by_law: dict[str, dict[int, dict]] = {}
+    for r in rows:
+        by_law.setdefault(r["avoidance"], {})[r["encounter"]] = r
+    encounters = sorted({r["encounter"] for r in rows})
+    failed = sorted({r["encounter"] for r in rows if r.get("error")})
+    good = [i for i in encounters if i not in failed]
+    stats: dict = {"encounters": len(encounters), "failed": len(failed), "avoidance": {}}
+    if not good:
+        return stats
+    w = np.array([by_law[next(iter(by_law))][i]["weight"] for i in good], dtype=float)
+    rng = np.random.default_rng(np.random.SeedSequence(0))
+    base = by_law.get("none")
+    for law, table in by_law.items():
+        entry: dict = {"flights": len(good)}
+        for ev in EVENTS:
+            x = np.array([bool(table[i][ev]) for i in good])
+            p = weighted_proportion(x, w)
+            entry[f"p_{ev}"], entry[f"p_{ev}_ci95"] = p.p, list(p.ci95)
+        if base is not None and law != "none":
+            for ev, label in (("nmac", "risk_ratio"), ("lowc_do365", "lowc_ratio")):
+                a = np.array([bool(table[i][ev]) for i in good])
+                b = np.array([bool(base[i][ev]) for i in good])
+                r = ratio(a, b, w, rng=rng, bootstrap=bootstrap)
+                entry[label] = r.ratio
+                entry[f"{label}_ci95"] = None if r.ci95_analytic is None else list(r.ci95_analytic)
+                entry[f"{label}_ci95_bootstrap"] = None if r.ci95_bootstrap is None else list(r.ci95_bootstrap)
+                short = "nmac" if ev == "nmac" else "lowc"
+                entry[f"induced_{short}"], entry[f"resolved_{short}"] = r.induced, r.resolved
+                entry.setdefault("warnings", []).extend(f"{label}: {m}" for m in r.warnings)
+        stats["avoidance"][law] = entry
+    return stats
