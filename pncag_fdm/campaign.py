@@ -38,6 +38,18 @@ SOURCES = ("mit-ll-uncor", "parametric")
 MODELS = ("point-mass", "jsbsim")
 #: encounters per part file (and per job of a worker)
 CHUNK = 50
+#: a campaign's guidance unless its [guidance] says otherwise: the 3D law with its safety cylinder sized
+#: 10 % above DO-365's well-clear thresholds (4000 ft, 450 ft), so that a flight that keeps the cylinder
+#: clear keeps well clear too (with the paper's R_p = 1 km a grazing flight loses it by construction,
+#: REFERENCE.md section 3); the paper's sizes are one [guidance] table away
+WELL_CLEAR_MARGIN = 0.10
+GUIDANCE_DEFAULTS = {
+    "law": "3d",
+    "safety_radius_m": (1.0 + WELL_CLEAR_MARGIN) * 4000.0 * 0.3048,
+    "safety_half_height_m": (1.0 + WELL_CLEAR_MARGIN) * 450.0 * 0.3048,
+    "altitude_min_m": 0.0,
+    "altitude_max_m": 15000.0,
+}
 #: the well-clear and NMAC events the statistics are computed for
 EVENTS = ("nmac", "lowc_do365", "lowc_f3442")
 
@@ -110,6 +122,9 @@ def load_campaign(path: str | Path) -> CampaignConfig:
     template = {k: v for k, v in data.items() if k not in ("campaign", "encounters")}
     template.setdefault("origin_lat_deg", 40.0)
     template.setdefault("origin_lon_deg", -75.0)
+    if not isinstance(template.get("guidance", {}), dict):
+        raise ScenarioError(f"{path}: key 'guidance': expected a table [guidance]")
+    template["guidance"] = {**GUIDANCE_DEFAULTS, **template.get("guidance", {})}
     cfg = CampaignConfig(str(path), name, n, seed, tuple(avoid), model, sensor, source, keys, template, text)
     _draw(cfg, 0)  # the encounter tables and the scenario tables are checked on the first encounter
     return cfg

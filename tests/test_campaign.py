@@ -139,3 +139,15 @@ def test_the_cli_runs_a_campaign_and_refuses_a_bad_one(tmp_path, capsys):
     assert main(["campaign", str(bad), "--out", str(tmp_path / "p")]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "campaign.model" in err and not (tmp_path / "p").exists()
+
+
+def test_the_default_cylinder_is_sized_above_do365_well_clear(tmp_path):
+    """Without a [guidance] table: the 3D law, R_p and R_h 10 % above DO-365's 4000 ft and 450 ft."""
+    text = PARAMETRIC.split("[guidance]")[0] + "[simulation]\ndt_s = 0.025\n"
+    cfg = _config(tmp_path, text)
+    g = cfg.template["guidance"]
+    assert g["law"] == "3d"
+    assert g["safety_radius_m"] == pytest.approx(1.1 * 4000 * 0.3048) and g["safety_half_height_m"] == pytest.approx(
+        1.1 * 450 * 0.3048
+    )
+    assert _config(tmp_path, PARAMETRIC).template["guidance"]["safety_radius_m"] == 1300.0  # the file's own
