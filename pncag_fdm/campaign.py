@@ -66,7 +66,7 @@ class CampaignConfig:
     model: str
     sensor: str
     source: str
-    source_keys: dict
+    source_keys: dict  #: the checked [encounters] keys (parametric ranges, or the model source's numbers)
     template: dict
     text: str  #: the file's text, which identifies the campaign in its folder
 
@@ -118,7 +118,7 @@ def load_campaign(path: str | Path) -> CampaignConfig:
     source = e.get("source")
     if source not in SOURCES:
         raise ScenarioError(f"{path}: key 'encounters.source': expected one of {', '.join(SOURCES)}, got {source!r}")
-    keys = {k: v for k, v in e.items() if k != "source"}
+    keys = _check_source(source, {k: v for k, v in e.items() if k != "source"}, str(path))
     template = {k: v for k, v in data.items() if k not in ("campaign", "encounters")}
     template.setdefault("origin_lat_deg", 40.0)
     template.setdefault("origin_lon_deg", -75.0)
@@ -126,27 +126,22 @@ def load_campaign(path: str | Path) -> CampaignConfig:
         raise ScenarioError(f"{path}: key 'guidance': expected a table [guidance]")
     template["guidance"] = {**GUIDANCE_DEFAULTS, **template.get("guidance", {})}
     cfg = CampaignConfig(str(path), name, n, seed, tuple(avoid), model, sensor, source, keys, template, text)
-    _draw(cfg, 0)  # the encounter tables and the scenario tables are checked on the first encounter
+    _draw(cfg, 0, _model_of(cfg))  # the scenario tables are checked on the first encounter
     return cfg
 
 
-def _draw(cfg: CampaignConfig, index: int):
-    """Encounter ``index``: its scenario and its row of drawn values (including ``weight``)."""
-    from .scenarios.loader import from_mapping
+#: the keys of the encounter model's source and their defaults
+MODEL_SOURCE_KEYS = {"own_speed_mps": 60.0, "own_altitude_m": 1500.0, "t_cpa_s": 150.0, "duration_s": 180.0}
 
-    rng = np.random.default_rng(np.random.SeedSequence(cfg.seed, spawn_key=(index,)))
-    where = cfg.path
-    if cfg.source == "parametric":
-        from .encounters.parametric import check_parametric, parametric_encounter
 
-        ranges = check_parametric(cfg.source_keys, where=where)
-        mapping, drawn = parametric_encounter(rng, ranges, cfg.template, name=f"{cfg.name}-{index}")
-        return from_mapping(mapping, where=where), {"weight": 1.0, **drawn}
-    from .encounters.pairing import pair_encounter
-    from .intruders import TrajectoryIntruder
+def _check_source(source: str, raw: dict, where: str) -> dict:
+    """The ``[encounters]`` keys checked once: parametric ranges, or the model source's numbers."""
+    if source == "parametric":
+        from .encounters.parametric import check_parametric
 
-    keys = {"own_speed_mps": 60.0, "own_altitude_m": 1500.0, "t_cpa_s": 150.0, "duration_s": 180.0}
-    for k, v in cfg.source_keys.items():
+        return check_parametric(raw, where=where)
+    keys = dict(MODEL_SOURCE_KEYS)
+    for k, v in raw.items():
         if k not in keys:
             raise ScenarioError(f"{where}: key 'encounters.{k}': unknown key (known: {', '.join(sorted(keys))})")
         if isinstance(v, bool) or not isinstance(v, int | float) or not v > 0:
@@ -154,8 +149,35 @@ def _draw(cfg: CampaignConfig, index: int):
         keys[k] = float(v)
     if not keys["t_cpa_s"] < keys["duration_s"]:
         raise ScenarioError(f"{where}: key 'encounters.t_cpa_s': expected a time before encounters.duration_s")
+    return keys
+
+
+def _model_of(cfg: CampaignConfig):
+    """The encounter model a campaign samples (``None`` for the parametric source)."""
+    if cfg.source != "mit-ll-uncor":
+        return None
+    from .encounters import EncounterModel
+
+    return EncounterModel.shipped()
+
+
+def _draw(cfg: CampaignConfig, index: int, model):
+    """Encounter ``index``: its scenario and its row of drawn values (including ``weight``)."""
+    from .scenarios.loader import from_mapping
+
+    rng = np.random.default_rng(np.random.SeedSequence(cfg.seed, spawn_key=(index,)))
+    where = cfg.path
+    if cfg.source == "parametric":
+        from .encounters.parametric import parametric_encounter
+
+        mapping, drawn = parametric_encounter(rng, cfg.source_keys, cfg.template, name=f"{cfg.name}-{index}")
+        return from_mapping(mapping, where=where), {"weight": 1.0, **drawn}
+    from .encounters.pairing import pair_encounter
+    from .intruders import TrajectoryIntruder
+
+    keys = cfg.source_keys
     enc = pair_encounter(
-        _model(), rng, own_speed_mps=keys["own_speed_mps"], own_altitude_m=keys["own_altitude_m"],
+        model, rng, own_speed_mps=keys["own_speed_mps"], own_altitude_m=keys["own_altitude_m"],
         t_cpa_s=keys["t_cpa_s"], duration_s=keys["duration_s"],
     )  # fmt: skip
     alt, v = keys["own_altitude_m"], keys["own_speed_mps"]
@@ -181,33 +203,23 @@ def _draw(cfg: CampaignConfig, index: int):
     return dataclasses.replace(sc, intruders=(intruder,)), drawn
 
 
-_MODEL = []
+def fly_encounter(cfg: CampaignConfig, index: int, model=None) -> list[dict]:
+    """Encounter ``index`` flown with every avoidance law: one flat row per flight.
 
-
-def _model():
-    """The shipped encounter model, parsed once per process."""
-    from .encounters import EncounterModel
-
-    if not _MODEL:
-        _MODEL.append(EncounterModel.shipped())
-    return _MODEL[0]
-
-
-def fly_encounter(cfg: CampaignConfig, index: int) -> list[dict]:
-    """Encounter ``index`` flown with every avoidance law: one flat row per flight."""
+    ``model`` is the campaign's encounter model (:func:`_model_of`), parsed by the caller once per chunk.
+    """
     from .metrics import summary_row
     from .simulation import run
 
     rows = []
     try:
-        sc, drawn = _draw(cfg, index)
+        sc, drawn = _draw(cfg, index, model if model is not None else _model_of(cfg))
     except Exception as exc:  # a draw that fails is a row with its error; the campaign goes on
         return [{"encounter": index, "avoidance": a, "error": f"{type(exc).__name__}: {exc}"} for a in cfg.avoidance]
     for a in cfg.avoidance:
         row = {"encounter": index, "avoidance": a, "model": cfg.model, "seed": cfg.seed, **drawn, "error": ""}
         try:
-            sensor = None if cfg.sensor == "truth" else cfg.sensor
-            result = run(sc, model=cfg.model, avoidance=a, sensor=sensor, seed=cfg.seed, spawn_key=(index,))
+            result = run(sc, model=cfg.model, avoidance=a, sensor=cfg.sensor, seed=cfg.seed, spawn_key=(index,))
             row.update({k: v for k, v in summary_row(result).items() if k not in ("avoidance", "model", "seed")})
         except Exception as exc:
             row["error"] = f"{type(exc).__name__}: {exc}"
@@ -217,9 +229,10 @@ def fly_encounter(cfg: CampaignConfig, index: int) -> list[dict]:
 
 def _fly_chunk(job) -> tuple[int, list[dict]]:
     cfg, start, stop = job
+    model = _model_of(cfg)
     rows = []
     for i in range(start, stop):
-        rows.extend(fly_encounter(cfg, i))
+        rows.extend(fly_encounter(cfg, i, model))
     return start, rows
 
 

@@ -55,7 +55,6 @@ class TrackedSource:
         self.intruders = scenario.intruders
         self.radar, self.adsb = build_sensors(sensors, seeds.generator("radar"), seeds.generator("adsb"))
         self.tracker = Tracker(tracker, dimension=3 if scenario.guidance.law == "3d" else 2)
-        self.n = len(self.intruders)
         self._slot_of: dict[tuple, int] = {}
         self._next_slot = 0
         self._base_t = -math.inf

@@ -204,30 +204,20 @@ class TrajectoryIntruder:
                 z += h / 6.0 * (v0[2] + 4.0 * vm[2] + v1[2])
                 times.append(float(t[k] + (j + 1) * h))
                 pos.append((x, y, z))
-                vel.append(velocity(v, psi, hdot))
+                vel.append(v1)
         return cls(name, tuple(times), tuple(pos), tuple(vel), cooperative)
 
     @property
     def position_m(self) -> Vec3:
-        return tuple(float(c) for c in self._position(np.array([0.0]))[0])
-
-    def _position(self, t: np.ndarray) -> np.ndarray:
-        spline, deriv = self._spline
-        t0, t1 = self.times_s[0], self.times_s[-1]
-        inside = np.clip(t, t0, t1)
-        p = spline(inside)
-        v_end = deriv(inside)
-        return p + v_end * (t - inside)[:, None]
-
-    def _velocity(self, t: np.ndarray) -> np.ndarray:
-        _, deriv = self._spline
-        return deriv(np.clip(t, self.times_s[0], self.times_s[-1]))
-
-    def state_at(self, t_s: float) -> AircraftState:
-        tt = np.array([float(t_s)])
-        p, v = self._position(tt)[0], self._velocity(tt)[0]
-        return AircraftState(tuple(float(c) for c in p), tuple(float(c) for c in v))
+        return self.state_at(0.0).position_m
 
     def track(self, t_s):
         t = np.asarray(t_s, dtype=float)
-        return self._position(t), self._velocity(t)
+        spline, deriv = self._spline
+        inside = np.clip(t, self.times_s[0], self.times_s[-1])
+        v = deriv(inside)
+        return spline(inside) + v * (t - inside)[:, None], v  # straight beyond the table's ends
+
+    def state_at(self, t_s: float) -> AircraftState:
+        p, v = self.track(np.array([float(t_s)]))
+        return AircraftState(tuple(float(c) for c in p[0]), tuple(float(c) for c in v[0]))

@@ -102,6 +102,20 @@ def _step_weights(t: np.ndarray) -> np.ndarray:
 
 def intruder_figures(result, i: int) -> dict:
     """Figures of intruder ``i``: minimum ranges, time of closest approach, separation."""
+    return _intruder_figures(result, i)[0]
+
+
+def _loss_figures(name: str, t: np.ndarray, w: np.ndarray, loss: np.ndarray) -> dict:
+    """``lowc_<name>``, ``t_first_lowc_<name>_s`` and ``time_in_lowc_<name>_s`` of a loss mask."""
+    return {
+        f"lowc_{name}": bool(loss.any()),
+        f"t_first_lowc_{name}_s": float(t[np.argmax(loss)]) if loss.any() else None,
+        f"time_in_lowc_{name}_s": float(w[loss].sum()),
+    }
+
+
+def _intruder_figures(result, i: int) -> tuple[dict, dict[str, np.ndarray]]:
+    """:func:`intruder_figures` and the intruder's loss-of-well-clear masks, by definition name."""
     c = result.columns
     p = result.scenario.guidance
     dx = c[f"int{i}_x_m"] - c["own_x_m"]
@@ -127,17 +141,15 @@ def intruder_figures(result, i: int) -> dict:
     first_avoid = float(t[np.argmax(threat)]) if threat.any() else None
     vx = c[f"int{i}_vx_mps"] - c["own_vx_mps"]
     vy = c[f"int{i}_vy_mps"] - c["own_vy_mps"]
+    losses = {wc.name: loss_of_well_clear(dx, dy, vx, vy, dz, wc) for wc in WELL_CLEAR}
     well_clear = {}
-    for wc in WELL_CLEAR:
-        loss = loss_of_well_clear(dx, dy, vx, vy, dz, wc)
-        well_clear[f"lowc_{wc.name}"] = bool(loss.any())
-        well_clear[f"t_first_lowc_{wc.name}_s"] = float(t[np.argmax(loss)]) if loss.any() else None
-        well_clear[f"time_in_lowc_{wc.name}_s"] = float(w[loss].sum())
+    for name, loss in losses.items():
+        well_clear.update(_loss_figures(name, t, w, loss))
     nmac = (dh < NMAC_HORIZONTAL_M) & (np.abs(dz) < NMAC_VERTICAL_M)
     from .information import track_errors_at
 
     pos_err, vel_err = track_errors_at(result, i, k)
-    return {
+    figures = {
         "name": result.scenario.intruders[i].name,
         "track_position_error_at_cpa_m": pos_err,
         "track_velocity_error_at_cpa_mps": vel_err,
@@ -158,6 +170,7 @@ def intruder_figures(result, i: int) -> dict:
         "nmac": bool(nmac.any()),
         **well_clear,
     }
+    return figures, losses
 
 
 def summarize(result) -> dict:
@@ -168,7 +181,8 @@ def summarize(result) -> dict:
     w = _step_weights(t)
     avoid = c["mode"] == Mode.AVOIDANCE
     a_cmd = np.sqrt(c["a_cmd_x_mps2"] ** 2 + c["a_cmd_y_mps2"] ** 2 + c["a_cmd_z_mps2"] ** 2)
-    per = [intruder_figures(result, i) for i in range(len(sc.intruders))]
+    flown = [_intruder_figures(result, i) for i in range(len(sc.intruders))]
+    per = [f for f, _ in flown]
     x0, y0, z0 = sc.ownship.position_m
     gx, gy, gz = sc.ownship.goal_m
     lx, ly = gx - x0, gy - y0
@@ -223,12 +237,9 @@ def summarize(result) -> dict:
         summary["min_normalized_separation"] = min(p["min_normalized_separation"] for p in per)
     for wc in WELL_CLEAR:  # with any intruder: the union of the losses
         loss = np.zeros(len(t), dtype=bool)
-        for i in range(len(sc.intruders)):
-            rel = [c[f"int{i}_{q}"] - c[f"own_{q}"] for q in ("x_m", "y_m", "vx_mps", "vy_mps", "z_m")]
-            loss |= loss_of_well_clear(rel[0], rel[1], rel[2], rel[3], rel[4], wc)
-        summary[f"lowc_{wc.name}"] = bool(loss.any())
-        summary[f"t_first_lowc_{wc.name}_s"] = float(t[np.argmax(loss)]) if loss.any() else None
-        summary[f"time_in_lowc_{wc.name}_s"] = float(w[loss].sum())
+        for _, losses in flown:
+            loss |= losses[wc.name]
+        summary.update(_loss_figures(wc.name, t, w, loss))
     summary.update(result.info)
     return summary
 

@@ -118,7 +118,7 @@ def simulate(
                 est.extend(nan6 if e is None else (*e.position_m, *e.velocity_mps))
             seen_rows.append(tuple(est) + tuple(slots))
             # a track keeps its intruder: the threat's owner also while the law coasts it (no entry now)
-            slot_owner.update((k, i) for k, i in enumerate(owner) if i >= 0)
+            slot_owner.update((slot, i) for slot, i in enumerate(owner) if i >= 0)
             threat_owner.append(-1 if command.threat is None else slot_owner.get(command.threat, -1))
             seen_t.append(t)
         a = command.accel_enu()

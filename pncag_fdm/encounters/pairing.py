@@ -41,6 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import ellipe
 
+from ..intruders import TrajectoryIntruder
 from ..units import FT
 from .model import EncounterModel
 
@@ -52,8 +53,6 @@ HMD_PROPOSAL = (1 / 1.5, 1 / 1.25, 1.0, 1.0, 1 / 1.25, 1 / 1.5)
 #: the proposal of VMD: the pairing tool's bins, ft, and its relative factors as probabilities
 VMD_EDGES_FT = (-1500.0, -500.0, -100.0, 0.0, 100.0, 500.0, 1500.0)
 VMD_PROPOSAL = (1 / 2, 1 / 1.5, 1.0, 1.0, 1 / 1.5, 1 / 2)
-#: the altitude layers the model's L indexes, ft AGL (its file's edges)
-_FT_PER_MIN = FT / 60.0
 
 
 @dataclass(frozen=True)
@@ -151,8 +150,6 @@ def pair_encounter(
     n = int(math.ceil(duration_s))
     track = model.sample_track(rng, n, fixed)
     si = track.to_si()
-    from ..intruders import TrajectoryIntruder
-
     raw = TrajectoryIntruder.from_rates(
         "intruder",
         (0.0, 0.0, 0.0),
@@ -165,8 +162,8 @@ def pair_encounter(
         si["turn_rate_rad_s"],
         substeps=10,
     )
-    p_cpa = np.asarray(raw.state_at(t_cpa_s).position_m)
-    v_cpa = np.asarray(raw.state_at(t_cpa_s).velocity_mps)
+    at_cpa = raw.state_at(t_cpa_s)
+    p_cpa, v_cpa = np.asarray(at_cpa.position_m), np.asarray(at_cpa.velocity_mps)
     s_int = float(np.hypot(v_cpa[0], v_cpa[1]))
     s_own = float(own_speed_mps)
     chi = relative_heading(rng, s_own, s_int)

@@ -209,7 +209,7 @@ class PNCAG:
                 intruders[i] = coasted
         cmd, mem = self._step(own, intruders, memory)
         if t_s is not None and mem.threat is not None:
-            if mem.threat == memory.threat and mem.threat < len(intruders) and memory.last_seen is not None:
+            if mem.threat == memory.threat and memory.last_seen is not None:
                 mem = replace(mem, last_seen=memory.last_seen, last_seen_t_s=memory.last_seen_t_s)
             else:  # a new threat: seen now
                 mem = replace(mem, last_seen=intruders[mem.threat], last_seen_t_s=t_s)

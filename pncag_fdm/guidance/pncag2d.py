@@ -195,7 +195,21 @@ def avoidance_accel(geom: Geometry2D, navigation_constant: float, safety_radius_
     """
     if geom.range_m > safety_radius_m:
         return navigation_constant * geom.v_rel_mps * avoidance_rate(geom, safety_radius_m, side)
-    err = wrap_pi(geom.los_angle_rad + math.pi - geom.psi_rel_rad)
+    return escape_accel(
+        geom.los_angle_rad, geom.psi_rel_rad, geom.v_rel_mps, navigation_constant, safety_radius_m, side
+    )
+
+
+def escape_accel(
+    los_angle_rad: float, psi_rel_rad: float, v_rel_mps: float, navigation_constant: float, radius_m: float, side: int
+) -> float:
+    """The escape inside the safety circle (not in the paper): turn ``v_rel`` straight away from the intruder.
+
+    ``a = N v_rel^2 wrap(phi + pi - psi_rel) / R_p``, normal to ``v_rel``; heading straight at the
+    intruder (an error of exactly +-pi) turns to the kept ``side``. The 3D law flies it too, inside the
+    cylinder during a horizontal avoidance.
+    """
+    err = wrap_pi(los_angle_rad + math.pi - psi_rel_rad)
     if abs(abs(err) - math.pi) < 1e-9:
         err = side * math.pi
-    return navigation_constant * geom.v_rel_mps * geom.v_rel_mps * err / safety_radius_m
+    return navigation_constant * v_rel_mps * v_rel_mps * err / radius_m

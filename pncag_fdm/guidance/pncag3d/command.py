@@ -6,8 +6,8 @@ import enum
 import math
 from dataclasses import dataclass
 
-from ...frames import wrap_pi
 from ...state import AircraftState, Vec3
+from ..pncag2d import escape_accel
 from ..types import Plane
 from .candidates import (
     Band,
@@ -270,10 +270,7 @@ def _evaluate_3d(
             phase, sigma, h, hdot, pn, vxy / speed if speed > 0.0 else 0.0, params.vertical_hold_time_s
         )
     if escape:
-        err = wrap_pi(g[5] + math.pi - g[6])
-        if abs(abs(err) - math.pi) < 1e-9:
-            err = s * math.pi
-        a_h, a_v = n * vxy * vxy * err / radius, 0.0
+        a_h, a_v = escape_accel(g[5], g[6], vxy, n, radius, s), 0.0
     elif chosen is _HORIZONTAL:
         a_h, a_v = n * vxy * thd, 0.0
     else:
