@@ -24,7 +24,6 @@ import dataclasses
 import json
 import os
 import tomllib
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -69,6 +68,7 @@ class CampaignConfig:
     source_keys: dict  #: the checked [encounters] keys (parametric ranges, or the model source's numbers)
     template: dict
     text: str  #: the file's text, which identifies the campaign in its folder
+    compiled: bool = True  #: point-mass flights that :mod:`pncag_fdm.batch` covers fly compiled
 
 
 def load_campaign(path: str | Path) -> CampaignConfig:
@@ -85,7 +85,7 @@ def load_campaign(path: str | Path) -> CampaignConfig:
     e = data.get("encounters")
     if not isinstance(c, dict) or not isinstance(e, dict):
         raise ScenarioError(f"{path}: expected the tables [campaign] and [encounters]")
-    known = {"name", "encounters", "seed", "avoidance", "model", "sensor"}
+    known = {"name", "encounters", "seed", "avoidance", "model", "sensor", "compiled"}
     for k in c:
         if k not in known:
             raise ScenarioError(f"{path}: key 'campaign.{k}': unknown key (known: {', '.join(sorted(known))})")
@@ -115,6 +115,9 @@ def load_campaign(path: str | Path) -> CampaignConfig:
 
     if sensor not in SENSOR_CHOICES:
         raise ScenarioError(f"{path}: key 'campaign.sensor': expected one of {', '.join(SENSOR_CHOICES)}")
+    compiled = c.get("compiled", True)
+    if not isinstance(compiled, bool):
+        raise ScenarioError(f"{path}: key 'campaign.compiled': expected true or false, got {compiled!r}")
     source = e.get("source")
     if source not in SOURCES:
         raise ScenarioError(f"{path}: key 'encounters.source': expected one of {', '.join(SOURCES)}, got {source!r}")
@@ -125,7 +128,7 @@ def load_campaign(path: str | Path) -> CampaignConfig:
     if not isinstance(template.get("guidance", {}), dict):
         raise ScenarioError(f"{path}: key 'guidance': expected a table [guidance]")
     template["guidance"] = {**GUIDANCE_DEFAULTS, **template.get("guidance", {})}
-    cfg = CampaignConfig(str(path), name, n, seed, tuple(avoid), model, sensor, source, keys, template, text)
+    cfg = CampaignConfig(str(path), name, n, seed, tuple(avoid), model, sensor, source, keys, template, text, compiled)
     _draw(cfg, 0, _model_of(cfg))  # the scenario tables are checked on the first encounter
     return cfg
 
@@ -203,11 +206,25 @@ def _draw(cfg: CampaignConfig, index: int, model):
     return dataclasses.replace(sc, intruders=(intruder,)), drawn
 
 
-def fly_encounter(cfg: CampaignConfig, index: int, model=None) -> list[dict]:
+def fly_encounter(
+    cfg: CampaignConfig,
+    index: int,
+    model=None,
+    *,
+    aircraft=None,
+    trajectories: Path | None = None,
+    every_s: float | None = None,
+) -> list[dict]:
     """Encounter ``index`` flown with every avoidance law: one flat row per flight.
 
-    ``model`` is the campaign's encounter model (:func:`_model_of`), parsed by the caller once per chunk.
+    ``model`` is the campaign's encounter model (:func:`_model_of`), parsed by the caller once;
+    ``aircraft`` the worker's JSBSim aircraft (:func:`_worker_aircraft`). On the point-mass model a flight
+    that :mod:`pncag_fdm.batch` covers flies compiled (column ``engine``: ``compiled`` or ``scalar``),
+    unless ``campaign.compiled`` is false or its trajectory is kept: with ``trajectories`` (a folder)
+    each flight's ``trajectory.csv`` is written there as ``<encounter>-<avoidance>.csv``, one sample
+    every ``every_s`` seconds (all without).
     """
+    from .batch import fly, unsupported
     from .metrics import summary_row
     from .simulation import run
 
@@ -219,21 +236,100 @@ def fly_encounter(cfg: CampaignConfig, index: int, model=None) -> list[dict]:
     for a in cfg.avoidance:
         row = {"encounter": index, "avoidance": a, "model": cfg.model, "seed": cfg.seed, **drawn, "error": ""}
         try:
-            result = run(sc, model=cfg.model, avoidance=a, sensor=cfg.sensor, seed=cfg.seed, spawn_key=(index,))
-            row.update({k: v for k, v in summary_row(result).items() if k not in ("avoidance", "model", "seed")})
+            compiled = (
+                cfg.compiled
+                and trajectories is None
+                and cfg.model == "point-mass"
+                and unsupported(sc, a, cfg.sensor) is None
+            )
+            if compiled:
+                summary = fly(sc, a, seed=cfg.seed, spawn_key=(index,))
+            else:
+                result = run(
+                    sc, model=cfg.model, avoidance=a, sensor=cfg.sensor, seed=cfg.seed, spawn_key=(index,),
+                    aircraft=aircraft,
+                )  # fmt: skip
+                summary = summary_row(result)
+                if trajectories is not None:
+                    _write_trajectory(result, trajectories / f"{index:09d}-{a}.csv", every_s)
+            row.update({k: v for k, v in summary.items() if k not in ("avoidance", "model", "seed")})
+            row["engine"] = "compiled" if compiled else "scalar"
         except Exception as exc:
             row["error"] = f"{type(exc).__name__}: {exc}"
         rows.append(row)
     return rows
 
 
-def _fly_chunk(job) -> tuple[int, list[dict]]:
-    cfg, start, stop = job
-    model = _model_of(cfg)
-    rows = []
-    for i in range(start, stop):
-        rows.extend(fly_encounter(cfg, i, model))
-    return start, rows
+def _write_trajectory(result, path: Path, every_s: float | None) -> None:
+    """``result``'s columns as CSV at ``path``, thinned to one sample every ``every_s`` s, written atomically."""
+    from .export import decimate_indices
+
+    keep = decimate_indices(result.columns["t_s"], every_s)
+    names = list(result.columns)
+    data = np.column_stack([np.asarray(result.columns[n], dtype=float)[keep] for n in names])
+    tmp = path.with_name("." + path.name + ".tmp")
+    with open(tmp, "w", newline="") as fh:
+        np.savetxt(fh, data, delimiter=",", fmt="%.12g", header=",".join(names), comments="")
+    os.replace(tmp, path)
+
+
+def _worker_aircraft(cfg: CampaignConfig, model):
+    """A worker's one JSBSim aircraft for the whole campaign (``None`` off JSBSim), warmed up.
+
+    A fresh JSBSim FDM flies its first flight a few nanometres apart from the same flight on a reused one
+    (later flights repeat to the bit whatever was flown before): one 0.1 s flight of the campaign's first
+    encounter, thrown away, makes every counted flight a later one, so rows do not depend on how the
+    encounters are spread over the workers.
+    """
+    if cfg.model != "jsbsim":
+        return None
+    from .fdm.aircraft import JSBSimAircraft
+    from .fdm.profile import load_profile
+    from .geodesy import LocalFrame
+    from .simulation import run
+
+    sc, _ = _draw(cfg, 0, model)
+    aircraft = JSBSimAircraft(
+        load_profile(sc.ownship.airframe),
+        frame=LocalFrame(sc.origin_lat_deg, sc.origin_lon_deg),
+        dt_s=1.0 / sc.jsbsim_rate_hz,
+    )
+    try:
+        run(dataclasses.replace(sc, duration_s=0.1), model="jsbsim", avoidance="none", sensor="truth",
+            aircraft=aircraft)  # fmt: skip
+    except Exception:  # the first encounter cannot be flown: its rows will say why; the FDM is still warm
+        pass
+    return aircraft
+
+
+def _work(cfg: CampaignConfig, out: str, chunk: int, todo, done, options: dict) -> None:
+    """One worker: build what the campaign needs once, then fly chunks from ``todo`` until ``None``.
+
+    Each chunk's rows are written by the worker as one part file (atomically); ``done`` gets
+    ``(start, encounters)`` per chunk, or ``("error", message)`` if the worker itself fails. A worker
+    whose parent has died (a killed campaign) stops after the encounter in flight.
+    """
+    parent = os.getppid()
+    try:
+        model = _model_of(cfg)
+        aircraft = _worker_aircraft(cfg, model)
+        flights = Path(out) / "flights"
+        traj = Path(out) / "trajectories" if options.get("save_trajectories") else None
+        while True:
+            start = todo.get()
+            if start is None:
+                return
+            stop = min(start + chunk, cfg.encounters)
+            rows = []
+            for i in range(start, stop):
+                if options.get("check_parent") and os.getppid() != parent:
+                    return
+                rows.extend(fly_encounter(cfg, i, model, aircraft=aircraft, trajectories=traj,
+                                          every_s=options.get("every_s")))  # fmt: skip
+            _write_part(flights, start, rows)
+            done.put((start, stop - start))
+    except Exception as exc:  # noqa: BLE001 - reported to the parent, which stops the campaign
+        done.put(("error", f"{type(exc).__name__}: {exc}"))
 
 
 def _write_part(folder: Path, start: int, rows: list[dict]) -> None:
@@ -251,7 +347,7 @@ def _write_part(folder: Path, start: int, rows: list[dict]) -> None:
     os.replace(tmp, folder / f"part-{start:09d}.parquet")
 
 
-_TEXT_COLUMNS = ("error", "avoidance", "model", "scenario", "law", "end_reason", "information", "airframe")
+_TEXT_COLUMNS = ("error", "avoidance", "model", "scenario", "law", "end_reason", "information", "airframe", "engine")
 
 
 def _cell(key: str, value):
@@ -267,9 +363,21 @@ def _done_chunks(folder: Path) -> set[int]:
 
 
 def run_campaign(
-    cfg: CampaignConfig, out: str | Path, *, workers: int = 1, progress: bool = True, chunk: int = CHUNK
+    cfg: CampaignConfig,
+    out: str | Path,
+    *,
+    workers: int = 1,
+    progress: bool = True,
+    chunk: int = CHUNK,
+    save_trajectories: bool = False,
+    every_s: float | None = None,
 ) -> dict:
-    """Fly what ``out`` lacks of the campaign, then write and return ``campaign.json``'s contents."""
+    """Fly what ``out`` lacks of the campaign, then write and return ``campaign.json``'s contents.
+
+    ``workers`` processes (1: in this process) each fly chunks of ``chunk`` encounters and write
+    each as a part file; ``save_trajectories`` keeps every flight's trajectory under
+    ``out/trajectories/`` (thinned to ``every_s``), flying the scalar path.
+    """
     out = Path(out)
     flights = out / "flights"
     marker = out / "campaign.toml"
@@ -282,26 +390,75 @@ def run_campaign(
         tmp.write_text(cfg.text, encoding="utf-8")
         os.replace(tmp, marker)
     flights.mkdir(parents=True, exist_ok=True)
-    done = _done_chunks(flights)
-    jobs = [(cfg, s, min(s + chunk, cfg.encounters)) for s in range(0, cfg.encounters, chunk) if s not in done]
+    if save_trajectories:
+        (out / "trajectories").mkdir(exist_ok=True)
+    done_chunks = _done_chunks(flights)
+    starts = [s for s in range(0, cfg.encounters, chunk) if s not in done_chunks]
+    todo_count = sum(min(s + chunk, cfg.encounters) - s for s in starts)
     from .progress import Progress
 
-    bar = Progress(len(jobs), enabled=progress)
-    if workers <= 1:
-        for job in jobs:
-            start, rows = _fly_chunk(job)
-            _write_part(flights, start, rows)
-            bar.advance(f"encounters {start}-{job[2] - 1}")
+    bar = Progress(todo_count, enabled=progress, unit="encounters")
+    options = {"save_trajectories": save_trajectories, "every_s": every_s}
+    if workers <= 1 or len(starts) <= 1:
+        import queue
+
+        todo, done = queue.SimpleQueue(), queue.SimpleQueue()
+        for s in [*starts, None]:
+            todo.put(s)
+        _work(cfg, str(out), chunk, todo, _Reporter(done, bar), options)
+        _drain(done, bar)
     else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            for start, rows in pool.map(_fly_chunk, jobs):
-                _write_part(flights, start, rows)
-                bar.advance(f"encounters {start}-")
+        import multiprocessing as mp
+
+        ctx = mp.get_context("spawn")
+        todo, done = ctx.Queue(), ctx.Queue()
+        n = min(workers, len(starts))
+        for s in [*starts, *([None] * n)]:
+            todo.put(s)
+        procs = [
+            ctx.Process(target=_work, args=(cfg, str(out), chunk, todo, done, {**options, "check_parent": True}))
+            for _ in range(n)
+        ]
+        for p in procs:
+            p.start()
+        ok = False
+        try:
+            for _ in starts:
+                msg = done.get()
+                if msg[0] == "error":
+                    raise PncagError(f"a campaign worker failed: {msg[1]}")
+                bar.advance(msg[1], f"encounters {msg[0]}-{msg[0] + msg[1] - 1}")
+            ok = True
+        finally:
+            for p in procs:
+                if not ok:
+                    p.terminate()
+                p.join()
     stats = summarize_campaign(out)
     tmp = out / ".campaign.json.tmp"
     tmp.write_text(json.dumps(stats, indent=2) + "\n")
     os.replace(tmp, out / "campaign.json")
     return stats
+
+
+class _Reporter:
+    """In-process stand-in for the done queue: advances the progress bar as chunks finish."""
+
+    def __init__(self, done, bar):
+        self.done, self.bar = done, bar
+
+    def put(self, msg) -> None:
+        if msg[0] == "error":
+            self.done.put(msg)
+            return
+        self.bar.advance(msg[1], f"encounters {msg[0]}-{msg[0] + msg[1] - 1}")
+
+
+def _drain(done, bar) -> None:
+    while not done.empty():
+        msg = done.get()
+        if msg[0] == "error":
+            raise PncagError(f"the campaign failed: {msg[1]}")
 
 
 def read_rows(out: str | Path) -> list[dict]:

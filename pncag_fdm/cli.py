@@ -124,6 +124,14 @@ def _parser() -> argparse.ArgumentParser:
     cp.add_argument("--out", metavar="DIR", type=_out_dir, required=True, help="the campaign folder (resumed)")
     cp.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="worker processes (default: all cores)")
     cp.add_argument("--quiet", action="store_true", help="no progress bar")
+    cp.add_argument(
+        "--save-trajectories",
+        action="store_true",
+        help="keep each flight's trajectory as DIR/trajectories/<encounter>-<avoidance>.csv (flies the scalar path)",
+    )
+    cp.add_argument(
+        "--every", type=float, metavar="S", help="with --save-trajectories: one sample every S seconds (default: all)"
+    )
     pp = sub.add_parser("paper", help="every paper case on the point-mass model and on JSBSim: figures and a table")
     pp.add_argument(
         "--out", metavar="DIR", type=_out_dir, default="docs/paper", help="output folder (default: docs/paper)"
@@ -270,8 +278,19 @@ def _cmd_campaign(args) -> int:
 
     if args.workers < 1:
         raise PncagError(f"--workers {args.workers}: expected at least 1")
+    if args.every is not None and not (math.isfinite(args.every) and args.every > 0.0):
+        raise PncagError(f"--every {args.every}: expected a positive number of seconds")
+    if args.every is not None and not args.save_trajectories:
+        raise PncagError("--every: only with --save-trajectories")
     cfg = load_campaign(args.config)
-    stats = run_campaign(cfg, args.out, workers=args.workers, progress=not args.quiet)
+    stats = run_campaign(
+        cfg,
+        args.out,
+        workers=args.workers,
+        progress=not args.quiet,
+        save_trajectories=args.save_trajectories,
+        every_s=args.every,
+    )
     print(f"campaign {cfg.name}: {stats['encounters']} encounters, {stats['failed']} failed")
     for law, e in stats["avoidance"].items():
         line = f"{law:8s} P(NMAC) {e['p_nmac']:.3e} [{e['p_nmac_ci95'][0]:.3e}, {e['p_nmac_ci95'][1]:.3e}]"

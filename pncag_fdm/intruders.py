@@ -183,6 +183,43 @@ class TrajectoryIntruder:
         x, y, z = (float(c) for c in position_m)
         v, psi = float(speed_mps), float(psi_rad)
         hdot = rates[1][0] if n > 1 else v * math.sin(gamma_rad)
+        if n < 2:
+            vh = math.sqrt(max(v * v - hdot * hdot, 0.0))
+            vel0 = (vh * math.cos(psi), vh * math.sin(psi), hdot)
+            return cls(name, (float(t[0]),), ((x, y, z),), (vel0,), cooperative)
+        # every substep at once: the speed and heading are sequential sums (np.cumsum adds in order, as a
+        # loop would), the velocities and Simpson's increments elementwise, the positions sequential sums
+        m = (n - 1) * substeps
+        h = np.repeat(np.diff(t) / substeps, substeps)
+        a, hd, w = (np.repeat(r, substeps) for r in rates)
+        vs = np.cumsum(np.concatenate(([v], h * a)))
+        if vs.min() < 0.0:  # the speed would stop at zero: integrate step by step
+            return cls._from_rates_stepwise(name, (x, y, z), v, psi, t, rates, substeps, cooperative)
+        ps = np.cumsum(np.concatenate(([psi], h * w)))
+
+        def velocity(v, psi, hdot):
+            vh = np.sqrt(np.maximum(v * v - hdot * hdot, 0.0))
+            return vh * np.cos(psi), vh * np.sin(psi), hdot
+
+        v0 = velocity(vs[:-1], ps[:-1], hd)
+        vm = velocity(np.maximum(vs[:-1] + 0.5 * h * a, 0.0), ps[:-1] + 0.5 * h * w, hd)
+        v1 = velocity(vs[1:], ps[1:], hd)
+        pos = np.empty((m + 1, 3))
+        for c, start in enumerate((x, y, z)):
+            pos[:, c] = np.cumsum(np.concatenate(([start], h / 6.0 * (v0[c] + 4.0 * vm[c] + v1[c]))))
+        first = velocity(np.array([v]), np.array([psi]), hdot)
+        vel = np.column_stack([np.concatenate((first[c] if c < 2 else [hdot], v1[c])) for c in range(3)])
+        j = np.tile(np.arange(1, substeps + 1), n - 1)
+        times = np.concatenate(([t[0]], np.repeat(t[:-1], substeps) + j * h))
+        return cls(name, tuple(times.tolist()), tuple(map(tuple, pos.tolist())), tuple(map(tuple, vel.tolist())),
+                   cooperative)  # fmt: skip
+
+    @classmethod
+    def _from_rates_stepwise(cls, name, position_m, v, psi, t, rates, substeps, cooperative) -> TrajectoryIntruder:
+        """:meth:`from_rates` one substep at a time, for a speed that reaches zero (it stays there)."""
+        n = len(t)
+        x, y, z = position_m
+        hdot = rates[1][0]
         times, pos, vel = [float(t[0])], [(x, y, z)], []
 
         def velocity(v, psi, hdot):

@@ -20,7 +20,11 @@ is ``None`` where there was none (the intruder never tracked, or never avoided).
 
 Deviations are measured from the straight course from the start to the goal: the
 lateral one horizontally, normal to that course; the vertical one from the straight
-altitude profile between start and goal altitudes along the course.
+altitude profile between start and goal altitudes along the course. The goal delay
+``goal_delay_s`` is the time the flight ends behind a straight flight along that course
+at the initial horizontal ground speed: ``t_end - along_end / v0``, with ``along_end``
+the progress along the course at the end (the time lost to avoidance, whether or not the
+goal was reached; ``None`` without a course or a speed).
 """
 
 from __future__ import annotations
@@ -196,6 +200,8 @@ def summarize(result) -> dict:
         lateral = np.hypot(ex, ey)
         frac = np.zeros_like(t)
     vertical = c["own_z_m"] - (z0 + frac * (gz - z0))
+    v0 = math.hypot(c["own_vx_mps"][0], c["own_vy_mps"][0])
+    delay = float(t[-1] - along[-1] / v0) if length > 0.0 and v0 > 0.0 else None
     modes = c["mode"][1:] if len(t) > 1 else c["mode"]
     path = float(np.sum(np.sqrt(np.diff(c["own_x_m"]) ** 2 + np.diff(c["own_y_m"]) ** 2 + np.diff(c["own_z_m"]) ** 2)))
     goal_miss = math.dist((c["own_x_m"][-1], c["own_y_m"][-1], c["own_z_m"][-1]), sc.ownship.goal_m)
@@ -227,6 +233,7 @@ def summarize(result) -> dict:
         "max_lateral_deviation_m": float(np.abs(lateral).max()),
         "max_vertical_deviation_m": float(np.abs(vertical).max()),
         "path_length_m": path,
+        "goal_delay_s": delay,
         "intruders": per,
     }
     if per:

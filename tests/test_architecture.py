@@ -45,9 +45,9 @@ LAYERS = (
     {"fdm", "information", "protocols", "result", "laws", "progress"},
     {"continuous"},
     {"simulation", "metrics"},
-    {"conflicts", "runio", "campaign"},
+    {"conflicts", "runio", "batch"},
     {"plotting", "export"},
-    {"compare"},
+    {"compare", "campaign"},
     {"paper"},
     {"cli", "__init__", "__main__"},
 )

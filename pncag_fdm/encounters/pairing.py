@@ -193,9 +193,9 @@ def pair_encounter(
     velocities = np.column_stack([vx, vy, vel[:, 2]])
     weight = vrel_norm(s_own, s_int) * w_h * w_v
     return ModelEncounter(
-        times_s=tuple(float(t) for t in times),
-        positions_m=tuple(tuple(float(x) for x in row) for row in positions),
-        velocities_mps=tuple(tuple(float(x) for x in row) for row in velocities),
+        times_s=tuple(np.asarray(times, dtype=float).tolist()),
+        positions_m=tuple(map(tuple, positions.tolist())),
+        velocities_mps=tuple(map(tuple, velocities.tolist())),
         weight=float(weight),
         hmd_m=float(hmd),
         vmd_m=float(vmd),

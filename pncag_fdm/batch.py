@@ -1,0 +1,557 @@
+"""Compiled point-mass flights for campaigns: the 2D law and the unequipped baseline, flown and scored in one loop.
+
+A campaign on the point-mass model flies the same small problem 10^5 times: one ownship, one intruder,
+perfect information, the 2D law (Section 2) or navigation only. :func:`fly` flies such a flight in a
+loop compiled by numba and returns the row :func:`pncag_fdm.metrics.summary_row` gives for
+:func:`pncag_fdm.simulation.run` on the same scenario, computed in the same loop with no trajectory kept.
+
+Why numba: the law is scalar control flow (mode switching, the avoidance side, the escape inside the
+circle, the arc or the straight step of the model) that numpy over a batch of encounters would have to
+mask at every one of 20,000 steps; compiled, the loop keeps the shape of the scalar code it mirrors and
+runs at the speed of C on one core, and a campaign spreads its encounters over processes.
+
+This is a second implementation of :class:`pncag_fdm.guidance.law.PNCAG` (2D, one intruder),
+:class:`pncag_fdm.dynamics.point_mass.PointMass` (level turns), the simulation loop and the metrics
+(:mod:`pncag_fdm.metrics`). It mirrors them operation for operation, and ``tests/test_batch.py`` flies
+a thousand random encounters both ways and demands the same summaries to 1e-9. What it does not cover
+(:func:`unsupported` says why for a scenario) flies on the scalar path.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .metrics import DO365, F3442, NMAC_HORIZONTAL_M, NMAC_VERTICAL_M
+
+__all__ = ["fly", "unsupported"]
+
+_COS_FLOOR = 1e-9
+_GUARD = 1.0 + 1e-9
+_TWO_PI = 2.0 * math.pi
+
+# the kernel's output vector
+_OUT = (
+    "samples", "goal", "t_end", "x_end", "y_end", "z_end", "min_range", "t_cpa", "hmd", "vmd", "min_dh",
+    "min_norm", "t_min_norm", "nmac", "lowc_do365", "t_first_do365", "time_do365", "lowc_f3442", "t_first_f3442",
+    "time_f3442", "time_avoid", "t_first_avoid", "max_a", "max_a_avoid", "switches", "max_lat", "max_vert", "path",
+    "time_total", "along_end", "v0",
+)  # fmt: skip
+_I = {name: i for i, name in enumerate(_OUT)}
+
+
+def unsupported(scenario, avoidance: str, sensor: str | None) -> str | None:
+    """Why ``scenario`` cannot be flown by :func:`fly` (``None``: it can)."""
+    from .intruders import Intruder, TrajectoryIntruder
+
+    g = scenario.guidance
+    if avoidance not in ("none", "pncag"):
+        return f"avoidance {avoidance!r}"
+    if g.law != "2d":
+        return "the 3D law"
+    if (sensor or (scenario.sensors.source if scenario.sensors else "truth")) != "truth":
+        return "tracked intruders"
+    if len(scenario.intruders) != 1:
+        return "not one intruder"
+    if not isinstance(scenario.intruders[0], Intruder | TrajectoryIntruder):
+        return "an intruder of another kind"
+    if scenario.ownship.gamma_rad != 0.0 or scenario.ownship.speed_mps <= 0.0:
+        return "a climbing or resting ownship"
+    return None
+
+
+def fly(scenario, avoidance: str, *, seed: int = 0, spawn_key: tuple[int, ...] = ()) -> dict:
+    """The summary row of ``scenario`` flown on the point-mass model with ``avoidance`` (see the module).
+
+    ``seed`` and ``spawn_key`` are recorded as :func:`pncag_fdm.simulation.run` records them (perfect
+    information draws no random number).
+    """
+    from .metrics import flatten_summary
+
+    why = unsupported(scenario, avoidance, "truth")
+    if why is not None:
+        raise ValueError(f"the compiled point-mass path does not fly {why}")
+    g = scenario.guidance
+    own = scenario.ownship
+    dt = float(scenario.dt_s)
+    per_update = max(1, round(1.0 / (scenario.rate_hz * dt)))
+    total = math.ceil(scenario.duration_s / dt - 1e-9)
+    steps = np.full(total + 1, dt)
+    steps[0] = 0.0
+    t = np.cumsum(steps)  # sequential sums: the model's t += dt, to the bit
+    intr = scenario.intruders[0]
+    ip, iv = intr.track(t)
+    params = np.array(
+        [
+            dt, float(total), float(per_update), *own.position_m, own.speed_mps, own.psi_rad, *scenario.wind_mps,
+            *own.goal_m, scenario.goal_radius_m, 1.0 if avoidance == "pncag" else 0.0, g.navigation_constant,
+            g.safety_radius_m, g.navigation_gain, g.tie_tolerance_rad, g.lookahead_s, g.max_accel_mps2,
+        ],
+        dtype=float,
+    )  # fmt: skip
+    out = _kernel(params, t, np.ascontiguousarray(ip), np.ascontiguousarray(iv), _wc_params())
+    o = {name: float(out[i]) for name, i in _I.items()}
+    summary = _summary(scenario, avoidance, o)
+    summary.update(information="truth", seed=int(seed), spawn_key=[int(k) for k in spawn_key])
+    return flatten_summary(summary)
+
+
+def _wc_params() -> np.ndarray:
+    return np.array([DO365.dmod_m, DO365.zthr_m, DO365.hmd_star_m, DO365.taumod_s, F3442.dmod_m, F3442.zthr_m])
+
+
+def _opt(x: float) -> float | None:
+    return None if math.isnan(x) else x
+
+
+def _summary(scenario, avoidance: str, o: dict) -> dict:
+    """The nested summary of :func:`pncag_fdm.metrics.summarize`, from the kernel's figures."""
+    g = scenario.guidance
+    own = scenario.ownship
+    goal = own.goal_m
+    t_cpa = o["t_cpa"]
+    first_avoid = _opt(o["t_first_avoid"])
+    well_clear = {}
+    for name in ("do365", "f3442"):
+        lost = o[f"lowc_{name}"] > 0.0
+        well_clear.update(
+            {
+                f"lowc_{name}": lost,
+                f"t_first_lowc_{name}_s": o[f"t_first_{name}"] if lost else None,
+                f"time_in_lowc_{name}_s": o[f"time_{name}"],
+            }
+        )
+    per = {
+        "name": scenario.intruders[0].name,
+        "track_position_error_at_cpa_m": None,
+        "track_velocity_error_at_cpa_mps": None,
+        "min_range_m": o["min_range"],
+        "t_cpa_s": t_cpa,
+        "min_horizontal_range_m": o["min_dh"],
+        "vertical_separation_at_cpa_m": o["vmd"],
+        "hmd_m": o["hmd"],
+        "vmd_m": o["vmd"],
+        "min_normalized_separation": o["min_norm"],
+        "t_min_normalized_separation_s": o["t_min_norm"],
+        "time_as_threat_s": o["time_avoid"],
+        "tracks": None,
+        "first_track_time_s": 0.0,
+        "time_tracked_s": o["time_total"],
+        "time_to_cpa_at_first_track_s": t_cpa,
+        "time_to_cpa_at_first_avoidance_s": None if first_avoid is None else t_cpa - first_avoid,
+        "nmac": o["nmac"] > 0.0,
+        **well_clear,
+    }
+    x0, y0, _ = own.position_m
+    length = math.hypot(goal[0] - x0, goal[1] - y0)
+    end = "goal" if o["goal"] > 0.0 else "duration"
+    summary = {
+        "scenario": scenario.name,
+        "model": "point-mass",
+        "law": g.law,
+        "safety_radius_m": g.safety_radius_m,
+        "safety_half_height_m": g.safety_half_height_m,
+        "origin_lat_deg": scenario.origin_lat_deg,
+        "origin_lon_deg": scenario.origin_lon_deg,
+        "goal_m": list(goal),
+        "start_m": list(own.position_m),
+        "end_reason": end,
+        "flight_time_s": o["t_end"],
+        "reached_goal": end == "goal",
+        "goal_miss_m": math.dist((o["x_end"], o["y_end"], o["z_end"]), goal),
+        "min_range_m": o["min_range"],
+        "min_horizontal_range_m": o["min_dh"],
+        "min_normalized_separation": o["min_norm"],
+        "t_cpa_s": t_cpa,
+        "nmac": per["nmac"],
+        "max_accel_cmd_mps2": o["max_a"],
+        "max_accel_cmd_avoidance_mps2": o["max_a_avoid"],
+        "mode_switches": int(o["switches"]),
+        "time_in_avoidance_s": o["time_avoid"],
+        "time_avoiding_horizontally_s": o["time_avoid"],
+        "time_avoiding_vertically_s": 0.0,
+        "max_lateral_deviation_m": o["max_lat"],
+        "max_vertical_deviation_m": o["max_vert"],
+        "path_length_m": o["path"],
+        "goal_delay_s": o["t_end"] - o["along_end"] / o["v0"] if length > 0.0 and o["v0"] > 0.0 else None,
+        "intruders": [per],
+    }
+    for name in ("do365", "f3442"):
+        summary.update({k: v for k, v in well_clear.items() if name in k})
+    summary["avoidance"] = avoidance
+    return summary
+
+
+@njit(cache=True)
+def _two_prod(a, b):
+    """``a * b`` and its rounding error, exactly (Dekker's product)."""
+    c = 134217729.0  # 2^27 + 1
+    t = c * a
+    ah = t - (t - a)
+    al = a - ah
+    t = c * b
+    bh = t - (t - b)
+    bl = b - bh
+    p = a * b
+    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
+
+
+@njit(cache=True)
+def _hypot(a, b):
+    """``math.hypot`` to the bit: CPython's algorithm (scaled sum of squares with exact products and a
+    differential correction), since the platform's ``hypot``, which numba calls, rounds otherwise in about
+    one case in a hundred and the law's mode switches can turn such a difference into a different flight."""
+    x = abs(a)
+    y = abs(b)
+    if y == 0.0:  # one coordinate zero: the other, exactly (as CPython's)
+        return x
+    if x == 0.0:
+        return y
+    mx = max(x, y)
+    if math.isinf(mx):
+        return mx
+    if math.isnan(x) or math.isnan(y):
+        return math.nan
+    if mx == 0.0:
+        return mx
+    _, e = math.frexp(mx)
+    if e < -1021:  # subnormal: outside any flight's numbers
+        return math.sqrt(x * x + y * y)
+    scale = math.ldexp(1.0, -e)
+    csum = 1.0
+    f1 = 0.0
+    f2 = 0.0
+    for v in (x * scale, y * scale):
+        hi, lo = _two_prod(v, v)
+        s = csum + hi
+        f2 += (csum - s) + hi
+        csum = s
+        f1 += lo
+    h = math.sqrt(csum - 1.0 + (f1 + f2))
+    hi, lo = _two_prod(-h, h)
+    s = csum + hi
+    f2 += (csum - s) + hi
+    csum = s
+    f1 += lo
+    h += (csum - 1.0 + (f1 + f2)) / (2.0 * h)
+    return h / scale
+
+
+@njit(cache=True)
+def _wrap(a):
+    """``wrap_pi`` of a number: IEEE remainder by 2 pi (exact), then (-pi, pi]."""
+    w = np.fmod(a, _TWO_PI)
+    if w > math.pi:
+        w -= _TWO_PI
+    elif w < -math.pi:
+        w += _TWO_PI
+    return math.pi if w <= -math.pi else w
+
+
+@njit(cache=True, error_model="numpy")
+def _kernel(params, t, ip, iv, wc):  # compiled; tested against the scalar path
+    h = params[0]
+    total = int(params[1])
+    per_update = int(params[2])
+    x, y, z = params[3], params[4], params[5]
+    speed, psi0 = params[6], params[7]
+    wx, wy, wz = params[8], params[9], params[10]
+    gx, gy, gz = params[11], params[12], params[13]
+    goal_r2 = params[14] * params[14]
+    equipped = params[15] > 0.0
+    nav_n, rp, gain, tie, lookahead, amax = params[16], params[17], params[18], params[19], params[20], params[21]
+    dmod1, zthr1, hmdstar1, taumod1, dmod2, zthr2 = wc[0], wc[1], wc[2], wc[3], wc[4], wc[5]
+    nmac_h, nmac_v = NMAC_HORIZONTAL_M, NMAC_VERTICAL_M
+    # the model's state (PointMass.reset): the reference frame is the air mass
+    vtx, vty, vtz = wx, wy, wz
+    U = speed
+    upsi = psi0
+    ugam = 0.0
+    # course of the deviations
+    x0, y0, z0 = x, y, z
+    lx, ly = gx - x0, gy - y0
+    length = _hypot(lx, ly)
+    # the law's memory
+    threat = -1
+    side = 0
+    # figures
+    out = np.full(31, np.nan)
+    min_range = np.inf
+    t_cpa = hmd = vmd = 0.0
+    min_dh = np.inf
+    min_norm = np.inf
+    t_min_norm = 0.0
+    nmac = 0.0
+    lost1 = lost2 = 0.0
+    t1 = t2 = np.nan
+    time1 = time2 = 0.0
+    time_avoid = 0.0
+    first_avoid = np.nan
+    max_a = 0.0
+    max_a_avoid = 0.0
+    switches = 0
+    max_lat = 0.0
+    max_lat_num = 0.0
+    min_s2 = np.inf
+    min_q = np.inf
+    rel = np.empty((t.size, 3))
+    level = gz == z0
+    max_vert = 0.0
+    path = 0.0
+    time_total = 0.0
+    along = 0.0
+    goal = 0.0
+    # the initial sample's velocity
+    cg = math.cos(ugam)
+    vx = vtx + U * cg * math.cos(upsi)
+    vy = vty + U * cg * math.sin(upsi)
+    vz = vtz + U * math.sin(ugam)
+    v0 = _hypot(vx, vy)
+    j = 0  # sample index
+    k = 0  # steps flown
+    prev_mode = -1
+    px, py, pz = x, y, z
+    while k < total:
+        # ---- the law (PNCAG._step, 2D, one intruder on perfect information) ----
+        # each figure is computed only where the scalar law uses it, by the same operations
+        ivx, ivy, ivz = iv[j, 0], iv[j, 1], iv[j, 2]
+        mode = 0
+        a_h = 0.0
+        ux, uy, uz = vx, vy, vz
+        if equipped:
+            rx = ip[j, 0] - x
+            ry = ip[j, 1] - y
+            vrx = vx - ivx
+            vry = vy - ivy
+            rng = _hypot(rx, ry)
+            ok = rng != 0.0
+            rdot = 0.0
+            if ok:
+                rdot = -(rx * vrx + ry * vry) / rng
+            if threat == 0 and ((not ok) or (rdot >= 0.0 and rng >= rp)):
+                threat = -1
+                side = 0
+            angles = False
+            phi = psi_rel = 0.0
+            if threat == -1 and ok and rdot < 0.0:
+                hit = rng <= rp
+                if not hit:
+                    phi = math.atan2(ry, rx)
+                    psi_rel = math.atan2(vry, vrx)
+                    angles = True
+                    hit = abs(_wrap(psi_rel - phi)) < math.asin(rp / rng)
+                if hit:
+                    cu2 = vrx * vrx + vry * vry
+                    closing = rx * vrx + ry * vry
+                    tc = np.inf if (cu2 == 0.0 or closing <= 0.0) else closing / cu2
+                    if tc <= lookahead:
+                        threat = 0
+                        side = 0
+            if threat == 0:
+                mode = 1
+                if not angles:
+                    phi = math.atan2(ry, rx)
+                    psi_rel = math.atan2(vry, vrx)
+                vrel = _hypot(vrx, vry)
+                if side == 0:
+                    rb = _wrap(psi_rel - phi)
+                    if abs(rb) <= tie:
+                        side = -1
+                    else:
+                        side = 1 if rb > 0.0 else -1
+                if rng > rp:
+                    lx_u, ly_u = rx / rng, ry / rng
+                    los = (lx_u * -vry - ly_u * -vrx) / rng
+                    tan_lam = rp / math.sqrt(rng * rng - rp * rp)
+                    lam_dot = -(rdot / rng) * tan_lam
+                    a_h = nav_n * vrel * (los + side * lam_dot)
+                else:
+                    err = _wrap(phi + math.pi - psi_rel)
+                    if abs(abs(err) - math.pi) < 1e-9:
+                        err = side * math.pi
+                    a_h = nav_n * vrel * vrel * err / rp
+                ux, uy, uz = vx - ivx, vy - ivy, vz - ivz
+        uxy = _hypot(ux, uy)
+        if mode == 0:  # navigation_accel, 2D (u is the ownship's velocity: |v_xy| is uxy)
+            grx = gx - x
+            gry = gy - y
+            rxy2 = grx * grx + gry * gry
+            if rxy2 == 0.0:
+                a_h = 0.0
+            else:
+                sigma_dot = (grx * -vy - gry * -vx) / rxy2
+                a_h = gain * uxy * sigma_dot
+        mag = abs(a_h)
+        if mag > amax:
+            a_h = a_h * (amax / mag)
+        # ---- the command's ENU vector (normal_accel_enu) ----
+        un = _hypot(uxy, uz)
+        if uxy <= 1e-12 * un or uxy == 0.0:
+            ax, ay = a_h, 0.0
+        else:
+            ax, ay = -a_h * (uy / uxy), a_h * (ux / uxy)
+        a_mag = math.sqrt(ax * ax + ay * ay)
+        # ---- PointMass.set_command ----
+        vtx, vty, vtz = vx - ux, vy - uy, vz - uz
+        U = un
+        upsi = math.atan2(uy, ux)
+        if uz == 0.0 and uxy > 0.0:  # atan2(+-0, x > 0) is +-0, whose cosine is 1 and sine +-0
+            ugam = uz
+            cos_g, sin_g = 1.0, uz
+        else:
+            ugam = math.atan2(uz, uxy)
+            cos_g, sin_g = math.cos(ugam), math.sin(ugam)
+        if U <= 0.0:
+            kh = 0.0
+            U = 0.0
+        else:
+            kh = a_h / U
+        n = min(per_update, total - k)
+        ucg = U * cos_g
+        vz_new = vtz + U * sin_g
+        dz = h * vz_new
+        cgf = max(cos_g, _COS_FLOOR)
+        kk = kh / cgf
+        straight = abs(kk * h) < 1e-9
+        r = 0.0 if straight else ucg / kk
+        c0, s0 = math.cos(upsi), math.sin(upsi)
+        if j == 0:  # the initial sample carries the first command
+            prev_mode = mode
+        # ---- PointMass._advance_level_turn, one step at a time, each sample scored ----
+        for it in range(n + (1 if j == 0 else 0)):
+            if j > 0 or it > 0:
+                if straight:
+                    x += h * (vtx + ucg * c0)
+                    y += h * (vty + ucg * s0)
+                    vx, vy = vtx + ucg * c0, vty + ucg * s0
+                else:
+                    upsi += kk * h
+                    c1, s1 = math.cos(upsi), math.sin(upsi)
+                    x += h * vtx + r * (s1 - s0)
+                    y += h * vty - r * (c1 - c0)
+                    c0, s0 = c1, s1
+                    vx, vy = vtx + ucg * c1, vty + ucg * s1
+                z += dz
+                vz = vz_new
+                k += 1
+                j += 1
+                w = t[j] - t[j - 1]
+                path += math.sqrt((x - px) ** 2 + (y - py) ** 2 + (z - pz) ** 2)
+                px, py, pz = x, y, z
+                if mode != prev_mode:
+                    switches += 1
+                prev_mode = mode
+            else:
+                w = 0.0
+            # ---- the sample's figures (metrics.summarize) ----
+            time_total += w
+            if mode == 1:
+                time_avoid += w
+                if np.isnan(first_avoid):
+                    first_avoid = t[j]
+                if a_mag > max_a_avoid:
+                    max_a_avoid = a_mag
+            if a_mag > max_a:
+                max_a = a_mag
+            sx = ip[j, 0] - x
+            sy = ip[j, 1] - y
+            sz = ip[j, 2] - z
+            s2 = sx * sx + sy * sy
+            # the minima by their squares here, by the exact (hypot) distances after the flight, on the
+            # samples whose squares come within a margin far wider than hypot's rounding
+            rel[j, 0], rel[j, 1], rel[j, 2] = sx, sy, sz
+            if s2 < min_s2:
+                min_s2 = s2
+            q = s2 + sz * sz
+            if q < min_q:
+                min_q = q
+            if abs(sz) < nmac_v and s2 <= nmac_h * nmac_h * _GUARD and _hypot(sx, sy) < nmac_h:
+                nmac = 1.0
+            rvx = iv[j, 0] - vx
+            rvy = iv[j, 1] - vy
+            # DO-365: horizontal cylinder or modified tau with HMD, within ZTHR
+            if abs(sz) <= zthr1:
+                lost = s2 <= dmod1 * dmod1
+                sv = sx * rvx + sy * rvy
+                # tau <= TAUMOD only if the numerator is at least TAUMOD sv (sv < 0), checked with a margin
+                # before the division
+                if not lost and sv < 0.0 and dmod1 * dmod1 - s2 >= taumod1 * sv * _GUARD:
+                    tau = (dmod1 * dmod1 - s2) / sv
+                    if tau >= 0.0 and tau <= taumod1:
+                        v2 = rvx * rvx + rvy * rvy
+                        tcp = -sv / v2 if v2 > 0.0 else 0.0
+                        hx, hy = sx + rvx * tcp, sy + rvy * tcp
+                        lost = hx * hx + hy * hy <= hmdstar1 * hmdstar1 * _GUARD and _hypot(hx, hy) <= hmdstar1
+                if lost:
+                    if lost1 == 0.0:
+                        t1 = t[j]
+                    lost1 = 1.0
+                    time1 += w
+            if abs(sz) <= zthr2 and s2 <= dmod2 * dmod2:
+                if lost2 == 0.0:
+                    t2 = t[j]
+                lost2 = 1.0
+                time2 += w
+            ex, ey = x - x0, y - y0
+            if length > 0.0:
+                # max |lat| = max |numerator| / length: a correctly rounded division keeps the order
+                lat_num = abs(lx * ey - ly * ex)
+                if lat_num > max_lat_num:
+                    max_lat_num = lat_num
+                if level:  # frac * (gz - z0) is 0 exactly
+                    vert = abs(z - z0)
+                else:
+                    frac = min(max(((ex * lx + ey * ly) / length) / length, 0.0), 1.0)
+                    vert = abs(z - (z0 + frac * (gz - z0)))
+            else:
+                lat = _hypot(ex, ey)
+                if lat > max_lat:
+                    max_lat = lat
+                vert = abs(z - (z0 + 0.0 * (gz - z0)))
+            if vert > max_vert:
+                max_vert = vert
+            if j > 0:
+                ddx, ddy, ddz = x - gx, y - gy, z - gz
+                if ddx * ddx + ddy * ddy + ddz * ddz <= goal_r2:
+                    goal = 1.0
+                    break
+        if goal > 0.0:
+            break
+        if straight:  # the heading turns by the whole block at its end (the model's first-order chord)
+            upsi += n * kk * h
+            vx = vtx + ucg * math.cos(upsi)
+            vy = vty + ucg * math.sin(upsi)
+    for jj in range(j + 1):  # the exact minima, first of equals as numpy's argmin
+        sx, sy, sz = rel[jj, 0], rel[jj, 1], rel[jj, 2]
+        s2 = sx * sx + sy * sy
+        near_h = s2 <= min_s2 * _GUARD
+        near_r = s2 + sz * sz <= min_q * _GUARD
+        if near_h or near_r:
+            dh = _hypot(sx, sy)
+            if near_h:
+                if dh < min_dh:
+                    min_dh = dh
+                nr = dh / rp
+                if nr < min_norm:
+                    min_norm, t_min_norm = nr, t[jj]
+            if near_r:
+                rg = _hypot(dh, sz)
+                if rg < min_range:
+                    min_range, t_cpa, hmd, vmd = rg, t[jj], dh, abs(sz)
+    if length > 0.0:
+        max_lat = max_lat_num / length
+        along = ((x - x0) * lx + (y - y0) * ly) / length
+    out[0] = j + 1
+    out[1] = goal
+    out[2] = t[j]
+    out[3], out[4], out[5] = x, y, z
+    out[6], out[7], out[8], out[9] = min_range, t_cpa, hmd, vmd
+    out[10], out[11], out[12], out[13] = min_dh, min_norm, t_min_norm, nmac
+    out[14], out[15], out[16] = lost1, t1, time1
+    out[17], out[18], out[19] = lost2, t2, time2
+    out[20], out[21], out[22], out[23] = time_avoid, first_avoid, max_a, max_a_avoid
+    out[24], out[25], out[26], out[27] = switches, max_lat, max_vert, path
+    out[28], out[29], out[30] = time_total, along, v0
+    return out
