@@ -165,6 +165,8 @@ def _summary(scenario, avoidance: str, o: dict) -> dict:
         "min_horizontal_range_m": o["min_dh"],
         "min_normalized_separation": o["min_norm"],
         "t_cpa_s": t_cpa,
+        "hmd_m": o["hmd"],
+        "vmd_m": o["vmd"],
         "nmac": per["nmac"],
         "max_accel_cmd_mps2": o["max_a"],
         "max_accel_cmd_avoidance_mps2": o["max_a_avoid"],

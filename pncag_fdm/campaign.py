@@ -6,8 +6,9 @@ A campaign is a TOML file:
   ``["none", "pncag"]``; ``none`` is the baseline of the ratios), ``model`` (``point-mass`` or
   ``jsbsim``), ``sensor`` (``truth`` or a tracked source);
 * ``[encounters]``: ``source = "mit-ll-uncor"`` (:func:`pncag_fdm.encounters.pairing.pair_encounter`,
-  keys ``own_speed_mps``, ``own_altitude_m``, ``t_cpa_s``, ``duration_s``) or ``"parametric"``
-  (:mod:`pncag_fdm.encounters.parametric` and its keys);
+  keys ``own_speed_mps``, ``own_altitude_m``, ``t_cpa_s``, ``duration_s``), ``"parametric"``
+  (:mod:`pncag_fdm.encounters.parametric` and its keys) or ``"csv"`` (``file``, relative to the campaign
+  file: :mod:`pncag_fdm.encounters.table`);
 * the scenario tables (``[guidance]``, ``[simulation]``, ...) as defaults for every flight, and the
   scenario's top-level ``origin_lat_deg``, ``origin_lon_deg``.
 
@@ -33,9 +34,10 @@ from .laws import AVOIDANCE_LAWS
 
 __all__ = ["CampaignConfig", "load_campaign", "run_campaign", "summarize_campaign"]
 
-SOURCES = ("mit-ll-uncor", "parametric")
+SOURCES = ("mit-ll-uncor", "parametric", "csv")
 MODELS = ("point-mass", "jsbsim")
-#: encounters per part file (and per job of a worker)
+#: encounters per part file (and per job of a worker); the environment variable PNCAG_CAMPAIGN_CHUNK
+#: overrides it for the command line (smaller parts resume closer to where a run was stopped)
 CHUNK = 50
 #: a campaign's guidance unless its [guidance] says otherwise: the 3D law with its safety cylinder sized
 #: 10 % above DO-365's well-clear thresholds (4000 ft, 450 ft), so that a flight that keeps the cylinder
@@ -122,6 +124,10 @@ def load_campaign(path: str | Path) -> CampaignConfig:
     if source not in SOURCES:
         raise ScenarioError(f"{path}: key 'encounters.source': expected one of {', '.join(SOURCES)}, got {source!r}")
     keys = _check_source(source, {k: v for k, v in e.items() if k != "source"}, str(path))
+    if source == "csv" and n > len(keys["rows"]):
+        raise ScenarioError(
+            f"{path}: key 'campaign.encounters': expected at most the {len(keys['rows'])} rows of {keys['file']}"
+        )
     template = {k: v for k, v in data.items() if k not in ("campaign", "encounters")}
     template.setdefault("origin_lat_deg", 40.0)
     template.setdefault("origin_lon_deg", -75.0)
@@ -143,6 +149,18 @@ def _check_source(source: str, raw: dict, where: str) -> dict:
         from .encounters.parametric import check_parametric
 
         return check_parametric(raw, where=where)
+    if source == "csv":
+        from .encounters.table import load_encounter_table
+
+        unknown = sorted(set(raw) - {"file"})
+        if unknown:
+            raise ScenarioError(f"{where}: key 'encounters.{unknown[0]}': unknown key (known: file)")
+        f = raw.get("file")
+        if not isinstance(f, str) or not f:
+            raise ScenarioError(f"{where}: key 'encounters.file': expected the name of a CSV file of encounters")
+        p = Path(f)
+        p = p if p.is_absolute() else Path(where).parent / p
+        return {"file": str(p), "rows": load_encounter_table(p, key="encounters.file")}
     keys = dict(MODEL_SOURCE_KEYS)
     for k, v in raw.items():
         if k not in keys:
@@ -175,6 +193,12 @@ def _draw(cfg: CampaignConfig, index: int, model):
 
         mapping, drawn = parametric_encounter(rng, cfg.source_keys, cfg.template, name=f"{cfg.name}-{index}")
         return from_mapping(mapping, where=where), {"weight": 1.0, **drawn}
+    if cfg.source == "csv":
+        from .encounters.table import table_encounter
+
+        row = cfg.source_keys["rows"][index]
+        mapping, drawn = table_encounter(row, cfg.template, name=f"{cfg.name}-{index}")
+        return from_mapping(mapping, where=f"{cfg.source_keys['file']} (line {row['_line']})"), drawn
     from .encounters.pairing import pair_encounter
     from .intruders import TrajectoryIntruder
 
@@ -368,7 +392,7 @@ def run_campaign(
     *,
     workers: int = 1,
     progress: bool = True,
-    chunk: int = CHUNK,
+    chunk: int | None = None,
     save_trajectories: bool = False,
     every_s: float | None = None,
 ) -> dict:
@@ -379,6 +403,9 @@ def run_campaign(
     ``out/trajectories/`` (thinned to ``every_s``), flying the scalar path.
     """
     out = Path(out)
+    if chunk is None:
+        raw = os.environ.get("PNCAG_CAMPAIGN_CHUNK", "")
+        chunk = int(raw) if raw.isdigit() and int(raw) > 0 else CHUNK
     flights = out / "flights"
     marker = out / "campaign.toml"
     if marker.exists():

@@ -223,6 +223,8 @@ def summarize(result) -> dict:
         "min_horizontal_range_m": None,
         "min_normalized_separation": None,
         "t_cpa_s": None,
+        "hmd_m": None,
+        "vmd_m": None,
         "nmac": any(p["nmac"] for p in per),
         "max_accel_cmd_mps2": float(a_cmd.max()),
         "max_accel_cmd_avoidance_mps2": float(a_cmd[avoid].max()) if avoid.any() else 0.0,
@@ -240,6 +242,7 @@ def summarize(result) -> dict:
         closest = min(per, key=lambda p: p["min_range_m"])
         summary["min_range_m"] = closest["min_range_m"]
         summary["t_cpa_s"] = closest["t_cpa_s"]
+        summary["hmd_m"], summary["vmd_m"] = closest["hmd_m"], closest["vmd_m"]
         summary["min_horizontal_range_m"] = min(p["min_horizontal_range_m"] for p in per)
         summary["min_normalized_separation"] = min(p["min_normalized_separation"] for p in per)
     for wc in WELL_CLEAR:  # with any intruder: the union of the losses

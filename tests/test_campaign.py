@@ -104,7 +104,8 @@ def test_a_folder_of_another_campaign_is_refused(tmp_path):
         ("encounters = 12", "encounters = 0", "campaign.encounters"),
         ('avoidance = ["none", "pncag"]', 'avoidance = ["mvp"]', "campaign.avoidance"),
         ('model = "point-mass"', 'model = "x"', "campaign.model"),
-        ('source = "parametric"', 'source = "csv"', "encounters.source"),
+        ('source = "parametric"', 'source = "table"', "encounters.source"),
+        ('source = "parametric"', 'source = "csv"', "encounters.hmd_m.*unknown key"),
         ("hmd_m = [-300.0, 300.0]", "hmd_m = [300.0, -300.0]", "encounters.hmd_m"),
         ("safety_radius_m = 1300.0", "safety_radius_m = -1.0", "guidance.safety_radius_m"),
         ("[campaign]", "[campaign]\nbogus = 1", "campaign.bogus"),
@@ -151,3 +152,119 @@ def test_the_default_cylinder_is_sized_above_do365_well_clear(tmp_path):
         1.1 * 450 * 0.3048
     )
     assert _config(tmp_path, PARAMETRIC).template["guidance"]["safety_radius_m"] == 1300.0  # the file's own
+
+
+CSV_ROWS = """# two encounters made elsewhere: a head-on one and a crossing one, the second with a weight
+own_x_m,own_y_m,own_z_m,own_speed_mps,own_heading_deg,intruder_x_m,intruder_y_m,intruder_z_m,intruder_speed_mps,intruder_heading_deg,weight,duration_s
+0,0,1500,70,0,200,7000,1500,50,180,1.0,90
+0,0,1500,70,0,-4000,4000,1520,60,90,2.5,90
+"""
+
+
+def _csv_campaign(tmp_path, rows=CSV_ROWS, encounters=2):
+    (tmp_path / "enc.csv").write_text(rows)
+    text = PARAMETRIC.split("[encounters]")[0].replace("encounters = 12", f"encounters = {encounters}")
+    text += '[encounters]\nsource = "csv"\nfile = "enc.csv"\n[guidance]' + PARAMETRIC.split("[guidance]")[1]
+    return _config(tmp_path, text)
+
+
+def test_a_csv_encounter_campaign_flies_the_rows_with_their_weights(tmp_path):
+    cfg = _csv_campaign(tmp_path)
+    stats = run_campaign(cfg, tmp_path / "o", progress=False)
+    rows = read_rows(tmp_path / "o")
+    assert stats["encounters"] == 2 and stats["failed"] == 0 and len(rows) == 4
+    by = {(r["encounter"], r["avoidance"]): r for r in rows}
+    assert by[(1, "none")]["weight"] == 2.5 and by[(0, "pncag")]["weight"] == 1.0
+    assert by[(0, "none")]["drawn_intruder_x_m"] == 200.0 and by[(0, "none")]["flight_time_s"] == pytest.approx(90.0)
+    # the head-on row passes 200 m apart unequipped; the 3D law keeps out of its cylinder (the random sweeps'
+    # worst point-mass figure is 0.99999, so 0.999 is a margin, not a fit)
+    assert by[(0, "none")]["hmd_m"] < 250.0 and by[(0, "pncag")]["min_normalized_separation"] > 0.999
+
+
+@pytest.mark.parametrize(
+    ("rows", "match"),
+    [
+        (CSV_ROWS.replace("own_speed_mps,", "speed,"), "missing column 'own_speed_mps'"),
+        (CSV_ROWS.replace("0,0,1500,70,0,200", "0,0,1500,seventy,0,200"), "line 3: column 'own_speed_mps'"),
+        (CSV_ROWS.replace(",1.0,90\n", ",1.0\n"), "line 3: expected 12 values"),
+        (CSV_ROWS.replace(",2.5,90", ",-1,90"), "column 'weight'"),
+    ],
+)
+def test_bad_csv_encounters_are_one_line_errors_naming_file_line_and_column(tmp_path, rows, match):
+    with pytest.raises(ScenarioError, match=match) as err:
+        _csv_campaign(tmp_path, rows)
+    assert "\n" not in str(err.value) and "enc.csv" in str(err.value)
+
+
+def test_a_campaign_asking_more_encounters_than_the_csv_has_is_refused(tmp_path):
+    with pytest.raises(ScenarioError, match="campaign.encounters.*at most the 2 rows"):
+        _csv_campaign(tmp_path, encounters=3)
+
+
+def test_trajectories_are_kept_and_thinned_on_request(tmp_path):
+    cfg = _csv_campaign(tmp_path)
+    run_campaign(cfg, tmp_path / "o", progress=False, save_trajectories=True, every_s=1.0)
+    files = sorted((tmp_path / "o" / "trajectories").glob("*.csv"))
+    assert [f.name for f in files] == [f"{i:09d}-{a}.csv" for i in (0, 1) for a in ("none", "pncag")]
+    t = np.loadtxt(files[0], delimiter=",", skiprows=1)[:, 0]
+    assert t[0] == 0.0 and np.allclose(np.diff(t)[:-1], 1.0) and t[-1] == pytest.approx(90.0)
+    assert {r["engine"] for r in read_rows(tmp_path / "o")} == {"scalar"}
+
+
+def test_a_killed_campaign_resumes_without_losing_or_repeating_a_flight(tmp_path):
+    """A real campaign process killed with SIGKILL once parts are written; the same command finishes it."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    cfg_path = tmp_path / "c.toml"
+    cfg_path.write_text(PARAMETRIC.replace("encounters = 12", "encounters = 40"))
+    out = tmp_path / "o"
+    cmd = [sys.executable, "-m", "pncag_fdm", "campaign", str(cfg_path), "--out", str(out), "--workers", "2"]
+    cmd += ["--quiet"]
+    import pncag_fdm.campaign as campaign
+
+    assert campaign.CHUNK == 50  # 40 encounters would be one part: use the chunk the test can kill between
+    env = {**os.environ, "PNCAG_CAMPAIGN_CHUNK": "4"}
+    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 300
+    while len(list((out / "flights").glob("part-*.parquet"))) < 2 and time.monotonic() < deadline:
+        time.sleep(0.05)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    before = {p.name: p.stat().st_mtime_ns for p in (out / "flights").glob("part-*.parquet")}
+    assert 2 <= len(before) < 10, "killed too late to test a resume"
+    time.sleep(1.0)  # the workers notice their parent is gone and stop
+    after_kill = {p.name: p.stat().st_mtime_ns for p in (out / "flights").glob("part-*.parquet")}
+    done = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    parts = {p.name: p.stat().st_mtime_ns for p in (out / "flights").glob("part-*.parquet")}
+    assert len(parts) == 10 and all(parts[n] == t for n, t in after_kill.items())  # what was written stays
+    rows = read_rows(out)
+    assert sorted((r["encounter"], r["avoidance"]) for r in rows) == sorted(
+        (i, a) for i in range(40) for a in ("none", "pncag")
+    )  # nothing lost, nothing twice
+    full = tmp_path / "full"
+    run_campaign(load_campaign(cfg_path), full, progress=False, chunk=4)
+    assert _key(rows) == _key(read_rows(full))
+
+
+@pytest.mark.slow
+def test_jsbsim_rows_do_not_depend_on_the_number_of_workers(tmp_path):
+    """One JSBSim FDM per worker, warmed up: the same rows, to the bit, on one worker and on two."""
+    text = PARAMETRIC.replace('model = "point-mass"', 'model = "jsbsim"').replace("encounters = 12", "encounters = 4")
+    text = text.replace("own_speed_mps = [60.0, 80.0]", "own_speed_mps = 150.0").replace(
+        "own_altitude_m = 1500.0", "own_altitude_m = 4000.0"
+    )
+    text = text.replace("t_cpa_s = [40.0, 60.0]", "t_cpa_s = 20.0").replace(
+        "intruder_speed_mps = [40.0, 60.0]", "intruder_speed_mps = 100.0"
+    )
+    text = text.replace("altitude_max_m = 4000.0", "altitude_max_m = 8000.0")
+    cfg = _config(tmp_path, text)
+    run_campaign(cfg, tmp_path / "one", workers=1, progress=False, chunk=1)
+    run_campaign(cfg, tmp_path / "two", workers=2, progress=False, chunk=1)
+    one, two = read_rows(tmp_path / "one"), read_rows(tmp_path / "two")
+    assert all(r["error"] == "" for r in one) and len(one) == 8
+    assert _key(one) == _key(two)
