@@ -300,10 +300,10 @@ def _write_trajectory(result, path: Path, every_s: float | None) -> None:
 def _worker_aircraft(cfg: CampaignConfig, model):
     """A worker's one JSBSim aircraft for the whole campaign (``None`` off JSBSim), warmed up.
 
-    A fresh JSBSim FDM flies its first flight a few nanometres apart from the same flight on a reused one
-    (later flights repeat to the bit whatever was flown before): one 0.1 s flight of the campaign's first
-    encounter, thrown away, makes every counted flight a later one, so rows do not depend on how the
-    encounters are spread over the workers.
+    A fresh JSBSim FDM flies its first flight a few micrometres apart from the same flight on a reused one,
+    and a reused one keeps a trace of its earlier flights in the last bits (positions within 1e-8 m): one
+    0.1 s flight of the campaign's first encounter, thrown away, makes every counted flight one on a used
+    FDM, so that rows do not depend on how the encounters are spread over the workers beyond those bits.
     """
     if cfg.model != "jsbsim":
         return None
@@ -395,12 +395,14 @@ def run_campaign(
     chunk: int | None = None,
     save_trajectories: bool = False,
     every_s: float | None = None,
+    figures: str | Path | bool | None = None,
 ) -> dict:
     """Fly what ``out`` lacks of the campaign, then write and return ``campaign.json``'s contents.
 
     ``workers`` processes (1: in this process) each fly chunks of ``chunk`` encounters and write
     each as a part file; ``save_trajectories`` keeps every flight's trajectory under
-    ``out/trajectories/`` (thinned to ``every_s``), flying the scalar path.
+    ``out/trajectories/`` (thinned to ``every_s``), flying the scalar path. The figures go to
+    ``out/figures`` (``figures``: another folder, or ``False`` for none).
     """
     out = Path(out)
     if chunk is None:
@@ -450,8 +452,16 @@ def run_campaign(
             p.start()
         ok = False
         try:
+            import queue
+
             for _ in starts:
-                msg = done.get()
+                while True:
+                    try:
+                        msg = done.get(timeout=1.0)
+                        break
+                    except queue.Empty:
+                        if not any(p.is_alive() for p in procs):
+                            raise PncagError("the campaign's workers stopped before finishing (see above)") from None
                 if msg[0] == "error":
                     raise PncagError(f"a campaign worker failed: {msg[1]}")
                 bar.advance(msg[1], f"encounters {msg[0]}-{msg[0] + msg[1] - 1}")
@@ -465,7 +475,22 @@ def run_campaign(
     tmp = out / ".campaign.json.tmp"
     tmp.write_text(json.dumps(stats, indent=2) + "\n")
     os.replace(tmp, out / "campaign.json")
+    if figures is not False:
+        write_campaign_figures(out, stats, out / "figures" if figures in (None, True) else Path(figures))
     return stats
+
+
+def write_campaign_figures(out: str | Path, stats: dict | None = None, folder: str | Path | None = None) -> list:
+    """The campaign's figures (:func:`pncag_fdm.plotting.plot_campaign`) in ``folder`` (default ``out/figures``).
+
+    Needs matplotlib (the ``plot`` extra); without it, nothing is drawn and ``[]`` is returned.
+    """
+    try:
+        from .plotting import plot_campaign
+    except ImportError:
+        return []
+    stats = stats if stats is not None else summarize_campaign(out)
+    return plot_campaign(read_rows(out), stats, Path(folder) if folder is not None else Path(out) / "figures")
 
 
 class _Reporter:

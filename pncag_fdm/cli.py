@@ -132,6 +132,7 @@ def _parser() -> argparse.ArgumentParser:
     cp.add_argument(
         "--every", type=float, metavar="S", help="with --save-trajectories: one sample every S seconds (default: all)"
     )
+    cp.add_argument("--figures", metavar="FIG_DIR", help="where to draw the figures (default: DIR/figures)")
     pp = sub.add_parser("paper", help="every paper case on the point-mass model and on JSBSim: figures and a table")
     pp.add_argument(
         "--out", metavar="DIR", type=_out_dir, default="docs/paper", help="output folder (default: docs/paper)"
@@ -290,6 +291,7 @@ def _cmd_campaign(args) -> int:
         progress=not args.quiet,
         save_trajectories=args.save_trajectories,
         every_s=args.every,
+        figures=args.figures,
     )
     print(f"campaign {cfg.name}: {stats['encounters']} encounters, {stats['failed']} failed")
     for law, e in stats["avoidance"].items():
@@ -300,6 +302,12 @@ def _cmd_campaign(args) -> int:
             ci = e["risk_ratio_ci95"]
             line += f"  risk ratio {rr}" + (f" [{ci[0]:.3f}, {ci[1]:.3f}]" if ci else "")
             line += f" (induced {e['induced_nmac']}, resolved {e['resolved_nmac']})"
+            lr, lci = e.get("lowc_ratio"), e.get("lowc_ratio_ci95")
+            line += (
+                "  LoWC ratio "
+                + ("n/a" if lr is None else f"{lr:.3f}")
+                + (f" [{lci[0]:.3f}, {lci[1]:.3f}]" if lci else "")
+            )
         print(line)
         for w in e.get("warnings", []):
             print(f"  warning: {w}")

@@ -783,3 +783,76 @@ def plot_comparison(runs: dict[str, RunData], out_dir) -> list[Path]:
         No runs, runs of different scenarios, or an output that cannot be written.
     """
     return _save(make_comparison_figures(runs), out_dir)
+
+
+# ---------------------------------------------------------------------- campaigns
+def make_campaign_figures(rows: list[dict], stats: dict) -> dict[str, Figure]:
+    """A campaign's figures from its rows and its statistics (:func:`pncag_fdm.campaign.summarize_campaign`).
+
+    * ``separation``: weighted histograms of the minimum horizontal range, each law against ``none``;
+    * ``hmd_vmd``: the unequipped encounters' HMD and VMD at closest approach, marked by the equipped
+      outcome (NMAC, loss of DO-365 well clear, or neither) of the first equipped law;
+    * ``risk_ratio``: each equipped law's risk ratio and loss-of-well-clear ratio with their analytic 95 %
+      intervals.
+    """
+    good = [r for r in rows if not r.get("error")]
+    laws = sorted({r["avoidance"] for r in good}, key=lambda a: (a != "none", a))
+    by = {a: {r["encounter"]: r for r in good if r["avoidance"] == a} for a in laws}
+    figures = {}
+    fig, ax = _new_figure("Minimum horizontal range, weighted by the encounters' importance weights")
+    ax = ax[0][0]
+    values = [np.array([r["min_horizontal_range_m"] for r in by[a].values()]) for a in laws]
+    top = max((float(np.nanpercentile(v, 99)) for v in values if len(v)), default=1.0)
+    bins = np.linspace(0.0, max(top, 1.0), 60)
+    for a, v in zip(laws, values, strict=True):
+        w = np.array([r["weight"] for r in by[a].values()])
+        ax.hist(np.clip(v, 0.0, bins[-1]), bins=bins, weights=w / w.sum(), histtype="step", lw=1.5, label=a)
+    ax.set_xlabel("minimum horizontal range, m")
+    ax.set_ylabel("weighted fraction of encounters")
+    ax.legend()
+    figures["separation"] = fig
+    equipped = [a for a in laws if a != "none"]
+    if "none" in by and equipped:
+        fig, ax = _new_figure(f"Unequipped HMD and VMD, and the outcome with {equipped[0]}")
+        ax = ax[0][0]
+        common = [i for i in by["none"] if i in by[equipped[0]]]
+        hmd = np.array([by["none"][i]["hmd_m"] for i in common])
+        vmd = np.array([by["none"][i]["vmd_m"] for i in common])
+        eq = [by[equipped[0]][i] for i in common]
+        nmac = np.array([bool(r["nmac"]) for r in eq])
+        lowc = np.array([bool(r["lowc_do365"]) for r in eq]) & ~nmac
+        clear = ~(nmac | lowc)
+        for mask, label, style in ((clear, "kept well clear", "."), (lowc, "lost DO-365 well clear", "x"),
+                                   (nmac, "NMAC", "o")):  # fmt: skip
+            if mask.any():
+                ax.plot(hmd[mask], vmd[mask], style, ms=3, label=f"{label} ({int(mask.sum())})")
+        ax.set_xlabel("unequipped HMD, m")
+        ax.set_ylabel("unequipped VMD, m")
+        ax.legend()
+        figures["hmd_vmd"] = fig
+        fig, ax = _new_figure("Risk ratios against the unequipped flights, 95 % intervals")
+        ax = ax[0][0]
+        labels, ys, lo, hi = [], [], [], []
+        for a in equipped:
+            e = stats["avoidance"].get(a, {})
+            for key, name in (("risk_ratio", "NMAC"), ("lowc_ratio", "LoWC DO-365")):
+                if e.get(key) is None:
+                    continue
+                ci = e.get(f"{key}_ci95") or [e[key], e[key]]
+                labels.append(f"{a}: {name}")
+                ys.append(e[key])
+                lo.append(e[key] - ci[0])
+                hi.append(ci[1] - e[key])
+        if ys:
+            ax.errorbar(range(len(ys)), ys, yerr=[lo, hi], fmt="o", capsize=6)
+        ax.axhline(1.0, color="0.5", lw=0.8, ls="--")
+        ax.set_xticks(range(len(labels)), labels)
+        ax.set_ylabel("ratio (equipped / unequipped)")
+        ax.set_ylim(bottom=0.0)
+        figures["risk_ratio"] = fig
+    return figures
+
+
+def plot_campaign(rows: list[dict], stats: dict, out_dir) -> list[Path]:
+    """Write :func:`make_campaign_figures` as PNG files in ``out_dir`` (all or none)."""
+    return _save(make_campaign_figures(rows, stats), out_dir)
