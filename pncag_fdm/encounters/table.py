@@ -95,7 +95,7 @@ def load_encounter_table(path: str | Path, *, key: str) -> list[dict]:
 
 
 def table_encounter(row: Mapping, template: Mapping, *, name: str) -> tuple[dict, dict]:
-    """Encounter ``row`` as a scenario mapping (``template``'s tables, its ownship and intruder) and its drawn values."""
+    """Encounter ``row`` as a scenario mapping (``template``'s tables, its ownship, its intruder) and its draws."""
     mapping = {k: (dict(v) if isinstance(v, Mapping) else v) for k, v in template.items()}
     mapping["name"] = name
     mapping.setdefault("source", "pncag_fdm.encounters.table (CSV row)")
