@@ -30,6 +30,7 @@ __all__ = ["fly", "unsupported"]
 
 _COS_FLOOR = 1e-9
 _GUARD = 1.0 + 1e-9
+_MISS_MARGIN = 1.0 + 1e-6
 _TWO_PI = 2.0 * math.pi
 
 # the kernel's output vector
@@ -339,7 +340,11 @@ def _kernel(params, t, ip, iv, wc):  # compiled; tested against the scalar path
             phi = psi_rel = 0.0
             if threat == -1 and ok and rdot < 0.0:
                 hit = rng <= rp
-                if not hit:
+                # |angle(v_rel, r)| < asin(R_p / R_T) while closing is cross(r, v_rel) < R_p |v_rel|: where the
+                # squares say no with a margin far beyond the angles' rounding, the angles are not needed
+                cross = rx * vry - ry * vrx
+                miss = cross * cross > rp * rp * (vrx * vrx + vry * vry) * _MISS_MARGIN
+                if not hit and not miss:
                     phi = math.atan2(ry, rx)
                     psi_rel = math.atan2(vry, vrx)
                     angles = True

@@ -73,11 +73,15 @@ class CampaignConfig:
     compiled: bool = True  #: point-mass flights that :mod:`pncag_fdm.batch` covers fly compiled
 
 
-def load_campaign(path: str | Path) -> CampaignConfig:
-    """Read and check a campaign file; every mistake is a one-line :class:`ScenarioError`."""
+def load_campaign(path: str | Path, *, text: str | None = None) -> CampaignConfig:
+    """Read and check a campaign file; every mistake is a one-line :class:`ScenarioError`.
+
+    With ``text``, that is the file's content and ``path`` only names it (and anchors its relative paths).
+    """
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8-sig")
+        if text is None:
+            text = path.read_text(encoding="utf-8-sig")
         data = tomllib.loads(text)
     except (OSError, UnicodeDecodeError) as exc:
         raise ScenarioError(f"{path}: cannot read the campaign file: {exc}") from None
@@ -415,6 +419,7 @@ def run_campaign(
             raise PncagError(f"{out}: the folder holds another campaign (its campaign.toml differs)")
     else:
         flights.mkdir(parents=True, exist_ok=True)
+        (out / SOURCE_FILE).write_text(str(Path(cfg.path).resolve()) + "\n", encoding="utf-8")
         tmp = out / ".campaign.toml.tmp"
         tmp.write_text(cfg.text, encoding="utf-8")
         os.replace(tmp, marker)
@@ -511,6 +516,30 @@ def _drain(done, bar) -> None:
         msg = done.get()
         if msg[0] == "error":
             raise PncagError(f"the campaign failed: {msg[1]}")
+
+
+#: the campaign folder's note of where its file was (its relative paths are relative to that)
+SOURCE_FILE = "campaign-source.txt"
+
+
+def campaign_encounter(folder: str | Path, index: int):
+    """Encounter ``index`` of the campaign in ``folder``: ``(config, scenario, drawn values)``, as its rows were flown.
+
+    Flown with ``run(scenario, model=config.model, sensor=config.sensor, seed=config.seed,
+    spawn_key=(index,), avoidance=...)`` it is the flight of the campaign's row (JSBSim: up to the last
+    bits of a reused FDM, :func:`_worker_aircraft`).
+    """
+    folder = Path(folder)
+    marker = folder / "campaign.toml"
+    if not marker.is_file():
+        raise PncagError(f"{folder}: not a campaign folder (no campaign.toml)")
+    source = folder / SOURCE_FILE
+    path = Path(source.read_text(encoding="utf-8").strip()) if source.is_file() else marker
+    cfg = load_campaign(path, text=marker.read_text(encoding="utf-8"))
+    if not 0 <= index < cfg.encounters:
+        raise PncagError(f"--encounter {index}: expected 0 to {cfg.encounters - 1} (the campaign's encounters)")
+    scenario, drawn = _draw(cfg, index, _model_of(cfg))
+    return cfg, scenario, drawn
 
 
 def read_rows(out: str | Path) -> list[dict]:

@@ -63,8 +63,17 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"pncag_fdm {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     r = sub.add_parser("run", help="fly one encounter and report its figures")
-    r.add_argument("scenario", help="a shipped scenario name (see 'pncag scenarios') or a TOML file")
-    r.add_argument("--model", choices=MODELS, default=DEFAULT_MODEL, help=f"ownship model (default: {DEFAULT_MODEL})")
+    r.add_argument(
+        "scenario",
+        help="a shipped scenario name (see 'pncag scenarios') or a TOML file; with --encounter, a campaign folder",
+    )
+    r.add_argument(
+        "--encounter",
+        type=int,
+        metavar="I",
+        help="fly encounter I of the campaign folder SCENARIO again, alone (its model, sensor and seed unless given)",
+    )
+    r.add_argument("--model", choices=MODELS, help=f"ownship model (default: {DEFAULT_MODEL})")
     r.add_argument(
         "--airframe",
         metavar="NAME",
@@ -82,7 +91,7 @@ def _parser() -> argparse.ArgumentParser:
         help="avoidance law: pncag, or none (unequipped: navigation only) (default: the scenario's "
         "guidance.avoidance, pncag)",
     )
-    r.add_argument("--seed", type=_seed, default=0, help="seed of the sensor noise and biases (default 0)")
+    r.add_argument("--seed", type=_seed, help="seed of the sensor noise and biases (default 0; a campaign's seed)")
     r.add_argument("--out", metavar="DIR", type=_out_dir, help="write DIR/summary.json and DIR/trajectory.csv")
     r.add_argument("--json", action="store_true", help="print the whole summary as JSON")
     c = sub.add_parser("compare", help="fly a scenario on the point-mass model and on JSBSim, and compare")
@@ -190,13 +199,31 @@ def _cmd_run(args) -> int:
     from .scenarios.loader import load_scenario
     from .simulation import run
 
-    scenario = load_scenario(args.scenario)
+    spawn_key: tuple[int, ...] = ()
+    if args.encounter is not None:
+        from .campaign import campaign_encounter
+
+        cfg, scenario, _ = campaign_encounter(args.scenario, args.encounter)
+        spawn_key = (args.encounter,)
+        args.model = args.model or cfg.model
+        args.sensor = args.sensor or cfg.sensor
+        args.seed = cfg.seed if args.seed is None else args.seed
+    else:
+        scenario = load_scenario(args.scenario)
+    args.model = args.model or DEFAULT_MODEL
+    args.seed = 0 if args.seed is None else args.seed
     if args.airframe and args.model != "jsbsim":
         raise PncagError(f"--airframe {args.airframe}: only the jsbsim model flies an airframe")
     if args.model == "point-mass-continuous" and args.sensor not in (None, "truth"):
         raise PncagError(f"--sensor {args.sensor}: the continuous law flies on perfect information only")
     result = run(
-        scenario, model=args.model, airframe=args.airframe, sensor=args.sensor, seed=args.seed, avoidance=args.avoidance
+        scenario,
+        model=args.model,
+        airframe=args.airframe,
+        sensor=args.sensor,
+        seed=args.seed,
+        spawn_key=spawn_key,
+        avoidance=args.avoidance,
     )
     summary = summarize(result)
     if args.out:

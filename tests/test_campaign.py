@@ -279,3 +279,23 @@ def test_jsbsim_rows_do_not_depend_on_the_number_of_workers(tmp_path):
                 assert math.isclose(a, b, rel_tol=1e-6, abs_tol=1e-5) or (math.isnan(a) and math.isnan(b)), (k, c)
             else:
                 assert a == b, (k, c, a, b)
+
+
+def test_one_encounter_of_a_campaign_folder_flies_again_alone(tmp_path, capsys):
+    """`pncag run DIR --encounter I` flies the row's flight: the same figures (the scalar path, to the bit)."""
+    from pncag_fdm.cli import main
+
+    text = PARAMETRIC.replace("encounters = 12", "encounters = 4").replace('model = "point-mass"', "")
+    text = text.replace("[campaign]", '[campaign]\nmodel = "point-mass"\nsensor = "radar"')
+    cfg_path = tmp_path / "c.toml"
+    cfg_path.write_text(text)
+    run_campaign(load_campaign(cfg_path), tmp_path / "o", progress=False, figures=False)
+    row = next(r for r in read_rows(tmp_path / "o") if r["encounter"] == 2 and r["avoidance"] == "pncag")
+    assert main(["run", str(tmp_path / "o"), "--encounter", "2", "--avoidance", "pncag", "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["spawn_key"] == [2] and summary["information"] == "radar" and summary["model"] == "point-mass"
+    for k in ("min_range_m", "hmd_m", "vmd_m", "time_in_avoidance_s", "int0_time_to_cpa_at_first_avoidance_s"):
+        v = summary[k] if k in summary else summary["intruders"][0][k.removeprefix("int0_")]
+        assert v == row[k], k
+    assert main(["run", str(tmp_path / "o"), "--encounter", "9"]) == 2
+    assert "--encounter 9: expected 0 to 3" in capsys.readouterr().err
