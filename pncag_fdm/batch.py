@@ -26,7 +26,7 @@ from numba import njit
 
 from .metrics import DO365, F3442, NMAC_HORIZONTAL_M, NMAC_VERTICAL_M
 
-__all__ = ["fly", "unsupported"]
+__all__ = ["fly", "fly_laws", "unsupported"]
 
 _COS_FLOOR = 1e-9
 _GUARD = 1.0 + 1e-9
@@ -69,11 +69,18 @@ def fly(scenario, avoidance: str, *, seed: int = 0, spawn_key: tuple[int, ...] =
     ``seed`` and ``spawn_key`` are recorded as :func:`pncag_fdm.simulation.run` records them (perfect
     information draws no random number).
     """
+    return fly_laws(scenario, (avoidance,), seed=seed, spawn_key=spawn_key)[0]
+
+
+def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = ()) -> list[dict]:
+    """:func:`fly` for each of ``laws`` on the same scenario (the intruder's track evaluated once)."""
+    from .intruders import Intruder
     from .metrics import flatten_summary
 
-    why = unsupported(scenario, avoidance, "truth")
-    if why is not None:
-        raise ValueError(f"the compiled point-mass path does not fly {why}")
+    for avoidance in laws:
+        why = unsupported(scenario, avoidance, "truth")
+        if why is not None:
+            raise ValueError(f"the compiled point-mass path does not fly {why}")
     g = scenario.guidance
     own = scenario.ownship
     dt = float(scenario.dt_s)
@@ -83,24 +90,33 @@ def fly(scenario, avoidance: str, *, seed: int = 0, spawn_key: tuple[int, ...] =
     steps[0] = 0.0
     t = np.cumsum(steps)  # sequential sums: the model's t += dt, to the bit
     intr = scenario.intruders[0]
-    ip, iv = intr.track(t)
-    params = np.array(
-        [
-            dt, float(total), float(per_update), *own.position_m, own.speed_mps, own.psi_rad, *scenario.wind_mps,
-            *own.goal_m, scenario.goal_radius_m, 1.0 if avoidance == "pncag" else 0.0, g.navigation_constant,
-            g.safety_radius_m, g.navigation_gain, g.tie_tolerance_rad, g.lookahead_s, g.max_accel_mps2,
-        ],
-        dtype=float,
-    )  # fmt: skip
-    out = _kernel(params, t, np.ascontiguousarray(ip), np.ascontiguousarray(iv), _wc_params())
-    o = {name: float(out[i]) for name, i in _I.items()}
-    summary = _summary(scenario, avoidance, o)
-    summary.update(information="truth", seed=int(seed), spawn_key=[int(k) for k in spawn_key])
-    return flatten_summary(summary)
+    if isinstance(intr, Intruder) and intr.turn_rate_rad_s == 0.0:
+        # straight: the kernel computes Intruder.track's p + t v itself, the same operations
+        line = np.array([1.0, *intr.position_m, *intr.velocity_mps])
+        ip = iv = np.empty((0, 3))
+    else:
+        line = np.zeros(7)
+        ip, iv = (np.ascontiguousarray(a) for a in intr.track(t))
+    rows = []
+    for avoidance in laws:
+        params = np.array(
+            [
+                dt, float(total), float(per_update), *own.position_m, own.speed_mps, own.psi_rad, *scenario.wind_mps,
+                *own.goal_m, scenario.goal_radius_m, 1.0 if avoidance == "pncag" else 0.0, g.navigation_constant,
+                g.safety_radius_m, g.navigation_gain, g.tie_tolerance_rad, g.lookahead_s, g.max_accel_mps2,
+            ],
+            dtype=float,
+        )  # fmt: skip
+        out = _kernel(params, t, ip, iv, line, _WC)
+        o = {name: float(out[i]) for name, i in _I.items()}
+        summary = _summary(scenario, avoidance, o)
+        summary.update(information="truth", seed=int(seed), spawn_key=[int(k) for k in spawn_key])
+        rows.append(flatten_summary(summary))
+    return rows
 
 
-def _wc_params() -> np.ndarray:
-    return np.array([DO365.dmod_m, DO365.zthr_m, DO365.hmd_star_m, DO365.taumod_s, F3442.dmod_m, F3442.zthr_m])
+#: the well-clear definitions' numbers, in the kernel's order
+_WC = np.array([DO365.dmod_m, DO365.zthr_m, DO365.hmd_star_m, DO365.taumod_s, F3442.dmod_m, F3442.zthr_m])
 
 
 def _opt(x: float) -> float | None:
@@ -187,7 +203,7 @@ def _summary(scenario, avoidance: str, o: dict) -> dict:
     return summary
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _two_prod(a, b):
     """``a * b`` and its rounding error, exactly (Dekker's product)."""
     c = 134217729.0  # 2^27 + 1
@@ -201,7 +217,7 @@ def _two_prod(a, b):
     return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _hypot(a, b):
     """``math.hypot`` to the bit: CPython's algorithm (scaled sum of squares with exact products and a
     differential correction), since the platform's ``hypot``, which numba calls, rounds otherwise in about
@@ -242,7 +258,7 @@ def _hypot(a, b):
     return h / scale
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _wrap(a):
     """``wrap_pi`` of a number: IEEE remainder by 2 pi (exact), then (-pi, pi]."""
     w = np.fmod(a, _TWO_PI)
@@ -254,7 +270,14 @@ def _wrap(a):
 
 
 @njit(cache=True, error_model="numpy")
-def _kernel(params, t, ip, iv, wc):  # compiled; tested against the scalar path
+def _kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar path
+    if line[0] > 0.0:  # a straight intruder: its track here
+        ip = np.empty((t.size, 3))
+        iv = np.empty((t.size, 3))
+        for jj in range(t.size):
+            for c in range(3):
+                ip[jj, c] = line[1 + c] + t[jj] * line[4 + c]
+                iv[jj, c] = line[4 + c]
     h = params[0]
     total = int(params[1])
     per_update = int(params[2])

@@ -252,7 +252,7 @@ def fly_encounter(
     each flight's ``trajectory.csv`` is written there as ``<encounter>-<avoidance>.csv``, one sample
     every ``every_s`` seconds (all without).
     """
-    from .batch import fly, unsupported
+    from .batch import fly_laws, unsupported
     from .metrics import summary_row
     from .simulation import run
 
@@ -261,17 +261,21 @@ def fly_encounter(
         sc, drawn = _draw(cfg, index, model if model is not None else _model_of(cfg))
     except Exception as exc:  # a draw that fails is a row with its error; the campaign goes on
         return [{"encounter": index, "avoidance": a, "error": f"{type(exc).__name__}: {exc}"} for a in cfg.avoidance]
+    fast = set()
+    if cfg.compiled and trajectories is None and cfg.model == "point-mass":
+        fast = {a for a in cfg.avoidance if unsupported(sc, a, cfg.sensor) is None}
+    compiled = {}
+    if fast:
+        try:
+            laws = [a for a in cfg.avoidance if a in fast]
+            compiled = dict(zip(laws, fly_laws(sc, laws, seed=cfg.seed, spawn_key=(index,)), strict=True))
+        except Exception:  # flown one by one below, each with its own error
+            compiled = {}
     for a in cfg.avoidance:
         row = {"encounter": index, "avoidance": a, "model": cfg.model, "seed": cfg.seed, **drawn, "error": ""}
         try:
-            compiled = (
-                cfg.compiled
-                and trajectories is None
-                and cfg.model == "point-mass"
-                and unsupported(sc, a, cfg.sensor) is None
-            )
-            if compiled:
-                summary = fly(sc, a, seed=cfg.seed, spawn_key=(index,))
+            if a in fast:
+                summary = compiled[a] if a in compiled else fly_laws(sc, [a], seed=cfg.seed, spawn_key=(index,))[0]
             else:
                 result = run(
                     sc, model=cfg.model, avoidance=a, sensor=cfg.sensor, seed=cfg.seed, spawn_key=(index,),
@@ -281,7 +285,7 @@ def fly_encounter(
                 if trajectories is not None:
                     _write_trajectory(result, trajectories / f"{index:09d}-{a}.csv", every_s)
             row.update({k: v for k, v in summary.items() if k not in ("avoidance", "model", "seed")})
-            row["engine"] = "compiled" if compiled else "scalar"
+            row["engine"] = "compiled" if a in fast else "scalar"
         except Exception as exc:
             row["error"] = f"{type(exc).__name__}: {exc}"
         rows.append(row)
