@@ -299,6 +299,9 @@ def _kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar
     x0, y0, z0 = x, y, z
     lx, ly = gx - x0, gy - y0
     length = _hypot(lx, ly)
+    # the last reference velocity and its polar form (NaN: none yet)
+    m_ux = m_uy = m_uz = np.nan
+    m_uxy = m_un = m_psi = m_gam = m_cg = m_sg = m_c0 = m_s0 = 0.0
     # the law's memory
     threat = -1
     side = 0
@@ -403,7 +406,20 @@ def _kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar
                         err = side * math.pi
                     a_h = nav_n * vrel * vrel * err / rp
                 ux, uy, uz = vx - ivx, vy - ivy, vz - ivz
-        uxy = _hypot(ux, uy)
+        # the reference velocity's polar form, computed again only when it changed (a straight block in
+        # navigation often leaves the velocity unchanged to the bit): the same inputs, the same outputs
+        if ux != m_ux or uy != m_uy or uz != m_uz:
+            m_ux, m_uy, m_uz = ux, uy, uz
+            m_uxy = _hypot(ux, uy)
+            m_un = _hypot(m_uxy, uz)
+            m_psi = math.atan2(uy, ux)
+            if uz == 0.0 and m_uxy > 0.0:  # atan2(+-0, x > 0) is +-0, whose cosine is 1 and sine +-0
+                m_gam, m_cg, m_sg = uz, 1.0, uz
+            else:
+                m_gam = math.atan2(uz, m_uxy)
+                m_cg, m_sg = math.cos(m_gam), math.sin(m_gam)
+            m_c0, m_s0 = math.cos(m_psi), math.sin(m_psi)
+        uxy = m_uxy
         if mode == 0:  # navigation_accel, 2D (u is the ownship's velocity: |v_xy| is uxy)
             grx = gx - x
             gry = gy - y
@@ -416,23 +432,15 @@ def _kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar
         mag = abs(a_h)
         if mag > amax:
             a_h = a_h * (amax / mag)
-        # ---- the command's ENU vector (normal_accel_enu) ----
-        un = _hypot(uxy, uz)
-        if uxy <= 1e-12 * un or uxy == 0.0:
-            ax, ay = a_h, 0.0
-        else:
-            ax, ay = -a_h * (uy / uxy), a_h * (ux / uxy)
-        a_mag = math.sqrt(ax * ax + ay * ay)
+        # ---- the magnitude of the command's ENU vector (normal_accel_enu): |a_h| times a unit vector's norm,
+        # |a_h| to rounding (a figure, not fed back)
+        a_mag = abs(a_h)
         # ---- PointMass.set_command ----
         vtx, vty, vtz = vx - ux, vy - uy, vz - uz
-        U = un
-        upsi = math.atan2(uy, ux)
-        if uz == 0.0 and uxy > 0.0:  # atan2(+-0, x > 0) is +-0, whose cosine is 1 and sine +-0
-            ugam = uz
-            cos_g, sin_g = 1.0, uz
-        else:
-            ugam = math.atan2(uz, uxy)
-            cos_g, sin_g = math.cos(ugam), math.sin(ugam)
+        U = m_un
+        upsi = m_psi
+        ugam = m_gam
+        cos_g, sin_g = m_cg, m_sg
         if U <= 0.0:
             kh = 0.0
             U = 0.0
@@ -446,7 +454,11 @@ def _kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar
         kk = kh / cgf
         straight = abs(kk * h) < 1e-9
         r = 0.0 if straight else ucg / kk
-        c0, s0 = math.cos(upsi), math.sin(upsi)
+        c0, s0 = m_c0, m_s0
+        seg = 0.0
+        if straight:
+            sdx, sdy = h * (vtx + ucg * c0), h * (vty + ucg * s0)
+            seg = math.sqrt(sdx * sdx + sdy * sdy + dz * dz)
         if j == 0:  # the initial sample carries the first command
             prev_mode = mode
         # ---- PointMass._advance_level_turn, one step at a time, each sample scored ----
@@ -468,7 +480,9 @@ def _kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar
                 k += 1
                 j += 1
                 w = t[j] - t[j - 1]
-                path += math.sqrt((x - px) ** 2 + (y - py) ** 2 + (z - pz) ** 2)
+                # the step's length: on a straight block the increments' (the same every step; the positions'
+                # differences to rounding: a figure, not fed back)
+                path += seg if straight else math.sqrt((x - px) ** 2 + (y - py) ** 2 + (z - pz) ** 2)
                 px, py, pz = x, y, z
                 if mode != prev_mode:
                     switches += 1

@@ -32,7 +32,7 @@ import numpy as np
 from .errors import PncagError, ScenarioError
 from .laws import AVOIDANCE_LAWS
 
-__all__ = ["CampaignConfig", "load_campaign", "run_campaign", "summarize_campaign"]
+__all__ = ["CampaignConfig", "load_campaign", "run_campaign", "summarize_campaign", "summarize_rows"]
 
 SOURCES = ("mit-ll-uncor", "parametric", "csv")
 MODELS = ("point-mass", "jsbsim")
@@ -557,11 +557,22 @@ def read_rows(out: str | Path) -> list[dict]:
     return rows
 
 
-def summarize_campaign(out: str | Path, *, bootstrap: int = 2000) -> dict:
-    """The statistics of a campaign folder (module docstring), per avoidance law against ``none``."""
+def summarize_campaign(out: str | Path, *, bootstrap: int = 2000, encounters=None) -> dict:
+    """The statistics of a campaign folder (module docstring), per avoidance law against ``none``.
+
+    ``encounters`` (a set of encounter ids) restricts them to those encounters, e.g. the ones two
+    campaigns share (``scripts/compare_campaigns.py``).
+    """
+    rows = read_rows(out)
+    if encounters is not None:
+        rows = [r for r in rows if r["encounter"] in encounters]
+    return summarize_rows(rows, bootstrap=bootstrap)
+
+
+def summarize_rows(rows: list[dict], *, bootstrap: int = 2000) -> dict:
+    """:func:`summarize_campaign` of a list of rows."""
     from .statistics import ratio, weighted_proportion
 
-    rows = read_rows(out)
     by_law: dict[str, dict[int, dict]] = {}
     for r in rows:
         by_law.setdefault(r["avoidance"], {})[r["encounter"]] = r

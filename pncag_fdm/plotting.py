@@ -816,8 +816,8 @@ def make_campaign_figures(rows: list[dict], stats: dict) -> dict[str, Figure]:
         fig, ax = _new_figure(f"Unequipped HMD and VMD, and the outcome with {equipped[0]}")
         ax = ax[0][0]
         common = [i for i in by["none"] if i in by[equipped[0]]]
-        hmd = np.array([by["none"][i]["hmd_m"] for i in common])
-        vmd = np.array([by["none"][i]["vmd_m"] for i in common])
+        hmd = np.array([_row_figure(by["none"][i], "hmd_m") for i in common])
+        vmd = np.array([_row_figure(by["none"][i], "vmd_m") for i in common])
         eq = [by[equipped[0]][i] for i in common]
         nmac = np.array([bool(r["nmac"]) for r in eq])
         lowc = np.array([bool(r["lowc_do365"]) for r in eq]) & ~nmac
@@ -851,6 +851,12 @@ def make_campaign_figures(rows: list[dict], stats: dict) -> dict[str, Figure]:
         ax.set_ylim(bottom=0.0)
         figures["risk_ratio"] = fig
     return figures
+
+
+def _row_figure(row: dict, key: str) -> float:
+    """A row's figure, from the closest intruder's column in rows written before the top-level one existed."""
+    value = row.get(key)
+    return float(row[f"int0_{key}"] if value is None else value)
 
 
 def plot_campaign(rows: list[dict], stats: dict, out_dir) -> list[Path]:
