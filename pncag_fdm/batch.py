@@ -22,7 +22,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from llvmlite import ir
 from numba import njit
+from numba.core import cgutils, types
+from numba.extending import intrinsic
 
 from .metrics import DO365, F3442, NMAC_HORIZONTAL_M, NMAC_VERTICAL_M
 
@@ -38,7 +41,7 @@ _OUT = (
     "samples", "goal", "t_end", "x_end", "y_end", "z_end", "min_range", "t_cpa", "hmd", "vmd", "min_dh",
     "min_norm", "t_min_norm", "nmac", "lowc_do365", "t_first_do365", "time_do365", "lowc_f3442", "t_first_f3442",
     "time_f3442", "time_avoid", "t_first_avoid", "max_a", "max_a_avoid", "switches", "max_lat", "max_vert", "path",
-    "time_total", "along_end", "v0",
+    "time_total", "along_end", "v0", "triggered",
 )  # fmt: skip
 _I = {name: i for i, name in enumerate(_OUT)}
 
@@ -92,23 +95,38 @@ def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = ()) 
     intr = scenario.intruders[0]
     if isinstance(intr, Intruder) and intr.turn_rate_rad_s == 0.0:
         # straight: the kernel computes Intruder.track's p + t v itself, the same operations
-        line = np.array([1.0, *intr.position_m, *intr.velocity_mps])
+        line = np.array([1.0, *intr.position_m, *intr.velocity_mps, 0.0])
         ip = iv = np.empty((0, 3))
     else:
-        line = np.zeros(7)
+        line = np.zeros(8)
+        if isinstance(intr, Intruder):  # turning
+            line[:] = (2.0, *intr.position_m, intr.speed_mps, intr.psi_rad, intr.gamma_rad, intr.turn_rate_rad_s)
         ip, iv = (np.ascontiguousarray(a) for a in intr.track(t))
-    rows = []
-    for avoidance in laws:
+
+    def kernel(avoidance: str, probe: bool) -> dict:
         params = np.array(
             [
                 dt, float(total), float(per_update), *own.position_m, own.speed_mps, own.psi_rad, *scenario.wind_mps,
                 *own.goal_m, scenario.goal_radius_m, 1.0 if avoidance == "pncag" else 0.0, g.navigation_constant,
                 g.safety_radius_m, g.navigation_gain, g.tie_tolerance_rad, g.lookahead_s, g.max_accel_mps2,
+                1.0 if probe else 0.0,
             ],
             dtype=float,
         )  # fmt: skip
         out = _kernel(params, t, ip, iv, line, _WC)
-        o = {name: float(out[i]) for name, i in _I.items()}
+        return {name: float(out[i]) for name, i in _I.items()}
+
+    flown: dict[str, dict] = {}
+    if "none" in laws:
+        # the unequipped flight also asks, at every update, whether the law would leave navigation there:
+        # if it never would, the equipped flight is this flight, to the bit (the same commands from the
+        # same states), and is not flown again
+        flown["none"] = kernel("none", "pncag" in laws)
+        if "pncag" in laws and flown["none"]["triggered"] == 0.0:
+            flown["pncag"] = flown["none"]
+    rows = []
+    for avoidance in laws:
+        o = flown[avoidance] if avoidance in flown else kernel(avoidance, False)
         summary = _summary(scenario, avoidance, o)
         summary.update(information="truth", seed=int(seed), spawn_key=[int(k) for k in spawn_key])
         rows.append(flatten_summary(summary))
@@ -203,25 +221,44 @@ def _summary(scenario, avoidance: str, o: dict) -> dict:
     return summary
 
 
-@njit(cache=True, inline="always")
-def _two_prod(a, b):
-    """``a * b`` and its rounding error, exactly (Dekker's product)."""
-    c = 134217729.0  # 2^27 + 1
-    t = c * a
-    ah = t - (t - a)
-    al = a - ah
-    t = c * b
-    bh = t - (t - b)
-    bl = b - bh
-    p = a * b
-    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
+@intrinsic
+def _fma(typingctx, a, b, c):
+    """``a * b + c`` with one rounding (LLVM's fma: the instruction, or the C library's exact one)."""
+    sig = types.float64(types.float64, types.float64, types.float64)
+
+    def codegen(context, builder, signature, args):
+        fnty = ir.FunctionType(ir.DoubleType(), [ir.DoubleType()] * 3)
+        return builder.call(cgutils.get_or_insert_function(builder.module, fnty, "llvm.fma.f64"), args)
+
+    return sig, codegen
+
+
+@intrinsic
+def _bits(typingctx, x):
+    """The IEEE 754 bits of a float64, as an int64."""
+
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], ir.IntType(64))
+
+    return types.int64(types.float64), codegen
+
+
+@intrinsic
+def _from_bits(typingctx, n):
+    """The float64 of IEEE 754 bits given as an int64."""
+
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], ir.DoubleType())
+
+    return types.float64(types.int64), codegen
 
 
 @njit(cache=True, inline="always")
 def _hypot(a, b):
-    """``math.hypot`` to the bit: CPython's algorithm (scaled sum of squares with exact products and a
-    differential correction), since the platform's ``hypot``, which numba calls, rounds otherwise in about
-    one case in a hundred and the law's mode switches can turn such a difference into a different flight."""
+    """``math.hypot`` to the bit: CPython's algorithm (a sum of squares scaled by a power of two, with exact
+    products and a differential correction), since the platform's ``hypot``, which numba calls, rounds
+    otherwise in about one case in a hundred and the law's mode switches can turn such a difference into a
+    different flight. The products' errors come from a fused multiply-add, the scale from the exponent's bits."""
     x = abs(a)
     y = abs(b)
     if y == 0.0:  # one coordinate zero: the other, exactly (as CPython's)
@@ -233,23 +270,22 @@ def _hypot(a, b):
         return mx
     if math.isnan(x) or math.isnan(y):
         return math.nan
-    if mx == 0.0:
-        return mx
-    _, e = math.frexp(mx)
+    e = ((_bits(mx) >> 52) & 0x7FF) - 1022  # frexp's exponent of a normal number
     if e < -1021:  # subnormal: outside any flight's numbers
         return math.sqrt(x * x + y * y)
-    scale = math.ldexp(1.0, -e)
+    scale = _from_bits((1023 - e) << 52) if e < 1023 else math.ldexp(1.0, -e)  # 2 ** -e
     csum = 1.0
     f1 = 0.0
     f2 = 0.0
     for v in (x * scale, y * scale):
-        hi, lo = _two_prod(v, v)
+        hi = v * v
         s = csum + hi
         f2 += (csum - s) + hi
         csum = s
-        f1 += lo
+        f1 += _fma(v, v, -hi)
     h = math.sqrt(csum - 1.0 + (f1 + f2))
-    hi, lo = _two_prod(-h, h)
+    hi = -h * h
+    lo = _fma(-h, h, -hi)
     s = csum + hi
     f2 += (csum - s) + hi
     csum = s
@@ -271,7 +307,14 @@ def _wrap(a):
 
 @njit(cache=True, error_model="numpy")
 def _kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar path
-    if line[0] > 0.0:  # a straight intruder: its track here
+    # a turning intruder: the law sees Intruder.state_at (math), the figures Intruder.track (numpy), as on
+    # the scalar path
+    turning = line[0] == 2.0
+    t_psi, t_w = line[5], line[7]
+    t_vh = line[4] * math.cos(line[6])
+    t_vz = line[4] * math.sin(line[6])
+    t_r = t_vh / t_w if turning else 0.0
+    if line[0] == 1.0:  # a straight intruder: its track here
         ip = np.empty((t.size, 3))
         iv = np.empty((t.size, 3))
         for jj in range(t.size):
@@ -285,7 +328,8 @@ def _kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar
     speed, psi0 = params[6], params[7]
     wx, wy, wz = params[8], params[9], params[10]
     gx, gy, gz = params[11], params[12], params[13]
-    goal_r2 = params[14] * params[14]
+    goal_r = params[14]
+    goal_r2 = goal_r * goal_r
     equipped = params[15] > 0.0
     nav_n, rp, gain, tie, lookahead, amax = params[16], params[17], params[18], params[19], params[20], params[21]
     dmod1, zthr1, hmdstar1, taumod1, dmod2, zthr2 = wc[0], wc[1], wc[2], wc[3], wc[4], wc[5]
@@ -306,7 +350,9 @@ def _kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar
     threat = -1
     side = 0
     # figures
-    out = np.full(31, np.nan)
+    out = np.full(32, np.nan)
+    probe = params[22] > 0.0
+    triggered = 0.0
     min_range = np.inf
     t_cpa = hmd = vmd = 0.0
     min_dh = np.inf
@@ -345,13 +391,21 @@ def _kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar
     while k < total:
         # ---- the law (PNCAG._step, 2D, one intruder on perfect information) ----
         # each figure is computed only where the scalar law uses it, by the same operations
-        ivx, ivy, ivz = iv[j, 0], iv[j, 1], iv[j, 2]
+        if turning:  # Intruder.state_at, the same operations (math's sine and cosine, not numpy's)
+            tj = t[j]
+            psi_t = t_psi + t_w * tj
+            lpx = line[1] + t_r * (math.sin(psi_t) - math.sin(t_psi))
+            lpy = line[2] - t_r * (math.cos(psi_t) - math.cos(t_psi))
+            ivx, ivy, ivz = t_vh * math.cos(psi_t), t_vh * math.sin(psi_t), t_vz
+        else:
+            lpx, lpy = ip[j, 0], ip[j, 1]
+            ivx, ivy, ivz = iv[j, 0], iv[j, 1], iv[j, 2]
         mode = 0
         a_h = 0.0
         ux, uy, uz = vx, vy, vz
-        if equipped:
-            rx = ip[j, 0] - x
-            ry = ip[j, 1] - y
+        if equipped or probe:
+            rx = lpx - x
+            ry = lpy - y
             vrx = vx - ivx
             vry = vy - ivy
             rng = _hypot(rx, ry)
@@ -382,9 +436,13 @@ def _kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar
                     if tc <= lookahead:
                         threat = 0
                         side = 0
+            if not equipped:  # probing: the law would leave navigation here; the flight flies on unequipped
+                if threat == 0:
+                    triggered = 1.0
+                threat = -1
             if threat == 0:
                 mode = 1
-                if not angles:
+                if not angles and (side == 0 or rng <= rp):  # PN outside the circle needs no angle
                     phi = math.atan2(ry, rx)
                     psi_rel = math.atan2(vry, vrx)
                 vrel = _hypot(vrx, vry)
@@ -461,6 +519,9 @@ def _kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar
             seg = math.sqrt(sdx * sdx + sdy * sdy + dz * dz)
         if j == 0:  # the initial sample carries the first command
             prev_mode = mode
+        # the goal can only be reached in this block if it is within the distance flown (as the loop's gate)
+        reach = goal_r + n * h * (abs(vx) + abs(vy) + abs(vz)) * 2.0
+        near_goal = (x - gx) ** 2 + (y - gy) ** 2 + (z - gz) ** 2 <= reach * reach
         # ---- PointMass._advance_level_turn, one step at a time, each sample scored ----
         for it in range(n + (1 if j == 0 else 0)):
             if j > 0 or it > 0:
@@ -556,7 +617,7 @@ def _kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar
                 vert = abs(z - (z0 + 0.0 * (gz - z0)))
             if vert > max_vert:
                 max_vert = vert
-            if j > 0:
+            if j > 0 and near_goal:
                 ddx, ddy, ddz = x - gx, y - gy, z - gz
                 if ddx * ddx + ddy * ddy + ddz * ddz <= goal_r2:
                     goal = 1.0
@@ -597,5 +658,5 @@ def _kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar
     out[17], out[18], out[19] = lost2, t2, time2
     out[20], out[21], out[22], out[23] = time_avoid, first_avoid, max_a, max_a_avoid
     out[24], out[25], out[26], out[27] = switches, max_lat, max_vert, path
-    out[28], out[29], out[30] = time_total, along, v0
+    out[28], out[29], out[30], out[31] = time_total, along, v0, triggered
     return out

@@ -122,3 +122,36 @@ def test_the_hypot_of_the_compiled_path_is_pythons_to_the_bit():
     b = rng.normal(size=20000) * 10.0 ** rng.integers(-3, 6, 20000)
     assert all(batch._hypot(x, y) == math.hypot(x, y) for x, y in zip(a, b, strict=True))
     assert batch._hypot(0.0, 0.0) == 0.0 and batch._hypot(-3.0, 4.0) == 5.0 and math.isinf(batch._hypot(math.inf, 1.0))
+    big = [(1e308, 1e307), (1.5e308, 2e300), (2.0**1023, 2.0**1022)]  # the exponent's largest values
+    assert all(batch._hypot(x, y) == math.hypot(x, y) for x, y in big)
+    assert math.isnan(batch._hypot(math.nan, 1.0)) and batch._hypot(1.0, 0.0) == 1.0
+
+
+def test_an_equipped_flight_that_never_leaves_navigation_is_the_unequipped_one():
+    """fly_laws flies the equipped flight only if the unequipped one met a state where the law would avoid."""
+    scenarios = _encounters(30, seed=9, template={**TEMPLATE, "guidance": {**TEMPLATE["guidance"], "lookahead_s": 5.0}})
+    quiet = 0
+    for sc in scenarios:
+        both = batch.fly_laws(sc, ["none", "pncag"])
+        assert both == [batch.fly(sc, "none"), batch.fly(sc, "pncag")]
+        quiet += both[1]["time_in_avoidance_s"] == 0.0
+    assert 0 < quiet < len(scenarios)  # both cases are exercised
+
+
+def test_a_turning_intruder_and_a_reached_goal_agree():
+    """The shipped turning-intruder scenario (the law sees math's state_at, the figures numpy's track) and the
+    paper's 2D cases, whose flights end at the goal."""
+    from pncag_fdm.scenarios.loader import load_scenario
+
+    for name in ("turning-intruder-2d", "paper-2d-case1", "paper-2d-case3"):
+        sc = load_scenario(name)
+        for avoidance in ("none", "pncag"):
+            a = summary_row(run(sc, model="point-mass", avoidance=avoidance, sensor="truth"))
+            b = batch.fly(sc, avoidance)
+            assert set(a) == set(b)
+            for k, x in a.items():
+                if isinstance(x, float):
+                    assert abs(x - b[k]) <= 1e-9 * max(1.0, abs(x)), (name, avoidance, k)
+                else:
+                    assert x == b[k], (name, avoidance, k)
+        assert b["end_reason"] == "goal" or name == "turning-intruder-2d"
