@@ -846,6 +846,7 @@ def make_campaign_figures(rows: list[dict], stats: dict) -> dict[str, Figure]:
         if ys:
             ax.errorbar(range(len(ys)), ys, yerr=[lo, hi], fmt="o", capsize=6)
         ax.axhline(1.0, color="0.5", lw=0.8, ls="--")
+        ax.set_xlim(-0.5, max(len(ys), 1) - 0.5)
         ax.set_xticks(range(len(labels)), labels)
         ax.set_ylabel("ratio (equipped / unequipped)")
         ax.set_ylim(bottom=0.0)

@@ -120,14 +120,26 @@ def ratio(
         s = math.sqrt(var)
         analytic = (r * math.exp(-Z95 * s), r * math.exp(Z95 * s))
     elif big_a == 0.0:
-        warnings.append("no equipped event: the analytic interval of a zero ratio is not defined")
+        # no equipped event: the delta method has no spread to work with; a conservative bound instead, the
+        # Wilson upper bound of P(equipped) over the Wilson lower bound of P(unequipped)
+        upper = weighted_proportion(a, w).ci95[1] / weighted_proportion(b, w).ci95[0]
+        analytic = (0.0, upper)
+        warnings.append(
+            "no equipped event: the analytic interval is [0, upper bound of P(equipped) / lower bound of "
+            "P(unequipped)], conservative"
+        )
     boot = None
     if bootstrap > 0:
         if rng is None:
             raise ValueError("a bootstrap needs a numpy Generator (rng)")
-        idx = rng.integers(0, n, size=(bootstrap, n))
-        num = (w * a)[idx].sum(axis=1)
-        den = (w * b)[idx].sum(axis=1)
+        # resamples in blocks, so that memory stays near 10^7 indices whatever the number of encounters
+        block = max(1, 10_000_000 // n)
+        num, den = np.empty(bootstrap), np.empty(bootstrap)
+        wa, wb = w * a, w * b
+        for start in range(0, bootstrap, block):
+            idx = rng.integers(0, n, size=(min(block, bootstrap - start), n))
+            num[start : start + len(idx)] = wa[idx].sum(axis=1)
+            den[start : start + len(idx)] = wb[idx].sum(axis=1)
         ok = den > 0.0
         if ok.sum() < 0.99 * bootstrap:
             warnings.append(f"{bootstrap - int(ok.sum())} of {bootstrap} bootstrap resamples have no unequipped event")
@@ -135,7 +147,7 @@ def ratio(
             vals = num[ok] / den[ok]
             boot = (float(np.quantile(vals, 0.025)), float(np.quantile(vals, 0.975)))
     for name, ci in (("analytic", analytic), ("bootstrap", boot)):
-        if ci is not None and ci[1] - ci[0] > 0.5 * r:
+        if ci is not None and r > 0.0 and ci[1] - ci[0] > 0.5 * r:
             warnings.append(f"the {name} 95 % interval is wider than half the ratio")
             break
     return Ratio(r, analytic, boot, warnings=tuple(warnings), **base)

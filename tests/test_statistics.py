@@ -67,3 +67,13 @@ def test_pairing_narrows_the_interval():
     wp = ratio(paired, b, bootstrap=0).ci95_analytic
     wu = ratio(unpaired, b, bootstrap=0).ci95_analytic
     assert (wp[1] - wp[0]) < 0.8 * (wu[1] - wu[0])
+
+
+def test_a_ratio_with_no_equipped_event_has_a_conservative_upper_bound():
+    """0 equipped NMACs in 1000 encounters against 50 unequipped: [0, Wilson upper / Wilson lower]."""
+    unequipped = np.zeros(1000, dtype=bool)
+    unequipped[:50] = True
+    r = ratio(np.zeros(1000, dtype=bool), unequipped, rng=np.random.default_rng(1), bootstrap=200)
+    upper = weighted_proportion(np.zeros(1000, dtype=bool)).ci95[1] / weighted_proportion(unequipped).ci95[0]
+    assert r.ratio == 0.0 and r.ci95_analytic == (0.0, pytest.approx(upper)) and 0.08 < upper < 0.12
+    assert r.ci95_bootstrap == (0.0, 0.0) and any("conservative" in m for m in r.warnings)
