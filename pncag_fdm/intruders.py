@@ -99,7 +99,7 @@ class Intruder:
         return pos, vel
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class TrajectoryIntruder:
     """An intruder that flies a table of times and ENU states.
 
@@ -118,18 +118,27 @@ class TrajectoryIntruder:
         ENU positions at those times, m, shape (n, 3).
     velocities_mps:
         ENU velocities at those times, m/s, shape (n, 3), or ``None`` (taken from the spline).
+
+    The tables are given as sequences or arrays and kept as read-only float arrays; two trajectory
+    intruders are equal only if they are the same object.
     """
 
     name: str
-    times_s: tuple[float, ...]
-    positions_m: tuple[Vec3, ...]
-    velocities_mps: tuple[Vec3, ...] | None = None
+    times_s: np.ndarray
+    positions_m: np.ndarray
+    velocities_mps: np.ndarray | None = None
     cooperative: bool = True
     _spline: object = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        t = np.asarray(self.times_s, dtype=float)
-        p = np.asarray(self.positions_m, dtype=float)
+        for name in ("times_s", "positions_m", "velocities_mps"):
+            value = getattr(self, name)
+            if value is not None:
+                arr = np.array(value, dtype=float)  # a copy: the table cannot change behind the spline
+                arr.setflags(write=False)
+                object.__setattr__(self, name, arr)
+        t = self.times_s
+        p = self.positions_m
         if t.ndim != 1 or len(t) < 2:
             raise ValueError("a trajectory needs at least two times")
         if p.shape != (len(t), 3):
@@ -186,7 +195,7 @@ class TrajectoryIntruder:
         if n < 2:
             vh = math.sqrt(max(v * v - hdot * hdot, 0.0))
             vel0 = (vh * math.cos(psi), vh * math.sin(psi), hdot)
-            return cls(name, (float(t[0]),), ((x, y, z),), (vel0,), cooperative)
+            return cls(name, t[:1], [(x, y, z)], [vel0], cooperative)
         # every substep at once: the speed and heading are sequential sums (np.cumsum adds in order, as a
         # loop would), the velocities and Simpson's increments elementwise, the positions sequential sums
         m = (n - 1) * substeps
@@ -211,8 +220,7 @@ class TrajectoryIntruder:
         vel = np.column_stack([np.concatenate((first[c] if c < 2 else [hdot], v1[c])) for c in range(3)])
         j = np.tile(np.arange(1, substeps + 1), n - 1)
         times = np.concatenate(([t[0]], np.repeat(t[:-1], substeps) + j * h))
-        return cls(name, tuple(times.tolist()), tuple(map(tuple, pos.tolist())), tuple(map(tuple, vel.tolist())),
-                   cooperative)  # fmt: skip
+        return cls(name, times, pos, vel, cooperative)
 
     @classmethod
     def _from_rates_stepwise(cls, name, position_m, v, psi, t, rates, substeps, cooperative) -> TrajectoryIntruder:

@@ -55,7 +55,7 @@ VMD_EDGES_FT = (-1500.0, -500.0, -100.0, 0.0, 100.0, 500.0, 1500.0)
 VMD_PROPOSAL = (1 / 2, 1 / 1.5, 1.0, 1.0, 1 / 1.5, 1 / 2)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ModelEncounter:
     """One encounter drawn from the model, before it is flown.
 
@@ -76,9 +76,9 @@ class ModelEncounter:
         The intruder's initial model bins.
     """
 
-    times_s: tuple[float, ...]
-    positions_m: tuple[tuple[float, float, float], ...]
-    velocities_mps: tuple[tuple[float, float, float], ...]
+    times_s: np.ndarray
+    positions_m: np.ndarray
+    velocities_mps: np.ndarray
     weight: float
     hmd_m: float
     vmd_m: float
@@ -193,9 +193,9 @@ def pair_encounter(
     velocities = np.column_stack([vx, vy, vel[:, 2]])
     weight = vrel_norm(s_own, s_int) * w_h * w_v
     return ModelEncounter(
-        times_s=tuple(np.asarray(times, dtype=float).tolist()),
-        positions_m=tuple(map(tuple, positions.tolist())),
-        velocities_mps=tuple(map(tuple, velocities.tolist())),
+        times_s=np.asarray(times, dtype=float),
+        positions_m=positions,
+        velocities_mps=velocities,
         weight=float(weight),
         hmd_m=float(hmd),
         vmd_m=float(vmd),
