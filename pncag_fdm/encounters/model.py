@@ -26,6 +26,7 @@ Units at this seam are the model's (ft, kt, ft/min, deg/s, psi_dot positive cloc
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 from importlib import resources
@@ -74,6 +75,8 @@ class _Node:
     cdf: np.ndarray  #: (q, r) cumulative probabilities, one row per parent configuration
     empty: np.ndarray  #: (q,) True where the column has no counts
     counts: np.ndarray  #: (r, q) the raw counts
+    rows: tuple = ()  #: ``cdf`` as Python lists, for :func:`bisect.bisect_right` (numpy's searchsorted, faster)
+    empty_rows: tuple = ()  #: ``empty`` as Python booleans
 
     def configuration(self, state) -> int:
         """Index of the parent configuration in ``state`` (0-based bins), lowest-numbered parent fastest."""
@@ -244,11 +247,11 @@ class EncounterModel:
 
 def _draw(node: _Node, j: int, rng: np.random.Generator, current: int | None) -> int:
     """A bin of ``node`` for parent configuration ``j``; a column with no counts keeps ``current``."""
-    if node.empty[j]:
+    if node.empty_rows[j]:
         if current is None:
             raise RuntimeError("an initial column with no counts was reached (the counts are inconsistent)")
         return current
-    return int(np.searchsorted(node.cdf[j], rng.random(), side="right"))
+    return bisect.bisect_right(node.rows[j], rng.random())  # np.searchsorted(side="right"), the same bin
 
 
 def _split(text: str, source: str) -> dict[str, list[str]]:
@@ -312,7 +315,7 @@ def _nodes(graph: np.ndarray, r: tuple[int, ...], counts: np.ndarray, variables,
             prob = np.where(empty, 0.0, table / np.where(empty, 1.0, totals))
         cdf = np.cumsum(prob, axis=0).T.copy()
         cdf[~empty, -1] = 1.0  # rounding: the last bin closes the column
-        nodes.append(_Node(parents, radix, cdf, empty, table))
+        nodes.append(_Node(parents, radix, cdf, empty, table, tuple(cdf.tolist()), tuple(empty.tolist())))
     if pos != counts.size:
         raise ModelFileError(f"{source}: section {what}: {counts.size - pos} counts left over")
     return tuple(nodes)
