@@ -786,6 +786,10 @@ def plot_comparison(runs: dict[str, RunData], out_dir) -> list[Path]:
 
 
 # ---------------------------------------------------------------------- campaigns
+#: at most about this many kept-clear encounters drawn in a campaign's HMD-VMD scatter
+MAX_SCATTER = 10_000
+
+
 def make_campaign_figures(rows: list[dict], stats: dict) -> dict[str, Figure]:
     """A campaign's figures from its rows and its statistics (:func:`pncag_fdm.campaign.summarize_campaign`).
 
@@ -822,10 +826,17 @@ def make_campaign_figures(rows: list[dict], stats: dict) -> dict[str, Figure]:
         nmac = np.array([bool(r["nmac"]) for r in eq])
         lowc = np.array([bool(r["lowc_do365"]) for r in eq]) & ~nmac
         clear = ~(nmac | lowc)
-        for mask, label, style in ((clear, "kept well clear", "."), (lowc, "lost DO-365 well clear", "x"),
-                                   (nmac, "NMAC", "o")):  # fmt: skip
+        # a large campaign draws every k-th kept-clear encounter (the counts are of all of them), so the
+        # figure stays small; the events are all drawn
+        k = max(1, int(clear.sum()) // MAX_SCATTER)
+        shown = clear & (np.cumsum(clear) % k == 0)
+        for mask, count, label, style in (
+            (shown, clear.sum(), "kept well clear" + (f", every {k}th shown" if k > 1 else ""), "."),
+            (lowc, lowc.sum(), "lost DO-365 well clear", "x"),
+            (nmac, nmac.sum(), "NMAC", "o"),
+        ):
             if mask.any():
-                ax.plot(hmd[mask], vmd[mask], style, ms=3, label=f"{label} ({int(mask.sum())})")
+                ax.plot(hmd[mask], vmd[mask], style, ms=3, label=f"{label} ({int(count)})")
         ax.set_xlabel("unequipped HMD, m")
         ax.set_ylabel("unequipped VMD, m")
         ax.legend()
