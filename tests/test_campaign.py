@@ -299,3 +299,13 @@ def test_one_encounter_of_a_campaign_folder_flies_again_alone(tmp_path, capsys):
         assert v == row[k], k
     assert main(["run", str(tmp_path / "o"), "--encounter", "9"]) == 2
     assert "--encounter 9: expected 0 to 3" in capsys.readouterr().err
+
+
+def test_a_flight_that_raises_is_a_row_with_its_error_and_the_campaign_goes_on(tmp_path):
+    """JSBSim cannot trim the f16 at 25 m/s: every flight's row says so; the statistics count them."""
+    text = PARAMETRIC.replace('model = "point-mass"', 'model = "jsbsim"').replace("encounters = 12", "encounters = 3")
+    text = text.replace("own_speed_mps = [60.0, 80.0]", "own_speed_mps = 25.0")
+    stats = run_campaign(_config(tmp_path, text), tmp_path / "o", progress=False, figures=False)
+    rows = read_rows(tmp_path / "o")
+    assert len(rows) == 6 and all(r["error"].startswith("TrimError: ") and "f16" in r["error"] for r in rows)
+    assert stats["encounters"] == 3 and stats["failed"] == 3 and stats["avoidance"] == {}
