@@ -348,10 +348,10 @@ def _work(cfg: CampaignConfig, out: str, chunk: int, todo, done, options: dict) 
         flights = Path(out) / "flights"
         traj = Path(out) / "trajectories" if options.get("save_trajectories") else None
         while True:
-            start = todo.get()
-            if start is None:
+            job = todo.get()
+            if job is None:
                 return
-            stop = min(start + chunk, cfg.encounters)
+            start, stop = job
             rows = []
             for i in range(start, stop):
                 if options.get("check_parent") and os.getppid() != parent:
@@ -390,8 +390,25 @@ def _cell(key: str, value):
     return float(value) if key not in ("encounter", "seed", "n_intruders", "mode_switches") else int(value)
 
 
-def _done_chunks(folder: Path) -> set[int]:
-    return {int(p.stem.split("-")[1]) for p in folder.glob("part-*.parquet")}
+def _done_encounters(folder: Path) -> set[int]:
+    """The encounters that have rows in ``folder``'s part files (whatever chunk size wrote them)."""
+    import pyarrow.parquet as pq
+
+    done: set[int] = set()
+    for p in folder.glob("part-*.parquet"):
+        done.update(pq.read_table(p, columns=["encounter"]).column(0).to_pylist())
+    return done
+
+
+def _jobs(missing: list[int], chunk: int) -> list[tuple[int, int]]:
+    """``(start, stop)`` ranges of at most ``chunk`` consecutive missing encounters (sorted ``missing``)."""
+    jobs: list[tuple[int, int]] = []
+    for i in missing:
+        if jobs and jobs[-1][1] == i and i - jobs[-1][0] < chunk:
+            jobs[-1] = (jobs[-1][0], i + 1)
+        else:
+            jobs.append((i, i + 1))
+    return jobs
 
 
 def run_campaign(
@@ -430,9 +447,11 @@ def run_campaign(
     flights.mkdir(parents=True, exist_ok=True)
     if save_trajectories:
         (out / "trajectories").mkdir(exist_ok=True)
-    done_chunks = _done_chunks(flights)
-    starts = [s for s in range(0, cfg.encounters, chunk) if s not in done_chunks]
-    todo_count = sum(min(s + chunk, cfg.encounters) - s for s in starts)
+    done_encounters = _done_encounters(flights)
+    # a part is named by its first encounter, which no other part holds: parts written with another chunk
+    # size resume as well
+    starts = _jobs([i for i in range(cfg.encounters) if i not in done_encounters], chunk)
+    todo_count = sum(b - a for a, b in starts)
     from .progress import Progress
 
     bar = Progress(todo_count, enabled=progress, unit="encounters")

@@ -89,6 +89,13 @@ def test_resume_flies_only_what_is_missing_and_workers_do_not_change_rows(tmp_pa
     assert _key(read_rows(tmp_path / "a")) == _key(full)
     run_campaign(cfg, tmp_path / "b", workers=2, progress=False, chunk=5)
     assert _key(read_rows(tmp_path / "b")) == _key(full)
+    # resumed with another chunk size: the missing encounters are found from the parts' rows, not their names
+    parts = sorted((tmp_path / "b" / "flights").glob("part-*.parquet"))
+    parts[1].unlink()  # encounters 5-9
+    run_campaign(cfg, tmp_path / "b", progress=False, chunk=3)
+    assert _key(read_rows(tmp_path / "b")) == _key(full)
+    names = sorted(p.name for p in (tmp_path / "b" / "flights").glob("part-*.parquet"))
+    assert names == [f"part-{i:09d}.parquet" for i in (0, 5, 8, 10)]
 
 
 def test_a_folder_of_another_campaign_is_refused(tmp_path):
