@@ -215,8 +215,7 @@ def _summary(scenario, avoidance: str, o: dict) -> dict:
         "goal_delay_s": o["t_end"] - o["along_end"] / o["v0"] if length > 0.0 and o["v0"] > 0.0 else None,
         "intruders": [per],
     }
-    for name in ("do365", "f3442"):
-        summary.update({k: v for k, v in well_clear.items() if name in k})
+    summary.update(well_clear)  # one intruder: the union of the losses is its own
     summary["avoidance"] = avoidance
     return summary
 
@@ -497,7 +496,6 @@ def _kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar
         vtx, vty, vtz = vx - ux, vy - uy, vz - uz
         U = m_un
         upsi = m_psi
-        ugam = m_gam
         cos_g, sin_g = m_cg, m_sg
         if U <= 0.0:
             kh = 0.0

@@ -296,12 +296,8 @@ def _write_trajectory(result, path: Path, every_s: float | None) -> None:
     """``result``'s columns as CSV at ``path``, thinned to one sample every ``every_s`` s, written atomically."""
     from .export import decimate_indices
 
-    keep = decimate_indices(result.columns["t_s"], every_s)
-    names = list(result.columns)
-    data = np.column_stack([np.asarray(result.columns[n], dtype=float)[keep] for n in names])
     tmp = path.with_name("." + path.name + ".tmp")
-    with open(tmp, "w", newline="") as fh:
-        np.savetxt(fh, data, delimiter=",", fmt="%.12g", header=",".join(names), comments="")
+    result.to_csv(tmp, rows=decimate_indices(result.columns["t_s"], every_s))
     os.replace(tmp, path)
 
 
@@ -334,8 +330,8 @@ def _worker_aircraft(cfg: CampaignConfig, model):
     return aircraft
 
 
-def _work(cfg: CampaignConfig, out: str, chunk: int, todo, done, options: dict) -> None:
-    """One worker: build what the campaign needs once, then fly chunks from ``todo`` until ``None``.
+def _work(cfg: CampaignConfig, out: str, todo, done, options: dict) -> None:
+    """One worker: build what the campaign needs once, then fly ``(start, stop)`` chunks from ``todo`` until ``None``.
 
     Each chunk's rows are written by the worker as one part file (atomically); ``done`` gets
     ``(start, encounters)`` per chunk, or ``("error", message)`` if the worker itself fails. A worker
@@ -462,7 +458,7 @@ def run_campaign(
         todo, done = queue.SimpleQueue(), queue.SimpleQueue()
         for s in [*starts, None]:
             todo.put(s)
-        _work(cfg, str(out), chunk, todo, _Reporter(done, bar), options)
+        _work(cfg, str(out), todo, _Reporter(done, bar), options)
         _drain(done, bar)
     else:
         import multiprocessing as mp
@@ -473,7 +469,7 @@ def run_campaign(
         for s in [*starts, *([None] * n)]:
             todo.put(s)
         procs = [
-            ctx.Process(target=_work, args=(cfg, str(out), chunk, todo, done, {**options, "check_parent": True}))
+            ctx.Process(target=_work, args=(cfg, str(out), todo, done, {**options, "check_parent": True}))
             for _ in range(n)
         ]
         for p in procs:

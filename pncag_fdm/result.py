@@ -64,10 +64,11 @@ class SimulationResult:
     def t(self) -> np.ndarray:
         return self.columns["t_s"]
 
-    def to_csv(self, path: str | Path) -> None:
-        """Write the columns as CSV, one row per sample, with a header of column names."""
+    def to_csv(self, path: str | Path, rows=None) -> None:
+        """Write the columns as CSV, one row per sample (or per index of ``rows``), with a header of column names."""
         names = list(self.columns)
-        data = np.column_stack([np.asarray(self.columns[n], dtype=float) for n in names])
+        keep = slice(None) if rows is None else rows
+        data = np.column_stack([np.asarray(self.columns[n], dtype=float)[keep] for n in names])
         with open(path, "w", newline="") as fh:
             np.savetxt(fh, data, delimiter=",", fmt="%.12g", header=",".join(names), comments="")
 
