@@ -73,9 +73,9 @@ def test_reused_fdm_repeats_a_fresh_one_bit_for_bit():
 
 def test_nothing_printed_and_no_file_written(tmp_path, monkeypatch, capfd):
     monkeypatch.chdir(tmp_path)
-    for name in ("f16", "A4"):
+    for name, speed in (("f16", 150.0), ("A4", 150.0), ("mq9", 100.0)):  # the mq9 trims to 120 m/s
         ac = _make(name)
-        _reset(ac)
+        _reset(ac, speed=speed)
         ac.set_command(accel_enu_mps2=(0.5, 0.0, 0.0))
         ac.run(240)
         ac.telemetry()
@@ -151,8 +151,12 @@ def test_zero_command_holds_speed_and_autothrottle_follows_along_track():
     assert ac.state().velocity_mps[1] > s.velocity_mps[1] + 2.0
 
 
-@pytest.mark.parametrize("name", ["f16", "A4"])
-@pytest.mark.parametrize("speed", [100.0, 150.0, 200.0])
+#: (profile, speed m/s) at ALT_M: the paper's 2D speeds for the f16 and A4, the mq9 across its band (60-120 m/s)
+UPSET_SPEEDS = {"f16": (100.0, 150.0, 200.0), "A4": (100.0, 150.0, 200.0), "mq9": (70.0, 100.0, 115.0)}
+UPSET_CASES = [(name, v) for name, speeds in UPSET_SPEEDS.items() for v in speeds]
+
+
+@pytest.mark.parametrize(("name", "speed"), UPSET_CASES, ids=[f"{n}-{v:g}" for n, v in UPSET_CASES])
 def test_altitude_held_after_upsets(name, speed):
     """Within 5 m after a 2 deg pitch kick and after a 5 m/s vertical gust, back within 1 m."""
     ac = _make(name)

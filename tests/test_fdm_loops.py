@@ -1,9 +1,10 @@
-"""Closed-loop tests of the inner-loop autopilot on headless JSBSim, both profiles, paper speeds.
+"""Closed-loop tests of the inner-loop autopilot on headless JSBSim, every shipped profile at its speeds.
 
-The paper's 2D cases fly at 100, 150 and 200 m/s at 5490 m (REFERENCE.md section 2); the
-commands they need are 0.3-1.2 m/s^2 horizontal and in 3D about 0.02 horizontal and
-0.007 m/s^2 vertical (REFERENCE.md section 5), so the loops are tested at 0.1 and 1 m/s^2
-horizontal and 0.01 and 0.2 m/s^2 vertical.
+The paper's 2D cases fly at 100, 150 and 200 m/s at 5490 m (REFERENCE.md section 2), the speeds
+the f16 and A4 are tested at; the mq9 (a MALE UAV, trim envelope 60-120 m/s at 3000-7000 m) is tested
+at 70, 100 and 115 m/s there. The commands the paper needs are 0.3-1.2 m/s^2 horizontal and in 3D
+about 0.02 horizontal and 0.007 m/s^2 vertical (REFERENCE.md section 5), so the loops are tested
+at 0.1 and 1 m/s^2 horizontal and 0.01 and 0.2 m/s^2 vertical.
 
 The command is re-issued at 20 Hz normal to the current velocity, as the guidance does;
 the achieved acceleration is the finite difference of the state velocity at 20 Hz,
@@ -25,14 +26,30 @@ from pncag_fdm.guidance.types import normal_accel_enu
 from pncag_fdm.units import G0
 
 ALT_M = 5490.0
-SPEEDS = (100.0, 150.0, 200.0)
-PROFILES = ("f16", "A4")
+#: test speeds per profile, m/s (each inside its profile's trim envelope at ALT_M)
+SPEEDS = {"f16": (100.0, 150.0, 200.0), "A4": (100.0, 150.0, 200.0), "mq9": (70.0, 100.0, 115.0)}
+CASES = [pytest.param(name, speed, id=f"{name}-{speed:g}") for name, speeds in SPEEDS.items() for speed in speeds]
 GUIDANCE_STEPS = 6  # 120 Hz / 6 = 20 Hz guidance updates
 
 
-@pytest.fixture(scope="module", params=PROFILES)
-def aircraft(request):
-    return JSBSimAircraft(load_profile(request.param), frame=LocalFrame(37.0, 127.0))
+@pytest.fixture(scope="module")
+def fleet():
+    """``fleet(name, bank_loop=False)``: one aircraft per profile and variant, built once per module.
+
+    The bank-loop variant has the outer integral of the horizontal-acceleration error off
+    (``ah_ki = 0``), so the command maps to the bank command phi = atan(a_h / g) exactly.
+    """
+    made = {}
+
+    def get(name, *, bank_loop=False):
+        if (name, bank_loop) not in made:
+            profile = load_profile(name)
+            if bank_loop:
+                profile = dataclasses.replace(profile, gains=dataclasses.replace(profile.gains, ah_ki=0.0))
+            made[name, bank_loop] = JSBSimAircraft(profile, frame=LocalFrame(37.0, 127.0))
+        return made[name, bank_loop]
+
+    return get
 
 
 def _reset(ac, speed):
@@ -64,19 +81,10 @@ def fly_normal_command(ac, a_h, a_v, duration_s):
     return np.array(out).T
 
 
-@pytest.fixture(scope="module", params=PROFILES)
-def bank_loop_aircraft(request):
-    """The bank loop alone: the outer integral of the horizontal-acceleration error is off
-    (``ah_ki = 0``), so the command maps to the bank command phi = atan(a_h / g) exactly."""
-    profile = load_profile(request.param)
-    profile = dataclasses.replace(profile, gains=dataclasses.replace(profile.gains, ah_ki=0.0))
-    return JSBSimAircraft(profile, frame=LocalFrame(37.0, 127.0))
-
-
-@pytest.mark.parametrize("speed", SPEEDS)
-def test_bank_step_30deg(bank_loop_aircraft, speed):
+@pytest.mark.parametrize(("name", "speed"), CASES)
+def test_bank_step_30deg(fleet, name, speed):
     """30 deg bank step: 10-90 % rise < 2 s, overshoot < 15 %, within the 5 % band after 4 s."""
-    aircraft = bank_loop_aircraft
+    aircraft = fleet(name, bank_loop=True)
     _reset(aircraft, speed)
     target = math.radians(30.0)
     a_h = -G0 * math.tan(target)  # right turn: a_h is positive left, bank positive right
@@ -93,18 +101,19 @@ def test_bank_step_30deg(bank_loop_aircraft, speed):
     assert settled.all()
 
 
-@pytest.mark.parametrize("speed", SPEEDS)
+@pytest.mark.parametrize(("name", "speed"), CASES)
 @pytest.mark.parametrize(
     ("a_h", "a_v"),
     [(0.1, 0.0), (1.0, 0.0), (0.0, 0.01), (0.0, 0.2)],
     ids=["h0.1", "h1", "v0.01", "v0.2"],
 )
-def test_acceleration_tracking(aircraft, speed, a_h, a_v):
+def test_acceleration_tracking(fleet, name, speed, a_h, a_v):
     """RMS tracking error after the transient (5 s) at most max(10 %, 0.02 m/s^2).
 
     0.02 m/s^2 is the floor the task sets; for the 0.01 m/s^2 vertical command it is what
     finite-differenced 20 Hz velocities of a trimmed JSBSim airframe resolve.
     """
+    aircraft = fleet(name)
     _reset(aircraft, speed)
     t, ah, av, _ = fly_normal_command(aircraft, a_h, a_v, 20.0)
     after = t >= 5.0

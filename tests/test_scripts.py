@@ -43,6 +43,17 @@ def test_bench_tracker_script():
     assert "usage" in out.lower()
 
 
+def test_airframe_performance_script_small():
+    """One altitude, a coarse grid: the level band, the climb, the ceiling and the turn rows (about 5 s)."""
+    out = _script(
+        "airframe_performance.py", "--airframe", "mq9", "--altitudes", "5490", "--speeds", "50:130:10",
+        "--climb-altitudes", "5490", "--turn-speed", "100",
+    )  # fmt: skip
+    assert re.search(r"^\| level speeds at 5490 m, m/s \| 60 to 12\d\.\d \|$", out, flags=re.M)
+    assert re.search(r"^\| turn at the bank limit \(30 deg\) at 100 m/s, 5490 m \| 3\.\d\d deg/s", out, flags=re.M)
+    assert "absolute ceiling (level trim), m" in out
+
+
 @pytest.mark.slow
 def test_compare_script(tmp_path):
     _script("compare_to_point_mass.py", "paper-2d-case3", "--out", str(tmp_path / "c"))

@@ -13,11 +13,13 @@ flag per step. That keeps the per-step Python cost to a ``run()`` call and one p
 read, which is what makes the closed loop nearly as fast as bare JSBSim; it also keeps
 the loops testable through properties (every loop signal is a ``pncag/...`` property).
 
-The wheel's aircraft XML cannot carry our system, and JSBSim cannot add one to a loaded
-model, so the adapter loads a wrapper: the wheel's ``<model>.xml`` with its ``<output>``
-elements removed (no files are ever written) and the ``<system>`` elements added, written
-to a private temporary folder (never the working directory) that is deleted as soon as
-JSBSim has read it. The wheel's other files are symlinked, not copied.
+The model is one of the jsbsim wheel or one of the project's own (``aircraft/<model>/<model>.xml``
+with its ``Engines/`` folder, found first; see :func:`model_file`). Neither XML carries our
+system, and JSBSim cannot add one to a loaded model, so the adapter loads a wrapper: the
+model's ``<model>.xml`` with its ``<output>`` elements removed (no files are ever written) and
+the ``<system>`` elements added, written to a private temporary folder (never the working
+directory) that is deleted as soon as JSBSim has read it. The model's other files are
+symlinked, not copied.
 """
 
 from __future__ import annotations
@@ -192,8 +194,24 @@ def _engine_props(n: int) -> tuple[str, ...]:
     )
 
 
+def model_file(model: str, jsbsim_root: Path) -> Path | None:
+    """The aircraft XML of JSBSim model ``model``, or None when there is none.
+
+    The project's own models come first: ``<folder>/<model>/<model>.xml`` in the aircraft folders
+    searched for profiles (:func:`pncag_fdm.fdm.profile.default_search_dirs`), with their engine and
+    propeller files in ``<model>/Engines/`` (where JSBSim looks first); then the jsbsim wheel's
+    ``aircraft/<model>/<model>.xml``.
+    """
+    try:
+        return find_aircraft_file(f"{model}/{model}.xml")
+    except ProfileError:
+        pass
+    wheel = jsbsim_root / "aircraft" / model / f"{model}.xml"
+    return wheel if wheel.is_file() else None
+
+
 def _wrapper_xml(model_xml: Path, engines: int) -> bytes:
-    """The wheel's model XML without outputs, with the pncag systems added."""
+    """The model XML without outputs, with the pncag systems added."""
     tree = ET.parse(model_xml)
     root = tree.getroot()
     for out in root.findall("output"):
@@ -274,13 +292,13 @@ class JSBSimAircraft:
         jsbsim = jsbsim_module()
         root = Path(jsbsim.get_default_root_dir())
         model = profile.jsbsim_model
-        src_dir = root / "aircraft" / model
-        model_xml = src_dir / f"{model}.xml"
-        if not model_xml.is_file():
+        model_xml = model_file(model, root)
+        if model_xml is None:
             raise ProfileError(
-                f"{profile.source_file}: key 'airframe.jsbsim_model': expected a model of the jsbsim wheel, "
-                f"no {model_xml}"
+                f"{profile.source_file}: key 'airframe.jsbsim_model': expected a model of the jsbsim wheel or "
+                f"a {model}/{model}.xml in the aircraft folders, found neither ({root / 'aircraft' / model})"
             )
+        src_dir = model_xml.parent
         ap_file = find_aircraft_file(f"{AUTOPILOT_SYSTEM}.xml")
         fdm = jsbsim.FGFDMExec(str(root))
         fdm.set_debug_level(0)

@@ -5,12 +5,14 @@ gear up, wings level, through :meth:`JSBSimAircraft.reset`, so with the profile'
 throttle range and stall limit) on a grid of true airspeeds and altitudes and prints,
 per altitude, the lowest and highest speed that trims with every speed between them
 trimming too. Level flight, and the paper's descent (gamma -0.0165 rad) at 102.7 m/s.
+``--altitudes 1000,5490,9000`` and ``--speeds 50:140:5`` (start:stop:step, m/s, stop
+included) replace the default grid, e.g. for a slower airframe or a coarse look.
 """
 
 from __future__ import annotations
 
+import argparse
 import math
-import sys
 from collections.abc import Sequence
 
 from pncag_fdm.errors import TrimError
@@ -51,10 +53,28 @@ def measure(name: str, altitudes_m: Sequence[float] = ALTITUDES_M, speeds_mps: S
     return result, ac
 
 
+def float_list(text: str) -> tuple[float, ...]:
+    """``"1000,5490"`` -> (1000.0, 5490.0)."""
+    return tuple(float(v) for v in text.split(",") if v.strip())
+
+
+def speed_range(text: str) -> tuple[float, ...]:
+    """``"50:140:5"`` -> (50.0, 55.0, ..., 140.0): start:stop:step, stop included."""
+    start, stop, step = (float(v) for v in text.split(":"))
+    if step <= 0.0 or stop < start:
+        raise argparse.ArgumentTypeError(f"expected start:stop:step with step > 0 and stop >= start, got {text!r}")
+    n = int(math.floor((stop - start) / step + 1e-9)) + 1
+    return tuple(start + i * step for i in range(n))
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    names = list(sys.argv[1:] if argv is None else argv) or ["f16", "A4"]
-    for name in names:
-        result, ac = measure(name)
+    parser = argparse.ArgumentParser(prog="python -m pncag_fdm.fdm.envelope", description=__doc__.splitlines()[0])
+    parser.add_argument("names", nargs="*", default=["f16", "A4"], help="airframe profiles (default: f16 A4)")
+    parser.add_argument("--altitudes", type=float_list, default=ALTITUDES_M, help="comma-separated altitudes, m")
+    parser.add_argument("--speeds", type=speed_range, default=SPEEDS_MPS, help="start:stop:step true airspeeds, m/s")
+    args = parser.parse_args(argv)
+    for name in args.names:
+        result, ac = measure(name, args.altitudes, args.speeds)
         for h, band in result.items():
             print(f"{name}: h = {h:6.0f} m: trims from {band[0] if band else '-'} to {band[1] if band else '-'} m/s")
         descent = all(trims(ac, 102.7, h, -0.0165) for h in (5490.0, 4900.0, 4310.0))
