@@ -15,7 +15,7 @@ import json
 import os
 from pathlib import Path
 
-from .errors import PncagError
+from .errors import PncagError, TrimError
 
 PAPER_CASES = (
     ("paper-2d-case1", "Fig. 4"),
@@ -49,6 +49,34 @@ def _row(case: str, fig: str, label: str, s: dict) -> dict:
     }
 
 
+def _outside_row(case: str, fig: str, label: str, scenario, why: str) -> dict:
+    """A case the airframe cannot start: its speed or altitude is outside the trim envelope."""
+    row = {key: None for key in _row(case, fig, label, _EMPTY_SUMMARY)}
+    row.update(case=case, paper_figure=fig, model=label, reached_goal=None)
+    v = scenario.ownship.speed_mps
+    row["end_reason"] = f"not flown: starts at {v:.1f} m/s, outside the trim envelope ({why})"
+    return row
+
+
+_EMPTY_SUMMARY = {
+    key: None
+    for key in (
+        "min_normalized_separation",
+        "min_range_m",
+        "t_cpa_s",
+        "time_in_avoidance_s",
+        "time_avoiding_horizontally_s",
+        "time_avoiding_vertically_s",
+        "max_lateral_deviation_m",
+        "max_vertical_deviation_m",
+        "max_accel_cmd_avoidance_mps2",
+        "mode_switches",
+        "reached_goal",
+        "end_reason",
+    )
+}
+
+
 def table_markdown(rows: list[dict]) -> str:
     """The runs as one Markdown table."""
     head = (
@@ -57,6 +85,13 @@ def table_markdown(rows: list[dict]) -> str:
     )
     lines = [head, "|" + "---|" * 12]
     for r in rows:
+        if r["reached_goal"] is None:
+            speed = r["end_reason"].split(", outside")[0].removeprefix("not flown: ")
+            lines.append(
+                f"| {r['case']} | {r['paper_figure']} | {r['model']} | "
+                f"not flown: {speed}, outside the airframe's trim envelope |" + " |" * 8
+            )
+            continue
         lines.append(
             f"| {r['case']} | {r['paper_figure']} | {r['model']} | {r['min_normalized_separation']:.3f} | "
             f"{r['min_range_m']:.0f} | {r['t_cpa_s']:.1f} | {r['time_in_avoidance_s']:.1f} | "
@@ -184,11 +219,17 @@ def reproduce_paper(
     def write(folder: Path) -> None:
         for sc, case, fig in scenarios:
             flown = fly_models(sc, models=("point-mass",))
+            outside = {}
             for name in airframes:
-                flown.update(fly_models(sc, models=("jsbsim",), aircraft=aircraft[name]))
+                try:
+                    flown.update(fly_models(sc, models=("jsbsim",), aircraft=aircraft[name]))
+                except TrimError as exc:  # the case starts outside this airframe's envelope
+                    outside[f"jsbsim-{name}"] = str(exc)
                 bar.advance(f"{case} jsbsim-{name}")
             for label, (_, summ) in flown.items():
                 rows.append(_row(case, fig, label, summ))
+            for label, why in outside.items():
+                rows.append(_outside_row(case, fig, label, sc, why))
             case_dir = folder / case
             case_dir.mkdir()
             # the paper runs' trajectories are large: their figures and summaries are kept

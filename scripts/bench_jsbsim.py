@@ -11,8 +11,11 @@ In one process:
 (c) the autopilot alone flying a scripted 20 Hz command for the same time
     (:func:`run_autopilot_only`), which separates the autopilot's cost from the loop's;
 (d) the encounter of (b) on tracks (``--sensor``, default radar, seed 0), for the cost of the
-    sensors and the tracker.
-The four are timed in turns, ``--repeat`` rounds of (a), (b), (c), (d), so that a change of the
+    sensors and the tracker;
+(e) the wrapped model with the autopilot engaged stepped by bare ``run()`` calls
+    (:func:`run_system_only`): (e) - (a) is the autopilot system's cost inside JSBSim, and
+    (b) - (e) over the guidance updates the Python side's (state read, law, recording).
+The five are timed in turns, ``--repeat`` rounds of (a)-(e), so that a change of the
 machine's load cannot tilt a ratio; each ratio is the median over the rounds with its spread
 ``[min, max]``. Then a real ``pncag run`` of a 3D paper case in a new process, end to end
 (interpreter start, imports, model load, trim, the flight and the writing of its folder). The
@@ -32,7 +35,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from pncag_fdm.fdm.aircraft import JSBSimAircraft, jsbsim_module
+from pncag_fdm.fdm.aircraft import JSBSimAircraft, jsbsim_module, model_file
 from pncag_fdm.fdm.profile import load_profile
 from pncag_fdm.geodesy import LocalFrame
 from pncag_fdm.units import FT
@@ -46,7 +49,12 @@ GUIDANCE_STEPS = 6  # 20 Hz
 def run_bare(model: str, seconds: float, speed_mps: float = SPEED_MPS, alt_m: float = ALT_M) -> float:
     """Wall time of bare ``run()`` steps for ``seconds`` of simulated time, trimmed at ``speed_mps``, ``alt_m``."""
     jsbsim = jsbsim_module()
-    fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir())
+    root = Path(jsbsim.get_default_root_dir())
+    fdm = jsbsim.FGFDMExec(str(root))
+    fdm.set_debug_level(0)
+    model_xml = model_file(model, root)  # the wheel's model or the project's own (aircraft/<model>/)
+    fdm.set_aircraft_path(str(model_xml.parent.parent))
+    fdm.set_engine_path(str(root / "engine"))
     fdm.load_model(model)
     fdm.disable_output()
     fdm.set_dt(DT_S)
@@ -88,6 +96,22 @@ def run_autopilot_only(aircraft: JSBSimAircraft, seconds: float) -> float:
     return time.perf_counter() - t0
 
 
+def run_system_only(aircraft: JSBSimAircraft, seconds: float) -> float:
+    """Wall time of ``seconds`` of bare ``run()`` steps of the wrapped model, autopilot engaged.
+
+    No Python per step but the call: a held 1 m/s^2 turn command, so that every channel of
+    the autopilot system works. Against (a) it is the cost of the system inside JSBSim.
+    """
+    aircraft.reset(position_m=(0.0, 0.0, ALT_M), speed_mps=SPEED_MPS, psi_rad=math.pi / 2, gamma_rad=0.0)
+    aircraft.set_command(accel_enu_mps2=(0.0, 1.0, 0.0))
+    run = aircraft._fdm.run
+    n = int(round(seconds / aircraft.dt_s))
+    t0 = time.perf_counter()
+    for _ in range(n):
+        run()
+    return time.perf_counter() - t0
+
+
 def run_encounter(aircraft: JSBSimAircraft, name: str, sensor: str | None = None) -> tuple[float, float]:
     """Wall time and simulated time of one full closed-loop encounter on ``aircraft``."""
     from pncag_fdm.scenarios.loader import load_scenario
@@ -122,7 +146,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--profile", default="f16", help="airframe profile (default f16)")
     parser.add_argument("--scenario", default="paper-2d-case2", help="encounter of (b) (default paper-2d-case2)")
     parser.add_argument("--scenario-3d", default="paper-3d-case1-fig16", help="3D case run end to end")
-    parser.add_argument("--repeat", type=int, default=3, help="rounds of (a)-(d) (default 3)")
+    parser.add_argument("--repeat", type=int, default=3, help="rounds of (a)-(e) (default 3)")
     parser.add_argument("--profile-hot", action="store_true", help="cProfile the closed-loop encounter")
     parser.add_argument("--sensor", default="radar", help="information source of the tracked run (d) (default radar)")
     args = parser.parse_args(argv)
@@ -135,13 +159,14 @@ def main(argv: list[str] | None = None) -> int:
     aircraft = JSBSimAircraft(profile, frame=LocalFrame(sc.origin_lat_deg, sc.origin_lon_deg), dt_s=DT_S)
     _, sim_s = run_encounter(aircraft, args.scenario)  # warm-up, and the simulated time
     steps = int(round(sim_s / DT_S))
-    t_bare, t_cl, t_ap, t_tr = [], [], [], []
+    t_bare, t_cl, t_ap, t_tr, t_sys = [], [], [], [], []
     for _ in range(args.repeat):
         t_bare.append(run_bare(profile.jsbsim_model, sim_s, sc.ownship.speed_mps, sc.ownship.position_m[2]))
         t_cl.append(run_encounter(aircraft, args.scenario)[0])
         t_ap.append(run_autopilot_only(aircraft, sim_s))
         wall, sim_tr = run_encounter(aircraft, args.scenario, args.sensor)
         t_tr.append(wall)
+        t_sys.append(run_system_only(aircraft, sim_s))
     if args.profile_hot:
         prof = cProfile.Profile()
         prof.enable()
@@ -158,6 +183,16 @@ def main(argv: list[str] | None = None) -> int:
     label = f"(d) on {args.sensor} tracks"
     print(f"{label:20s}: {sim_tr / DT_S / min(t_tr):9.0f} steps/s, {sim_tr / min(t_tr):7.0f} x real time")
     print(f"autopilot-only/bare ratio: {_ratio(t_ap, t_bare)}")
+    per_step = 1e6 / steps
+    sys_us = [(s - b) * per_step for s, b in zip(t_sys, t_bare, strict=True)]
+    n_updates = steps / GUIDANCE_STEPS
+    py_us = [(c - s) * 1e6 / n_updates for c, s in zip(t_cl, t_sys, strict=True)]
+    print(
+        f"bare step {statistics.median(t_bare) * per_step:.1f} us; the autopilot system adds "
+        f"{statistics.median(sys_us):.1f} us per step [{min(sys_us):.1f}, {max(sys_us):.1f}] "
+        f"(system-only/bare ratio {_ratio(t_sys, t_bare)}); the Python side of the loop "
+        f"{statistics.median(py_us):.1f} us per guidance update [{min(py_us):.1f}, {max(py_us):.1f}]"
+    )
     print(f"tracked/perfect-information closed loop: {_ratio(t_tr, t_cl)}")
     print(
         f"pncag run {args.scenario_3d} --out DIR, end to end in a new process: {t_e2e:.2f} s wall "

@@ -33,6 +33,8 @@ from pathlib import Path
 
 from pncag_fdm.errors import EnvelopeExit, ProfileError, TrimError
 from pncag_fdm.fdm.profile import AirframeProfile, find_aircraft_file
+from pncag_fdm.fdm.trim import STATES as TRIM_STATES
+from pncag_fdm.fdm.trim import newton_trim
 from pncag_fdm.geodesy import LocalFrame
 from pncag_fdm.guidance.types import GuidanceCommand
 from pncag_fdm.state import AircraftState
@@ -248,6 +250,11 @@ class JSBSimAircraft:
         it is integrated into the airspeed reference.
     extra_telemetry:
         Further JSBSim property names to report in :meth:`telemetry` (checked at start-up).
+    trim_fallback:
+        When JSBSim's trim fails, trim with :func:`pncag_fdm.fdm.trim.newton_trim` (default
+        True). After :meth:`reset`, ``trim_method`` says which one trimmed (``"jsbsim"`` or
+        ``"newton"``) and ``trim_residuals`` holds the Newton trim's residual accelerations
+        (udot, wdot, qdot, vdot, pdot, rdot in ft/s^2 and rad/s^2; None after JSBSim's).
 
     Raises
     ------
@@ -265,6 +272,7 @@ class JSBSimAircraft:
         dt_s: float = 1.0 / 120.0,
         along_track: str = "autothrottle",
         extra_telemetry: Sequence[str] = (),
+        trim_fallback: bool = True,
     ):
         if along_track not in ("drop", "autothrottle"):
             raise ValueError(f"along_track must be 'drop' or 'autothrottle', got {along_track!r}")
@@ -274,17 +282,25 @@ class JSBSimAircraft:
         self.frame = frame
         self.dt_s = float(dt_s)
         self.along_track = along_track
+        self.trim_fallback = bool(trim_fallback)
+        self.trim_method: str | None = None
+        self.trim_residuals: tuple[float, ...] | None = None
         self._steps = 0
         self._trimmed = False
         self._ever_reset = False
         self._cmd_enu = (0.0, 0.0, 0.0)
         self._jac = None
-        self._fdm = self._load(profile)
-        self._nodes = self._check_properties(tuple(extra_telemetry))
         self._extra = tuple(extra_telemetry)
-        n = self._nodes
+        self._build()
+
+    def _build(self) -> None:
+        """Load the model on a new FDM and find its properties (at start-up, and after a Newton trim)."""
+        self._fdm = self._load(self.profile)
+        self._nodes = self._check_properties(self._extra)
         self._run = self._fdm.run
-        self._flag = n["pncag/envelope-flag"]
+        self._flag = self._nodes["pncag/envelope-flag"]
+        self._ever_reset = False
+        self._ic_touched = False
         self._set_gains()
 
     # ------------------------------------------------------------------ construction
@@ -434,6 +450,10 @@ class JSBSimAircraft:
         if int(turbulence_seed) != turbulence_seed or turbulence_seed < 0:
             raise ValueError(f"turbulence_seed must be a non-negative integer, got {turbulence_seed!r}")
 
+        if self._ic_touched:
+            # the Newton trim moved the initial condition's attitude, which JSBSim's setters
+            # cannot put back to the bit: a new FDM, so that this reset trims as a fresh one
+            self._build()
         fdm = self._fdm
         if self._ever_reset:
             # turbulence off before the reset: JSBSim's reset runs one initial-condition pass with the
@@ -502,6 +522,7 @@ class JSBSimAircraft:
             f"gamma {gamma_rad:+.4f} rad (profile trim envelope {envelope.describe()})"
         )
         jsbsim = jsbsim_module()
+        jsbsim_failed = False
         try:
             fdm.run_ic()
             fdm.get_propulsion().init_running(-1)
@@ -511,9 +532,24 @@ class JSBSimAircraft:
             # setter would abort the process instead of raising TrimFailureError
             fdm["simulation/do_simple_trim"] = 1
         except jsbsim.TrimFailureError:
-            raise TrimError(f"JSBSim cannot trim {where}") from None
+            jsbsim_failed = True
         except jsbsim.BaseError as exc:
             raise TrimError(f"JSBSim failed to initialise {where}: {exc}") from None
+        self.trim_method = "jsbsim"
+        self.trim_residuals = None
+        if jsbsim_failed:
+            if not self.trim_fallback:
+                raise TrimError(f"JSBSim cannot trim {where}")
+            th = self.profile.throttle
+            self._ic_touched = True
+            result = newton_trim(fdm, engines=th.engines, throttle_range=(th.cmd_min, th.cmd_max))
+            if not result.acceptable:
+                worst = ", ".join(
+                    f"{name.split('/')[-1]} {r:.2g}" for (name, _), r in zip(TRIM_STATES, result.residuals, strict=True)
+                )
+                raise TrimError(f"neither JSBSim's trim nor the Newton trim trims {where} (residuals {worst})")
+            self.trim_method = "newton"
+            self.trim_residuals = result.residuals
 
         alpha = self._get("aero/alpha-rad")
         if not math.isfinite(alpha) or alpha > self.profile.limits.alpha_stall_rad:
