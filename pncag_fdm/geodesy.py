@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from pyproj import CRS, Transformer
+from pyproj import CRS, Geod, Transformer
 
 #: Step of the numerical Jacobian, m. The projection is smooth on the 100 km scale,
 #: so a 1 m central difference is accurate to about 1e-10 relative (roundoff-bound).
@@ -54,6 +54,12 @@ class LocalFrame:
         proj = CRS.from_proj4(f"+proj=aeqd +lat_0={lat!r} +lon_0={lon!r} +x_0=0 +y_0=0 +ellps=WGS84 +units=m")
         self._fwd = Transformer.from_crs(geographic, proj, always_xy=True)
         self._inv = Transformer.from_crs(proj, geographic, always_xy=True)
+        self._geod = Geod(ellps="WGS84")
+        self._lat0_rad = math.radians(lat)
+        self._lon0_rad = math.radians(lon)
+        s0 = math.sin(self._lat0_rad)
+        # Gaussian radius sqrt(M N) at the origin
+        self._r_gauss = _WGS84_A * math.sqrt(1.0 - _WGS84_E2) / (1.0 - _WGS84_E2 * s0 * s0)
 
     def __repr__(self) -> str:
         return f"LocalFrame(origin_lat_deg={self.origin_lat_deg!r}, origin_lon_deg={self.origin_lon_deg!r})"
@@ -75,24 +81,27 @@ class LocalFrame:
 
     # ------------------------------------------------------------------ Jacobian
     def local_and_jacobian(self, lat_rad: float, lon_rad: float, h_m: float):
-        """``(to_local(lat, lon, h), jacobian(lat, lon))`` from one projection call (cheaper)."""
-        s = math.sin(lat_rad)
-        w = math.sqrt(1.0 - _WGS84_E2 * s * s)
-        dlat = _JAC_STEP_M * w * w * w / (_WGS84_A * (1.0 - _WGS84_E2))
-        dlon = _JAC_STEP_M * w / (_WGS84_A * math.cos(lat_rad))
-        x, y = self._fwd.transform(
-            [lon_rad, lon_rad + dlon, lon_rad - dlon, lon_rad, lon_rad],
-            [lat_rad, lat_rad, lat_rad, lat_rad + dlat, lat_rad - dlat],
-            radians=True,
-        )
-        inv2 = 0.5 / _JAC_STEP_M
-        j = np.array(
-            [
-                [(x[1] - x[2]) * inv2, (x[3] - x[4]) * inv2],
-                [(y[1] - y[2]) * inv2, (y[3] - y[4]) * inv2],
-            ]
-        )
-        return (float(x[0]), float(y[0]), float(h_m)), j
+        """``(to_local(lat, lon, h), J)`` from one geodesic: the position and :meth:`jacobian`, cheaply.
+
+        The aeqd projection puts a point at ``s (sin a1, cos a1)``, with ``s`` the geodesic
+        distance from the origin and ``a1`` its azimuth there (PROJ computes it so); pyproj's
+        ``Geod.inv`` gives both, and ``a2``, the geodesic's azimuth at the point. A step along
+        the geodesic maps to the same length along the grid's radial direction; a step across
+        it to ``k = s / m12`` times its length across (``m12`` the reduced length). ``m12`` is
+        taken on the sphere of the origin's Gaussian radius, ``R sin(s / R)``: ``k - 1`` is
+        ``s^2 / (6 R^2)``, 4e-5 at 100 km, and the ellipsoid changes it by a small fraction of
+        that: ``J`` matches the finite-difference :meth:`jacobian` to 5e-9 within 100 km
+        (tested), the differences' own noise. Its rotation (the grid convergence) is exact. ``J`` is returned as
+        ``((j00, j01), (j10, j11))``, columns the image of a 1 m step east and north.
+        """
+        a1, a21, dist = self._geod.inv(self._lon0_rad, self._lat0_rad, lon_rad, lat_rad, radians=True)
+        s1, c1 = math.sin(a1), math.cos(a1)
+        a2 = a21 + math.pi
+        s2, c2 = math.sin(a2), math.cos(a2)
+        u = dist / self._r_gauss
+        k = 1.0 + u * u / 6.0 if u < 1e-4 else u / math.sin(u)
+        j = ((s1 * s2 + k * c1 * c2, s1 * c2 - k * c1 * s2), (c1 * s2 - k * s1 * c2, c1 * c2 + k * s1 * s2))
+        return (dist * s1, dist * c1, float(h_m)), j
 
     def jacobian(self, lat_rad: float, lon_rad: float) -> np.ndarray:
         """2x2 matrix ``J`` with ``(dx, dy) = J @ (d_east, d_north)`` for metric steps on the ellipsoid.

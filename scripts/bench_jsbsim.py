@@ -78,13 +78,15 @@ def command_of_time(t: float) -> tuple[float, float, float]:
     return (1.0 * math.sin(2.0 * math.pi * t / 40.0), 0.0, 0.05 * math.sin(2.0 * math.pi * t / 60.0))
 
 
-def run_autopilot_only(aircraft: JSBSimAircraft, seconds: float) -> float:
+def run_autopilot_only(
+    aircraft: JSBSimAircraft, seconds: float, speed_mps: float = SPEED_MPS, alt_m: float = ALT_M
+) -> float:
     """Wall time of flying ``seconds`` with the 20 Hz command of :func:`command_of_time`.
 
     Each guidance update reads the state, sets the command and takes 6 ``step()`` calls,
     as the simulation loop does.
     """
-    aircraft.reset(position_m=(0.0, 0.0, ALT_M), speed_mps=SPEED_MPS, psi_rad=math.pi / 2, gamma_rad=0.0)
+    aircraft.reset(position_m=(0.0, 0.0, alt_m), speed_mps=speed_mps, psi_rad=math.pi / 2, gamma_rad=0.0)
     n_updates = int(round(seconds / (GUIDANCE_STEPS * aircraft.dt_s)))
     step = aircraft.step
     t0 = time.perf_counter()
@@ -96,13 +98,15 @@ def run_autopilot_only(aircraft: JSBSimAircraft, seconds: float) -> float:
     return time.perf_counter() - t0
 
 
-def run_system_only(aircraft: JSBSimAircraft, seconds: float) -> float:
+def run_system_only(
+    aircraft: JSBSimAircraft, seconds: float, speed_mps: float = SPEED_MPS, alt_m: float = ALT_M
+) -> float:
     """Wall time of ``seconds`` of bare ``run()`` steps of the wrapped model, autopilot engaged.
 
     No Python per step but the call: a held 1 m/s^2 turn command, so that every channel of
     the autopilot system works. Against (a) it is the cost of the system inside JSBSim.
     """
-    aircraft.reset(position_m=(0.0, 0.0, ALT_M), speed_mps=SPEED_MPS, psi_rad=math.pi / 2, gamma_rad=0.0)
+    aircraft.reset(position_m=(0.0, 0.0, alt_m), speed_mps=speed_mps, psi_rad=math.pi / 2, gamma_rad=0.0)
     aircraft.set_command(accel_enu_mps2=(0.0, 1.0, 0.0))
     run = aircraft._fdm.run
     n = int(round(seconds / aircraft.dt_s))
@@ -160,13 +164,14 @@ def main(argv: list[str] | None = None) -> int:
     _, sim_s = run_encounter(aircraft, args.scenario)  # warm-up, and the simulated time
     steps = int(round(sim_s / DT_S))
     t_bare, t_cl, t_ap, t_tr, t_sys = [], [], [], [], []
+    v0, h0 = sc.ownship.speed_mps, sc.ownship.position_m[2]
     for _ in range(args.repeat):
-        t_bare.append(run_bare(profile.jsbsim_model, sim_s, sc.ownship.speed_mps, sc.ownship.position_m[2]))
+        t_bare.append(run_bare(profile.jsbsim_model, sim_s, v0, h0))
         t_cl.append(run_encounter(aircraft, args.scenario)[0])
-        t_ap.append(run_autopilot_only(aircraft, sim_s))
+        t_ap.append(run_autopilot_only(aircraft, sim_s, v0, h0))
         wall, sim_tr = run_encounter(aircraft, args.scenario, args.sensor)
         t_tr.append(wall)
-        t_sys.append(run_system_only(aircraft, sim_s))
+        t_sys.append(run_system_only(aircraft, sim_s, v0, h0))
     if args.profile_hot:
         prof = cProfile.Profile()
         prof.enable()

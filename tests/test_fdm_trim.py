@@ -104,6 +104,6 @@ def test_a_reused_fdm_trims_like_a_fresh_one_after_a_newton_trim():
 
 def test_no_trim_below_the_stall_speed_names_both_trims():
     ac = _make()
-    with pytest.raises(TrimError, match="neither JSBSim's trim nor the Newton trim") as info:
+    with pytest.raises(TrimError, match="JSBSim cannot trim f16 .*, nor can the Newton trim") as info:
         _reset(ac, 40.0)
     assert "40.0 m/s" in str(info.value) and "85-250 m/s" in str(info.value)

@@ -77,3 +77,19 @@ def test_heading_conversion_round_trips_and_has_convergence():
 def test_bad_origin_is_rejected():
     with pytest.raises(ValueError, match="latitude"):
         LocalFrame(95.0, 0.0)
+
+
+@pytest.mark.parametrize("point", [(0.0, 0.0), (0.3, -0.2), (50e3, 60e3), (-70e3, 20e3), (0.0, -100e3), (99e3, 0.0)])
+def test_one_geodesic_gives_the_projection_and_its_jacobian(point):
+    """local_and_jacobian (one Geod.inv) against to_local and the finite-difference jacobian.
+
+    Positions: PROJ's aeqd is the same geodesic, to roundoff (measured 1e-9 m; 1e-6 m allowed).
+    J: its transverse scale uses the sphere's reduced length; the difference from the 1 m
+    central differences of :meth:`jacobian` measures 5e-9 at most (at 37, 13.5, 60 and -45 deg
+    origins), the level of the differences' own noise (1e-9 m in each projected coordinate over
+    2 m), so 2e-8.
+    """
+    lat, lon, _ = FRAME.to_geodetic(point[0], point[1], 5000.0)
+    pos, j = FRAME.local_and_jacobian(lat, lon, 5000.0)
+    assert pos == pytest.approx(FRAME.to_local(lat, lon, 5000.0), abs=1e-6)
+    assert np.array(j) == pytest.approx(FRAME.jacobian(lat, lon), abs=2e-8)

@@ -190,6 +190,44 @@ _GAIN_PROPS = {
 }
 
 
+#: What :meth:`JSBSimAircraft.state` reads, in its order.
+_STATE_PROPS = (
+    "position/lat-geod-rad",
+    "position/long-gc-rad",
+    "position/h-sl-ft",
+    "velocities/v-north-fps",
+    "velocities/v-east-fps",
+    "velocities/v-down-fps",
+)
+#: What :meth:`JSBSimAircraft.sample` reads after the state, in its order (its columns, before
+#: the turns into the local frame and SI).
+_SAMPLE_PROPS = (
+    "attitude/phi-rad",
+    "attitude/theta-rad",
+    "attitude/psi-rad",
+    "aero/alpha-rad",
+    "aero/beta-rad",
+    "velocities/vtrue-fps",
+    "accelerations/Nz",
+    "fcs/elevator-pos-rad",
+    "fcs/left-aileron-pos-rad",
+    "fcs/rudder-pos-rad",
+    "fcs/throttle-cmd-norm[0]",
+    "pncag/roll/bank-cmd-rad",
+    "pncag/pitch/n-cmd",
+    "pncag/acc/north-mps2",
+    "pncag/acc/east-mps2",
+    "pncag/acc/down-mps2",
+    "pncag/sat/bank",
+    "pncag/sat/roll-rate",
+    "pncag/sat/load-factor",
+    "pncag/sat/throttle",
+    "pncag/sat/aileron",
+    "pncag/sat/elevator",
+    "pncag/sat/rudder",
+)
+
+
 def _engine_props(n: int) -> tuple[str, ...]:
     return tuple(f"fcs/throttle-cmd-norm[{i}]" for i in range(n)) + tuple(
         f"fcs/throttle-pos-norm[{i}]" for i in range(n)
@@ -299,6 +337,10 @@ class JSBSimAircraft:
         self._nodes = self._check_properties(self._extra)
         self._run = self._fdm.run
         self._flag = self._nodes["pncag/envelope-flag"]
+        g = self._nodes
+        # bound getters of the per-update reads (state and sample), in their order
+        self._state_getters = tuple(g[name].get_double_value for name in _STATE_PROPS)
+        self._sample_getters = tuple(g[name].get_double_value for name in _SAMPLE_PROPS)
         self._ever_reset = False
         self._ic_touched = False
         self._set_gains()
@@ -547,7 +589,7 @@ class JSBSimAircraft:
                 worst = ", ".join(
                     f"{name.split('/')[-1]} {r:.2g}" for (name, _), r in zip(TRIM_STATES, result.residuals, strict=True)
                 )
-                raise TrimError(f"neither JSBSim's trim nor the Newton trim trims {where} (residuals {worst})")
+                raise TrimError(f"JSBSim cannot trim {where}, nor can the Newton trim (residuals {worst})")
             self.trim_method = "newton"
             self.trim_residuals = result.residuals
 
@@ -623,10 +665,11 @@ class JSBSimAircraft:
             if j is None:
                 self.state()
                 j = self._jac
-            det = j[0, 0] * j[1, 1] - j[0, 1] * j[1, 0]
+            j00, j01, j10, j11 = j
+            det = j00 * j11 - j01 * j10
             gx, gy, u = a
-            e = (j[1, 1] * gx - j[0, 1] * gy) / det
-            n = (-j[1, 0] * gx + j[0, 0] * gy) / det
+            e = (j11 * gx - j01 * gy) / det
+            n = (-j10 * gx + j00 * gy) / det
         self._set("pncag/cmd/a-east-mps2", e)
         self._set("pncag/cmd/a-north-mps2", n)
         self._set("pncag/cmd/a-up-mps2", u)
@@ -702,16 +745,12 @@ class JSBSimAircraft:
 
     def state(self) -> AircraftState:
         """Position (local ENU, m) and inertial velocity (local ENU, m/s)."""
-        lat = self._get("position/lat-geod-rad")
-        lon = self._get("position/long-gc-rad")
-        h = self._get("position/h-sl-ft") * FT
-        vn = self._get("velocities/v-north-fps") * FT
-        ve = self._get("velocities/v-east-fps") * FT
-        vd = self._get("velocities/v-down-fps") * FT
-        pos, j = self.frame.local_and_jacobian(lat, lon, h)
-        self._jac = j
-        vel = (j[0, 0] * ve + j[0, 1] * vn, j[1, 0] * ve + j[1, 1] * vn, -vd)
-        if not all(math.isfinite(v) for v in (*pos, *vel)):
+        lat, lon, h, vn, ve, vd = [get() for get in self._state_getters]
+        pos, ((j00, j01), (j10, j11)) = self.frame.local_and_jacobian(lat, lon, h * FT)
+        self._jac = (j00, j01, j10, j11)
+        vel = ((j00 * ve + j01 * vn) * FT, (j10 * ve + j11 * vn) * FT, -vd * FT)
+        # a NaN or an infinity anywhere makes the sum non-finite (one test instead of six)
+        if not math.isfinite(pos[0] + pos[1] + pos[2] + vel[0] + vel[1] + vel[2]):
             raise EnvelopeExit("non-finite", f"{self.profile.name} at t = {self.time_s:.3f} s: state not finite")
         return AircraftState(position_m=pos, velocity_mps=vel)
 
@@ -750,36 +789,30 @@ class JSBSimAircraft:
         (0.05 s derivative filter) turned into the local frame by the same Jacobian.
         """
         st = self.state()
-        j = self._jac
-        g = self._get
-        hd = g("attitude/psi-rad")
+        j00, j01, j10, j11 = self._jac
+        (phi, theta, hd, alpha, beta, vt, nz, de, da, dr, thr, bank, ncmd, an, ae, ad, *flags) = [
+            get() for get in self._sample_getters
+        ]
         se, cn = math.sin(hd), math.cos(hd)
-        psi = math.atan2(j[1, 0] * se + j[1, 1] * cn, j[0, 0] * se + j[0, 1] * cn)
-        an, ae, ad = g("pncag/acc/north-mps2"), g("pncag/acc/east-mps2"), g("pncag/acc/down-mps2")
+        psi = math.atan2(j10 * se + j11 * cn, j00 * se + j01 * cn)
         values = (
-            g("attitude/phi-rad"),
-            g("attitude/theta-rad"),
+            phi,
+            theta,
             psi,
-            g("aero/alpha-rad"),
-            g("aero/beta-rad"),
-            g("velocities/vtrue-fps") * FT,
-            g("accelerations/Nz"),
-            g("fcs/elevator-pos-rad"),
-            g("fcs/left-aileron-pos-rad"),
-            g("fcs/rudder-pos-rad"),
-            g("fcs/throttle-cmd-norm[0]"),
-            g("pncag/roll/bank-cmd-rad"),
-            g("pncag/pitch/n-cmd"),
-            j[0, 0] * ae + j[0, 1] * an,
-            j[1, 0] * ae + j[1, 1] * an,
+            alpha,
+            beta,
+            vt * FT,
+            nz,
+            de,
+            da,
+            dr,
+            thr,
+            bank,
+            ncmd,
+            j00 * ae + j01 * an,
+            j10 * ae + j11 * an,
             -ad,
-            g("pncag/sat/bank"),
-            g("pncag/sat/roll-rate"),
-            g("pncag/sat/load-factor"),
-            g("pncag/sat/throttle"),
-            g("pncag/sat/aileron"),
-            g("pncag/sat/elevator"),
-            g("pncag/sat/rudder"),
+            *flags,
         )
         return st, values
 

@@ -137,6 +137,11 @@ class GuidanceMemory:
     last_seen_t_s: float = -math.inf  #: when it was seen, s
 
 
+def _seen(mem: GuidanceMemory, last_seen: AircraftState | None, t_s: float) -> GuidanceMemory:
+    """``mem`` with the threat's last estimate and its time (``dataclasses.replace``, cheaper)."""
+    return GuidanceMemory(mem.mode, mem.threat, mem.side, mem.plane, mem.vertical, last_seen, t_s)
+
+
 @dataclass(frozen=True)
 class PNCAG:
     """The PNCAG law with its mode logic. Call :meth:`step` at each guidance update."""
@@ -200,7 +205,7 @@ class PNCAG:
             i = memory.threat
             entry = intruders[i] if i < len(intruders) else None
             if entry is not None:
-                memory = replace(memory, last_seen=entry, last_seen_t_s=t_s)
+                memory = _seen(memory, entry, t_s)
             elif memory.last_seen is not None and t_s - memory.last_seen_t_s <= self.params.threat_coast_s:
                 dt = t_s - memory.last_seen_t_s
                 p, v = memory.last_seen.position_m, memory.last_seen.velocity_mps
@@ -210,9 +215,9 @@ class PNCAG:
         cmd, mem = self._step(own, intruders, memory)
         if t_s is not None and mem.threat is not None:
             if mem.threat == memory.threat and memory.last_seen is not None:
-                mem = replace(mem, last_seen=memory.last_seen, last_seen_t_s=memory.last_seen_t_s)
+                mem = _seen(mem, memory.last_seen, memory.last_seen_t_s)
             else:  # a new threat: seen now
-                mem = replace(mem, last_seen=intruders[mem.threat], last_seen_t_s=t_s)
+                mem = _seen(mem, intruders[mem.threat], t_s)
         limit = self.params.max_accel_mps2
         mag = math.hypot(cmd.a_h_mps2, cmd.a_v_mps2)
         if mag > limit:
