@@ -348,31 +348,39 @@ def _cmd_export(args) -> int:
     return 0
 
 
-def _cmd_campaign(args) -> int:
-    from .campaign import load_campaign, run_campaign
-
+def _workers(args) -> int:
+    """The local worker count of ``--workers`` (default: the CPUs), refused beside ``--scheduler``."""
     if args.scheduler is not None and args.workers is not None:
         raise PncagError("--workers: not with --scheduler (the cluster's workers fly: 'dask worker --nworkers N')")
-    if args.connect_timeout is not None and args.scheduler is None:
-        raise PncagError("--connect-timeout: only with --scheduler")
     workers = (os.cpu_count() or 1) if args.workers is None else args.workers
     if workers < 1:
         raise PncagError(f"--workers {args.workers}: expected at least 1")
+    return workers
+
+
+def _cluster_logging(scheduler):
+    """With ``--scheduler``: distributed's INFO lines (connections, plugins) kept off the output."""
+    if scheduler is None:
+        return contextlib.nullcontext()
+    try:
+        from .cluster import quiet_logging
+    except ImportError as exc:
+        raise PncagError(f"--scheduler: needs the 'cluster' extra (pip install 'pncag_fdm[cluster]'): {exc}") from None
+    return quiet_logging()
+
+
+def _cmd_campaign(args) -> int:
+    from .campaign import load_campaign, run_campaign
+
+    if args.connect_timeout is not None and args.scheduler is None:
+        raise PncagError("--connect-timeout: only with --scheduler")
+    workers = _workers(args)
     if args.every is not None and not (math.isfinite(args.every) and args.every > 0.0):
         raise PncagError(f"--every {args.every}: expected a positive number of seconds")
     if args.every is not None and not args.save_trajectories:
         raise PncagError("--every: only with --save-trajectories")
     cfg = load_campaign(args.config)
-    quiet = contextlib.nullcontext()
-    if args.scheduler is not None:
-        try:
-            from .cluster import quiet_logging
-        except ImportError as exc:
-            raise PncagError(
-                f"--scheduler: needs the 'cluster' extra (pip install 'pncag_fdm[cluster]'): {exc}"
-            ) from None
-        quiet = quiet_logging()  # distributed's INFO lines (connections, plugins) are not the campaign's output
-    with quiet:
+    with _cluster_logging(args.scheduler):
         stats = run_campaign(
             cfg,
             args.out,
@@ -397,20 +405,9 @@ def _cmd_campaign(args) -> int:
 def _cmd_sweep(args) -> int:
     from .sweep import plan_sweep, run_sweep, sweep_table
 
-    if args.scheduler is not None and args.workers is not None:
-        raise PncagError("--workers: not with --scheduler (the cluster's workers fly)")
-    workers = (os.cpu_count() or 1) if args.workers is None else args.workers
-    if workers < 1:
-        raise PncagError(f"--workers {args.workers}: expected at least 1")
+    workers = _workers(args)
     plan = plan_sweep(args.config, args.param, args.values, args.out)
-    quiet = contextlib.nullcontext()
-    if args.scheduler is not None:
-        try:
-            from .cluster import quiet_logging
-        except ImportError as exc:
-            raise PncagError(f"--scheduler: needs the 'cluster' extra: {exc}") from None
-        quiet = quiet_logging()
-    with quiet:
+    with _cluster_logging(args.scheduler):
         result = run_sweep(
             plan,
             args.out,

@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 from pncag_fdm.errors import EnvelopeExit, TrimError
 from pncag_fdm.fdm.aircraft import JSBSimAircraft
-from pncag_fdm.fdm.envelope import float_list, speed_range
+from pncag_fdm.fdm.envelope import float_list, speed_range, widest_band
 from pncag_fdm.fdm.profile import load_profile
 from pncag_fdm.geodesy import LocalFrame
 from pncag_fdm.units import G0
@@ -52,17 +52,7 @@ def _reset(ac: JSBSimAircraft, speed: float, altitude: float, gamma: float = 0.0
 
 def level_band(ac: JSBSimAircraft, altitude: float, speeds: Sequence[float]) -> tuple[float, float] | None:
     """Widest contiguous band of the speed grid that trims level; None if no speed does."""
-    ok = [_reset(ac, v, altitude) for v in speeds]
-    best, start = None, None
-    for i, good in enumerate([*ok, False]):
-        if good and start is None:
-            start = i
-        elif not good and start is not None:
-            band = (speeds[start], speeds[i - 1])
-            if best is None or band[1] - band[0] > best[1] - best[0]:
-                best = band
-            start = None
-    return best
+    return widest_band(speeds, [_reset(ac, v, altitude) for v in speeds])
 
 
 def refine_max(ac: JSBSimAircraft, altitude: float, trims_at: float, fails_at: float, tol: float = 0.5) -> float:

@@ -66,44 +66,35 @@ def jsbsim_module():
 
 
 # Properties the adapter reads or writes from Python. Checked once after loading.
-_READ = (
+
+#: What :meth:`JSBSimAircraft.state` reads, in its order.
+_STATE_PROPS = (
     "position/lat-geod-rad",
     "position/long-gc-rad",
     "position/h-sl-ft",
-    "position/h-agl-ft",
     "velocities/v-north-fps",
     "velocities/v-east-fps",
     "velocities/v-down-fps",
-    "velocities/vtrue-fps",
-    "velocities/p-aero-rad_sec",
-    "velocities/q-aero-rad_sec",
-    "velocities/r-aero-rad_sec",
+)
+#: What :meth:`JSBSimAircraft.sample` reads after the state, in its order (its columns, before
+#: the turns into the local frame and SI).
+_SAMPLE_PROPS = (
     "attitude/phi-rad",
     "attitude/theta-rad",
     "attitude/psi-rad",
     "aero/alpha-rad",
     "aero/beta-rad",
-    "flight-path/gamma-rad",
+    "velocities/vtrue-fps",
     "accelerations/Nz",
     "fcs/elevator-pos-rad",
-    "fcs/rudder-pos-rad",
     "fcs/left-aileron-pos-rad",
-    "fcs/right-aileron-pos-rad",
-    "fcs/pitch-trim-cmd-norm",
-    "pncag/envelope-flag",
-    "pncag/acc/east-mps2",
-    "pncag/acc/north-mps2",
-    "pncag/acc/down-mps2",
+    "fcs/rudder-pos-rad",
+    "fcs/throttle-cmd-norm[0]",
     "pncag/roll/bank-cmd-rad",
-    "pncag/pitch/h-ref-m",
-    "pncag/pitch/gamma-ref-rad",
     "pncag/pitch/n-cmd",
-    "pncag/speed/ref-mps",
-    "pncag/speed/along-int",
-    "pncag/speed/throttle",
-    "pncag/a/h-mps2",
-    "pncag/a/v-mps2",
-    "pncag/a/along-mps2",
+    "pncag/acc/north-mps2",
+    "pncag/acc/east-mps2",
+    "pncag/acc/down-mps2",
     "pncag/sat/bank",
     "pncag/sat/roll-rate",
     "pncag/sat/load-factor",
@@ -111,6 +102,27 @@ _READ = (
     "pncag/sat/aileron",
     "pncag/sat/elevator",
     "pncag/sat/rudder",
+)
+#: Every property the adapter reads.
+_READ = (
+    *_STATE_PROPS,
+    *_SAMPLE_PROPS,
+    "position/h-agl-ft",
+    "velocities/p-aero-rad_sec",
+    "velocities/q-aero-rad_sec",
+    "velocities/r-aero-rad_sec",
+    "flight-path/gamma-rad",
+    "fcs/right-aileron-pos-rad",
+    "fcs/pitch-trim-cmd-norm",
+    "pncag/envelope-flag",
+    "pncag/pitch/h-ref-m",
+    "pncag/pitch/gamma-ref-rad",
+    "pncag/speed/ref-mps",
+    "pncag/speed/along-int",
+    "pncag/speed/throttle",
+    "pncag/a/h-mps2",
+    "pncag/a/v-mps2",
+    "pncag/a/along-mps2",
 )
 _WRITE = (
     "ic/vt-fps",
@@ -188,44 +200,6 @@ _GAIN_PROPS = {
     "v_kp": "pncag/gain/v-kp",
     "v_ki": "pncag/gain/v-ki",
 }
-
-
-#: What :meth:`JSBSimAircraft.state` reads, in its order.
-_STATE_PROPS = (
-    "position/lat-geod-rad",
-    "position/long-gc-rad",
-    "position/h-sl-ft",
-    "velocities/v-north-fps",
-    "velocities/v-east-fps",
-    "velocities/v-down-fps",
-)
-#: What :meth:`JSBSimAircraft.sample` reads after the state, in its order (its columns, before
-#: the turns into the local frame and SI).
-_SAMPLE_PROPS = (
-    "attitude/phi-rad",
-    "attitude/theta-rad",
-    "attitude/psi-rad",
-    "aero/alpha-rad",
-    "aero/beta-rad",
-    "velocities/vtrue-fps",
-    "accelerations/Nz",
-    "fcs/elevator-pos-rad",
-    "fcs/left-aileron-pos-rad",
-    "fcs/rudder-pos-rad",
-    "fcs/throttle-cmd-norm[0]",
-    "pncag/roll/bank-cmd-rad",
-    "pncag/pitch/n-cmd",
-    "pncag/acc/north-mps2",
-    "pncag/acc/east-mps2",
-    "pncag/acc/down-mps2",
-    "pncag/sat/bank",
-    "pncag/sat/roll-rate",
-    "pncag/sat/load-factor",
-    "pncag/sat/throttle",
-    "pncag/sat/aileron",
-    "pncag/sat/elevator",
-    "pncag/sat/rudder",
-)
 
 
 def _engine_props(n: int) -> tuple[str, ...]:

@@ -38,19 +38,23 @@ def measure(name: str, altitudes_m: Sequence[float] = ALTITUDES_M, speeds_mps: S
     ac = JSBSimAircraft(load_profile(name), frame=LocalFrame(37.0, 127.0))
     result = {}
     for h in altitudes_m:
-        ok = [trims(ac, v, h) for v in speeds_mps]
-        best: tuple[float, float] | None = None
-        start = None
-        for i, good in enumerate([*ok, False]):
-            if good and start is None:
-                start = i
-            elif not good and start is not None:
-                band = (speeds_mps[start], speeds_mps[i - 1])
-                if best is None or band[1] - band[0] > best[1] - best[0]:
-                    best = band
-                start = None
-        result[h] = best
+        result[h] = widest_band(speeds_mps, [trims(ac, v, h) for v in speeds_mps])
     return result, ac
+
+
+def widest_band(speeds: Sequence[float], ok: Sequence[bool]) -> tuple[float, float] | None:
+    """``(first, last)`` speed of the widest run of consecutive True in ``ok``; None if there is none."""
+    best: tuple[float, float] | None = None
+    start = None
+    for i, good in enumerate([*ok, False]):
+        if good and start is None:
+            start = i
+        elif not good and start is not None:
+            band = (speeds[start], speeds[i - 1])
+            if best is None or band[1] - band[0] > best[1] - best[0]:
+                best = band
+            start = None
+    return best
 
 
 def float_list(text: str) -> tuple[float, ...]:

@@ -65,6 +65,8 @@ class TrimResult:
     aileron: float
     rudder: float
     scaled_residuals: tuple[float, ...]
+    #: names of the unknowns that ended on a bound (the throttle at full power, say)
+    at_bounds: tuple[str, ...] = ()
 
     @property
     def worst(self) -> float:
@@ -89,8 +91,13 @@ class TrimResult:
         residual vertical acceleration of 0.1 ft/s^2 (0.03 m/s^2) is what the autopilot's
         altitude loop (k_h 0.16 1/s^2 on the f16) holds with 0.2 m of altitude error before its
         integral removes it, a thousandth of the flight-path changes the guidance commands.
+        A point where an unknown sits on its bound is not accepted that way: there the
+        residual is the edge of the envelope (full throttle at the top speed), not a step.
         """
-        return self.converged or all(abs(r) <= a for r, a in zip(self.residuals, ACCEPT, strict=True))
+        if self.converged:
+            return True
+        # at a bound the residual is the envelope's edge (full throttle, say), not a step: refused
+        return not self.at_bounds and all(abs(r) <= a for r, a in zip(self.residuals, ACCEPT, strict=True))
 
 
 class _Problem:
@@ -192,6 +199,9 @@ def newton_trim(
     finally:
         fdm.set_trim_status(False)
     converged = bool(np.max(np.abs(r)) <= 1.0)
+    names = ("alpha", "throttle", "pitch_trim", "phi", "aileron", "rudder")
+    span = hi - lo
+    at_bounds = tuple(n for n, v, a, b, w in zip(names, x, lo, hi, span, strict=True) if min(v - a, b - v) <= 1e-9 * w)
     result = TrimResult(
         converged=converged,
         iterations=iterations,
@@ -202,5 +212,6 @@ def newton_trim(
         aileron=float(x[_AILERON]),
         rudder=float(x[_RUDDER]),
         scaled_residuals=tuple(float(v) for v in r),
+        at_bounds=at_bounds,
     )
     return result
