@@ -32,12 +32,21 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import ClassVar
 
 from . import pncag2d, pncag3d
 from .navigation import navigation_accel
-from .types import DEFAULT_TIE_TOLERANCE_RAD, AircraftState, GuidanceCommand, Mode, Plane, Vec3
+from .types import (
+    DEFAULT_TIE_TOLERANCE_RAD,
+    AircraftState,
+    GuidanceCommand,
+    Mode,
+    Plane,
+    Vec3,
+    bounded_command,
+    coasted,
+)
 
 LAWS = ("2d", "3d")
 
@@ -207,23 +216,15 @@ class PNCAG:
             if entry is not None:
                 memory = _seen(memory, entry, t_s)
             elif memory.last_seen is not None and t_s - memory.last_seen_t_s <= self.params.threat_coast_s:
-                dt = t_s - memory.last_seen_t_s
-                p, v = memory.last_seen.position_m, memory.last_seen.velocity_mps
-                coasted = AircraftState((p[0] + v[0] * dt, p[1] + v[1] * dt, p[2] + v[2] * dt), v)
                 intruders = list(intruders) + [None] * max(0, i + 1 - len(intruders))
-                intruders[i] = coasted
+                intruders[i] = coasted(memory.last_seen, memory.last_seen_t_s, t_s)
         cmd, mem = self._step(own, intruders, memory)
         if t_s is not None and mem.threat is not None:
             if mem.threat == memory.threat and memory.last_seen is not None:
                 mem = _seen(mem, memory.last_seen, memory.last_seen_t_s)
             else:  # a new threat: seen now
                 mem = _seen(mem, intruders[mem.threat], t_s)
-        limit = self.params.max_accel_mps2
-        mag = math.hypot(cmd.a_h_mps2, cmd.a_v_mps2)
-        if mag > limit:
-            k = limit / mag
-            cmd = replace(cmd, a_h_mps2=cmd.a_h_mps2 * k, a_v_mps2=cmd.a_v_mps2 * k)
-        return cmd, mem
+        return bounded_command(cmd, self.params.max_accel_mps2), mem
 
     def _step(
         self, own: AircraftState, intruders: Sequence[AircraftState], memory: GuidanceMemory

@@ -70,7 +70,7 @@ from dataclasses import dataclass, replace
 from typing import ClassVar
 
 from .navigation import navigation_accel
-from .types import AircraftState, GuidanceCommand, Mode, Plane, Vec3
+from .types import AircraftState, GuidanceCommand, Mode, Plane, Vec3, bounded_command, coasted
 
 #: the resolution directions ``directions`` can name
 DIRECTIONS = ("horizontal", "vertical", "both")
@@ -335,7 +335,7 @@ class MVP:
             if entry is not None:
                 c = replace(c, last_seen=entry, last_seen_t_s=t_now)
             elif t_s is not None and t_s - c.last_seen_t_s <= p.threat_coast_s:
-                entry = _coast(c, t_s)
+                entry = coasted(c.last_seen, c.last_seen_t_s, t_s)
             else:
                 continue
             if not self._is_past(own, entry, predict(own, entry)):
@@ -380,7 +380,7 @@ class MVP:
         a_along = (math.hypot(sh, vz + dvz) - vn) / tau if p.speed and (dvx or dvy) else 0.0
         cmd = GuidanceCommand(Mode.AVOIDANCE, urgent.slot, a_h, a_v, own.velocity_mps, urgent.plane, 0, a_along)
         mem = replace(memory, active=tuple(active), recovering_speed=recovering)
-        return self._bounded(cmd), mem
+        return bounded_command(cmd, self.params.max_accel_mps2), mem
 
     def _navigate(self, own: AircraftState, memory: MVPMemory) -> tuple[GuidanceCommand, MVPMemory]:
         p = self.params
@@ -396,7 +396,7 @@ class MVP:
             else:
                 a_along = err / p.time_constant_s
         cmd = GuidanceCommand(Mode.NAVIGATION, None, a_h, a_v, own.velocity_mps, a_along_mps2=a_along)
-        return self._bounded(cmd), replace(memory, active=(), recovering_speed=recovering)
+        return bounded_command(cmd, self.params.max_accel_mps2), replace(memory, active=(), recovering_speed=recovering)
 
     def _route_point(self, own: AircraftState, start: Vec3) -> Vec3:
         """The aim point on the start-goal line, ``route_lookahead_s`` of flight ahead of the ownship's projection."""
@@ -412,17 +412,3 @@ class MVP:
         if s_aim >= length:
             return self.goal_m
         return (start[0] + s_aim * ex, start[1] + s_aim * ey, start[2] + s_aim * ez)
-
-    def _bounded(self, cmd: GuidanceCommand) -> GuidanceCommand:
-        limit = self.params.max_accel_mps2
-        mag = math.sqrt(cmd.a_h_mps2**2 + cmd.a_v_mps2**2 + cmd.a_along_mps2**2)
-        if mag <= limit:
-            return cmd
-        k = limit / mag
-        return replace(cmd, a_h_mps2=cmd.a_h_mps2 * k, a_v_mps2=cmd.a_v_mps2 * k, a_along_mps2=cmd.a_along_mps2 * k)
-
-
-def _coast(c: Conflict, t_s: float) -> AircraftState:
-    dt = t_s - c.last_seen_t_s
-    q, w = c.last_seen.position_m, c.last_seen.velocity_mps
-    return AircraftState((q[0] + w[0] * dt, q[1] + w[1] * dt, q[2] + w[2] * dt), w)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import enum
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from ..state import AircraftState, Vec3
 from ..units import DEG
@@ -121,3 +121,19 @@ def normal_accel_enu(u: Vec3, a_h: float, a_v: float) -> Vec3:
     cx, cy = ux / uxy, uy / uxy  # unit horizontal direction of u
     sg, cg = uz / un, uxy / un  # sine and cosine of its elevation
     return (-a_h * cy - a_v * sg * cx, a_h * cx - a_v * sg * cy, a_v * cg)
+
+
+def bounded_command(cmd: GuidanceCommand, limit_mps2: float) -> GuidanceCommand:
+    """``cmd`` scaled down, direction kept, so that its magnitude (normal and along parts) is at most the limit."""
+    mag = math.hypot(cmd.a_h_mps2, cmd.a_v_mps2, cmd.a_along_mps2)
+    if mag <= limit_mps2:
+        return cmd
+    k = limit_mps2 / mag
+    return replace(cmd, a_h_mps2=cmd.a_h_mps2 * k, a_v_mps2=cmd.a_v_mps2 * k, a_along_mps2=cmd.a_along_mps2 * k)
+
+
+def coasted(last_seen: AircraftState, last_seen_t_s: float, t_s: float) -> AircraftState:
+    """A lost track's last estimate carried to ``t_s`` at its constant velocity (how both laws coast a threat)."""
+    dt = t_s - last_seen_t_s
+    q, w = last_seen.position_m, last_seen.velocity_mps
+    return AircraftState((q[0] + w[0] * dt, q[1] + w[1] * dt, q[2] + w[2] * dt), w)
