@@ -107,3 +107,36 @@ def test_no_trim_below_the_stall_speed_names_both_trims():
     with pytest.raises(TrimError, match="JSBSim cannot trim f16 .*, nor can the Newton trim") as info:
         _reset(ac, 40.0)
     assert "40.0 m/s" in str(info.value) and "85-250 m/s" in str(info.value)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["f16", "A4", "mq9"])
+def test_every_profile_trims_everywhere_inside_its_stated_envelope(name):
+    """200 random points (fixed seed) inside each profile's [trim_envelope], and the f16's holes.
+
+    Level flight at any heading and at two origins, as scripts/trim_sweep.py flies the full grid
+    (which takes minutes per profile and counts 83 holes of JSBSim's trim on the f16, none after).
+    """
+    import numpy as np
+
+    profile = load_profile(name)
+    env = profile.trim_envelope
+    rng = np.random.default_rng(20261217)
+    points = [
+        (rng.uniform(env.speed_min_mps, env.speed_max_mps), rng.uniform(env.altitude_min_m, env.altitude_max_m),
+         rng.uniform(0.0, 2.0 * math.pi), (37.0, 127.0) if rng.random() < 0.5 else (13.5, 2.0))
+        for _ in range(200)
+    ]  # fmt: skip
+    if name == "f16":  # holes of JSBSim's trim found by scripts/trim_sweep.py (the flap steps at 5 and 15 deg)
+        points += [(149.0, 5490.0, math.pi / 2, (37.0, 127.0)), (130.5, 3000.0, 0.0, (37.0, 127.0)),
+                   (87.5, 4500.0, 0.0, (13.5, 2.0)), (149.0, 5500.0, math.pi, (13.5, 2.0))]  # fmt: skip
+    aircraft = {o: JSBSimAircraft(profile, frame=LocalFrame(*o)) for o in ((37.0, 127.0), (13.5, 2.0))}
+    failed = []
+    for v, h, psi, origin in points:
+        try:
+            aircraft[origin].reset(position_m=(0.0, 0.0, h), speed_mps=v, psi_rad=psi, gamma_rad=0.0)
+        except TrimError as exc:
+            failed.append(str(exc))
+    assert failed == []
+    if name == "f16":
+        assert aircraft[(13.5, 2.0)].trim_method == "newton"  # the last hole needed the Newton trim
