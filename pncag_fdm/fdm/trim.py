@@ -2,21 +2,20 @@
 
 JSBSim's trim (``FGTrim``, mode ``tFull``) solves one axis at a time: udot with the throttle,
 wdot with alpha, qdot with the pitch trim, vdot with the roll angle, pdot with the aileron and
-rdot with the rudder, each by bracketing and regula falsi over the control's whole range, the
-throttle axis starting from the middle of it. On an airframe whose throttle range holds the
-afterburner (the f16: ``fcs/throttle-cmd-norm`` 0.5 is military power, above it the F100's
-augmentor) that start sits on the thrust discontinuity, and at a few conditions the axis
-iteration ends without the six accelerations inside their tolerances although the aircraft
-trims there on either side (the f16 at 149.0 m/s, 5490 m: udot -1.5 ft/s^2 after the iteration
-limit, the roll angle wandered to -0.09 rad).
+rdot with the rudder, each by bracketing and regula falsi, and fails unless all six end inside
+their tolerances. Where the model's forces step with alpha there is no point that does: the f16's
+leading-edge flap (f16.xml ``fcs/lef-pos-rad``) jumps from 0 to 15 deg as alpha passes 0.0873
+rad and to 25 deg at 0.2618 rad, a step of 0.14 ft/s^2 in wdot at the trim, so JSBSim's trim
+fails wherever the trim alpha falls on it (149.0 m/s at 5490 m, 130.5 m/s at 3000 m: one dynamic
+pressure per step) although the aircraft trims on either side.
 
 :func:`newton_trim` solves the same six equations for the same six unknowns at once: a damped
 Newton iteration with a finite-difference Jacobian, every unknown held inside its bounds and the
-throttle inside the profile's range (so it never crosses into the afterburner), to the same
+throttle inside the profile's range (no afterburner unless the profile allows it), to the same
 tolerances JSBSim's trim uses (``FGTrimAxis``: 1e-3 ft/s^2 on udot, vdot and wdot, 1e-4 rad/s^2
-on pdot, qdot and rdot). Each evaluation re-runs the initial condition until the accelerations
-stop changing, as ``FGTrimAxis::Run`` does, with JSBSim's trim status set (engines at their
-steady state, FCS integrators held) as during its own trim.
+on pdot, qdot and rdot). On a step it ends on the side with the smaller residual, which
+:attr:`TrimResult.acceptable` bounds. Each evaluation re-runs the initial condition until the accelerations
+stop changing, as ``FGTrimAxis::Run`` does, with JSBSim's trim status set as during its own trim.
 
 It leaves the FDM in the trimmed state with its derivatives initialised (``run_ic``), as a
 successful JSBSim trim does, and its initial condition at the trimmed attitude. (JSBSim's
