@@ -91,8 +91,9 @@ class LocalFrame:
         taken on the sphere of the origin's Gaussian radius, ``R sin(s / R)``: ``k - 1`` is
         ``s^2 / (6 R^2)``, 4e-5 at 100 km, and the ellipsoid changes it by a small fraction of
         that: ``J`` matches the finite-difference :meth:`jacobian` to 5e-9 within 100 km
-        (tested), the differences' own noise. Its rotation (the grid convergence) is exact. ``J`` is returned as
-        ``((j00, j01), (j10, j11))``, columns the image of a 1 m step east and north.
+        (tested), the differences' own noise. Its rotation (the grid convergence) is exact.
+        ``J`` is returned as ``((j00, j01), (j10, j11))``, columns the image of a 1 m step east
+        and north.
         """
         a1, a21, dist = self._geod.inv(self._lon0_rad, self._lat0_rad, lon_rad, lat_rad, radians=True)
         s1, c1 = math.sin(a1), math.cos(a1)

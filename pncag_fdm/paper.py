@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import os
+from collections import defaultdict
 from pathlib import Path
 
 from .errors import PncagError, TrimError
@@ -50,31 +51,12 @@ def _row(case: str, fig: str, label: str, s: dict) -> dict:
 
 
 def _outside_row(case: str, fig: str, label: str, scenario, why: str) -> dict:
-    """A case the airframe cannot start: its speed or altitude is outside the trim envelope."""
-    row = {key: None for key in _row(case, fig, label, _EMPTY_SUMMARY)}
-    row.update(case=case, paper_figure=fig, model=label, reached_goal=None)
-    v = scenario.ownship.speed_mps
-    row["end_reason"] = f"not flown: starts at {v:.1f} m/s, outside the trim envelope ({why})"
+    """A case the airframe cannot start: its figures empty, ``not_flown`` and ``end_reason`` saying why."""
+    row = {key: None for key in _row(case, fig, label, defaultdict(lambda: None))}
+    start = f"starts at {scenario.ownship.speed_mps:.1f} m/s"
+    row.update(case=case, paper_figure=fig, model=label, not_flown=start)
+    row["end_reason"] = f"not flown: {start}, outside the trim envelope ({why})"
     return row
-
-
-_EMPTY_SUMMARY = {
-    key: None
-    for key in (
-        "min_normalized_separation",
-        "min_range_m",
-        "t_cpa_s",
-        "time_in_avoidance_s",
-        "time_avoiding_horizontally_s",
-        "time_avoiding_vertically_s",
-        "max_lateral_deviation_m",
-        "max_vertical_deviation_m",
-        "max_accel_cmd_avoidance_mps2",
-        "mode_switches",
-        "reached_goal",
-        "end_reason",
-    )
-}
 
 
 def table_markdown(rows: list[dict]) -> str:
@@ -85,11 +67,10 @@ def table_markdown(rows: list[dict]) -> str:
     )
     lines = [head, "|" + "---|" * 12]
     for r in rows:
-        if r["reached_goal"] is None:
-            speed = r["end_reason"].split(", outside")[0].removeprefix("not flown: ")
+        if r.get("not_flown"):
             lines.append(
                 f"| {r['case']} | {r['paper_figure']} | {r['model']} | "
-                f"not flown: {speed}, outside the airframe's trim envelope |" + " |" * 8
+                f"not flown: {r['not_flown']}, outside the airframe's trim envelope |" + " |" * 8
             )
             continue
         lines.append(

@@ -299,7 +299,6 @@ class JSBSimAircraft:
         self.trim_residuals: tuple[float, ...] | None = None
         self._steps = 0
         self._trimmed = False
-        self._ever_reset = False
         self._cmd_enu = (0.0, 0.0, 0.0)
         self._jac = None
         self._extra = tuple(extra_telemetry)

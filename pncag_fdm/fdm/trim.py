@@ -26,7 +26,6 @@ attitude setters cannot restore the initial condition's quaternion to the bit, s
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -45,8 +44,8 @@ STATES = (
 #: rad/s^2 on pdot, qdot and rdot.
 ACCEPT = (0.1, 0.1, 1e-3, 0.1, 1e-3, 1e-3)
 _ALPHA, _THROTTLE, _PITCH_TRIM, _PHI, _AILERON, _RUDDER = range(6)
-#: Finite-difference steps of the unknowns (rad, throttle command, normalised surface commands).
-_STEPS = np.array([1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4])
+#: Finite-difference step of every unknown (rad, throttle command, normalised surface commands).
+_STEP = 1e-4
 _MAX_ITERATIONS = 40
 _MAX_SETTLE_RUNS = 100
 
@@ -104,7 +103,6 @@ class _Problem:
         self.fdm = fdm
         self.engines = engines
         self.tol = np.array([t for _, t in STATES])
-        self.evaluations = 0
 
     def apply(self, x: np.ndarray) -> None:
         f = self.fdm
@@ -125,7 +123,6 @@ class _Problem:
         for _ in range(_MAX_SETTLE_RUNS):
             f.run_ic()
             r = np.array([f[name] for name, _ in STATES])
-            self.evaluations += 1
             if last is not None and np.all(np.abs(r - last) < self.tol):
                 break
             last = r
@@ -138,7 +135,6 @@ def newton_trim(
     engines: int,
     throttle_range: tuple[float, float],
     alpha_range_rad: tuple[float, float] = (math.radians(-10.0), math.radians(30.0)),
-    start: Sequence[float] | None = None,
 ) -> TrimResult:
     """Trim the FDM's initial condition (speed, flight path, heading set) in straight flight.
 
@@ -151,10 +147,8 @@ def newton_trim(
     throttle_range:
         The ``fcs/throttle-cmd-norm`` range the trim may use (the profile's).
     alpha_range_rad:
-        Bounds of the angle of attack searched.
-    start:
-        Initial unknowns (alpha rad, throttle, pitch trim, roll rad, aileron, rudder); default
-        3 deg, the middle of the throttle range and neutral surfaces.
+        Bounds of the angle of attack searched. The search starts at 3 deg, the middle of the
+        throttle range, wings level and neutral surfaces.
 
     Returns
     -------
@@ -164,10 +158,7 @@ def newton_trim(
     """
     lo = np.array([alpha_range_rad[0], throttle_range[0], -1.0, -0.5, -1.0, -1.0])
     hi = np.array([alpha_range_rad[1], throttle_range[1], 1.0, 0.5, 1.0, 1.0])
-    if start is None:
-        x = np.array([math.radians(3.0), 0.5 * (throttle_range[0] + throttle_range[1]), 0.0, 0.0, 0.0, 0.0])
-    else:
-        x = np.clip(np.asarray(start, dtype=float), lo, hi)
+    x = np.array([math.radians(3.0), 0.5 * (throttle_range[0] + throttle_range[1]), 0.0, 0.0, 0.0, 0.0])
     problem = _Problem(fdm, engines)
     fdm.set_trim_status(True)
     try:
@@ -177,7 +168,7 @@ def newton_trim(
             iterations += 1
             jac = np.empty((6, 6))
             for j in range(6):
-                h = _STEPS[j] if x[j] + _STEPS[j] <= hi[j] else -_STEPS[j]
+                h = _STEP if x[j] + _STEP <= hi[j] else -_STEP
                 xj = x.copy()
                 xj[j] += h
                 jac[:, j] = (problem.residuals(xj) - r) / h
@@ -201,7 +192,7 @@ def newton_trim(
     names = ("alpha", "throttle", "pitch_trim", "phi", "aileron", "rudder")
     span = hi - lo
     at_bounds = tuple(n for n, v, a, b, w in zip(names, x, lo, hi, span, strict=True) if min(v - a, b - v) <= 1e-9 * w)
-    result = TrimResult(
+    return TrimResult(
         converged=converged,
         iterations=iterations,
         alpha_rad=float(x[_ALPHA]),
@@ -213,4 +204,3 @@ def newton_trim(
         scaled_residuals=tuple(float(v) for v in r),
         at_bounds=at_bounds,
     )
-    return result
