@@ -32,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import PncagError, ScenarioError
+from .errors import PncagError, ScenarioError, StartError, TrimError
 from .laws import AVOIDANCE_LAWS
 
 __all__ = [
@@ -61,6 +61,14 @@ GUIDANCE_DEFAULTS = {
     "altitude_min_m": 0.0,
     "altitude_max_m": 15000.0,
 }
+#: what a draw that cannot start (an intruder inside the safety region, an ownship JSBSim cannot trim)
+#: becomes: ``redraw`` (the default for the random sources) draws encounter ``i`` again from
+#: ``SeedSequence(seed, spawn_key=(i, k))``, k = 1, 2, ... up to ``max_draws`` draws in all, and flies the
+#: first that starts (its rows record ``draw = k``); ``reject`` (the only choice for a CSV file) keeps the
+#: encounter as a ``rejected`` row. An encounter with no draw that starts is rejected either way. Rejected
+#: encounters are left out of the statistics, and ``campaign.json`` counts both (``draws``).
+UNSTARTABLE = ("redraw", "reject")
+MAX_DRAWS = 10
 #: the well-clear and NMAC events the statistics are computed for
 EVENTS = ("nmac", "lowc_do365", "lowc_f3442")
 #: the per-flight figures of a manoeuvre's size summarized per law (weighted mean, median, 95th percentile)
@@ -89,6 +97,19 @@ class CampaignConfig:
     template: dict
     text: str  #: the file's text, which identifies the campaign in its folder
     compiled: bool = True  #: point-mass flights that :mod:`pncag_fdm.batch` covers fly compiled
+    unstartable: str = "redraw"  #: what a draw that cannot start becomes: redrawn, or a rejected row
+    max_draws: int = 10  #: draws of one encounter tried before it is rejected (1 unless redrawn)
+
+    @property
+    def schema(self):
+        """The campaign's row schema (:mod:`pncag_fdm.rows`)."""
+        from .rows import campaign_columns
+
+        names = ()
+        if self.source == "csv":
+            rows = self.source_keys["rows"]
+            names = sorted({k for r in rows for k, v in r.items() if isinstance(v, float) and k != "weight"})
+        return campaign_columns(self.source, names)
 
 
 def load_campaign(path: str | Path, *, text: str | None = None) -> CampaignConfig:
@@ -109,7 +130,7 @@ def load_campaign(path: str | Path, *, text: str | None = None) -> CampaignConfi
     e = data.get("encounters")
     if not isinstance(c, dict) or not isinstance(e, dict):
         raise ScenarioError(f"{path}: expected the tables [campaign] and [encounters]")
-    known = {"name", "encounters", "seed", "avoidance", "model", "sensor", "compiled"}
+    known = {"name", "encounters", "seed", "avoidance", "model", "sensor", "compiled", "unstartable", "max_draws"}
     for k in c:
         if k not in known:
             raise ScenarioError(f"{path}: key 'campaign.{k}': unknown key (known: {', '.join(sorted(known))})")
@@ -143,6 +164,20 @@ def load_campaign(path: str | Path, *, text: str | None = None) -> CampaignConfi
     if not isinstance(compiled, bool):
         raise ScenarioError(f"{path}: key 'campaign.compiled': expected true or false, got {compiled!r}")
     source = e.get("source")
+    unstartable = c.get("unstartable", "reject" if source == "csv" else "redraw")
+    if unstartable not in UNSTARTABLE:
+        raise ScenarioError(
+            f"{path}: key 'campaign.unstartable': expected one of {', '.join(UNSTARTABLE)}, got {unstartable!r}"
+        )
+    if unstartable == "redraw" and source == "csv":
+        raise ScenarioError(f"{path}: key 'campaign.unstartable': expected \"reject\" (a CSV row cannot be redrawn)")
+    max_draws = c.get("max_draws", MAX_DRAWS)
+    if not is_int(max_draws) or not 1 <= max_draws <= 1000:
+        raise ScenarioError(
+            f"{path}: key 'campaign.max_draws': expected a whole number from 1 to 1000, got {max_draws!r}"
+        )
+    if "max_draws" in c and unstartable != "redraw":
+        raise ScenarioError(f"{path}: key 'campaign.max_draws': only with campaign.unstartable = \"redraw\"")
     if source not in SOURCES:
         raise ScenarioError(f"{path}: key 'encounters.source': expected one of {', '.join(SOURCES)}, got {source!r}")
     keys = _check_source(source, {k: v for k, v in e.items() if k != "source"}, str(path))
@@ -156,9 +191,31 @@ def load_campaign(path: str | Path, *, text: str | None = None) -> CampaignConfi
     if not isinstance(template.get("guidance", {}), dict):
         raise ScenarioError(f"{path}: key 'guidance': expected a table [guidance]")
     template["guidance"] = {**GUIDANCE_DEFAULTS, **template.get("guidance", {})}
-    cfg = CampaignConfig(str(path), name, n, seed, tuple(avoid), model, sensor, source, keys, template, text, compiled)
-    _draw(cfg, 0, _model_of(cfg))  # the scenario tables are checked on the first encounter
+    cfg = CampaignConfig(
+        str(path), name, n, seed, tuple(avoid), model, sensor, source, keys, template, text, compiled,
+        unstartable, max_draws if unstartable == "redraw" else 1,
+    )  # fmt: skip
+    _check_first_draw(cfg)
     return cfg
+
+
+def _check_first_draw(cfg: CampaignConfig) -> None:
+    """The scenario tables checked on encounter 0: a mistake in them is an error now, not a row per flight.
+
+    A draw that cannot start (:class:`StartError`) is no mistake, unless no draw of encounter 0 can:
+    then the ranges make every encounter unstartable.
+    """
+    model = _model_of(cfg)
+    reason = ""
+    for k in range(cfg.max_draws):
+        try:
+            _draw(cfg, 0, model, k)
+            return
+        except _Unstartable as exc:
+            reason = str(exc)
+    if cfg.source == "csv":
+        return  # the row is a rejected row of the campaign
+    raise ScenarioError(f"{reason} (no draw of encounter 0 could start in campaign.max_draws = {cfg.max_draws})")
 
 
 #: the keys of the encounter model's source and their defaults
@@ -204,23 +261,46 @@ def _model_of(cfg: CampaignConfig):
     return EncounterModel.shipped()
 
 
-def _draw(cfg: CampaignConfig, index: int, model):
-    """Encounter ``index``: its scenario and its row of drawn values (including ``weight``)."""
+class _Unstartable(Exception):
+    """A draw that cannot start; ``drawn`` holds its drawn values."""
+
+    def __init__(self, message: str, drawn: dict):
+        super().__init__(message)
+        self.drawn = drawn
+
+
+def _spawn_key(index: int, draw: int) -> tuple[int, ...]:
+    """The spawn key of encounter ``index``'s draw ``draw``: ``(index,)`` for the first, ``(index, draw)`` after."""
+    return (index,) if draw == 0 else (index, draw)
+
+
+def _draw(cfg: CampaignConfig, index: int, model, draw: int = 0):
+    """Encounter ``index``'s draw ``draw``: its scenario and its row of drawn values (including ``weight``).
+
+    A draw that cannot start raises :class:`_Unstartable` (a :class:`StartError` of the scenario).
+    """
     from .scenarios.loader import from_mapping
 
-    rng = np.random.default_rng(np.random.SeedSequence(cfg.seed, spawn_key=(index,)))
+    rng = np.random.default_rng(np.random.SeedSequence(cfg.seed, spawn_key=_spawn_key(index, draw)))
     where = cfg.path
     if cfg.source == "parametric":
         from .encounters.parametric import parametric_encounter
 
         mapping, drawn = parametric_encounter(rng, cfg.source_keys, cfg.template, name=f"{cfg.name}-{index}")
-        return from_mapping(mapping, where=where), {"weight": 1.0, **drawn}
+        drawn = {"weight": 1.0, **drawn}
+        try:
+            return from_mapping(mapping, where=where), drawn
+        except StartError as exc:
+            raise _Unstartable(str(exc), drawn) from None
     if cfg.source == "csv":
         from .encounters.table import table_encounter
 
         row = cfg.source_keys["rows"][index]
         mapping, drawn = table_encounter(row, cfg.template, name=f"{cfg.name}-{index}")
-        return from_mapping(mapping, where=f"{cfg.source_keys['file']} (line {row['_line']})"), drawn
+        try:
+            return from_mapping(mapping, where=f"{cfg.source_keys['file']} (line {row['_line']})"), drawn
+        except StartError as exc:
+            raise _Unstartable(str(exc), drawn) from None
     from .encounters.pairing import pair_encounter
     from .intruders import TrajectoryIntruder
 
@@ -249,7 +329,59 @@ def _draw(cfg: CampaignConfig, index: int, model):
         "intruder_vertical_rate_mps": enc.intruder_vertical_rate_mps,
         "intruder_turn_rate_deg_s": enc.intruder_turn_rate_deg_s,
     }
+    g = sc.guidance
+    p0 = intruder.state_at(0.0).position_m
+    dx, dy, dz = (p0[q] - sc.ownship.position_m[q] for q in range(3))
+    if math.hypot(dx, dy) <= g.safety_radius_m and (g.law == "2d" or abs(dz) <= g.safety_half_height_m):
+        raise _Unstartable(
+            f"{where}: encounter {index}: the drawn intruder starts inside the ownship's safety region "
+            f"(guidance.safety_radius_m{'' if g.law == '2d' else ', guidance.safety_half_height_m'}) "
+            f"at {[float(p0[0]), float(p0[1]), float(p0[2])]}",
+            drawn,
+        )
     return dataclasses.replace(sc, intruders=(intruder,)), drawn
+
+
+def draw_census(cfg: CampaignConfig, encounters: int | None = None, *, progress: bool = False) -> dict:
+    """How the first ``encounters`` (default all) of the campaign's draws start, without flying them.
+
+    Each encounter's draws are tried as :func:`fly_encounter` tries them, up to the draw's own check (an
+    intruder inside the safety region); an ownship JSBSim cannot trim shows only in flight. Returns
+    ``encounters``, ``redrawn`` (flown at a later draw), ``rejected`` (no draw starts), ``failed`` (a draw
+    that raised something else, with the first such ``error``) and ``by_draw`` (draw index -> encounters).
+    """
+    from .progress import Progress
+
+    n = cfg.encounters if encounters is None else min(encounters, cfg.encounters)
+    model = _model_of(cfg)
+    by_draw: dict[int, int] = {}
+    rejected = failed = 0
+    first_error = None
+    bar = Progress(n, enabled=progress, unit="draws")
+    for i in range(n):
+        for k in range(cfg.max_draws):
+            try:
+                _draw(cfg, i, model, k)
+            except _Unstartable:
+                continue
+            except Exception as exc:  # noqa: BLE001 - counted, as a campaign would have a row of it
+                failed += 1
+                first_error = first_error or f"encounter {i}: {type(exc).__name__}: {exc}"
+                break
+            by_draw[k] = by_draw.get(k, 0) + 1
+            break
+        else:
+            rejected += 1
+        if i % 1000 == 999 or i == n - 1:
+            bar.advance(1000 if i % 1000 == 999 else n % 1000)
+    return {
+        "encounters": n,
+        "redrawn": sum(c for k, c in by_draw.items() if k > 0),
+        "rejected": rejected,
+        "failed": failed,
+        "error": first_error,
+        "by_draw": dict(sorted(by_draw.items())),
+    }
 
 
 def fly_encounter(
@@ -260,8 +392,9 @@ def fly_encounter(
     aircraft=None,
     trajectories: Path | None = None,
     every_s: float | None = None,
+    hook=None,
 ) -> list[dict]:
-    """Encounter ``index`` flown with every avoidance law: one flat row per flight.
+    """Encounter ``index`` flown with every avoidance law: one flat row per flight (:mod:`pncag_fdm.rows`).
 
     ``model`` is the campaign's encounter model (:func:`_model_of`), parsed by the caller once;
     ``aircraft`` the worker's JSBSim aircraft (:func:`_worker_aircraft`). On the point-mass model a flight
@@ -269,54 +402,106 @@ def fly_encounter(
     unless ``campaign.compiled`` is false or its trajectory is kept: with ``trajectories`` (a folder)
     each flight's ``trajectory.csv`` is written there as ``<encounter>-<avoidance>.csv``, one sample
     every ``every_s`` seconds (all without).
+
+    A draw that cannot start (:data:`UNSTARTABLE`) is drawn again or rejected; a flight that raises, or
+    whose state became non-finite, is a row with its ``error``. ``hook(index, law)``, if given, is called
+    before each flight in the process that flies it (fault injection in tests: it may raise, or end the
+    process).
     """
+    model = model if model is not None else _model_of(cfg)
+    reasons: list[str] = []
+    failed_starts: set[tuple] = set()
+    first_drawn: dict = {}
+    for k in range(cfg.max_draws):
+        try:
+            sc, drawn = _draw(cfg, index, model, k)
+        except _Unstartable as exc:
+            reasons.append(str(exc))
+            first_drawn = first_drawn or exc.drawn
+            continue
+        except Exception as exc:  # a draw that fails is a row per law with its error; the campaign goes on
+            return [_row(cfg, index, a, {}, k, error=f"{type(exc).__name__}: {exc}") for a in cfg.avoidance]
+        start = (sc.ownship.speed_mps, sc.ownship.position_m[2], sc.ownship.gamma_rad)
+        if start in failed_starts:  # the same ownship start cannot trim again
+            reasons.append(reasons[-1])
+            continue
+        rows, trim = _fly_laws(cfg, index, sc, drawn, k, aircraft, trajectories, every_s, hook)
+        if trim is None:
+            return rows
+        failed_starts.add(start)
+        reasons.append(trim)
+        first_drawn = first_drawn or drawn
+    why = reasons[-1] if reasons else "no draw"
+    tries = f" ({cfg.max_draws} draws)" if cfg.max_draws > 1 else ""
+    return [
+        _row(cfg, index, a, first_drawn, cfg.max_draws - 1, error=f"unstartable{tries}: {why}", rejected=True)
+        for a in cfg.avoidance
+    ]
+
+
+def _row(cfg: CampaignConfig, index: int, law: str, drawn: dict, draw: int, *, error: str = "", rejected=False) -> dict:
+    """A row's identity and draws (:data:`pncag_fdm.rows.IDENTITY`), before its figures."""
+    row = {"encounter": index, "avoidance": law, "model": cfg.model, "seed": cfg.seed, "weight": math.nan, **drawn}
+    row.update(draw=draw, rejected=rejected, error=error)
+    return row
+
+
+def _fly_laws(cfg, index, sc, drawn, k, aircraft, trajectories, every_s, hook) -> tuple[list[dict], str | None]:
+    """Draw ``k`` of encounter ``index`` (scenario ``sc``) flown with every law: one row each, and the error
+    of a flight that could not be trimmed at its start (``None`` if none)."""
     from .batch import fly_laws, unsupported
     from .metrics import summary_row
     from .simulation import run
 
-    rows = []
-    try:
-        sc, drawn = _draw(cfg, index, model if model is not None else _model_of(cfg))
-    except Exception as exc:  # a draw that fails is a row with its error; the campaign goes on
-        return [{"encounter": index, "avoidance": a, "error": f"{type(exc).__name__}: {exc}"} for a in cfg.avoidance]
+    key = _spawn_key(index, k)
     fast = set()
     if cfg.compiled and trajectories is None and cfg.model == "point-mass":
         fast = {a for a in cfg.avoidance if unsupported(sc, a, cfg.sensor) is None}
     compiled = {}
-    if fast:
+    if fast and hook is None:
         try:
             laws = [a for a in cfg.avoidance if a in fast]
-            compiled = dict(zip(laws, fly_laws(sc, laws, seed=cfg.seed, spawn_key=(index,)), strict=True))
+            compiled = dict(zip(laws, fly_laws(sc, laws, seed=cfg.seed, spawn_key=key), strict=True))
         except Exception:  # flown one by one below, each with its own error
             compiled = {}
+    rows, trim = [], None
     for a in cfg.avoidance:
-        row = {"encounter": index, "avoidance": a, "model": cfg.model, "seed": cfg.seed, **drawn, "error": ""}
+        row = _row(cfg, index, a, drawn, k)
         try:
+            if hook is not None:
+                hook(index, a)
             if a in fast:
-                summary = compiled[a] if a in compiled else fly_laws(sc, [a], seed=cfg.seed, spawn_key=(index,))[0]
+                summary = compiled[a] if a in compiled else fly_laws(sc, [a], seed=cfg.seed, spawn_key=key)[0]
             else:
                 result = run(
-                    sc, model=cfg.model, avoidance=a, sensor=cfg.sensor, seed=cfg.seed, spawn_key=(index,),
+                    sc, model=cfg.model, avoidance=a, sensor=cfg.sensor, seed=cfg.seed, spawn_key=key,
                     aircraft=aircraft,
                 )  # fmt: skip
                 summary = summary_row(result)
                 if trajectories is not None:
                     _write_trajectory(result, trajectories / f"{index:09d}-{a}.csv", every_s)
-            row.update({k: v for k, v in summary.items() if k not in ("avoidance", "model", "seed")})
+            row.update({k2: v for k2, v in summary.items() if k2 not in ("avoidance", "model", "seed")})
             row["engine"] = "compiled" if a in fast else "scalar"
+            if row.get("end_reason") == "non-finite":
+                row["error"] = (
+                    f"NonFiniteState: the model's state became non-finite at t = {row['flight_time_s']:.6g} s "
+                    "(the figures are of the flight up to then)"
+                )
         except Exception as exc:
             row["error"] = f"{type(exc).__name__}: {exc}"
+            if isinstance(exc, TrimError):
+                trim = trim or row["error"]
         rows.append(row)
-    return rows
+    return rows, trim
 
 
 def _write_trajectory(result, path: Path, every_s: float | None) -> None:
     """``result``'s columns as CSV at ``path``, thinned to one sample every ``every_s`` s, written atomically."""
+    from .atomic import atomic_write
     from .export import decimate_indices
 
-    tmp = path.with_name("." + path.name + ".tmp")
-    result.to_csv(tmp, rows=decimate_indices(result.columns["t_s"], every_s))
-    os.replace(tmp, path)
+    rows = decimate_indices(result.columns["t_s"], every_s)
+    atomic_write(path, lambda tmp: result.to_csv(tmp, rows=rows), what="trajectory")
 
 
 def _worker_aircraft(cfg: CampaignConfig, model):
@@ -348,52 +533,26 @@ def _worker_aircraft(cfg: CampaignConfig, model):
     return aircraft
 
 
-def _work(cfg: CampaignConfig, out: str, todo, done, options: dict) -> None:
-    """One worker: build what the campaign needs once, then fly ``(start, stop)`` chunks from ``todo`` until ``None``.
+class _Chunks:
+    """A campaign's chunks as a worker flies them, for every executor (:mod:`pncag_fdm.pool`,
+    :mod:`pncag_fdm.cluster`): no file is written there.
 
-    Each chunk's rows are written by the worker as one part file (atomically); ``done`` gets
-    ``(start, encounters)`` per chunk, or ``("error", message)`` if the worker itself fails. A worker
-    whose parent has died (a killed campaign) stops after the encounter in flight.
-    """
-    parent = os.getppid()
-    try:
-        model = _model_of(cfg)
-        aircraft = _worker_aircraft(cfg, model)
-        flights = Path(out) / "flights"
-        traj = Path(out) / "trajectories" if options.get("save_trajectories") else None
-        while True:
-            job = todo.get()
-            if job is None:
-                return
-            start, stop = job
-            rows = []
-            for i in range(start, stop):
-                if options.get("check_parent") and os.getppid() != parent:
-                    return
-                rows.extend(fly_encounter(cfg, i, model, aircraft=aircraft, trajectories=traj,
-                                          every_s=options.get("every_s")))  # fmt: skip
-            _write_part(flights, start, rows)
-            done.put((start, stop - start))
-    except Exception as exc:  # noqa: BLE001 - reported to the parent, which stops the campaign
-        done.put(("error", f"{type(exc).__name__}: {exc}"))
-
-
-class _ClusterChunks:
-    """A campaign's chunks as a Dask worker flies them (:mod:`pncag_fdm.cluster`): no file written there.
-
-    ``setup`` builds what :func:`_work` builds once (the encounter model, the JSBSim aircraft); ``fly``
-    returns a chunk's rows and, with ``save_trajectories``, its trajectory files as ``{name: bytes}``
-    (written on the worker to a temporary folder, then read back), for the client to write.
+    ``setup`` builds what a worker needs once (the encounter model, the JSBSim aircraft); ``fly`` returns
+    a chunk's rows and, with ``save_trajectories``, its trajectory files as ``{name: bytes}`` (written on
+    the worker to a temporary folder, then read back), for the campaign's process to write.
     """
 
-    def __init__(self, cfg: CampaignConfig, save_trajectories: bool, every_s: float | None):
-        self.cfg, self.save_trajectories, self.every_s = cfg, save_trajectories, every_s
+    def __init__(self, cfg: CampaignConfig, save_trajectories: bool, every_s: float | None, hook=None):
+        self.cfg, self.save_trajectories, self.every_s, self.hook = cfg, save_trajectories, every_s, hook
 
     def identity(self) -> str:
-        """The campaign (its file, where it was read, the trajectory options) as a short digest."""
+        """The campaign (its file, where it was read, the trajectory options, the hook) as a short digest."""
         import hashlib
 
-        key = json.dumps([self.cfg.text, str(Path(self.cfg.path).resolve()), self.save_trajectories, self.every_s])
+        hook = None if self.hook is None else repr(self.hook)
+        key = json.dumps(
+            [self.cfg.text, str(Path(self.cfg.path).resolve()), self.save_trajectories, self.every_s, hook]
+        )
         return hashlib.sha256(key.encode("utf-8")).hexdigest()[:16]
 
     def setup(self):
@@ -402,9 +561,9 @@ class _ClusterChunks:
 
     def fly(self, state, start: int, stop: int) -> tuple[list[dict], dict[str, bytes]]:
         model, aircraft = state
+        kw = {"aircraft": aircraft, "hook": self.hook}
         if not self.save_trajectories:
-            rows = [r for i in range(start, stop) for r in fly_encounter(self.cfg, i, model, aircraft=aircraft)]
-            return rows, {}
+            return [r for i in range(start, stop) for r in fly_encounter(self.cfg, i, model, **kw)], {}
         import tempfile
 
         with tempfile.TemporaryDirectory(prefix="pncag-chunk-") as tmp:
@@ -412,56 +571,20 @@ class _ClusterChunks:
             rows = [
                 r
                 for i in range(start, stop)
-                for r in fly_encounter(self.cfg, i, model, aircraft=aircraft, trajectories=folder, every_s=self.every_s)
+                for r in fly_encounter(self.cfg, i, model, trajectories=folder, every_s=self.every_s, **kw)
             ]
             return rows, {p.name: p.read_bytes() for p in sorted(folder.glob("*.csv"))}
 
 
-def _write_chunk(out: Path, start: int, result: tuple[list[dict], dict[str, bytes]]) -> None:
-    """A chunk flown elsewhere, written here: its trajectory files, then its part file (each atomically)."""
+def _write_chunk(out: Path, cfg: CampaignConfig, schema, start: int, result: tuple[list[dict], dict[str, bytes]]):
+    """A chunk flown by a worker, written here: its trajectory files, then its part file (each atomically)."""
+    from .atomic import atomic_write_bytes
+    from .parts import write_part
+
     rows, files = result
     for name, data in files.items():
-        path = out / "trajectories" / Path(name).name
-        tmp = path.with_name("." + path.name + ".tmp")
-        tmp.write_bytes(data)
-        os.replace(tmp, path)
-    _write_part(out / "flights", start, rows)
-
-
-def _write_part(folder: Path, start: int, rows: list[dict]) -> None:
-    """``part-<start>.parquet``, written to a temporary name and moved into place (atomic)."""
-    import pyarrow as pa
-    import pyarrow.parquet as pq
-
-    cols = sorted({k for r in rows for k in r})
-    # a figure that can be missing (None) is a float column, NaN where missing, so that every part has the
-    # same types and the folder reads as one table
-    fixed = [{k: _cell(k, r.get(k)) for k in cols} for r in rows]
-    table = pa.Table.from_pylist(fixed)
-    tmp = folder / f".part-{start:09d}.parquet.tmp"
-    pq.write_table(table, tmp)
-    os.replace(tmp, folder / f"part-{start:09d}.parquet")
-
-
-_TEXT_COLUMNS = ("error", "avoidance", "model", "scenario", "law", "end_reason", "information", "airframe", "engine")
-
-
-def _cell(key: str, value):
-    if value is None:
-        return "" if key in _TEXT_COLUMNS or key.endswith("_tracks") or key == "spawn_key" else float("nan")
-    if isinstance(value, bool) or isinstance(value, str):
-        return value
-    return float(value) if key not in ("encounter", "seed", "n_intruders", "mode_switches") else int(value)
-
-
-def _done_encounters(folder: Path) -> set[int]:
-    """The encounters that have rows in ``folder``'s part files (whatever chunk size wrote them)."""
-    import pyarrow.parquet as pq
-
-    done: set[int] = set()
-    for p in folder.glob("part-*.parquet"):
-        done.update(pq.read_table(p, columns=["encounter"]).column(0).to_pylist())
-    return done
+        atomic_write_bytes(out / "trajectories" / Path(name).name, data, what="trajectory")
+    write_part(out / "flights", start, rows, schema)
 
 
 def _jobs(missing: list[int], chunk: int) -> list[tuple[int, int]]:
@@ -487,19 +610,33 @@ def run_campaign(
     figures: str | Path | bool | None = None,
     scheduler: str | None = None,
     connect_timeout_s: float = 10.0,
+    security=None,
+    notice=None,
+    hook=None,
 ) -> dict:
     """Fly what ``out`` lacks of the campaign, then write and return ``campaign.json``'s contents.
 
-    ``workers`` processes (1: in this process) each fly chunks of ``chunk`` encounters and write
-    each as a part file; ``save_trajectories`` keeps every flight's trajectory under
-    ``out/trajectories/`` (thinned to ``every_s``), flying the scalar path. The figures go to
-    ``out/figures`` (``figures``: another folder, or ``False`` for none).
+    ``workers`` processes (1: in this process; :mod:`pncag_fdm.pool`) each fly chunks of ``chunk``
+    encounters, and this process writes each chunk's rows as a part file as it arrives
+    (:mod:`pncag_fdm.parts`); a worker that dies has its chunk flown by a new one.
+    ``save_trajectories`` keeps every flight's trajectory under ``out/trajectories/`` (thinned to
+    ``every_s``), flying the scalar path. The figures go to ``out/figures`` (``figures``: another
+    folder, or ``False`` for none).
+
+    Run again on the same folder, it flies only the encounters that have no rows; a part that cannot
+    be read whole (truncated, corrupted) is moved to ``out/quarantine/`` and its encounters flown again,
+    each move told to ``notice(line)`` (default: standard error).
 
     With ``scheduler`` (the address of a Dask scheduler, e.g. ``tcp://host:8786``; needs the ``cluster``
     extra) the cluster's workers fly the chunks instead and ``workers`` is not used: this process
     connects first (waiting at most ``connect_timeout_s``; a scheduler that does not answer is a
     :class:`PncagError` and no folder is made), then writes each chunk's part file as its rows come
-    back (:mod:`pncag_fdm.cluster`). The rows are those of the local pool.
+    back (:mod:`pncag_fdm.cluster`). The rows are those of the local pool. ``security`` (a
+    ``distributed.Security``, or ``None`` for the Dask configuration's) is how it connects to a
+    ``tls://`` scheduler (:func:`pncag_fdm.cluster.connect`).
+
+    ``hook(encounter, law)`` is called before each flight where it flies (:func:`fly_encounter`): a
+    picklable callable for fault injection in tests.
     """
     client = None
     if scheduler is not None:
@@ -509,101 +646,82 @@ def run_campaign(
             raise PncagError(
                 f"--scheduler: needs the 'cluster' extra (pip install 'pncag_fdm[cluster]'): {exc}"
             ) from None
-        client = connect(scheduler, timeout_s=connect_timeout_s)
+        client = connect(scheduler, timeout_s=connect_timeout_s, security=security)
+    if notice is None:
+        import sys
+
+        def notice(line: str) -> None:
+            print(line, file=sys.stderr, flush=True)
+
+    flyer = _Chunks(cfg, save_trajectories, every_s, hook)
     try:
-        return _fly_campaign(cfg, Path(out), client, workers, progress, chunk, save_trajectories, every_s, figures)
+        return _fly_campaign(cfg, Path(out), client, workers, progress, chunk, flyer, figures, notice)
     finally:
         if client is not None:
             client.close()
 
 
-def _fly_campaign(cfg, out: Path, client, workers, progress, chunk, save_trajectories, every_s, figures) -> dict:
+def _open_folder(cfg: CampaignConfig, out: Path, save_trajectories: bool) -> None:
+    """``out`` made a folder of this campaign (its ``campaign.toml``), or refused if it holds another."""
+    from .atomic import atomic_write_text
+
+    marker = out / "campaign.toml"
+    if marker.exists():
+        try:
+            same = marker.read_text(encoding="utf-8") == cfg.text
+        except (OSError, UnicodeDecodeError) as exc:
+            raise PncagError(f"{marker}: cannot read the campaign's file: {exc}") from None
+        if not same:
+            raise PncagError(f"{out}: the folder holds another campaign (its campaign.toml differs)")
+    else:
+        try:
+            (out / "flights").mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise PncagError(f"{out}: cannot make the campaign folder: {exc.strerror or exc}") from None
+        atomic_write_text(out / SOURCE_FILE, str(Path(cfg.path).resolve()) + "\n", what="campaign's source note")
+        atomic_write_text(marker, cfg.text, what="campaign's file")
+    for sub in ("flights", *(("trajectories",) if save_trajectories else ())):
+        try:
+            (out / sub).mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise PncagError(f"{out / sub}: cannot make the folder: {exc.strerror or exc}") from None
+
+
+def _fly_campaign(cfg, out: Path, client, workers, progress, chunk, flyer: _Chunks, figures, notice) -> dict:
     """:func:`run_campaign`, on ``client``'s cluster when it is not ``None``."""
+    from .atomic import atomic_write_text
+    from .parts import scan_parts
+    from .pool import fly_here, fly_pool
+    from .progress import Progress
+
     if chunk is None:
         raw = os.environ.get("PNCAG_CAMPAIGN_CHUNK", "")
         chunk = int(raw) if raw.isdigit() and int(raw) > 0 else CHUNK
-    flights = out / "flights"
-    marker = out / "campaign.toml"
-    if marker.exists():
-        if marker.read_text(encoding="utf-8") != cfg.text:
-            raise PncagError(f"{out}: the folder holds another campaign (its campaign.toml differs)")
-    else:
-        flights.mkdir(parents=True, exist_ok=True)
-        (out / SOURCE_FILE).write_text(str(Path(cfg.path).resolve()) + "\n", encoding="utf-8")
-        tmp = out / ".campaign.toml.tmp"
-        tmp.write_text(cfg.text, encoding="utf-8")
-        os.replace(tmp, marker)
-    flights.mkdir(parents=True, exist_ok=True)
-    if save_trajectories:
-        (out / "trajectories").mkdir(exist_ok=True)
-    done_encounters = _done_encounters(flights)
+    _open_folder(cfg, out, flyer.save_trajectories)
+    schema = cfg.schema
+    done_encounters, moved = scan_parts(out, schema, cfg.avoidance, cfg.encounters)
+    for old, new, why in moved:
+        notice(f"{old}: {why}; moved to {new}, its encounters are flown again")
     # a part is named by its first encounter, which no other part holds: parts written with another chunk
     # size resume as well
     starts = _jobs([i for i in range(cfg.encounters) if i not in done_encounters], chunk)
-    todo_count = sum(b - a for a, b in starts)
-    from .progress import Progress
+    bar = Progress(sum(b - a for a, b in starts), enabled=progress, unit="encounters")
 
-    bar = Progress(todo_count, enabled=progress, unit="encounters")
-    options = {"save_trajectories": save_trajectories, "every_s": every_s}
+    def arrived(start: int, stop: int, result) -> None:
+        _write_chunk(out, cfg, schema, start, result)
+        bar.advance(stop - start, f"encounters {start}-{stop - 1}")
+
     if client is not None:
         from .cluster import fly_chunks
 
-        def arrived(start: int, stop: int, result) -> None:
-            _write_chunk(out, start, result)
-            bar.advance(stop - start, f"encounters {start}-{stop - 1}")
-
-        flyer = _ClusterChunks(cfg, save_trajectories, every_s)
         fly_chunks(client, flyer, starts, arrived, identity=flyer.identity())
     elif workers <= 1 or len(starts) <= 1:
-        import queue
-
-        todo, done = queue.SimpleQueue(), queue.SimpleQueue()
-        for s in [*starts, None]:
-            todo.put(s)
-        _work(cfg, str(out), todo, _Reporter(done, bar), options)
-        _drain(done, bar)
+        fly_here(flyer, starts, arrived)
     else:
-        import multiprocessing as mp
-
-        ctx = mp.get_context("spawn")
-        todo, done = ctx.Queue(), ctx.Queue()
-        n = min(workers, len(starts))
-        for s in [*starts, *([None] * n)]:
-            todo.put(s)
-        procs = [
-            ctx.Process(target=_work, args=(cfg, str(out), todo, done, {**options, "check_parent": True}))
-            for _ in range(n)
-        ]
-        for p in procs:
-            p.start()
-        ok = False
-        try:
-            import queue
-
-            for _ in starts:
-                while True:
-                    try:
-                        msg = done.get(timeout=1.0)
-                        break
-                    except queue.Empty:
-                        if not any(p.is_alive() for p in procs):
-                            raise PncagError("the campaign's workers stopped before finishing (see above)") from None
-                if msg[0] == "error":
-                    raise PncagError(f"a campaign worker failed: {msg[1]}")
-                bar.advance(msg[1], f"encounters {msg[0]}-{msg[0] + msg[1] - 1}")
-            ok = True
-        finally:
-            for p in procs:
-                if not ok:
-                    p.terminate()
-                p.join()
+        fly_pool(flyer, starts, arrived, workers=workers)
     stats = summarize_campaign(out)
-    tmp = out / ".campaign.json.tmp"
-    tmp.write_text(json.dumps(stats, indent=2) + "\n")
-    os.replace(tmp, out / "campaign.json")
-    tmp = out / ".campaign.md.tmp"
-    tmp.write_text(campaign_table(stats), encoding="utf-8")
-    os.replace(tmp, out / "campaign.md")
+    atomic_write_text(out / "campaign.json", json.dumps(stats, indent=2) + "\n", what="campaign's statistics")
+    atomic_write_text(out / "campaign.md", campaign_table(stats), what="campaign's table")
     if figures is not False:
         write_campaign_figures(out, stats, out / "figures" if figures in (None, True) else Path(figures))
     return stats
@@ -622,36 +740,17 @@ def write_campaign_figures(out: str | Path, stats: dict | None = None, folder: s
     return plot_campaign(read_rows(out), stats, Path(folder) if folder is not None else Path(out) / "figures")
 
 
-class _Reporter:
-    """In-process stand-in for the done queue: advances the progress bar as chunks finish."""
-
-    def __init__(self, done, bar):
-        self.done, self.bar = done, bar
-
-    def put(self, msg) -> None:
-        if msg[0] == "error":
-            self.done.put(msg)
-            return
-        self.bar.advance(msg[1], f"encounters {msg[0]}-{msg[0] + msg[1] - 1}")
-
-
-def _drain(done, bar) -> None:
-    while not done.empty():
-        msg = done.get()
-        if msg[0] == "error":
-            raise PncagError(f"the campaign failed: {msg[1]}")
-
-
 #: the campaign folder's note of where its file was (its relative paths are relative to that)
 SOURCE_FILE = "campaign-source.txt"
 
 
 def campaign_encounter(folder: str | Path, index: int):
-    """Encounter ``index`` of the campaign in ``folder``: ``(config, scenario, drawn values)``, as its rows were flown.
+    """Encounter ``index`` of the campaign in ``folder``: ``(config, scenario, drawn values, spawn key)``.
 
-    Flown with ``run(scenario, model=config.model, sensor=config.sensor, seed=config.seed,
-    spawn_key=(index,), avoidance=...)`` it is the flight of the campaign's row (JSBSim: up to the last
-    bits of a reused FDM, :func:`_worker_aircraft`).
+    The draw is the one its rows record (``draw``), or, for an encounter not flown yet, the first that
+    starts. Flown with ``run(scenario, model=config.model, sensor=config.sensor, seed=config.seed,
+    spawn_key=spawn_key, avoidance=...)`` it is the flight of the campaign's row (JSBSim: up to the last
+    bits of a reused FDM, :func:`_worker_aircraft`). A rejected encounter is a :class:`PncagError`.
     """
     folder = Path(folder)
     marker = folder / "campaign.toml"
@@ -662,19 +761,25 @@ def campaign_encounter(folder: str | Path, index: int):
     cfg = load_campaign(path, text=marker.read_text(encoding="utf-8"))
     if not 0 <= index < cfg.encounters:
         raise PncagError(f"--encounter {index}: expected 0 to {cfg.encounters - 1} (the campaign's encounters)")
-    scenario, drawn = _draw(cfg, index, _model_of(cfg))
-    return cfg, scenario, drawn
+    mine = [r for r in read_rows(folder) if r["encounter"] == index]
+    if mine and mine[0]["rejected"]:
+        raise PncagError(f"--encounter {index}: the campaign rejected it ({mine[0]['error']})")
+    model = _model_of(cfg)
+    draws = [mine[0]["draw"]] if mine else range(cfg.max_draws)
+    for k in draws:
+        try:
+            scenario, drawn = _draw(cfg, index, model, k)
+            return cfg, scenario, {**drawn, "draw": k}, _spawn_key(index, k)
+        except _Unstartable as exc:
+            reason = str(exc)
+    raise PncagError(f"--encounter {index}: no draw of it can start ({reason})")
 
 
 def read_rows(out: str | Path) -> list[dict]:
-    """Every flight's row of a campaign folder."""
-    import pyarrow.parquet as pq
+    """Every flight's row of a campaign folder, each part checked whole (:func:`pncag_fdm.parts.read_parts`)."""
+    from .parts import read_parts
 
-    parts = sorted((Path(out) / "flights").glob("part-*.parquet"))
-    rows = []
-    for p in parts:
-        rows.extend(pq.read_table(p).to_pylist())
-    return rows
+    return read_parts(Path(out) / "flights")
 
 
 def summarize_campaign(out: str | Path, *, bootstrap: int = 2000, encounters=None) -> dict:
@@ -726,12 +831,33 @@ def campaign_table(stats: dict) -> str:
         cells += [man(e, c) for c in MANOEUVRE_COLUMNS[:4]]
         lines.append("| " + " | ".join(cells) + " |")
     note = "Manoeuvres: weighted mean / 95th percentile per flight; intervals: 95 %."
+    note += _left_out(stats)
     n_eff = [m.get("n_eff") for e in stats.get("avoidance", {}).values() for m in e.get("manoeuvre", {}).values()]
     n_eff = [x for x in n_eff if x]
     if n_eff:
         note += f" The weights' effective sample size (Kish) is {min(n_eff):.0f} flights"
-        note += f" of {stats['encounters'] - stats['failed']}: the weighted figures rest on that many."
+        note += (
+            f" of {stats.get('paired', stats['encounters'] - stats['failed'])}: the weighted figures rest on that many."
+        )
     return "\n".join(lines) + "\n\n" + note + "\n"
+
+
+def _left_out(stats: dict) -> str:
+    """The sentence of what the figures leave out and what they are conditional on (empty if nothing)."""
+    d = stats.get("draws", {})
+    out = ""
+    if stats.get("paired") is not None and stats["paired"] < stats["encounters"]:
+        out += (
+            f" The figures are over the {stats['paired']} of {stats['encounters']} encounters that every law flew:"
+            f" {stats.get('failed', 0)} with a failed flight and {stats.get('rejected', 0)} rejected (no draw could"
+            " start) are left out."
+        )
+    if d.get("redrawn"):
+        out += (
+            f" {d['redrawn']} encounters were drawn again because their first draw could not start"
+            f" ({d['refused']} draws refused in all): the probabilities are conditional on a draw that starts."
+        )
+    return out
 
 
 def _number(value) -> float:
@@ -746,9 +872,23 @@ def summarize_rows(rows: list[dict], *, bootstrap: int = 2000) -> dict:
     for r in rows:
         by_law.setdefault(r["avoidance"], {})[r["encounter"]] = r
     encounters = sorted({r["encounter"] for r in rows})
-    failed = sorted({r["encounter"] for r in rows if r.get("error")})
-    good = [i for i in encounters if i not in failed]
-    stats: dict = {"encounters": len(encounters), "failed": len(failed), "avoidance": {}}
+    rejected = {r["encounter"] for r in rows if r.get("rejected")}
+    failed = {r["encounter"] for r in rows if r.get("error") and r["encounter"] not in rejected}
+    good = [i for i in encounters if i not in failed and i not in rejected]
+    first = {i: r for r in rows for i in (r["encounter"],)}  # one row per encounter (its draws are the same)
+    redrawn = sum(1 for i in good if (first[i].get("draw") or 0) > 0)
+    refused = sum(first[i].get("draw") or 0 for i in encounters) + len(rejected)
+    stats: dict = {
+        "encounters": len(encounters),
+        "failed": len(failed),
+        "rejected": len(rejected),
+        "paired": len(good),
+        "draws": {"redrawn": redrawn, "refused": refused, "rejected": len(rejected)},
+        "failed_flights": {
+            law: sum(1 for r in t.values() if r.get("error") and not r.get("rejected")) for law, t in by_law.items()
+        },  # fmt: skip
+        "avoidance": {},
+    }
     if not good:
         return stats
     w = np.array([by_law[next(iter(by_law))][i]["weight"] for i in good], dtype=float)

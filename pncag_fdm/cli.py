@@ -250,8 +250,7 @@ def _cmd_run(args) -> int:
     if args.encounter is not None:
         from .campaign import campaign_encounter
 
-        cfg, scenario, _ = campaign_encounter(args.scenario, args.encounter)
-        spawn_key = (args.encounter,)
+        cfg, scenario, _, spawn_key = campaign_encounter(args.scenario, args.encounter)
         args.model = args.model or cfg.model
         args.sensor = args.sensor or cfg.sensor
         args.seed = cfg.seed if args.seed is None else args.seed
@@ -394,7 +393,11 @@ def _cmd_campaign(args) -> int:
         )
     from .campaign import campaign_table
 
-    print(f"campaign {cfg.name}: {stats['encounters']} encounters, {stats['failed']} failed")
+    drawn = stats.get("draws", {})
+    print(
+        f"campaign {cfg.name}: {stats['encounters']} encounters, {stats['failed']} with a failed flight, "
+        f"{stats.get('rejected', 0)} rejected, {drawn.get('redrawn', 0)} redrawn"
+    )
     print(campaign_table(stats), end="")
     for law, e in stats["avoidance"].items():
         for w in e.get("warnings", []):

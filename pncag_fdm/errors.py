@@ -16,6 +16,13 @@ class ScenarioError(PncagError):
     """
 
 
+class StartError(ScenarioError):
+    """The scenario's start cannot be flown: an intruder starts inside the ownship's safety region.
+
+    A campaign treats it as a draw that cannot start (``campaign.unstartable``), not as a mistake.
+    """
+
+
 class ProfileError(PncagError):
     """An airframe profile file is invalid or names something that does not exist."""
 

@@ -140,6 +140,9 @@ def simulate(
         except EnvelopeExit as exc:
             block = list(exc.rows)
             end_reason = exc.reason
+        if block and not all(map(math.isfinite, block[-1])):  # a NaN or an infinity stays to the block's end
+            block = block[: next(j for j, r in enumerate(block) if not all(map(math.isfinite, r)))]
+            end_reason = "non-finite"
         reached = None
         # the goal can only be reached in this block if it is within the distance flown
         r0 = rows[-1]

@@ -387,7 +387,8 @@ def sweep_row(key: str, value: SweepValue, law: str, stats: dict, dist: dict) ->
     """
     e = stats.get("avoidance", {}).get(law, {})
     row: dict = {"param": key, "value": value.value, "avoidance": law, "folder": value.folder}
-    row.update(encounters=stats.get("encounters"), failed=stats.get("failed"), flights=e.get("flights", 0))
+    row.update(encounters=stats.get("encounters"), failed=stats.get("failed"), rejected=stats.get("rejected", 0))
+    row.update(redrawn=stats.get("draws", {}).get("redrawn", 0), flights=e.get("flights", 0))
     names = [f"p_{ev}" for ev in EVENTS] + ["risk_ratio", "lowc_ratio"]
     for name in names:
         row[name] = e.get(name)
@@ -437,17 +438,18 @@ def run_sweep(
     figures: str | Path | bool | None = None,
     scheduler: str | None = None,
     echo=None,
+    security=None,
 ) -> dict:
     """Fly what ``out`` lacks of each value's campaign, then write and return ``sweep.json``'s contents.
 
     Value ``v`` is the campaign folder ``out/<key>=<v>`` (:func:`pncag_fdm.campaign.run_campaign`, with
-    ``workers``, ``progress`` and ``scheduler``; its own figures in its folder). The sweep's figures
+    ``workers``, ``progress``, ``scheduler`` and ``security``; its own figures in its folder). The sweep's figures
     (:func:`pncag_fdm.plotting.plot_sweep`) go to ``out/figures`` (``figures``: another folder, ``False``
     for none); the returned ``figures`` is their paths, or ``None`` without matplotlib. ``echo(line)``
     is told which value is being flown.
     """
     out = Path(out)
-    extra = {} if scheduler is None else {"scheduler": scheduler}
+    extra = {} if scheduler is None else {"scheduler": scheduler, "security": security}
     rows = []
     for k, v in enumerate(plan.values):
         if echo is not None:
@@ -496,7 +498,7 @@ def sweep_table(rows: list[dict]) -> list[str]:
     """The printed table: a header, then one line per value and law (columns aligned)."""
     head = ["value", "law", "P(NMAC) [95 %]", "P(LoWC DO-365) [95 %]", "risk ratio [95 %]", "LoWC ratio [95 %]",
             "avoidance accel mean [95 %] p95, m/s^2", "time in avoidance mean, s", "mode switches mean",
-            "min norm. sep. p05", "failed"]  # fmt: skip
+            "min norm. sep. p05", "failed", "rejected"]  # fmt: skip
     table = [head]
     for r in rows:
         accel = _interval({k.removeprefix("max_accel_cmd_avoidance_mps2_"): v for k, v in r.items()}, "mean", ".3g")
@@ -507,7 +509,7 @@ def sweep_table(rows: list[dict]) -> list[str]:
             _interval(r, "p_nmac", ".2e"), _interval(r, "p_lowc_do365", ".2e"),
             _interval(r, "risk_ratio", ".3g"), _interval(r, "lowc_ratio", ".3g"), accel,
             _f(r.get("time_in_avoidance_s_mean"), ".3g"), _f(r.get("mode_switches_mean"), ".3g"),
-            _f(r.get("min_normalized_separation_p05"), ".4f"), str(r["failed"]),
+            _f(r.get("min_normalized_separation_p05"), ".4f"), str(r["failed"]), str(r.get("rejected", 0)),
         ])  # fmt: skip
     widths = [max(len(row[j]) for row in table) for j in range(len(head))]
     return ["  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)).rstrip() for row in table]

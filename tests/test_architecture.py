@@ -38,15 +38,16 @@ def test_only_the_fdm_package_imports_jsbsim():
 # The package's layers, lowest first. A module may import from its own layer's modules and from lower
 # layers, never from a higher one; within a layer the imports must not form a cycle.
 LAYERS = (
-    {"units", "errors", "version", "limits", "frames", "state", "randomness", "keys", "statistics"},
+    {"units", "errors", "version", "limits", "frames", "state", "randomness", "keys", "statistics", "atomic"},
     {"guidance", "geodesy"},
     {"dynamics", "sensors", "tracking", "intruders", "encounters"},
     {"scenarios"},
     {"fdm", "information", "protocols", "result", "laws", "progress"},
     {"continuous"},
-    {"simulation", "metrics"},
-    {"conflicts", "runio", "batch"},
+    {"simulation", "metrics", "rows"},
+    {"conflicts", "runio", "batch", "parts"},
     {"plotting", "export"},
+    {"pool"},
     {"compare", "campaign", "cluster", "sweep"},
     {"paper"},
     {"cli", "__init__", "__main__"},

@@ -148,7 +148,7 @@ def test_the_cli_runs_a_campaign_and_refuses_a_bad_one(tmp_path, capsys):
     cfg.write_text(PARAMETRIC.replace("encounters = 12", "encounters = 6"))
     assert main(["campaign", str(cfg), "--out", str(tmp_path / "o"), "--workers", "1", "--quiet"]) == 0
     out = capsys.readouterr().out
-    assert "campaign small: 6 encounters, 0 failed" in out and "risk ratio" in out
+    assert "campaign small: 6 encounters, 0 with a failed flight, 0 rejected, 0 redrawn" in out and "risk ratio" in out
     bad = tmp_path / "b.toml"
     bad.write_text(PARAMETRIC.replace('model = "point-mass"', 'model = "x"'))
     assert main(["campaign", str(bad), "--out", str(tmp_path / "p")]) == 2
@@ -313,14 +313,17 @@ def test_one_encounter_of_a_campaign_folder_flies_again_alone(tmp_path, capsys):
     assert "--encounter 9: expected 0 to 3" in capsys.readouterr().err
 
 
-def test_a_flight_that_raises_is_a_row_with_its_error_and_the_campaign_goes_on(tmp_path):
-    """JSBSim cannot trim the f16 at 25 m/s: every flight's row says so; the statistics count them."""
+def test_an_ownship_that_cannot_be_trimmed_is_a_rejected_row_and_the_campaign_goes_on(tmp_path):
+    """JSBSim cannot trim the f16 at 25 m/s: no draw can start, every row says so; the statistics count them."""
     text = PARAMETRIC.replace('model = "point-mass"', 'model = "jsbsim"').replace("encounters = 12", "encounters = 3")
     text = text.replace("own_speed_mps = [60.0, 80.0]", "own_speed_mps = 25.0")
     stats = run_campaign(_config(tmp_path, text), tmp_path / "o", progress=False, figures=False)
     rows = read_rows(tmp_path / "o")
-    assert len(rows) == 6 and all(r["error"].startswith("TrimError: ") and "f16" in r["error"] for r in rows)
-    assert stats["encounters"] == 3 and stats["failed"] == 3 and stats["avoidance"] == {}
+    assert len(rows) == 6 and all(r["rejected"] and r["draw"] == 9 for r in rows)
+    assert all(r["error"].startswith("unstartable (10 draws): TrimError: ") and "f16" in r["error"] for r in rows)
+    assert all(math.isnan(r["min_range_m"]) and r["nmac"] is None for r in rows)  # no flight, no figure
+    assert stats["encounters"] == 3 and stats["rejected"] == 3 and stats["failed"] == 0 and stats["paired"] == 0
+    assert stats["draws"] == {"redrawn": 0, "refused": 30, "rejected": 3} and stats["avoidance"] == {}
 
 
 def test_three_laws_side_by_side_on_the_same_encounters(tmp_path):

@@ -302,7 +302,7 @@ def test_the_sweep_figures_use_a_log_axis_where_values_span_decades():
 # the campaign's own separation figure, drawn with no flight to show, has an empty legend and says so
 @pytest.mark.filterwarnings("ignore:No artists with labels found to put in legend")
 def test_values_whose_flights_fail_are_rows_with_their_errors_and_the_sweep_goes_on(tmp_path, capsys):
-    """JSBSim cannot trim the f16 at 25 or 30 m/s: every flight is a row with its error, the sweep finishes."""
+    """JSBSim cannot trim the f16 at 25 or 30 m/s: every encounter is a rejected row, the sweep finishes."""
     text = CAMPAIGN.replace('model = "point-mass"', 'model = "jsbsim"').replace("encounters = 20", "encounters = 2")
     text = text.replace("own_speed_mps = [60.0, 80.0]", "own_speed_mps = 60.0")
     (tmp_path / "j.toml").write_text(text)
@@ -310,10 +310,10 @@ def test_values_whose_flights_fail_are_rows_with_their_errors_and_the_sweep_goes
     args = ["sweep", str(tmp_path / "j.toml"), "--param", "encounters.own_speed_mps", "--values", "25,30"]
     assert main([*args, "--out", str(out), "--workers", "1", "--quiet"]) == 0
     rows = json.loads((out / "sweep.json").read_text())["rows"]
-    assert [(r["value"], r["avoidance"], r["failed"], r["flights"]) for r in rows] == [
-        (25.0, "none", 2, 0), (25.0, "pncag", 2, 0), (30.0, "none", 2, 0), (30.0, "pncag", 2, 0)
+    assert [(r["value"], r["avoidance"], r["failed"], r["rejected"], r["flights"]) for r in rows] == [
+        (25.0, "none", 0, 2, 0), (25.0, "pncag", 0, 2, 0), (30.0, "none", 0, 2, 0), (30.0, "pncag", 0, 2, 0)
     ]  # fmt: skip
     assert all(r["p_nmac"] is None and "max_accel_cmd_mps2_mean" not in r for r in rows)
     flights = read_rows(out / "encounters.own_speed_mps=25")
-    assert len(flights) == 4 and all(f["error"].startswith("TrimError: ") for f in flights)
+    assert len(flights) == 4 and all(f["rejected"] and "TrimError: " in f["error"] for f in flights)
     assert capsys.readouterr().out.count("encounters.own_speed_mps=30  pncag") == 1

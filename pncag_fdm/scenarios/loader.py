@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
-from ..errors import ScenarioError
+from ..errors import ScenarioError, StartError
 from ..frames import heading_deg_to_psi, velocity_from_angles
 from ..guidance.law import PNCAGParams
 from ..guidance.mvp import MVPParams
@@ -312,13 +312,14 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
         dz = intr.position_m[2] - own.position_m[2]
         inside_h = math.hypot(dx, dy) <= params.safety_radius_m
         if inside_h and (law == "2d" or abs(dz) <= params.safety_half_height_m):
-            raise _fail(
+            err = _fail(
                 where,
                 f"intruder[{i}].position_m",
                 "a start outside the ownship's safety region (guidance.safety_radius_m"
                 + (")" if law == "2d" else ", guidance.safety_half_height_m)"),
                 list(intr.position_m),
             )
+            raise StartError(str(err))
     from ..sensors import sensor_suite_from_mapping
     from ..tracking import tracker_config_from_mapping
 
