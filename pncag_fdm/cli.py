@@ -57,6 +57,28 @@ def _seconds(text: str) -> float:
     return value
 
 
+def _tls_options(p: argparse.ArgumentParser) -> None:
+    """``--tls-ca-file``, ``--tls-cert`` and ``--tls-key``: the client's files for a ``tls://`` scheduler."""
+    p.add_argument(
+        "--tls-ca-file",
+        metavar="PATH",
+        help="with a tls:// --scheduler: the CA certificate (PEM) that signed the scheduler's and the workers' "
+        "certificates (default: the Dask config distributed.comm.tls.ca-file)",
+    )
+    p.add_argument(
+        "--tls-cert",
+        metavar="PATH",
+        help="with a tls:// --scheduler: this client's certificate (PEM), signed by that CA "
+        "(default: the Dask config distributed.comm.tls.client.cert)",
+    )
+    p.add_argument(
+        "--tls-key",
+        metavar="PATH",
+        help="the private key (PEM) of --tls-cert, unless that file holds it "
+        "(default: the Dask config distributed.comm.tls.client.key)",
+    )
+
+
 def _parser() -> argparse.ArgumentParser:
     from .version import __version__
 
@@ -139,8 +161,9 @@ def _parser() -> argparse.ArgumentParser:
     cp.add_argument(
         "--scheduler",
         metavar="ADDRESS",
-        help="fly on the Dask cluster of this scheduler (tcp://HOST:8786, HOST:PORT, tls://...; "
-        "the 'cluster' extra); this process writes the parts, the workers need no shared disk",
+        help="fly on the Dask cluster of this scheduler (tcp://HOST:8786, HOST:PORT, tls://HOST:PORT with "
+        "--tls-ca-file, --tls-cert, --tls-key; the 'cluster' extra); this process writes the parts, the workers "
+        "need no shared disk",
     )
     cp.add_argument(
         "--connect-timeout",
@@ -148,6 +171,7 @@ def _parser() -> argparse.ArgumentParser:
         metavar="S",
         help="with --scheduler: seconds to wait for the scheduler to answer (default 10)",
     )
+    _tls_options(cp)
     cp.add_argument("--quiet", action="store_true", help="no progress bar")
     cp.add_argument(
         "--save-trajectories",
@@ -187,6 +211,7 @@ def _parser() -> argparse.ArgumentParser:
     sw.add_argument(
         "--scheduler", metavar="ADDRESS", help="fly each campaign on the Dask cluster of this scheduler (as campaign)"
     )
+    _tls_options(sw)
     sw.add_argument("--quiet", action="store_true", help="no progress (values flown, progress bars)")
     sw.add_argument("--figures", metavar="FIG_DIR", help="where to draw the sweep's figures (default: DIR/figures)")
     pp = sub.add_parser("paper", help="every paper case on the point-mass model and on JSBSim: figures and a table")
@@ -368,6 +393,25 @@ def _cluster_logging(scheduler):
     return quiet_logging()
 
 
+def _security(args):
+    """With ``--scheduler``: the client's ``distributed.Security`` of ``--tls-*`` over the Dask configuration.
+
+    ``None`` when no ``--tls-*`` option is given (the configuration's, built on connecting); each is
+    refused without ``--scheduler``, and a file that cannot be read is a one-line :class:`PncagError`.
+    """
+    given = [o for o, v in (("--tls-ca-file", args.tls_ca_file), ("--tls-cert", args.tls_cert),
+                            ("--tls-key", args.tls_key)) if v is not None]  # fmt: skip
+    if not given:
+        return None
+    if args.scheduler is None:
+        raise PncagError(f"{given[0]}: only with --scheduler (a tls:// Dask scheduler)")
+    try:
+        from .cluster import security_from
+    except ImportError as exc:
+        raise PncagError(f"{given[0]}: needs the 'cluster' extra (pip install 'pncag_fdm[cluster]'): {exc}") from None
+    return security_from(args.tls_ca_file, args.tls_cert, args.tls_key)
+
+
 def _cmd_campaign(args) -> int:
     from .campaign import load_campaign, run_campaign
 
@@ -378,6 +422,7 @@ def _cmd_campaign(args) -> int:
         raise PncagError(f"--every {args.every}: expected a positive number of seconds")
     if args.every is not None and not args.save_trajectories:
         raise PncagError("--every: only with --save-trajectories")
+    security = _security(args)
     cfg = load_campaign(args.config)
     with _cluster_logging(args.scheduler):
         stats = run_campaign(
@@ -390,6 +435,7 @@ def _cmd_campaign(args) -> int:
             figures=args.figures,
             scheduler=args.scheduler,
             connect_timeout_s=10.0 if args.connect_timeout is None else args.connect_timeout,
+            security=security,
         )
     from .campaign import campaign_table
 
@@ -409,6 +455,7 @@ def _cmd_sweep(args) -> int:
     from .sweep import plan_sweep, run_sweep, sweep_table
 
     workers = _workers(args)
+    security = _security(args)
     plan = plan_sweep(args.config, args.param, args.values, args.out)
     with _cluster_logging(args.scheduler):
         result = run_sweep(
@@ -419,6 +466,7 @@ def _cmd_sweep(args) -> int:
             figures=args.figures,
             scheduler=args.scheduler,
             echo=None if args.quiet else (lambda line: print(line, file=sys.stderr, flush=True)),
+            security=security,
         )
     print(f"sweep of {plan.key} over {len(plan.values)} values: {Path(args.out) / 'sweep.json'}, sweep.csv")
     for line in sweep_table(result["rows"]):
