@@ -211,6 +211,12 @@ def _parser() -> argparse.ArgumentParser:
     sw.add_argument(
         "--scheduler", metavar="ADDRESS", help="fly each campaign on the Dask cluster of this scheduler (as campaign)"
     )
+    sw.add_argument(
+        "--connect-timeout",
+        type=_seconds,
+        metavar="S",
+        help="with --scheduler: seconds to wait for the scheduler to answer (default 10)",
+    )
     _tls_options(sw)
     sw.add_argument("--quiet", action="store_true", help="no progress (values flown, progress bars)")
     sw.add_argument("--figures", metavar="FIG_DIR", help="where to draw the sweep's figures (default: DIR/figures)")
@@ -454,6 +460,8 @@ def _cmd_campaign(args) -> int:
 def _cmd_sweep(args) -> int:
     from .sweep import plan_sweep, run_sweep, sweep_table
 
+    if args.connect_timeout is not None and args.scheduler is None:
+        raise PncagError("--connect-timeout: only with --scheduler")
     workers = _workers(args)
     security = _security(args)
     plan = plan_sweep(args.config, args.param, args.values, args.out)
@@ -467,6 +475,7 @@ def _cmd_sweep(args) -> int:
             scheduler=args.scheduler,
             echo=None if args.quiet else (lambda line: print(line, file=sys.stderr, flush=True)),
             security=security,
+            connect_timeout_s=10.0 if args.connect_timeout is None else args.connect_timeout,
         )
     print(f"sweep of {plan.key} over {len(plan.values)} values: {Path(args.out) / 'sweep.json'}, sweep.csv")
     for line in sweep_table(result["rows"]):

@@ -16,6 +16,7 @@ import os
 from collections import defaultdict
 from pathlib import Path
 
+from .atomic import atomic_write_text
 from .errors import PncagError, TrimError
 
 PAPER_CASES = (
@@ -144,15 +145,7 @@ def update_readme(readme: Path, section: str) -> None:
     The new text goes to a temporary file next to ``readme`` that replaces it when complete.
     """
     text, i, j = _read_readme(readme)
-    tmp = readme.with_name(f".{readme.name}.tmp")
-    try:
-        tmp.write_text(text[:i] + section + text[j + len(END) :], encoding="utf-8")
-        os.replace(tmp, readme)
-    except OSError as exc:
-        raise PncagError(f"{readme}: --readme cannot be written: {exc.strerror}") from None
-    finally:
-        if tmp.exists():
-            tmp.unlink()
+    atomic_write_text(readme, text[:i] + section + text[j + len(END) :], what="--readme")
 
 
 def reproduce_paper(

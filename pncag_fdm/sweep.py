@@ -26,7 +26,6 @@ from __future__ import annotations
 import csv
 import json
 import math
-import os
 import re
 import tomllib
 from dataclasses import dataclass
@@ -34,6 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .atomic import atomic_write_text
 from .campaign import EVENTS, MODEL_SOURCE_KEYS, CampaignConfig, load_campaign, read_rows, run_campaign
 from .errors import PncagError
 from .statistics import weighted_quantile
@@ -409,12 +409,6 @@ def sweep_row(key: str, value: SweepValue, law: str, stats: dict, dist: dict) ->
     return row
 
 
-def _write_atomic(path: Path, text: str) -> None:
-    tmp = path.with_name("." + path.name + ".tmp")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, path)
-
-
 def _csv_text(rows: list[dict]) -> str:
     import io
 
@@ -439,17 +433,19 @@ def run_sweep(
     scheduler: str | None = None,
     echo=None,
     security=None,
+    connect_timeout_s: float = 10.0,
 ) -> dict:
     """Fly what ``out`` lacks of each value's campaign, then write and return ``sweep.json``'s contents.
 
     Value ``v`` is the campaign folder ``out/<key>=<v>`` (:func:`pncag_fdm.campaign.run_campaign`, with
-    ``workers``, ``progress``, ``scheduler`` and ``security``; its own figures in its folder). The sweep's figures
-    (:func:`pncag_fdm.plotting.plot_sweep`) go to ``out/figures`` (``figures``: another folder, ``False``
-    for none); the returned ``figures`` is their paths, or ``None`` without matplotlib. ``echo(line)``
-    is told which value is being flown.
+    ``workers``, ``progress``, ``scheduler``, ``security`` and ``connect_timeout_s``; its own figures in
+    its folder). The sweep's figures (:func:`pncag_fdm.plotting.plot_sweep`) go to ``out/figures``
+    (``figures``: another folder, ``False`` for none); the returned ``figures`` is their paths, or ``None``
+    without matplotlib. ``echo(line)`` is told which value is being flown.
     """
     out = Path(out)
-    extra = {} if scheduler is None else {"scheduler": scheduler, "security": security}
+    extra = {} if scheduler is None else {"scheduler": scheduler, "security": security,
+                                          "connect_timeout_s": connect_timeout_s}  # fmt: skip
     rows = []
     for k, v in enumerate(plan.values):
         if echo is not None:
@@ -465,8 +461,8 @@ def run_sweep(
         "bootstrap": BOOTSTRAP,
         "rows": rows,
     }
-    _write_atomic(out / "sweep.json", json.dumps(result, indent=2) + "\n")
-    _write_atomic(out / "sweep.csv", _csv_text(rows))
+    atomic_write_text(out / "sweep.json", json.dumps(result, indent=2) + "\n", what="sweep's results")
+    atomic_write_text(out / "sweep.csv", _csv_text(rows), what="sweep's table")
     result["figures"] = []
     if figures is not False:
         result["figures"] = write_sweep_figures(result, out / "figures" if figures in (None, True) else figures)

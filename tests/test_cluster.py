@@ -508,3 +508,22 @@ def test_a_sweep_refuses_the_tls_options_without_a_scheduler(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err == "pncag: error: --tls-key: only with --scheduler (a tls:// Dask scheduler)\n", err
     assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    ("extra", "match"),
+    [
+        (["--connect-timeout", "1"], "pncag: error: --connect-timeout: only with --scheduler\n"),
+        (["--scheduler", "127.0.0.1:{port}", "--connect-timeout", "0.5"], "no Dask scheduler answered within 0.5 s"),
+    ],
+)
+def test_a_sweep_takes_the_connect_timeout_of_a_campaign(tmp_path, capsys, extra, match):
+    from pncag_fdm.cli import main
+
+    path = tmp_path / "c.toml"
+    path.write_text(PARAMETRIC)
+    out = tmp_path / "o"
+    args = ["sweep", str(path), "--param", "guidance.navigation_constant", "--values", "3,4", "--out", str(out)]
+    assert main([*args, "--quiet", *[a.format(port=_free_port()) for a in extra]]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("pncag: error: ") and match in err, err
