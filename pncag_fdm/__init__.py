@@ -6,14 +6,14 @@ The few names most users need::
     summary = summarize(run(load_scenario("paper-2d-case1"), model="jsbsim"))
 
 Importing the package loads neither jsbsim nor matplotlib: the flight model is loaded
-by a JSBSim run, the plotting library by :mod:`pncag_fdm.plotting`.
+by a JSBSim run, the plotting library by :mod:`pncag_fdm.outputs.plotting`.
 """
 
-from .errors import EnvelopeExit, PncagError, ProfileError, ScenarioError, TrimError
-from .metrics import summarize
+from .core.errors import EnvelopeExit, PncagError, ProfileError, ScenarioError, TrimError
+from .core.version import __version__
+from .evaluation.metrics import summarize
 from .scenarios.loader import Scenario, load_scenario, shipped_scenarios
-from .simulation import SimulationResult, run
-from .version import __version__
+from .sim.loop import SimulationResult, run
 
 __all__ = [
     "EnvelopeExit",

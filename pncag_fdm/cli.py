@@ -16,8 +16,8 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-from .errors import PncagError
-from .laws import AVOIDANCE_LAWS
+from .core.errors import PncagError
+from .guidance.registry import AVOIDANCE_LAWS
 
 MODELS = ("point-mass", "point-mass-continuous", "jsbsim")
 DEFAULT_MODEL = "jsbsim"
@@ -80,7 +80,7 @@ def _tls_options(p: argparse.ArgumentParser) -> None:
 
 
 def _parser() -> argparse.ArgumentParser:
-    from .version import __version__
+    from .core.version import __version__
 
     p = _Parser(prog="pncag", description="PN-based collision avoidance (PNCAG) encounters.")
     p.add_argument("--version", action="version", version=f"pncag_fdm {__version__}")
@@ -241,9 +241,9 @@ def _write_outputs(out: Path, write: Callable[[Path], None]) -> None:
     """Have ``write(folder)`` fill a temporary folder, then move it into place as ``out``.
 
     Nothing is left behind if ``write`` fails. If ``out`` exists, its entries of the same
-    names are replaced and the others kept (:func:`pncag_fdm.runio.write_folder`).
+    names are replaced and the others kept (:func:`pncag_fdm.outputs.runio.write_folder`).
     """
-    from .runio import write_folder
+    from .outputs.runio import write_folder
 
     write_folder(out, write, what="--out")
 
@@ -272,14 +272,14 @@ def _print_summary(summary: dict) -> None:
 
 
 def _cmd_run(args) -> int:
-    from .metrics import summarize
-    from .runio import write_run_files
+    from .evaluation.metrics import summarize
+    from .outputs.runio import write_run_files
     from .scenarios.loader import load_scenario
-    from .simulation import run
+    from .sim.loop import run
 
     spawn_key: tuple[int, ...] = ()
     if args.encounter is not None:
-        from .campaign import campaign_encounter
+        from .studies.campaign import campaign_encounter
 
         cfg, scenario, _, spawn_key = campaign_encounter(args.scenario, args.encounter)
         args.model = args.model or cfg.model
@@ -327,8 +327,8 @@ def _cmd_scenarios(args) -> int:
 
 
 def _cmd_compare(args) -> int:
-    from .compare import fly_models, write_comparison
     from .scenarios.loader import load_scenario
+    from .studies.compare import fly_models, write_comparison
 
     scenario = load_scenario(args.scenario)
     flown = fly_models(scenario, airframe=args.airframe, sensor=args.sensor, seed=args.seed)
@@ -340,7 +340,7 @@ def _cmd_compare(args) -> int:
             f"{label:16s} min_normalized_separation {fig['min_normalized_separation']:.4f}  "
             f"min_range_m {fig['min_range_m']:.1f}  time_in_avoidance_s {fig['time_in_avoidance_s']:.1f}"
         )
-    from .runio import REPORT_FILE
+    from .outputs.runio import REPORT_FILE
 
     print(f"report: {Path(args.out) / REPORT_FILE}")
     return 0
@@ -355,8 +355,8 @@ def _out_folder(args) -> Path:
 
 
 def _cmd_plot(args) -> int:
-    from .plotting import plot_run
-    from .runio import load_run
+    from .outputs.plotting import plot_run
+    from .outputs.runio import load_run
 
     run = load_run(args.run_dir)
     for p in plot_run(run, _out_folder(args)):
@@ -365,8 +365,8 @@ def _cmd_plot(args) -> int:
 
 
 def _cmd_export(args) -> int:
-    from .export import FORMATS, export_run
-    from .runio import load_run
+    from .outputs.export import FORMATS, export_run
+    from .outputs.runio import load_run
 
     formats = tuple(f.strip() for f in args.formats.split(",") if f.strip())
     bad = [f for f in formats if f not in FORMATS]
@@ -393,7 +393,7 @@ def _cluster_logging(scheduler):
     if scheduler is None:
         return contextlib.nullcontext()
     try:
-        from .cluster import quiet_logging
+        from .studies.cluster import quiet_logging
     except ImportError as exc:
         raise PncagError(f"--scheduler: needs the 'cluster' extra (pip install 'pncag_fdm[cluster]'): {exc}") from None
     return quiet_logging()
@@ -412,14 +412,14 @@ def _security(args):
     if args.scheduler is None:
         raise PncagError(f"{given[0]}: only with --scheduler (a tls:// Dask scheduler)")
     try:
-        from .cluster import security_from
+        from .studies.cluster import security_from
     except ImportError as exc:
         raise PncagError(f"{given[0]}: needs the 'cluster' extra (pip install 'pncag_fdm[cluster]'): {exc}") from None
     return security_from(args.tls_ca_file, args.tls_cert, args.tls_key)
 
 
 def _cmd_campaign(args) -> int:
-    from .campaign import load_campaign, run_campaign
+    from .studies.campaign import load_campaign, run_campaign
 
     if args.connect_timeout is not None and args.scheduler is None:
         raise PncagError("--connect-timeout: only with --scheduler")
@@ -443,7 +443,7 @@ def _cmd_campaign(args) -> int:
             connect_timeout_s=10.0 if args.connect_timeout is None else args.connect_timeout,
             security=security,
         )
-    from .campaign import campaign_table
+    from .studies.campaign import campaign_table
 
     drawn = stats.get("draws", {})
     print(
@@ -458,7 +458,7 @@ def _cmd_campaign(args) -> int:
 
 
 def _cmd_sweep(args) -> int:
-    from .sweep import plan_sweep, run_sweep, sweep_table
+    from .studies.sweep import plan_sweep, run_sweep, sweep_table
 
     if args.connect_timeout is not None and args.scheduler is None:
         raise PncagError("--connect-timeout: only with --scheduler")
@@ -488,7 +488,7 @@ def _cmd_sweep(args) -> int:
 
 
 def _cmd_paper(args) -> int:
-    from .paper import reproduce_paper
+    from .studies.paper import reproduce_paper
 
     reproduce_paper(
         Path(args.out),

@@ -31,12 +31,12 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from pncag_fdm.errors import EnvelopeExit, TrimError
+from pncag_fdm.core.errors import EnvelopeExit, TrimError
+from pncag_fdm.core.geodesy import LocalFrame
+from pncag_fdm.core.units import G0
 from pncag_fdm.fdm.aircraft import JSBSimAircraft
 from pncag_fdm.fdm.envelope import float_list, speed_range, widest_band
 from pncag_fdm.fdm.profile import load_profile
-from pncag_fdm.geodesy import LocalFrame
-from pncag_fdm.units import G0
 
 FRAME = LocalFrame(37.0, 127.0)
 HEADING = math.pi / 2  # north

@@ -22,12 +22,12 @@ from pathlib import Path
 
 import numpy as np
 
-from pncag_fdm import batch
+from pncag_fdm.core.errors import ScenarioError
 from pncag_fdm.encounters.parametric import check_parametric, parametric_encounter
-from pncag_fdm.errors import ScenarioError
-from pncag_fdm.metrics import summary_row
+from pncag_fdm.evaluation.metrics import summary_row
 from pncag_fdm.scenarios.loader import from_mapping
-from pncag_fdm.simulation import run
+from pncag_fdm.sim.loop import run
+from pncag_fdm.studies import compiled
 
 RANGES = {
     "hmd_m": [-1500.0, 1500.0],
@@ -95,13 +95,13 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args()
     scs = encounters(args.encounters, args.seed)
-    batch.fly(scs[0], "pncag")  # compile, or load the cache
+    compiled.fly(scs[0], "pncag")  # compile, or load the cache
     fast, slow = [], []
     for r in range(args.rounds):
         t0 = time.perf_counter()
         for sc in scs:
             for a in ("none", "pncag"):
-                batch.fly(sc, a)
+                compiled.fly(sc, a)
         fast.append(2 * len(scs) / (time.perf_counter() - t0))
         t0 = time.perf_counter()
         for sc in scs[r * args.scalar : (r + 1) * args.scalar]:
@@ -114,7 +114,7 @@ def main() -> None:
     print(f"scalar point-mass encounters/s: {y:.2f} (rounds {', '.join(f'{v:.2f}' for v in slow)})")
     print(f"batch/scalar ratio: {statistics.median(ratios):.0f} (spread [{min(ratios):.0f}, {max(ratios):.0f}])")
     if args.jsbsim > 0:
-        from pncag_fdm.campaign import load_campaign, run_campaign
+        from pncag_fdm.studies.campaign import load_campaign, run_campaign
 
         with tempfile.TemporaryDirectory() as d:
             cfg_path = Path(d) / "jsbsim.toml"

@@ -5,7 +5,7 @@
 In one process:
 (a) the wheel's model, trimmed at the scenario's speed and altitude, stepped by bare
     ``FGFDMExec.run()`` for the encounter's simulated time;
-(b) the full closed-loop encounter (:func:`pncag_fdm.simulation.run`, model jsbsim: the
+(b) the full closed-loop encounter (:func:`pncag_fdm.sim.loop.run`, model jsbsim: the
     PNCAG law at the guidance rate, the autopilot inside JSBSim, the recording), on a
     reused FDM, best of ``--repeat``;
 (c) the autopilot alone flying a scripted 20 Hz command for the same time
@@ -35,10 +35,10 @@ import tempfile
 import time
 from pathlib import Path
 
+from pncag_fdm.core.geodesy import LocalFrame
+from pncag_fdm.core.units import FT
 from pncag_fdm.fdm.aircraft import JSBSimAircraft, jsbsim_module, model_file
 from pncag_fdm.fdm.profile import load_profile
-from pncag_fdm.geodesy import LocalFrame
-from pncag_fdm.units import FT
 
 DT_S = 1.0 / 120.0
 SPEED_MPS = 150.0
@@ -119,7 +119,7 @@ def run_system_only(
 def run_encounter(aircraft: JSBSimAircraft, name: str, sensor: str | None = None) -> tuple[float, float]:
     """Wall time and simulated time of one full closed-loop encounter on ``aircraft``."""
     from pncag_fdm.scenarios.loader import load_scenario
-    from pncag_fdm.simulation import run
+    from pncag_fdm.sim.loop import run
 
     sc = load_scenario(name)
     t0 = time.perf_counter()

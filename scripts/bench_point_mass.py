@@ -20,9 +20,9 @@ import sys
 import time
 
 from pncag_fdm.dynamics.point_mass import PointMass
-from pncag_fdm.laws import build_law
+from pncag_fdm.guidance.registry import build_law
 from pncag_fdm.scenarios.loader import load_scenario, shipped_scenarios
-from pncag_fdm.simulation import run, simulate
+from pncag_fdm.sim.loop import run, simulate
 
 
 class _Recording:

@@ -16,10 +16,10 @@ import time
 import numpy as np
 from filterpy.kalman import KalmanFilter
 
+from pncag_fdm.core.state import AircraftState
 from pncag_fdm.sensors.config import RadarConfig
 from pncag_fdm.sensors.radar import Radar
 from pncag_fdm.sensors.truth import IntruderTruth
-from pncag_fdm.state import AircraftState
 from pncag_fdm.tracking.config import TrackerConfig
 from pncag_fdm.tracking.models import cv_process_noise, cv_transition, radar_h
 from pncag_fdm.tracking.tracker import Tracker, _RadarFilter

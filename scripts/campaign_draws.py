@@ -15,8 +15,8 @@ import json
 import sys
 import time
 
-from pncag_fdm.campaign import draw_census, load_campaign
-from pncag_fdm.errors import PncagError
+from pncag_fdm.core.errors import PncagError
+from pncag_fdm.studies.campaign import draw_census, load_campaign
 
 
 def main(argv=None) -> int:

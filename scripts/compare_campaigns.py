@@ -14,7 +14,7 @@ import argparse
 import json
 import sys
 
-from pncag_fdm.campaign import read_rows, summarize_rows
+from pncag_fdm.studies.campaign import read_rows, summarize_rows
 
 
 def _fmt(v, ci):

@@ -14,9 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
-from pncag_fdm.metrics import summarize
+from pncag_fdm.evaluation.metrics import summarize
 from pncag_fdm.scenarios.loader import load_scenario
-from pncag_fdm.simulation import run
+from pncag_fdm.sim.loop import run
 
 CASES = ("paper-2d-case1", "paper-2d-case2", "paper-2d-case3")
 LAWS = ("pncag", "mvp")

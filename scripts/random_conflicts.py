@@ -3,7 +3,7 @@
     python scripts/random_conflicts.py [--law 3d] [--count 2000] [--seed 0] [--model point-mass] [--workers N]
     python scripts/random_conflicts.py --law 3d --seed 0 --only 17 --write-scenario conflict17.toml
 
-The conflicts are drawn by :func:`pncag_fdm.conflicts.random_conflict` (its docstring gives the
+The conflicts are drawn by :func:`pncag_fdm.studies.conflicts.random_conflict` (its docstring gives the
 distribution); conflict ``i`` of seed ``S`` depends on ``(S, i)`` alone, so ``--only i`` flies it
 again, and ``--write-scenario`` writes it as a scenario file for ``pncag run``. Every flight has
 perfect information. For each law it prints the number flown, the minimum and the 1 %, 5 % and 50 %
@@ -30,14 +30,14 @@ _AIRCRAFT: dict = {}
 
 def _fly(job):
     law, seed, index, model, airframe, avoidance = job
-    from pncag_fdm.conflicts import fly_conflict
+    from pncag_fdm.studies.conflicts import fly_conflict
 
     aircraft = None
     if model == "jsbsim":
-        from pncag_fdm.conflicts import draw_conflict
+        from pncag_fdm.core.geodesy import LocalFrame
         from pncag_fdm.fdm.aircraft import JSBSimAircraft
         from pncag_fdm.fdm.profile import load_profile
-        from pncag_fdm.geodesy import LocalFrame
+        from pncag_fdm.studies.conflicts import draw_conflict
 
         if airframe not in _AIRCRAFT:
             m, _ = draw_conflict(law, seed, index)
@@ -110,7 +110,7 @@ def main(argv=None) -> int:
     if args.write_scenario is not None and args.only is None:
         ap.error("--write-scenario needs --only INDEX")
     if args.model == "jsbsim":
-        from pncag_fdm.errors import ProfileError
+        from pncag_fdm.core.errors import ProfileError
         from pncag_fdm.fdm.profile import load_profile
 
         try:
@@ -119,7 +119,7 @@ def main(argv=None) -> int:
             ap.error(f"--airframe: {exc}")
     laws = args.law or ["3d", "2d"]
     if args.only is not None:
-        from pncag_fdm.conflicts import draw_conflict, to_toml
+        from pncag_fdm.studies.conflicts import draw_conflict, to_toml
 
         for law in laws:
             if args.write_scenario is not None:
@@ -137,7 +137,7 @@ def main(argv=None) -> int:
         for law in laws
         for i in range(args.first, args.first + args.count)
     ]
-    from pncag_fdm.progress import Progress
+    from pncag_fdm.core.progress import Progress
 
     progress = Progress(len(jobs))
     t0 = time.perf_counter()

@@ -31,12 +31,12 @@ _AIRCRAFT = {}
 def _fly(job):
     """One encounter in a worker: (case, sensor, seed, airframe) -> figures."""
     case, sensor, seed, airframe = job
+    from pncag_fdm.core.geodesy import LocalFrame
+    from pncag_fdm.evaluation.metrics import summarize
     from pncag_fdm.fdm.aircraft import JSBSimAircraft
     from pncag_fdm.fdm.profile import load_profile
-    from pncag_fdm.geodesy import LocalFrame
-    from pncag_fdm.metrics import summarize
     from pncag_fdm.scenarios.loader import load_scenario
-    from pncag_fdm.simulation import run
+    from pncag_fdm.sim.loop import run
 
     sc = load_scenario(case)
     key = (airframe, sc.origin_lat_deg, sc.origin_lon_deg)
@@ -64,9 +64,9 @@ def main(argv=None) -> int:
         ap.error("--seeds and --workers must be at least 1 and --first-seed at least 0")
     if args.cases:
         pairs = [tuple(c.split(":", 1)) for c in args.cases]
-        from pncag_fdm.errors import PncagError
-        from pncag_fdm.information import SENSOR_CHOICES
+        from pncag_fdm.core.errors import PncagError
         from pncag_fdm.scenarios.loader import load_scenario
+        from pncag_fdm.sim.sources import SENSOR_CHOICES
 
         for pair in pairs:
             if len(pair) != 2 or pair[1] not in SENSOR_CHOICES:

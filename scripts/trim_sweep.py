@@ -23,10 +23,10 @@ import sys
 import time
 from pathlib import Path
 
-from pncag_fdm.errors import ProfileError, TrimError
+from pncag_fdm.core.errors import ProfileError, TrimError
+from pncag_fdm.core.geodesy import LocalFrame
 from pncag_fdm.fdm.aircraft import JSBSimAircraft
 from pncag_fdm.fdm.profile import load_profile
-from pncag_fdm.geodesy import LocalFrame
 
 
 def grid(start: float, stop: float, step: float) -> list[float]:

@@ -18,7 +18,7 @@ def test_import_package_loads_neither_jsbsim_nor_matplotlib():
 def test_guidance_and_point_mass_do_not_load_simulators():
     loaded = _loaded_after(
         "import pncag_fdm.guidance, pncag_fdm.guidance.pncag2d, pncag_fdm.guidance.law, "
-        "pncag_fdm.dynamics.point_mass, pncag_fdm.simulation, pncag_fdm.metrics, pncag_fdm.cli"
+        "pncag_fdm.dynamics.point_mass, pncag_fdm.sim.loop, pncag_fdm.evaluation.metrics, pncag_fdm.cli"
     )
     assert "jsbsim" not in loaded and "matplotlib" not in loaded
 
@@ -35,23 +35,32 @@ def test_only_the_fdm_package_imports_jsbsim():
     assert offenders == []
 
 
-# The package's layers, lowest first. A module may import from its own layer's modules and from lower
-# layers, never from a higher one; within a layer the imports must not form a cycle.
+# The package's layers, lowest first: the pipeline from the scenario through the loop to its evaluation, its
+# outputs and the studies that drive many flights. A component is a subpackage (``guidance``, ``fdm``, ...)
+# or, inside the role folders (``core``, ``sim``, ``evaluation``, ``outputs``, ``studies``), one module of
+# it. A component may import from its own layer and from lower layers, never from a higher one; the
+# components' imports must not form a cycle.
+ROLE_FOLDERS = ("core", "sim", "evaluation", "outputs", "studies")
 LAYERS = (
-    {"units", "errors", "version", "limits", "frames", "state", "randomness", "keys", "statistics", "atomic"},
-    {"guidance", "geodesy"},
-    {"dynamics", "sensors", "tracking", "intruders", "encounters"},
+    {"core", "sim", "evaluation", "outputs", "studies"},  # the role folders' own __init__: they import nothing
+    {"core.units", "core.errors", "core.version", "core.limits", "core.frames", "core.state", "core.randomness",
+     "core.keys", "core.atomic", "core.progress", "core.geodesy"},
+    {"guidance"},
+    {"dynamics", "sensors", "tracking", "fdm"},
     {"scenarios"},
-    {"fdm", "information", "protocols", "result", "laws", "progress"},
-    {"continuous"},
-    {"simulation", "metrics", "rows"},
-    {"conflicts", "runio", "batch", "parts"},
-    {"plotting", "export"},
-    {"pool"},
-    {"compare", "campaign", "cluster", "sweep"},
-    {"paper"},
+    {"encounters"},
+    {"sim.seams", "sim.result", "sim.sources"},
+    {"sim.continuous"},
+    {"sim.loop"},
+    {"evaluation.statistics", "evaluation.metrics", "evaluation.rows"},
+    {"outputs.runio", "outputs.parts"},
+    {"outputs.plotting", "outputs.export"},
+    {"studies.compiled", "studies.conflicts", "studies.pool", "studies.cluster"},
+    {"studies.compare", "studies.campaign"},
+    {"studies.sweep"},
+    {"studies.paper"},
     {"cli", "__init__", "__main__"},
-)
+)  # fmt: skip
 
 
 def _import_graph():
@@ -90,7 +99,9 @@ def _import_graph():
 
 def _component(module: str) -> str:
     parts = module.split(".")
-    return parts[1] if len(parts) > 1 else "__init__"
+    if len(parts) == 1:
+        return "__init__"
+    return ".".join(parts[1:3]) if parts[1] in ROLE_FOLDERS and len(parts) > 2 else parts[1]
 
 
 def test_every_module_is_in_a_layer():

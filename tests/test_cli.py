@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from pncag_fdm.cli import main
-from pncag_fdm.errors import PncagError
-from pncag_fdm.plotting import RUN_FIGURES
+from pncag_fdm.core.errors import PncagError
+from pncag_fdm.outputs.plotting import RUN_FIGURES
 
 REQUIRED_SUMMARY = (
     "scenario",
@@ -224,7 +224,7 @@ def test_a_huge_coordinate_is_one_line_from_the_shell(run_folder, tmp_path):
 
 
 def test_plot_and_export_write_all_or_nothing(run_folder, tmp_path, capsys, monkeypatch):
-    import pncag_fdm.export as export
+    import pncag_fdm.outputs.export as export
 
     run = _copy_run(run_folder, tmp_path)
     before = _listing(tmp_path)
@@ -281,8 +281,8 @@ def test_an_empty_out_is_refused(run_folder, tmp_path, capsys, monkeypatch, comm
 
 @pytest.mark.parametrize("readme", ["no-markers", "end-before-start", "start-only", "folder", "missing", "binary"])
 def test_paper_checks_the_readme_before_flying(tmp_path, capsys, monkeypatch, readme):
-    import pncag_fdm.compare as compare
-    from pncag_fdm.paper import END, START
+    import pncag_fdm.studies.compare as compare
+    from pncag_fdm.studies.paper import END, START
 
     def no_flight(*args, **kwargs):
         raise AssertionError("a case was flown before the README was checked")

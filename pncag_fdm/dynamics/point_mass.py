@@ -42,7 +42,7 @@ Two integrators of the same model:
   ``|v_rel|`` is constant to rounding.
 * :func:`rhs_continuous` evaluates the state derivative in ``(x, y, z, v, psi, gamma)``
   with the law evaluated at every call, for :mod:`scipy.integrate.solve_ivp`
-  (see :mod:`pncag_fdm.continuous`): the continuous law, an independent check of the
+  (see :mod:`pncag_fdm.sim.continuous`): the continuous law, an independent check of the
   fixed-step form.
 """
 
@@ -52,9 +52,9 @@ import math
 
 import numpy as np
 
-from ..frames import velocity_from_angles
+from ..core.frames import velocity_from_angles
+from ..core.state import AircraftState, Vec3
 from ..guidance.types import GuidanceCommand
-from ..state import AircraftState, Vec3
 
 _COS_FLOOR = 1e-9
 

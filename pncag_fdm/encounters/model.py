@@ -34,8 +34,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import PncagError
-from ..units import FT
+from ..core.errors import PncagError
+from ..core.units import FT
 
 __all__ = ["EncounterModel", "SampledTrack", "KT", "FPM"]
 

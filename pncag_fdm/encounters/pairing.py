@@ -41,8 +41,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import ellipe
 
-from ..intruders import TrajectoryIntruder
-from ..units import FT
+from ..core.units import FT
+from ..scenarios.intruders import TrajectoryIntruder
 from .model import EncounterModel
 
 __all__ = ["HMD_EDGES_FT", "HMD_PROPOSAL", "VMD_EDGES_FT", "VMD_PROPOSAL", "ModelEncounter", "pair_encounter"]
@@ -63,7 +63,7 @@ class ModelEncounter:
     ----------
     times_s, positions_m, velocities_mps:
         The intruder's table (ENU, the ownship starting at the origin heading north), for a
-        :class:`~pncag_fdm.intruders.TrajectoryIntruder`.
+        :class:`~pncag_fdm.scenarios.intruders.TrajectoryIntruder`.
     weight:
         The importance-sampling weight ``vrel_norm w_h w_v``.
     hmd_m, vmd_m, t_cpa_s:

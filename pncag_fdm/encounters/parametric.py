@@ -30,8 +30,8 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from ..errors import ScenarioError
-from ..frames import psi_to_heading_deg
+from ..core.errors import ScenarioError
+from ..core.frames import psi_to_heading_deg
 
 #: the parametric keys, in the order they are drawn
 PARAMETERS = (

@@ -24,7 +24,7 @@ import math
 from collections.abc import Mapping
 from pathlib import Path
 
-from ..errors import ScenarioError
+from ..core.errors import ScenarioError
 
 __all__ = ["load_encounter_table", "table_encounter"]
 

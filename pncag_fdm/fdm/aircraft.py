@@ -31,14 +31,14 @@ import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 from pathlib import Path
 
-from pncag_fdm.errors import EnvelopeExit, ProfileError, TrimError
+from pncag_fdm.core.errors import EnvelopeExit, ProfileError, TrimError
+from pncag_fdm.core.geodesy import LocalFrame
+from pncag_fdm.core.state import AircraftState
+from pncag_fdm.core.units import FT
 from pncag_fdm.fdm.profile import AirframeProfile, find_aircraft_file
 from pncag_fdm.fdm.trim import STATES as TRIM_STATES
 from pncag_fdm.fdm.trim import newton_trim
-from pncag_fdm.geodesy import LocalFrame
 from pncag_fdm.guidance.types import GuidanceCommand
-from pncag_fdm.state import AircraftState
-from pncag_fdm.units import FT
 
 AUTOPILOT_SYSTEM = "pncag_autopilot"
 

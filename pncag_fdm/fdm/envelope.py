@@ -15,10 +15,10 @@ import argparse
 import math
 from collections.abc import Sequence
 
-from pncag_fdm.errors import TrimError
+from pncag_fdm.core.errors import TrimError
+from pncag_fdm.core.geodesy import LocalFrame
 from pncag_fdm.fdm.aircraft import JSBSimAircraft
 from pncag_fdm.fdm.profile import load_profile
-from pncag_fdm.geodesy import LocalFrame
 
 ALTITUDES_M = (3000.0, 4310.0, 5490.0, 6000.0, 7000.0)  # profiles use 3000-5500 m
 SPEEDS_MPS = tuple(float(v) for v in range(60, 321, 5))

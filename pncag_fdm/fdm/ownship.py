@@ -1,4 +1,4 @@
-"""The JSBSim aircraft as an ownship model of the simulation loop (:mod:`pncag_fdm.simulation`).
+"""The JSBSim aircraft as an ownship model of the simulation loop (:mod:`pncag_fdm.sim.loop`).
 
 The loop asks a model for ``advance(n_steps)``; here that is ``n_steps`` JSBSim frames
 (the autopilot runs inside each, in C++) and one recorded sample at the end: the
@@ -21,11 +21,11 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-from ..errors import EnvelopeExit
-from ..geodesy import LocalFrame
+from ..core.errors import EnvelopeExit
+from ..core.geodesy import LocalFrame
+from ..core.state import AircraftState
+from ..core.units import G0
 from ..guidance.types import GuidanceCommand
-from ..state import AircraftState
-from ..units import G0
 from .aircraft import JSBSimAircraft
 from .profile import AirframeProfile
 
@@ -78,7 +78,7 @@ class JSBSimOwnship:
         self._a_v_band = ((lim.load_factor_min - 1.0) * G0, (lim.load_factor_max - 1.0) * G0)
 
     def reset(self, *, position_m, speed_mps, psi_rad, gamma_rad) -> AircraftState:
-        """Trim at the initial condition (raises :class:`~pncag_fdm.errors.TrimError`)."""
+        """Trim at the initial condition (raises :class:`~pncag_fdm.core.errors.TrimError`)."""
         self.aircraft.reset(
             position_m=position_m, speed_mps=speed_mps, psi_rad=psi_rad, gamma_rad=gamma_rad, **self._env
         )
@@ -121,7 +121,7 @@ class JSBSimOwnship:
     def advance(self, n_steps: int) -> list[tuple[float, ...]]:
         """Fly ``n_steps`` frames; one row ``(t, x, y, z, vx, vy, vz)`` at the end.
 
-        Raises :class:`~pncag_fdm.errors.EnvelopeExit` with ``rows`` holding the last
+        Raises :class:`~pncag_fdm.core.errors.EnvelopeExit` with ``rows`` holding the last
         sample before the exit.
         """
         ac = self.aircraft

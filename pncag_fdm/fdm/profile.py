@@ -12,7 +12,7 @@ A profile is a TOML file ``<name>.toml`` in an aircraft folder. Search order of
 A name that contains a path separator or ends in ``.toml`` is taken as a path.
 Units in the file carry their suffix (``_deg``, ``_mps``, ``_m``); the dataclasses
 hold SI and radians. Every key is required and unknown keys are errors; a bad
-file raises :class:`~pncag_fdm.errors.ProfileError` naming the file, the key and
+file raises :class:`~pncag_fdm.core.errors.ProfileError` naming the file, the key and
 what was expected.
 """
 
@@ -26,8 +26,8 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, fields
 from pathlib import Path
 
-from pncag_fdm.errors import ProfileError
-from pncag_fdm.units import DEG
+from pncag_fdm.core.errors import ProfileError
+from pncag_fdm.core.units import DEG
 
 ENV_VAR = "PNCAG_AIRCRAFT_PATH"
 

@@ -2,7 +2,7 @@ r"""Linear analysis of the PNCAG law: final time, linear solution and stability.
 
 Closed forms of Sections 3 and 4 and Appendix B of Han, Bang and Yoo, "Proportional
 Navigation-Based Collision Avoidance for UAVs", IJCAS 7(4), 2009 (``paper/pncag_paper.txt``),
-each derived again from its defining equation; the tests in ``tests/test_analysis.py``
+each derived again from its defining equation; the tests in ``tests/guidance/test_analysis.py``
 re-derive every one (sympy, quadrature, ODE integration).
 
 Pure functions of scalars or numpy arrays; SI units and radians throughout.
@@ -60,7 +60,7 @@ at the intruder), ``gamma_f = gamma_0/(1 - N) = -0.04552 rad``; there the derive
    lower (-2.2 %) in the reference geometry, mostly because the R_p term changes sign. Eq. (6), and so
    c1 and c2 of (7), follow from the *correct* d2 (the printed one would give ``4 gamma_0 + 2 gamma_f``
    in place of ``2 gamma_0 + 4 gamma_f``). Checked: sympy ``solve`` of the four boundary conditions
-   and the sympy derivation of (6) in ``tests/test_analysis.py``.
+   and the sympy derivation of (6) in ``tests/guidance/test_analysis.py``.
 2. **Eq. (5), quartic cross term.** Printed:
    ``- gamma_0 gamma_f (gamma_0^4 + gamma_f^4 - gamma_0 gamma_f)/840`` (not homogeneous: degrees 6 and 4).
    Correct: ``- gamma_0 gamma_f (gamma_0^2 - gamma_0 gamma_f + gamma_f^2)/840``. Printed minus correct:

@@ -47,7 +47,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..frames import wrap_pi
+from ..core.frames import wrap_pi
 from .types import DEFAULT_TIE_TOLERANCE_RAD, AircraftState
 
 

@@ -11,8 +11,8 @@ import enum
 import math
 from dataclasses import dataclass, replace
 
-from ..state import AircraftState, Vec3
-from ..units import DEG
+from ..core.state import AircraftState, Vec3
+from ..core.units import DEG
 
 __all__ = [
     "DEFAULT_TIE_TOLERANCE_DEG",

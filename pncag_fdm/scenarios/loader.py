@@ -1,7 +1,7 @@
 """Load and validate scenario files (TOML).
 
 A scenario is named by a path or by the name of a shipped scenario
-(:func:`shipped_scenarios`). Every error is a :class:`~pncag_fdm.errors.ScenarioError`
+(:func:`shipped_scenarios`). Every error is a :class:`~pncag_fdm.core.errors.ScenarioError`
 with a one-line message naming the file, the key and what was expected.
 """
 
@@ -13,14 +13,14 @@ from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
-from ..errors import ScenarioError, StartError
-from ..frames import heading_deg_to_psi, velocity_from_angles
+from ..core.errors import ScenarioError, StartError
+from ..core.frames import heading_deg_to_psi, velocity_from_angles
+from ..core.keys import key_error, parse_table
+from ..core.state import AircraftState, Vec3
+from ..core.units import DEG
 from ..guidance.law import PNCAGParams
 from ..guidance.mvp import MVPParams
-from ..intruders import Intruder, IntruderMotion
-from ..keys import key_error, parse_table
-from ..state import AircraftState, Vec3
-from ..units import DEG
+from .intruders import Intruder, IntruderMotion
 from .schema import INFORMATION_SECTIONS, KEYS, SECTIONS
 
 _DATA = "data"

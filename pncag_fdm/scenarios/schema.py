@@ -8,9 +8,9 @@ when the scenario is loaded.
 
 from __future__ import annotations
 
+from ..core.keys import REQUIRED, Key
+from ..core.limits import MAX_MAGNITUDE
 from ..guidance.types import DEFAULT_TIE_TOLERANCE_DEG
-from ..keys import REQUIRED, Key
-from ..limits import MAX_MAGNITUDE
 
 __all__ = ["KEYS", "MAX_MAGNITUDE", "REQUIRED", "Key"]
 

@@ -9,7 +9,7 @@ The file form, one header line then one row per time, comma-separated:
 
 Times in seconds from the start of the run, strictly increasing; at least two rows; every
 value finite. Lines starting with ``#`` and blank lines are skipped. A mistake is a
-:class:`~pncag_fdm.errors.ScenarioError` naming the CSV file, the scenario key and the line.
+:class:`~pncag_fdm.core.errors.ScenarioError` naming the CSV file, the scenario key and the line.
 """
 
 from __future__ import annotations
@@ -17,9 +17,9 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from ..errors import ScenarioError
-from ..intruders import TrajectoryIntruder
-from ..limits import MAX_MAGNITUDE
+from ..core.errors import ScenarioError
+from ..core.limits import MAX_MAGNITUDE
+from .intruders import TrajectoryIntruder
 
 ENU_COLUMNS = ("t_s", "x_m", "y_m", "z_m")
 VELOCITY_COLUMNS = ("vx_mps", "vy_mps", "vz_mps")
@@ -63,7 +63,7 @@ def load_trajectory_csv(
         raise ScenarioError(f"{where}: expected at least two rows of times and positions, got {len(rows)}")
     times = tuple(v[0] for _, v in rows)
     if header == GEODETIC_COLUMNS:
-        from ..geodesy import LocalFrame
+        from ..core.geodesy import LocalFrame
 
         for n, v in rows:
             if not -90.0 <= v[1] <= 90.0:

@@ -13,9 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from pncag_fdm.core.state import Vec3
 from pncag_fdm.sensors.config import AdsbConfig
 from pncag_fdm.sensors.truth import IntruderTruth
-from pncag_fdm.state import Vec3
 
 __all__ = ["AdsbReport", "AdsbReceiver"]
 

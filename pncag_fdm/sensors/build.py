@@ -17,7 +17,7 @@ def build_sensors(
     """The radar and ADS-B receiver the configured source uses (``None`` for one not used).
 
     ``source = "truth"`` uses neither (the law is fed by
-    :class:`pncag_fdm.protocols.TruthSource`); ``"radar"`` / ``"adsb"`` use one;
+    :class:`pncag_fdm.sim.seams.TruthSource`); ``"radar"`` / ``"adsb"`` use one;
     ``"radar+adsb"`` both. A sensor whose ``enabled`` is false is ``None`` too. Each sensor draws
     from its own generator (``adsb_rng`` defaults to ``radar_rng``); the radar draws its per-run
     biases here, so build the sensors once per run.

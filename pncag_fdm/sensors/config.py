@@ -20,8 +20,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from pncag_fdm.keys import Key, check_fields, parse_table
-from pncag_fdm.units import DEG, FT, NMI
+from pncag_fdm.core.keys import Key, check_fields, parse_table
+from pncag_fdm.core.units import DEG, FT, NMI
 
 __all__ = [
     "RadarConfig",
@@ -361,7 +361,7 @@ def sensor_suite_from_mapping(table: Any, *, where: str, prefix: str = "sensors"
         ``"{where}: key 'sensors.radar.range_sigma_m': expected a positive number, got -1"`` style,
         for an unknown key, a wrong type, NaN/inf or an out-of-range value.
     """
-    from pncag_fdm.errors import ScenarioError
+    from pncag_fdm.core.errors import ScenarioError
 
     def keys(section: str) -> list[Key]:
         return [k for k in SENSOR_KEYS if k.section == section]

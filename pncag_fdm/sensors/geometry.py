@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pncag_fdm.frames import wrap_pi
+from pncag_fdm.core.frames import wrap_pi
 
 __all__ = [
     "Attitude",

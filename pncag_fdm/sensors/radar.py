@@ -20,10 +20,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from pncag_fdm.core.state import AircraftState, Vec3
 from pncag_fdm.sensors.config import RadarConfig
 from pncag_fdm.sensors.geometry import Attitude, attitude_from_velocity, body_to_enu, line_of_sight, wrap_pi
 from pncag_fdm.sensors.truth import IntruderTruth
-from pncag_fdm.state import AircraftState, Vec3
 
 __all__ = ["RadarDetection", "RadarScan", "Radar", "FALSE_ALARM_RANGE_RATE_MPS"]
 

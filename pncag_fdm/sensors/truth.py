@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from pncag_fdm.state import AircraftState
+from pncag_fdm.core.state import AircraftState
 
 __all__ = ["IntruderTruth"]
 

@@ -2,7 +2,7 @@
 
 Use :class:`Tracker` (``process`` then ``estimates``): it gives :class:`TrackEstimate` objects in
 ENU that turn into the guidance law's ``AircraftState``. Perfect information is
-:class:`pncag_fdm.protocols.TruthSource`.
+:class:`pncag_fdm.sim.seams.TruthSource`.
 """
 
 from pncag_fdm.tracking.config import (

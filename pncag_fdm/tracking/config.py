@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from pncag_fdm.keys import Key, check_fields, parse_table
+from pncag_fdm.core.keys import Key, check_fields, parse_table
 
 __all__ = ["TrackerConfig", "TRACKER_KEYS", "FILTERS", "BIAS_HANDLING", "tracker_config_from_mapping"]
 
@@ -164,7 +164,7 @@ def tracker_config_from_mapping(table: Any, *, where: str, prefix: str = "tracke
         NaN/inf or an out-of-range value (including ``confirm_m > confirm_n`` and a gate
         probability of exactly 0 or 1).
     """
-    from pncag_fdm.errors import ScenarioError
+    from pncag_fdm.core.errors import ScenarioError
 
     v = parse_table(where, prefix, table, TRACKER_KEYS)
     if not 0.0 < v["gate_probability"] < 1.0:

@@ -42,10 +42,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.stats import chi2
 
+from pncag_fdm.core.state import AircraftState
 from pncag_fdm.sensors.config import RadarConfig
 from pncag_fdm.sensors.radar import Radar
 from pncag_fdm.sensors.truth import IntruderTruth
-from pncag_fdm.state import AircraftState
 from pncag_fdm.tracking.config import TrackerConfig
 from pncag_fdm.tracking.models import cv_process_noise, cv_transition
 from pncag_fdm.tracking.tracker import Tracker, TrackEstimate

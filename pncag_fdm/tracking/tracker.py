@@ -50,9 +50,9 @@ from filterpy.kalman import ExtendedKalmanFilter, KalmanFilter, MerweScaledSigma
 from scipy.optimize import linear_sum_assignment
 from scipy.stats import chi2
 
+from pncag_fdm.core.state import AircraftState, Vec3
 from pncag_fdm.sensors.adsb import AdsbReport
 from pncag_fdm.sensors.radar import RadarScan
-from pncag_fdm.state import AircraftState, Vec3
 from pncag_fdm.tracking.config import TrackerConfig
 from pncag_fdm.tracking.models import (
     AZ,

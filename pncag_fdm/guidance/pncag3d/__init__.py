@@ -47,7 +47,7 @@ Printed discrepancies of Section 6 and how this module handles them
    implements the exact derivative of (68); ``psi_rel_dot`` comes from the optional
    relative acceleration (default zero: straight relative motion, where it equals
    (69)). Each candidate also carries the printed (69) for comparison. Measured in
-   ``tests/test_pncag3d.py`` (ownship in a 3 deg/s turn at 100 m/s, 7 km from the
+   ``tests/guidance/test_pncag3d.py`` (ownship in a 3 deg/s turn at 100 m/s, 7 km from the
    intruder): with the ray 24 m off the intruder's centre the printed (69) is off by
    5-20 % of the exact rate; with the ray 621 m off (``delta`` = 0.089 rad) by 66-260 %,
    with the wrong sign for the two front edges. In the paper's cases at t = 0 (on a

@@ -8,8 +8,8 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from ...state import AircraftState, Vec3
-from ...units import FT
+from ...core.state import AircraftState, Vec3
+from ...core.units import FT
 from ..types import DEFAULT_TIE_TOLERANCE_RAD, Plane
 from .geometry import Geometry3D, geometry_values, ray_circle, ray_circle_xy
 from .params import PNCAG3DParams

@@ -6,7 +6,7 @@ import enum
 import math
 from dataclasses import dataclass
 
-from ...state import AircraftState, Vec3
+from ...core.state import AircraftState, Vec3
 from ..pncag2d import escape_accel
 from ..types import Plane
 from .candidates import (

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ...state import AircraftState, Vec3
+from ...core.state import AircraftState, Vec3
 from .params import PNCAG3DParams
 
 # --------------------------------------------------------------------------------------

@@ -1,0 +1,1 @@
+"""What is written: run folders, figures, exports, and a campaign's part files."""
