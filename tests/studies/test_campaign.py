@@ -6,54 +6,16 @@ import math
 import numpy as np
 import pyarrow.parquet as pq
 import pytest
+from templates import PARAMETRIC, row_key
 
 from pncag_fdm.core.errors import ScenarioError
 from pncag_fdm.studies.campaign import load_campaign, read_rows, run_campaign
-
-PARAMETRIC = """
-origin_lat_deg = 40.0
-origin_lon_deg = -75.0
-
-[campaign]
-name = "small"
-encounters = 12
-seed = 3
-avoidance = ["none", "pncag"]
-model = "point-mass"
-
-[encounters]
-source = "parametric"
-hmd_m = [-300.0, 300.0]
-vmd_m = [-50.0, 50.0]
-t_cpa_s = [40.0, 60.0]
-own_speed_mps = [60.0, 80.0]
-intruder_speed_mps = [40.0, 60.0]
-relative_heading_deg = [90.0, 270.0]
-intruder_vertical_rate_mps = 0.0
-own_altitude_m = 1500.0
-
-[guidance]
-law = "3d"
-safety_radius_m = 1300.0
-safety_half_height_m = 150.0
-altitude_min_m = 300.0
-altitude_max_m = 4000.0
-
-[simulation]
-dt_s = 0.025
-"""
 
 
 def _config(tmp_path, text=PARAMETRIC, name="c.toml"):
     p = tmp_path / name
     p.write_text(text)
     return load_campaign(p)
-
-
-def _key(rows):
-    return sorted(
-        tuple((k, v) for k, v in sorted(r.items()) if not (isinstance(v, float) and math.isnan(v))) for r in rows
-    )
 
 
 def test_a_small_campaign_its_rows_and_its_statistics(tmp_path):
@@ -91,14 +53,14 @@ def test_resume_flies_only_what_is_missing_and_workers_do_not_change_rows(tmp_pa
     parts[2].unlink()  # as if killed before the last part was written
     run_campaign(cfg, tmp_path / "a", progress=False, chunk=5)
     assert all(p.stat().st_mtime_ns == t for p, t in kept.items())  # not flown again
-    assert _key(read_rows(tmp_path / "a")) == _key(full)
+    assert row_key(read_rows(tmp_path / "a")) == row_key(full)
     run_campaign(cfg, tmp_path / "b", workers=2, progress=False, chunk=5)
-    assert _key(read_rows(tmp_path / "b")) == _key(full)
+    assert row_key(read_rows(tmp_path / "b")) == row_key(full)
     # resumed with another chunk size: the missing encounters are found from the parts' rows, not their names
     parts = sorted((tmp_path / "b" / "flights").glob("part-*.parquet"))
     parts[1].unlink()  # encounters 5-9
     run_campaign(cfg, tmp_path / "b", progress=False, chunk=3)
-    assert _key(read_rows(tmp_path / "b")) == _key(full)
+    assert row_key(read_rows(tmp_path / "b")) == row_key(full)
     names = sorted(p.name for p in (tmp_path / "b" / "flights").glob("part-*.parquet"))
     assert names == [f"part-{i:09d}.parquet" for i in (0, 5, 8, 10)]
 
@@ -262,7 +224,7 @@ def test_a_killed_campaign_resumes_without_losing_or_repeating_a_flight(tmp_path
     )  # nothing lost, nothing twice
     full = tmp_path / "full"
     run_campaign(load_campaign(cfg_path), full, progress=False, chunk=4)
-    assert _key(rows) == _key(read_rows(full))
+    assert row_key(rows) == row_key(read_rows(full))
 
 
 @pytest.mark.slow

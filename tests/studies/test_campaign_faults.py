@@ -15,7 +15,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 from faults import KillAlways, KillOnce, RaiseShare
-from test_campaign import PARAMETRIC, _key
+from templates import PARAMETRIC, row_key
 
 from pncag_fdm.core.errors import PncagError
 from pncag_fdm.outputs.parts import PartError
@@ -41,7 +41,7 @@ def reference(tmp_path_factory):
 
 
 def _same(a: dict, b: dict) -> bool:
-    return _key([a]) == _key([b])
+    return row_key([a]) == row_key([b])
 
 
 def _no_temporary_files(out):

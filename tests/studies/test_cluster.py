@@ -16,7 +16,7 @@ import pytest
 
 distributed = pytest.importorskip("distributed")
 
-from test_campaign import PARAMETRIC, _key  # noqa: E402 - after the skip: the campaign files of test_campaign
+from templates import PARAMETRIC, row_key  # noqa: E402 - after the skip: the shared campaign files
 
 from pncag_fdm.studies.campaign import load_campaign, read_rows, run_campaign  # noqa: E402
 
@@ -68,7 +68,7 @@ def test_the_cluster_flies_the_local_pools_rows_and_trajectories(cluster, tmp_pa
     remote = run_campaign(cfg, tmp_path / "remote", scheduler=cluster.scheduler_address, **kw)
     assert remote == local and local["encounters"] == 12
     rows = read_rows(tmp_path / "remote")
-    assert len(rows) == 24 and _key(rows) == _key(read_rows(tmp_path / "local"))
+    assert len(rows) == 24 and row_key(rows) == row_key(read_rows(tmp_path / "local"))
     assert sorted(_parts(tmp_path / "remote")) == [f"part-{i:09d}.parquet" for i in range(0, 12, 3)]
     files = sorted((tmp_path / "local" / "trajectories").glob("*.csv"))
     assert len(files) == 24
@@ -135,7 +135,7 @@ def test_a_worker_killed_mid_campaign_loses_nothing(cluster, slow_reference, tmp
     assert sorted((r["encounter"], r["avoidance"]) for r in rows) == sorted(
         (i, a) for i in range(36) for a in ("none", "pncag")
     )  # nothing lost, nothing twice
-    assert _key(rows) == _key(reference) and outcome["stats"]["encounters"] == 36
+    assert row_key(rows) == row_key(reference) and outcome["stats"]["encounters"] == 36
 
 
 @pytest.mark.slow
@@ -162,7 +162,7 @@ def test_a_killed_client_started_again_resumes(cluster, slow_reference, tmp_path
     assert sorted((r["encounter"], r["avoidance"]) for r in rows) == sorted(
         (i, a) for i in range(36) for a in ("none", "pncag")
     )
-    assert _key(rows) == _key(reference)
+    assert row_key(rows) == row_key(reference)
 
 
 def _free_port():
@@ -356,7 +356,7 @@ def test_a_tls_cluster_flies_the_local_pools_rows_with_the_certificates_of_the_o
     assert err == ""  # quiet: none of distributed's log lines
     assert printed.startswith("campaign small: 12 encounters, 0 "), printed
     rows = read_rows(out)
-    assert len(rows) == 24 and _key(rows) == _key(reference)
+    assert len(rows) == 24 and row_key(rows) == row_key(reference)
 
 
 def test_a_tls_cluster_flies_the_local_pools_rows_with_the_certificates_of_the_dask_config(
@@ -379,7 +379,7 @@ def test_a_tls_cluster_flies_the_local_pools_rows_with_the_certificates_of_the_d
     with dask.config.set(config):
         assert main([*args, "--figures", str(tmp_path / "figures")]) == 0
     rows = read_rows(out)
-    assert len(rows) == 24 and _key(rows) == _key(reference)
+    assert len(rows) == 24 and row_key(rows) == row_key(reference)
 
 
 def test_a_sweep_flies_on_a_tls_cluster_with_the_certificates_of_the_options(tls_cluster, certificates, tmp_path):
