@@ -95,3 +95,14 @@ def test_random_conflicts_script_prints_its_distribution(tmp_path):
         "random_conflicts.py", "--law", "2d", "--seed", "5", "--only", "1", "--write-scenario", str(tmp_path / "c.toml")
     )
     assert "2d min_normalized_separation:" in one and (tmp_path / "c.toml").exists()
+
+
+def test_ci_runs_the_readmes_test_command_verbatim():
+    """The Quick start's second command (install the test dependencies, run the suite) is the line CI runs."""
+    readme = (ROOT / "README.md").read_text()
+    quick = readme[readme.index("## Quick start") : readme.index("## Using it")]
+    blocks = re.findall(r"```sh\n(.*?)\n```", quick, re.S)
+    assert len(blocks) == 2 and blocks[1].startswith("pip install '.[dev]' && python -m pytest")
+    ci = (ROOT / ".ci" / "run").read_text().splitlines()
+    assert blocks[1] in ci
+
