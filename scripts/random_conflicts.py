@@ -20,35 +20,10 @@ import argparse
 import os
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
-#: one JSBSim FDM per worker process and airframe, built on its first conflict and reused
-_AIRCRAFT: dict = {}
-
-
-def _fly(job):
-    law, seed, index, model, airframe, avoidance = job
-    from pncag_fdm.studies.conflicts import fly_conflict
-
-    aircraft = None
-    if model == "jsbsim":
-        from pncag_fdm.core.geodesy import LocalFrame
-        from pncag_fdm.fdm.aircraft import JSBSimAircraft
-        from pncag_fdm.fdm.profile import load_profile
-        from pncag_fdm.studies.conflicts import draw_conflict
-
-        if airframe not in _AIRCRAFT:
-            m, _ = draw_conflict(law, seed, index)
-            _AIRCRAFT[airframe] = JSBSimAircraft(
-                load_profile(airframe), frame=LocalFrame(m["origin_lat_deg"], m["origin_lon_deg"])
-            )
-        aircraft = _AIRCRAFT[airframe]
-    try:
-        return law, fly_conflict(law, seed, index, model=model, aircraft=aircraft, avoidance=avoidance)
-    except Exception as exc:  # a failed flight is reported, not hidden: the summary counts it
-        return law, {"index": index, "error": f"{type(exc).__name__}: {exc}"}
+from pncag_fdm.studies.conflicts import ConflictChunks
 
 
 def _report(law: str, rows: list[dict], worst: int) -> None:
@@ -128,24 +103,33 @@ def main(argv=None) -> int:
                 with open(path, "w") as fh:
                     fh.write(to_toml(mapping))
                 print(f"wrote {path}")
-            _, row = _fly((law, args.seed, args.only, args.model, args.airframe, args.avoidance))
+            flyer = ConflictChunks([(law, args.seed, args.only)], model=args.model, airframe=args.airframe,
+                                   avoidance=args.avoidance)  # fmt: skip
+            _, row = flyer.fly(flyer.setup(), 0, 1)[0]
             for k, v in row.items():
                 print(f"{law} {k}: {v}")
         return 0
-    jobs = [
-        (law, args.seed, i, args.model, args.airframe, args.avoidance)
-        for law in laws
-        for i in range(args.first, args.first + args.count)
-    ]
+    jobs = [(law, args.seed, i) for law in laws for i in range(args.first, args.first + args.count)]
     from pncag_fdm.core.progress import Progress
+    from pncag_fdm.studies.pool import chunks, fly_here, fly_pool
 
     progress = Progress(len(jobs))
     t0 = time.perf_counter()
     rows: dict[str, list] = {law: [] for law in laws}
-    with ProcessPoolExecutor(max_workers=args.workers) as pool:
-        for law, row in pool.map(_fly, jobs, chunksize=4 if args.model == "point-mass" else 1):
+
+    def arrived(start: int, stop: int, flown) -> None:
+        for law, row in flown:
             rows[law].append(row)
-            progress.advance(f"{law} {row['index']}")
+        progress.advance(stop - start, f"{flown[-1][0]} {flown[-1][1]['index']}")
+
+    flyer = ConflictChunks(jobs, model=args.model, airframe=args.airframe, avoidance=args.avoidance)
+    todo = chunks(len(jobs), 8 if args.model == "point-mass" else 1)
+    if args.workers == 1:
+        fly_here(flyer, todo, arrived)
+    else:
+        fly_pool(flyer, todo, arrived, workers=args.workers)
+    for law in laws:
+        rows[law].sort(key=lambda r: r["index"])
     print(
         f"seed {args.seed}, conflicts {args.first}-{args.first + args.count - 1}, model {args.model}"
         + (f" ({args.airframe})" if args.model == "jsbsim" else "")

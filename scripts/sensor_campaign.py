@@ -3,8 +3,8 @@
     python scripts/sensor_campaign.py [--seeds 20] [--workers N] [--airframe f16] [--cases ...]
 
 By default: the 2D paper cases with radar (EKF) and the 3D paper cases with ADS-B and with
-radar, each over ``--seeds`` seeds. One JSBSim FDM per worker process, reused between
-encounters. For every case and sensor it prints the distribution of
+radar, each over ``--seeds`` seeds. One JSBSim FDM per worker process and origin, warmed up
+once and reused between encounters. For every case and sensor it prints the distribution of
 ``min_normalized_separation`` (min, median), the counts below 1.0 and 0.9, the NMACs, the
 goal rate and the median track position error at closest approach; the last line counts
 the NMACs of the whole campaign.
@@ -16,35 +16,53 @@ import argparse
 import os
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
 CASES_2D = ("paper-2d-case1", "paper-2d-case2", "paper-2d-case3")
 CASES_3D = ("paper-3d-case1-fig16", "paper-3d-case1-fig17", "paper-3d-case2-fig18", "paper-3d-case2-fig19")
 
-#: one JSBSim FDM per (airframe, origin), built on a worker process's first encounter and reused by
-#: its later ones; each worker process has its own (nothing is shared between processes)
-_AIRCRAFT = {}
 
+class SensorChunks:
+    """The encounters as the workers of ``pncag_fdm.studies.pool`` fly them: ``jobs[a:b]`` per chunk.
 
-def _fly(job):
-    """One encounter in a worker: (case, sensor, seed, airframe) -> figures."""
-    case, sensor, seed, airframe = job
-    from pncag_fdm.core.geodesy import LocalFrame
-    from pncag_fdm.evaluation.metrics import summarize
-    from pncag_fdm.fdm.aircraft import JSBSimAircraft
-    from pncag_fdm.fdm.profile import load_profile
-    from pncag_fdm.scenarios.loader import load_scenario
-    from pncag_fdm.sim.loop import run
+    A worker builds one JSBSim FDM per (airframe, origin) and warms each up on the first job that uses it
+    (``pncag_fdm.studies.pool.warm_jsbsim``), before any counted flight: a flight's figures do not depend
+    on which worker flew it.
+    """
 
-    sc = load_scenario(case)
-    key = (airframe, sc.origin_lat_deg, sc.origin_lon_deg)
-    if key not in _AIRCRAFT:
-        _AIRCRAFT[key] = JSBSimAircraft(load_profile(airframe), frame=LocalFrame(sc.origin_lat_deg, sc.origin_lon_deg))
-    s = summarize(run(sc, model="jsbsim", aircraft=_AIRCRAFT[key], sensor=sensor, seed=seed))
-    err = s["intruders"][0]["track_position_error_at_cpa_m"]
-    return case, sensor, seed, s["min_normalized_separation"], s["nmac"], s["reached_goal"], err, s["end_reason"]
+    def __init__(self, jobs):
+        self.jobs = list(jobs)
+
+    @staticmethod
+    def _key(sc, airframe):
+        return (airframe, sc.origin_lat_deg, sc.origin_lon_deg)
+
+    def setup(self):
+        from pncag_fdm.scenarios.loader import load_scenario
+        from pncag_fdm.studies.pool import warm_jsbsim
+
+        aircraft = {}
+        for case, _, _, airframe in self.jobs:
+            sc = load_scenario(case)
+            if self._key(sc, airframe) not in aircraft:
+                aircraft[self._key(sc, airframe)] = warm_jsbsim(sc, airframe)
+        return aircraft
+
+    def fly(self, aircraft, start, stop):
+        """Jobs ``(case, sensor, seed, airframe)`` -> figures."""
+        from pncag_fdm.evaluation.metrics import summarize
+        from pncag_fdm.scenarios.loader import load_scenario
+        from pncag_fdm.sim.loop import run
+
+        out = []
+        for case, sensor, seed, airframe in self.jobs[start:stop]:
+            sc = load_scenario(case)
+            s = summarize(run(sc, model="jsbsim", aircraft=aircraft[self._key(sc, airframe)], sensor=sensor, seed=seed))
+            err = s["intruders"][0]["track_position_error_at_cpa_m"]
+            out.append((case, sensor, seed, s["min_normalized_separation"], s["nmac"], s["reached_goal"], err,
+                        s["end_reason"]))  # fmt: skip
+        return out
 
 
 def main(argv=None) -> int:
@@ -83,14 +101,24 @@ def main(argv=None) -> int:
     jobs = [(c, s, k, args.airframe) for c, s in pairs for k in seeds]
     t0 = time.perf_counter()
     results = []
-    with ProcessPoolExecutor(max_workers=args.workers) as pool:
-        for i, r in enumerate(pool.map(_fly, jobs, chunksize=1), 1):
+    from pncag_fdm.studies.pool import chunks, fly_here, fly_pool
+
+    def arrived(start, stop, flown):
+        for r in flown:
             results.append(r)
             print(
-                f"[{i}/{len(jobs)}] {r[0]} {r[1]} seed {r[2]}: min_normalized_separation {r[3]:.3f} {r[7]}",
+                f"[{len(results)}/{len(jobs)}] {r[0]} {r[1]} seed {r[2]}: min_normalized_separation {r[3]:.3f} {r[7]}",
                 file=sys.stderr,
                 flush=True,
             )
+
+    flyer = SensorChunks(jobs)
+    if args.workers == 1:
+        fly_here(flyer, chunks(len(jobs), 1), arrived)
+    else:
+        fly_pool(flyer, chunks(len(jobs), 1), arrived, workers=args.workers)
+    order = {job[:3]: k for k, job in enumerate(jobs)}
+    results.sort(key=lambda r: order[r[:3]])  # the printed summary in the jobs' order, whoever flew them
     total_nmac = 0
     for c, s in pairs:
         rows = [r for r in results if r[0] == c and r[1] == s]

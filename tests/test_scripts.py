@@ -106,3 +106,20 @@ def test_ci_runs_the_readmes_test_command_verbatim():
     ci = (ROOT / ".ci" / "run").read_text().splitlines()
     assert blocks[1] in ci
 
+
+@pytest.mark.slow
+def test_the_scripts_pools_give_the_same_figures_on_one_worker_and_on_two():
+    """Each worker's JSBSim FDM is warmed up before it flies (pncag_fdm.studies.pool): no figure depends on
+    which worker flew it. The printed figures (6 decimals) are compared, not the wall time."""
+
+    def figures(out):
+        return [ln for ln in out.strip().splitlines() if not ln.startswith(("seed ", "wall "))]
+
+    args = ("--law", "2d", "--count", "4", "--seed", "3", "--model", "jsbsim")
+    one = _script("random_conflicts.py", *args, "--workers", "1")
+    assert figures(one) == figures(_script("random_conflicts.py", *args, "--workers", "2"))
+    assert "2d: 4 conflicts flown, 0 failed to fly" in one
+    args = ("--seeds", "3", "--cases", "paper-2d-case3:radar")
+    one = _script("sensor_campaign.py", *args, "--workers", "1")
+    assert figures(one) == figures(_script("sensor_campaign.py", *args, "--workers", "2"))
+    assert "runs   3" in one

@@ -505,32 +505,27 @@ def _write_trajectory(result, path: Path, every_s: float | None) -> None:
 
 
 def _worker_aircraft(cfg: CampaignConfig, model):
-    """A worker's one JSBSim aircraft for the whole campaign (``None`` off JSBSim), warmed up.
+    """A worker's one JSBSim aircraft for the whole campaign (``None`` off JSBSim), warmed up on encounter 0.
 
-    A fresh JSBSim FDM flies its first flight a few micrometres apart from the same flight on a reused one,
-    and a reused one keeps a trace of its earlier flights in the last bits (positions within 1e-8 m): one
-    0.1 s flight of the campaign's first encounter, thrown away, makes every counted flight one on a used
-    FDM, so that rows do not depend on how the encounters are spread over the workers beyond those bits.
+    :func:`pncag_fdm.studies.pool.warm_jsbsim`: every counted flight is one on a used FDM.
     """
     if cfg.model != "jsbsim":
         return None
-    from ..core.geodesy import LocalFrame
-    from ..fdm.aircraft import JSBSimAircraft
-    from ..fdm.profile import load_profile
-    from ..sim.loop import run
+    from .pool import warm_jsbsim
 
-    sc, _ = _draw(cfg, 0, model)
-    aircraft = JSBSimAircraft(
-        load_profile(sc.ownship.airframe),
-        frame=LocalFrame(sc.origin_lat_deg, sc.origin_lon_deg),
-        dt_s=1.0 / sc.jsbsim_rate_hz,
-    )
-    try:
-        run(dataclasses.replace(sc, duration_s=0.1), model="jsbsim", avoidance="none", sensor="truth",
-            aircraft=aircraft)  # fmt: skip
-    except Exception:  # the first encounter cannot be flown: its rows will say why; the FDM is still warm
-        pass
-    return aircraft
+    return warm_jsbsim(_first_startable(cfg, model))
+
+
+def _first_startable(cfg: CampaignConfig, model):
+    """The scenario of the campaign's first draw that starts (encounter 0's first such draw, as a rule)."""
+    first = None
+    for i in range(cfg.encounters):
+        for k in range(cfg.max_draws):
+            try:
+                return _draw(cfg, i, model, k)[0]
+            except _Unstartable as exc:
+                first = first or exc
+    raise PncagError(f"no draw of the campaign can start ({first})")
 
 
 class _Chunks:

@@ -232,24 +232,38 @@ def fly_conflict(
 
 
 def to_toml(mapping: dict) -> str:
-    """A scenario mapping of :func:`random_conflict` as TOML text (flat tables, one array of tables)."""
+    """A scenario mapping of :func:`random_conflict` as TOML text (:func:`pncag_fdm.core.toml.dumps`)."""
+    from ..core.toml import dumps
 
-    def value(v) -> str:
-        if isinstance(v, bool):
-            return "true" if v else "false"
-        if isinstance(v, int | float):
-            return repr(float(v)) if isinstance(v, float) else str(v)
-        if isinstance(v, str):
-            return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
-        if isinstance(v, list | tuple):
-            return "[" + ", ".join(value(x) for x in v) + "]"
-        raise TypeError(f"no TOML form for {v!r}")
+    return dumps(mapping)
 
-    lines = [f"{k} = {value(v)}" for k, v in mapping.items() if not isinstance(v, dict | list)]
-    for k, v in mapping.items():
-        if isinstance(v, dict):
-            lines += ["", f"[{k}]"] + [f"{kk} = {value(vv)}" for kk, vv in v.items()]
-        elif isinstance(v, list) and v and isinstance(v[0], dict):
-            for item in v:
-                lines += ["", f"[[{k}]]"] + [f"{kk} = {value(vv)}" for kk, vv in item.items()]
-    return "\n".join(lines) + "\n"
+
+class ConflictChunks:
+    """Random conflicts as the workers of :mod:`pncag_fdm.studies.pool` fly them: ``jobs[a:b]`` per chunk.
+
+    ``jobs`` is a list of ``(law, seed, index)``; each flight is :func:`fly_conflict` with ``model``,
+    ``avoidance`` and, on JSBSim, the worker's one aircraft of ``airframe``, warmed up on the first job's
+    conflict (:func:`pncag_fdm.studies.pool.warm_jsbsim`), so that a conflict's figures do not depend on
+    which worker flew it. A flight that raises is ``{"index": i, "error": ...}``, counted, not hidden.
+    """
+
+    def __init__(self, jobs, *, model: str = "point-mass", airframe: str = "f16", avoidance: str = "pncag"):
+        self.jobs, self.model, self.airframe, self.avoidance = list(jobs), model, airframe, avoidance
+
+    def setup(self):
+        if self.model != "jsbsim":
+            return None
+        from .pool import warm_jsbsim
+
+        law, seed, index = self.jobs[0]
+        return warm_jsbsim(conflict_scenario(draw_conflict(law, seed, index)[0]), self.airframe)
+
+    def fly(self, aircraft, start: int, stop: int) -> list[tuple[str, dict]]:
+        out = []
+        for law, seed, index in self.jobs[start:stop]:
+            try:
+                row = fly_conflict(law, seed, index, model=self.model, aircraft=aircraft, avoidance=self.avoidance)
+            except Exception as exc:  # noqa: BLE001 - a failed flight is reported, not hidden: the summary counts it
+                row = {"index": index, "error": f"{type(exc).__name__}: {exc}"}
+            out.append((law, row))
+        return out

@@ -22,10 +22,43 @@ from typing import Any
 
 from ..core.errors import PncagError
 
-__all__ = ["MAX_DEATHS", "fly_here", "fly_pool"]
+__all__ = ["MAX_DEATHS", "chunks", "fly_here", "fly_pool", "warm_jsbsim"]
 
 #: how many workers a chunk may take down with it before the campaign stops (Dask's allowed-failures: 3)
 MAX_DEATHS = 3
+
+
+def chunks(n: int, size: int) -> list[tuple[int, int]]:
+    """``(start, stop)`` ranges of at most ``size`` items covering ``0`` to ``n - 1``."""
+    return [(a, min(a + size, n)) for a in range(0, n, size)]
+
+
+def warm_jsbsim(scenario, airframe: str | None = None):
+    """A worker's JSBSim aircraft for ``scenario``'s frame and rate, warmed by 0.1 s of it flown unequipped.
+
+    A fresh JSBSim FDM flies its first flight a few micrometres apart from the same flight on a reused one,
+    and a reused one keeps a trace of its earlier flights in the last bits (positions within 1e-8 m): one
+    short flight, thrown away, makes every counted flight one on a used FDM, so that results do not depend
+    on which worker flew them beyond those bits. ``airframe`` overrides the scenario's.
+    """
+    import dataclasses
+
+    from ..core.geodesy import LocalFrame
+    from ..fdm.aircraft import JSBSimAircraft
+    from ..fdm.profile import load_profile
+    from ..sim.loop import run
+
+    aircraft = JSBSimAircraft(
+        load_profile(airframe or scenario.ownship.airframe),
+        frame=LocalFrame(scenario.origin_lat_deg, scenario.origin_lon_deg),
+        dt_s=1.0 / scenario.jsbsim_rate_hz,
+    )
+    try:
+        run(dataclasses.replace(scenario, duration_s=0.1), model="jsbsim", avoidance="none", sensor="truth",
+            aircraft=aircraft)  # fmt: skip
+    except Exception:  # noqa: BLE001 - a start that cannot be flown: its flights will say why; the FDM is warm
+        pass
+    return aircraft
 
 
 def fly_here(flyer, jobs: list[tuple[int, int]], on_result: Callable[[int, int, Any], None]) -> None:
