@@ -35,13 +35,11 @@ from pathlib import Path
 import numpy as np
 
 from ..core.errors import PncagError
-from ..core.units import FT
+from ..core.units import FT, KT
 
 __all__ = ["EncounterModel", "SampledTrack", "KT", "FPM"]
 
-#: one knot, m/s
-KT = 1852.0 / 3600.0
-#: one foot per minute, m/s
+#: one foot per minute, m/s (a knot is pncag_fdm.core.units.KT)
 FPM = FT / 60.0
 
 #: the model shipped with the package

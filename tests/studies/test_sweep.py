@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+from templates import SWEEP
 
 from pncag_fdm.cli import main
 from pncag_fdm.evaluation.statistics import weighted_quantile
@@ -19,43 +20,13 @@ from pncag_fdm.studies.sweep import METRICS, distributions, dumps, plan_sweep
 
 ROOT = Path(__file__).resolve().parents[2]
 
-# 20 parametric encounters, the 2D law on the point mass with perfect information (the compiled path)
-CAMPAIGN = """
-origin_lat_deg = 40.0
-origin_lon_deg = -75.0
-
-[campaign]
-name = "tiny-sweep"
-encounters = 20
-seed = 5
-avoidance = ["none", "pncag"]
-model = "point-mass"
-
-[encounters]
-source = "parametric"
-hmd_m = [-800.0, 800.0]
-vmd_m = [-50.0, 50.0]
-t_cpa_s = [40.0, 60.0]
-own_speed_mps = [60.0, 80.0]
-intruder_speed_mps = [40.0, 60.0]
-relative_heading_deg = [90.0, 270.0]
-intruder_vertical_rate_mps = 0.0
-own_altitude_m = 1500.0
-
-[guidance]
-law = "2d"
-safety_radius_m = 1000.0
-
-[simulation]
-dt_s = 0.01
-"""
 DRAWN = ("weight", "drawn_hmd_m", "drawn_vmd_m", "drawn_t_cpa_s", "drawn_own_speed_mps", "drawn_intruder_speed_mps")
 
 
 @pytest.fixture
 def config(tmp_path):
     p = tmp_path / "c.toml"
-    p.write_text(CAMPAIGN)
+    p.write_text(SWEEP)
     return p
 
 
@@ -73,7 +44,7 @@ def test_a_small_sweep_flies_one_campaign_per_value_on_the_same_encounters(confi
     for name in names:  # each an ordinary campaign folder: its file with the one key set
         text = (out / name / "campaign.toml").read_text()
         assert tomllib.loads(text)["guidance"]["navigation_constant"] == float(name.split("=")[1])
-        assert tomllib.loads(text)["encounters"] == tomllib.loads(CAMPAIGN)["encounters"]
+        assert tomllib.loads(text)["encounters"] == tomllib.loads(SWEEP)["encounters"]
     saved = json.loads((out / "sweep.json").read_text())
     rows = saved["rows"]
     assert saved["param"] == "guidance.navigation_constant" and saved["values"] == [2.0, 4.0]
@@ -305,7 +276,7 @@ def test_the_sweep_figures_use_a_log_axis_where_values_span_decades():
 @pytest.mark.filterwarnings("ignore:No artists with labels found to put in legend")
 def test_values_whose_flights_fail_are_rows_with_their_errors_and_the_sweep_goes_on(tmp_path, capsys):
     """JSBSim cannot trim the f16 at 25 or 30 m/s: every encounter is a rejected row, the sweep finishes."""
-    text = CAMPAIGN.replace('model = "point-mass"', 'model = "jsbsim"').replace("encounters = 20", "encounters = 2")
+    text = SWEEP.replace('model = "point-mass"', 'model = "jsbsim"').replace("encounters = 20", "encounters = 2")
     text = text.replace("own_speed_mps = [60.0, 80.0]", "own_speed_mps = 60.0")
     (tmp_path / "j.toml").write_text(text)
     out = tmp_path / "s"
