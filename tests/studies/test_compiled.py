@@ -83,7 +83,7 @@ def test_a_thousand_random_encounters_agree_with_the_scalar_path_to_1e_9():
 
 def test_a_trajectory_intruder_and_a_bounded_command_agree():
     """An intruder from the encounter model's tracks (Hermite table) and max_accel_mps2 clipping the law."""
-    from pncag_fdm.studies.campaign import _draw, _model_of, load_campaign
+    from pncag_fdm.studies.campaign import draw_encounter, encounter_model, load_campaign
 
     scenarios = []
     text = (
@@ -98,8 +98,8 @@ def test_a_trajectory_intruder_and_a_bounded_command_agree():
         p = Path(d) / "c.toml"
         p.write_text(text)
         cfg = load_campaign(p)
-        model = _model_of(cfg)
-        scenarios = [_draw(cfg, i, model)[0] for i in range(6)]
+        model = encounter_model(cfg)
+        scenarios = [draw_encounter(cfg, i, model)[0] for i in range(6)]
     assert _worst(scenarios, "pncag") <= 1e-9
     assert all(compiled.fly(sc, "pncag")["max_accel_cmd_mps2"] <= 3.0 + 1e-12 for sc in scenarios)
 

@@ -1,0 +1,220 @@
+"""The campaign file: its keys checked once, its defaults, :class:`CampaignConfig`."""
+
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+from pathlib import Path
+
+from ...core.errors import ScenarioError
+from ...guidance.registry import AVOIDANCE_LAWS
+from .drawing import Unstartable, draw_encounter, encounter_model
+
+SOURCES = ("mit-ll-uncor", "parametric", "csv")
+
+
+MODELS = ("point-mass", "jsbsim")
+
+
+#: encounters per part file (and per job of a worker); the environment variable PNCAG_CAMPAIGN_CHUNK
+#: overrides it for the command line (smaller parts resume closer to where a run was stopped)
+CHUNK = 50
+
+
+#: a campaign's guidance unless its [guidance] says otherwise: the 3D law with its safety cylinder sized
+#: 10 % above DO-365's well-clear thresholds (4000 ft, 450 ft), so that a flight that keeps the cylinder
+#: clear keeps well clear too (with the paper's R_p = 1 km a grazing flight loses it by construction,
+#: REFERENCE.md section 3); the paper's sizes are one [guidance] table away
+WELL_CLEAR_MARGIN = 0.10
+
+
+GUIDANCE_DEFAULTS = {
+    "law": "3d",
+    "safety_radius_m": (1.0 + WELL_CLEAR_MARGIN) * 4000.0 * 0.3048,
+    "safety_half_height_m": (1.0 + WELL_CLEAR_MARGIN) * 450.0 * 0.3048,
+    "altitude_min_m": 0.0,
+    "altitude_max_m": 15000.0,
+}
+
+
+#: what a draw that cannot start (an intruder inside the safety region, an ownship JSBSim cannot trim)
+#: becomes: ``redraw`` (the default for the random sources) draws encounter ``i`` again from
+#: ``SeedSequence(seed, spawn_key=(i, k))``, k = 1, 2, ... up to ``max_draws`` draws in all, and flies the
+#: first that starts (its rows record ``draw = k``); ``reject`` (the only choice for a CSV file) keeps the
+#: encounter as a ``rejected`` row. An encounter with no draw that starts is rejected either way. Rejected
+#: encounters are left out of the statistics, and ``campaign.json`` counts both (``draws``).
+UNSTARTABLE = ("redraw", "reject")
+
+
+MAX_DRAWS = 10
+
+
+@dataclasses.dataclass(frozen=True)
+class CampaignConfig:
+    """A checked campaign file."""
+
+    path: str
+    name: str
+    encounters: int
+    seed: int
+    avoidance: tuple[str, ...]
+    model: str
+    sensor: str
+    source: str
+    source_keys: dict  #: the checked [encounters] keys (parametric ranges, or the model source's numbers)
+    template: dict
+    text: str  #: the file's text, which identifies the campaign in its folder
+    compiled: bool = True  #: point-mass flights that :mod:`pncag_fdm.studies.compiled` covers fly compiled
+    unstartable: str = "redraw"  #: what a draw that cannot start becomes: redrawn, or a rejected row
+    max_draws: int = 10  #: draws of one encounter tried before it is rejected (1 unless redrawn)
+
+    @property
+    def schema(self):
+        """The campaign's row schema (:mod:`pncag_fdm.evaluation.rows`)."""
+        from ...evaluation.rows import campaign_columns
+
+        names = ()
+        if self.source == "csv":
+            rows = self.source_keys["rows"]
+            names = sorted({k for r in rows for k, v in r.items() if isinstance(v, float) and k != "weight"})
+        return campaign_columns(self.source, names)
+
+
+def load_campaign(path: str | Path, *, text: str | None = None) -> CampaignConfig:
+    """Read and check a campaign file; every mistake is a one-line :class:`ScenarioError`.
+
+    With ``text``, that is the file's content and ``path`` only names it (and anchors its relative paths).
+    """
+    path = Path(path)
+    try:
+        if text is None:
+            text = path.read_text(encoding="utf-8-sig")
+        data = tomllib.loads(text)
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ScenarioError(f"{path}: cannot read the campaign file: {exc}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
+    c = data.get("campaign")
+    e = data.get("encounters")
+    if not isinstance(c, dict) or not isinstance(e, dict):
+        raise ScenarioError(f"{path}: expected the tables [campaign] and [encounters]")
+    known = {"name", "encounters", "seed", "avoidance", "model", "sensor", "compiled", "unstartable", "max_draws"}
+    for k in c:
+        if k not in known:
+            raise ScenarioError(f"{path}: key 'campaign.{k}': unknown key (known: {', '.join(sorted(known))})")
+
+    def need(key, ok, expected):
+        v = c.get(key)
+        if v is None or not ok(v):
+            raise ScenarioError(f"{path}: key 'campaign.{key}': expected {expected}, got {v!r}")
+        return v
+
+    def is_int(v):
+        return isinstance(v, int) and not isinstance(v, bool)
+
+    name = need("name", lambda v: isinstance(v, str) and v, "a name")
+    n = need("encounters", lambda v: is_int(v) and 1 <= v <= 10**8, "a whole number from 1 to 1e8")
+    seed = need("seed", lambda v: is_int(v) and v >= 0, "a whole number >= 0")
+    avoid = need(
+        "avoidance",
+        lambda v: isinstance(v, list) and v and len(set(v)) == len(v) and all(a in AVOIDANCE_LAWS for a in v),
+        f"a list of distinct laws from {', '.join(AVOIDANCE_LAWS)}",
+    )
+    model = c.get("model", "point-mass")
+    if model not in MODELS:
+        raise ScenarioError(f"{path}: key 'campaign.model': expected one of {', '.join(MODELS)}, got {model!r}")
+    sensor = c.get("sensor", "truth")
+    from ...sim.sources import SENSOR_CHOICES
+
+    if sensor not in SENSOR_CHOICES:
+        raise ScenarioError(f"{path}: key 'campaign.sensor': expected one of {', '.join(SENSOR_CHOICES)}")
+    compiled = c.get("compiled", True)
+    if not isinstance(compiled, bool):
+        raise ScenarioError(f"{path}: key 'campaign.compiled': expected true or false, got {compiled!r}")
+    source = e.get("source")
+    unstartable = c.get("unstartable", "reject" if source == "csv" else "redraw")
+    if unstartable not in UNSTARTABLE:
+        raise ScenarioError(
+            f"{path}: key 'campaign.unstartable': expected one of {', '.join(UNSTARTABLE)}, got {unstartable!r}"
+        )
+    if unstartable == "redraw" and source == "csv":
+        raise ScenarioError(f"{path}: key 'campaign.unstartable': expected \"reject\" (a CSV row cannot be redrawn)")
+    max_draws = c.get("max_draws", MAX_DRAWS)
+    if not is_int(max_draws) or not 1 <= max_draws <= 1000:
+        raise ScenarioError(
+            f"{path}: key 'campaign.max_draws': expected a whole number from 1 to 1000, got {max_draws!r}"
+        )
+    if "max_draws" in c and unstartable != "redraw":
+        raise ScenarioError(f"{path}: key 'campaign.max_draws': only with campaign.unstartable = \"redraw\"")
+    if source not in SOURCES:
+        raise ScenarioError(f"{path}: key 'encounters.source': expected one of {', '.join(SOURCES)}, got {source!r}")
+    keys = _check_source(source, {k: v for k, v in e.items() if k != "source"}, str(path))
+    if source == "csv" and n > len(keys["rows"]):
+        raise ScenarioError(
+            f"{path}: key 'campaign.encounters': expected at most the {len(keys['rows'])} rows of {keys['file']}"
+        )
+    template = {k: v for k, v in data.items() if k not in ("campaign", "encounters")}
+    template.setdefault("origin_lat_deg", 40.0)
+    template.setdefault("origin_lon_deg", -75.0)
+    if not isinstance(template.get("guidance", {}), dict):
+        raise ScenarioError(f"{path}: key 'guidance': expected a table [guidance]")
+    template["guidance"] = {**GUIDANCE_DEFAULTS, **template.get("guidance", {})}
+    cfg = CampaignConfig(
+        str(path), name, n, seed, tuple(avoid), model, sensor, source, keys, template, text, compiled,
+        unstartable, max_draws if unstartable == "redraw" else 1,
+    )  # fmt: skip
+    _check_first_draw(cfg)
+    return cfg
+
+
+def _check_first_draw(cfg: CampaignConfig) -> None:
+    """The scenario tables checked on encounter 0: a mistake in them is an error now, not a row per flight.
+
+    A draw that cannot start (:class:`StartError`) is no mistake, unless no draw of encounter 0 can:
+    then the ranges make every encounter unstartable.
+    """
+    model = encounter_model(cfg)
+    reason = ""
+    for k in range(cfg.max_draws):
+        try:
+            draw_encounter(cfg, 0, model, k)
+            return
+        except Unstartable as exc:
+            reason = str(exc)
+    if cfg.source == "csv":
+        return  # the row is a rejected row of the campaign
+    raise ScenarioError(f"{reason} (no draw of encounter 0 could start in campaign.max_draws = {cfg.max_draws})")
+
+
+#: the keys of the encounter model's source and their defaults
+MODEL_SOURCE_KEYS = {"own_speed_mps": 60.0, "own_altitude_m": 1500.0, "t_cpa_s": 150.0, "duration_s": 180.0}
+
+
+def _check_source(source: str, raw: dict, where: str) -> dict:
+    """The ``[encounters]`` keys checked once: parametric ranges, or the model source's numbers."""
+    if source == "parametric":
+        from ...encounters.parametric import check_parametric
+
+        return check_parametric(raw, where=where)
+    if source == "csv":
+        from ...encounters.table import load_encounter_table
+
+        unknown = sorted(set(raw) - {"file"})
+        if unknown:
+            raise ScenarioError(f"{where}: key 'encounters.{unknown[0]}': unknown key (known: file)")
+        f = raw.get("file")
+        if not isinstance(f, str) or not f:
+            raise ScenarioError(f"{where}: key 'encounters.file': expected the name of a CSV file of encounters")
+        p = Path(f)
+        p = p if p.is_absolute() else Path(where).parent / p
+        return {"file": str(p), "rows": load_encounter_table(p, key="encounters.file")}
+    keys = dict(MODEL_SOURCE_KEYS)
+    for k, v in raw.items():
+        if k not in keys:
+            raise ScenarioError(f"{where}: key 'encounters.{k}': unknown key (known: {', '.join(sorted(keys))})")
+        if isinstance(v, bool) or not isinstance(v, int | float) or not v > 0:
+            raise ScenarioError(f"{where}: key 'encounters.{k}': expected a positive number, got {v!r}")
+        keys[k] = float(v)
+    if not keys["t_cpa_s"] < keys["duration_s"]:
+        raise ScenarioError(f"{where}: key 'encounters.t_cpa_s': expected a time before encounters.duration_s")
+    return keys
