@@ -37,7 +37,8 @@ from pathlib import Path
 
 from pncag_fdm.core.geodesy import LocalFrame
 from pncag_fdm.core.units import FT
-from pncag_fdm.fdm.aircraft import JSBSimAircraft, jsbsim_module, model_file
+from pncag_fdm.fdm.aircraft import JSBSimAircraft
+from pncag_fdm.fdm.model import jsbsim_module, model_file
 from pncag_fdm.fdm.profile import load_profile
 
 DT_S = 1.0 / 120.0

@@ -13,34 +13,25 @@ flag per step. That keeps the per-step Python cost to a ``run()`` call and one p
 read, which is what makes the closed loop nearly as fast as bare JSBSim; it also keeps
 the loops testable through properties (every loop signal is a ``pncag/...`` property).
 
-The model is one of the jsbsim wheel or one of the project's own (``aircraft/<model>/<model>.xml``
-with its ``Engines/`` folder, found first; see :func:`model_file`). Neither XML carries our
-system, and JSBSim cannot add one to a loaded model, so the adapter loads a wrapper: the
-model's ``<model>.xml`` with its ``<output>`` elements removed (no files are ever written) and
-the ``<system>`` elements added, written to a private temporary folder (never the working
-directory) that is deleted as soon as JSBSim has read it. The model's other files are
-symlinked, not copied.
+The model is loaded by :func:`pncag_fdm.fdm.model.load_model` (the model with the pncag systems
+added).
 """
 
 from __future__ import annotations
 
 import math
-import os
-import tempfile
-import xml.etree.ElementTree as ET
 from collections.abc import Sequence
-from pathlib import Path
+from operator import attrgetter
 
 from pncag_fdm.core.errors import EnvelopeExit, ProfileError, TrimError
 from pncag_fdm.core.geodesy import LocalFrame
 from pncag_fdm.core.state import AircraftState
 from pncag_fdm.core.units import FT
-from pncag_fdm.fdm.profile import AirframeProfile, find_aircraft_file
+from pncag_fdm.fdm.model import jsbsim_module, load_model
+from pncag_fdm.fdm.profile import AirframeProfile
 from pncag_fdm.fdm.trim import STATES as TRIM_STATES
 from pncag_fdm.fdm.trim import newton_trim
 from pncag_fdm.guidance.types import GuidanceCommand
-
-AUTOPILOT_SYSTEM = "pncag_autopilot"
 
 #: Turbulence model used when ``turbulence_severity > 0``: JSBSim's MIL-F-8785C/MIL-HDBK-1797
 #: Tustin form (``atmosphere/turb-type`` 4); severity is its probability-of-exceedance index 1-7.
@@ -56,15 +47,6 @@ class MissingPropertyError(ProfileError):
     """A JSBSim property the adapter reads or writes does not exist in the loaded model."""
 
 
-def jsbsim_module():
-    """Import jsbsim silenced (JSBSIM_DEBUG=0 before the first FGFDMExec, logger at FATAL)."""
-    os.environ["JSBSIM_DEBUG"] = "0"
-    import jsbsim
-
-    jsbsim.set_logger(jsbsim.DefaultLogger(jsbsim.LogLevel.FATAL))
-    return jsbsim
-
-
 # Properties the adapter reads or writes from Python. Checked once after loading.
 
 #: What :meth:`JSBSimAircraft.state` reads, in its order.
@@ -76,33 +58,36 @@ _STATE_PROPS = (
     "velocities/v-east-fps",
     "velocities/v-down-fps",
 )
-#: What :meth:`JSBSimAircraft.sample` reads after the state, in its order (its columns, before
-#: the turns into the local frame and SI).
-_SAMPLE_PROPS = (
-    "attitude/phi-rad",
-    "attitude/theta-rad",
-    "attitude/psi-rad",
-    "aero/alpha-rad",
-    "aero/beta-rad",
-    "velocities/vtrue-fps",
-    "accelerations/Nz",
-    "fcs/elevator-pos-rad",
-    "fcs/left-aileron-pos-rad",
-    "fcs/rudder-pos-rad",
-    "fcs/throttle-cmd-norm[0]",
-    "pncag/roll/bank-cmd-rad",
-    "pncag/pitch/n-cmd",
-    "pncag/acc/north-mps2",
-    "pncag/acc/east-mps2",
-    "pncag/acc/down-mps2",
-    "pncag/sat/bank",
-    "pncag/sat/roll-rate",
-    "pncag/sat/load-factor",
-    "pncag/sat/throttle",
-    "pncag/sat/aileron",
-    "pncag/sat/elevator",
-    "pncag/sat/rudder",
+#: What :meth:`JSBSimAircraft.sample` returns after the state: each column (units in the names; flags 0/1)
+#: with the JSBSim property it is made from. The heading and the achieved acceleration are turned into the
+#: local frame (``psi_rad`` from the true heading; ``accel_x/y/z_mps2`` from the NED acceleration, the
+#: 0.05 s derivative filter of the inertial velocity), the airspeed into m/s; the rest are as JSBSim has them.
+_SAMPLE = (
+    ("phi_rad", "attitude/phi-rad"),
+    ("theta_rad", "attitude/theta-rad"),
+    ("psi_rad", "attitude/psi-rad"),
+    ("alpha_rad", "aero/alpha-rad"),
+    ("beta_rad", "aero/beta-rad"),
+    ("airspeed_mps", "velocities/vtrue-fps"),
+    ("load_factor", "accelerations/Nz"),
+    ("elevator_rad", "fcs/elevator-pos-rad"),
+    ("aileron_rad", "fcs/left-aileron-pos-rad"),
+    ("rudder_rad", "fcs/rudder-pos-rad"),
+    ("throttle_cmd", "fcs/throttle-cmd-norm[0]"),
+    ("bank_cmd_rad", "pncag/roll/bank-cmd-rad"),
+    ("load_factor_cmd", "pncag/pitch/n-cmd"),
+    ("accel_x_mps2", "pncag/acc/east-mps2"),
+    ("accel_y_mps2", "pncag/acc/north-mps2"),
+    ("accel_z_mps2", "pncag/acc/down-mps2"),
+    ("sat_bank", "pncag/sat/bank"),
+    ("sat_roll_rate", "pncag/sat/roll-rate"),
+    ("sat_load_factor", "pncag/sat/load-factor"),
+    ("sat_throttle", "pncag/sat/throttle"),
+    ("sat_aileron", "pncag/sat/aileron"),
+    ("sat_elevator", "pncag/sat/elevator"),
+    ("sat_rudder", "pncag/sat/rudder"),
 )
+_SAMPLE_PROPS = tuple(prop for _, prop in _SAMPLE)
 #: Every property the adapter reads.
 _READ = (
     *_STATE_PROPS,
@@ -124,7 +109,27 @@ _READ = (
     "pncag/a/v-mps2",
     "pncag/a/along-mps2",
 )
+#: What :meth:`JSBSimAircraft.reset` sets to zero before the initial condition: the autopilot off and every
+#: command neutral, so that a reused FDM trims like a fresh one.
+_NEUTRAL = (
+    "pncag/engaged",
+    "pncag/cmd/a-east-mps2",
+    "pncag/cmd/a-north-mps2",
+    "pncag/cmd/a-up-mps2",
+    "pncag/dist/elevator",
+    "fcs/aileron-cmd-norm",
+    "fcs/elevator-cmd-norm",
+    "fcs/rudder-cmd-norm",
+    "fcs/pitch-trim-cmd-norm",
+    "fcs/roll-trim-cmd-norm",
+    "fcs/yaw-trim-cmd-norm",
+    "atmosphere/wind-down-fps",
+    "atmosphere/turb-type",
+    "atmosphere/turbulence/milspec/severity",
+)
+#: Every property the adapter writes (the neutral ones and the rest).
 _WRITE = (
+    *_NEUTRAL,
     "ic/vt-fps",
     "ic/psi-true-rad",
     "ic/gamma-rad",
@@ -140,24 +145,11 @@ _WRITE = (
     "ic/vw-dir-deg",
     "ic/terrain-elevation-ft",
     "gear/gear-cmd-norm",
-    "fcs/aileron-cmd-norm",
-    "fcs/elevator-cmd-norm",
-    "fcs/rudder-cmd-norm",
-    "fcs/pitch-trim-cmd-norm",
-    "fcs/roll-trim-cmd-norm",
-    "fcs/yaw-trim-cmd-norm",
     "simulation/do_simple_trim",
     "simulation/randomseed",
     "atmosphere/wind-north-fps",
     "atmosphere/wind-east-fps",
-    "atmosphere/wind-down-fps",
-    "atmosphere/turb-type",
-    "atmosphere/turbulence/milspec/severity",
     "atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps",
-    "pncag/engaged",
-    "pncag/cmd/a-east-mps2",
-    "pncag/cmd/a-north-mps2",
-    "pncag/cmd/a-up-mps2",
     "pncag/cmd/along-enable",
     "pncag/ref/speed-base-mps",
     "pncag/ref/gamma0-rad",
@@ -165,24 +157,25 @@ _WRITE = (
     "pncag/trim/aileron",
     "pncag/trim/rudder",
     "pncag/trim/throttle",
-    "pncag/dist/elevator",
 )
-_LIMIT_PROPS = (
-    "pncag/lim/bank-rad",
-    "pncag/lim/roll-rate-rad_sec",
-    "pncag/lim/n-min",
-    "pncag/lim/n-max",
-    "pncag/lim/elevator-inc",
-    "pncag/lim/aileron",
-    "pncag/lim/rudder-inc",
-    "pncag/lim/throttle-min",
-    "pncag/lim/throttle-max",
-    "pncag/lim/speed-ref-min-mps",
-    "pncag/lim/speed-ref-max-mps",
-    "pncag/lim/alpha-max-rad",
-    "pncag/lim/overspeed-mps",
-    "pncag/lim/ground-m",
+#: The autopilot's limits: each property with the profile value it holds (an attribute path of the profile).
+_LIMITS = (
+    ("pncag/lim/bank-rad", "limits.bank_max_rad"),
+    ("pncag/lim/roll-rate-rad_sec", "limits.roll_rate_max_rad_s"),
+    ("pncag/lim/n-min", "limits.load_factor_min"),
+    ("pncag/lim/n-max", "limits.load_factor_max"),
+    ("pncag/lim/elevator-inc", "limits.elevator_increment_max"),
+    ("pncag/lim/aileron", "limits.aileron_max"),
+    ("pncag/lim/rudder-inc", "limits.rudder_increment_max"),
+    ("pncag/lim/throttle-min", "throttle.cmd_min"),
+    ("pncag/lim/throttle-max", "throttle.cmd_max"),
+    ("pncag/lim/speed-ref-min-mps", "limits.speed_ref_min_mps"),
+    ("pncag/lim/speed-ref-max-mps", "limits.speed_ref_max_mps"),
+    ("pncag/lim/alpha-max-rad", "limits.alpha_stall_rad"),
+    ("pncag/lim/overspeed-mps", "limits.overspeed_mps"),
+    ("pncag/lim/ground-m", "limits.ground_margin_m"),
 )
+_LIMIT_PROPS = tuple(prop for prop, _ in _LIMITS)
 _GAIN_PROPS = {
     "k_phi": "pncag/gain/k-phi",
     "ah_ki": "pncag/gain/ah-ki",
@@ -206,43 +199,6 @@ def _engine_props(n: int) -> tuple[str, ...]:
     return tuple(f"fcs/throttle-cmd-norm[{i}]" for i in range(n)) + tuple(
         f"fcs/throttle-pos-norm[{i}]" for i in range(n)
     )
-
-
-def model_file(model: str, jsbsim_root: Path) -> Path | None:
-    """The aircraft XML of JSBSim model ``model``, or None when there is none.
-
-    The project's own models come first: ``<folder>/<model>/<model>.xml`` in the aircraft folders
-    searched for profiles (:func:`pncag_fdm.fdm.profile.default_search_dirs`), with their engine and
-    propeller files in ``<model>/Engines/`` (where JSBSim looks first); then the jsbsim wheel's
-    ``aircraft/<model>/<model>.xml``.
-    """
-    try:
-        return find_aircraft_file(f"{model}/{model}.xml")
-    except ProfileError:
-        pass
-    wheel = jsbsim_root / "aircraft" / model / f"{model}.xml"
-    return wheel if wheel.is_file() else None
-
-
-def _wrapper_xml(model_xml: Path, engines: int) -> bytes:
-    """The model XML without outputs, with the pncag systems added."""
-    tree = ET.parse(model_xml)
-    root = tree.getroot()
-    for out in root.findall("output"):
-        root.remove(out)
-    fcs = root.find("flight_control")
-    index = list(root).index(fcs) if fcs is not None else len(root)
-    ap = ET.Element("system", {"file": AUTOPILOT_SYSTEM})
-    fan = ET.Element("system", {"name": "pncag throttle fan-out"})
-    channel = ET.SubElement(fan, "channel", {"name": "pncag throttle", "execute": "pncag/engaged"})
-    gain = ET.SubElement(channel, "pure_gain", {"name": "pncag/speed/throttle-out"})
-    ET.SubElement(gain, "input").text = "pncag/speed/throttle"
-    ET.SubElement(gain, "gain").text = "1"
-    for i in range(engines):
-        ET.SubElement(gain, "output").text = f"fcs/throttle-cmd-norm[{i}]"
-    root.insert(index, fan)
-    root.insert(index, ap)
-    return ET.tostring(root, encoding="utf-8", xml_declaration=True)
 
 
 class JSBSimAircraft:
@@ -306,7 +262,7 @@ class JSBSimAircraft:
 
     def _build(self) -> None:
         """Load the model on a new FDM and find its properties (at start-up, and after a Newton trim)."""
-        self._fdm = self._load(self.profile)
+        self._fdm = load_model(self.profile, self.dt_s)
         self._nodes = self._check_properties(self._extra)
         self._run = self._fdm.run
         self._flag = self._nodes["pncag/envelope-flag"]
@@ -319,46 +275,6 @@ class JSBSimAircraft:
         self._set_gains()
 
     # ------------------------------------------------------------------ construction
-    def _load(self, profile: AirframeProfile):
-        jsbsim = jsbsim_module()
-        root = Path(jsbsim.get_default_root_dir())
-        model = profile.jsbsim_model
-        model_xml = model_file(model, root)
-        if model_xml is None:
-            raise ProfileError(
-                f"{profile.source_file}: key 'airframe.jsbsim_model': expected a model of the jsbsim wheel or "
-                f"a {model}/{model}.xml in the aircraft folders, found neither ({root / 'aircraft' / model})"
-            )
-        src_dir = model_xml.parent
-        ap_file = find_aircraft_file(f"{AUTOPILOT_SYSTEM}.xml")
-        fdm = jsbsim.FGFDMExec(str(root))
-        fdm.set_debug_level(0)
-        with tempfile.TemporaryDirectory(prefix="pncag_jsbsim_") as tmp:
-            dst = Path(tmp) / model
-            dst.mkdir()
-            for entry in src_dir.iterdir():
-                if entry.name != model_xml.name:
-                    (dst / entry.name).symlink_to(entry)
-            (dst / model_xml.name).write_bytes(_wrapper_xml(model_xml, profile.throttle.engines))
-            fdm.set_aircraft_path(tmp)
-            fdm.set_engine_path(str(root / "engine"))
-            fdm.set_systems_path(str(ap_file.parent))
-            try:
-                ok = fdm.load_model(model)
-            except Exception as exc:  # jsbsim raises BaseError/RuntimeError subclasses
-                raise ProfileError(f"{profile.source_file}: JSBSim could not load model {model!r}: {exc}") from None
-            if not ok:
-                raise ProfileError(f"{profile.source_file}: JSBSim could not load model {model!r}")
-        fdm.disable_output()
-        fdm.set_dt(self.dt_s)
-        n_eng = fdm.get_propulsion().get_num_engines()
-        if n_eng != profile.throttle.engines:
-            raise ProfileError(
-                f"{profile.source_file}: key 'throttle.engines': expected {n_eng} (the engines of {model}), "
-                f"got {profile.throttle.engines}"
-            )
-        return fdm
-
     def _check_properties(self, extra: tuple[str, ...]) -> dict:
         pm = self._fdm.get_property_manager()
         engines = _engine_props(self.profile.throttle.engines)
@@ -385,27 +301,12 @@ class JSBSimAircraft:
         return self._nodes[name].get_double_value()
 
     def _set_gains(self) -> None:
+        """The profile's gains and limits into the autopilot's properties (:data:`_GAIN_PROPS`, :data:`_LIMITS`)."""
         p = self.profile
         for field, prop in _GAIN_PROPS.items():
             self._set(prop, getattr(p.gains, field))
-        lim = p.limits
-        for name, value in (
-            ("pncag/lim/bank-rad", lim.bank_max_rad),
-            ("pncag/lim/roll-rate-rad_sec", lim.roll_rate_max_rad_s),
-            ("pncag/lim/n-min", lim.load_factor_min),
-            ("pncag/lim/n-max", lim.load_factor_max),
-            ("pncag/lim/elevator-inc", lim.elevator_increment_max),
-            ("pncag/lim/aileron", lim.aileron_max),
-            ("pncag/lim/rudder-inc", lim.rudder_increment_max),
-            ("pncag/lim/throttle-min", p.throttle.cmd_min),
-            ("pncag/lim/throttle-max", p.throttle.cmd_max),
-            ("pncag/lim/speed-ref-min-mps", lim.speed_ref_min_mps),
-            ("pncag/lim/speed-ref-max-mps", lim.speed_ref_max_mps),
-            ("pncag/lim/alpha-max-rad", lim.alpha_stall_rad),
-            ("pncag/lim/overspeed-mps", lim.overspeed_mps),
-            ("pncag/lim/ground-m", lim.ground_margin_m),
-        ):
-            self._set(name, value)
+        for prop, path in _LIMITS:
+            self._set(prop, attrgetter(path)(p))
 
     # ------------------------------------------------------------------ public API
     @property
@@ -452,6 +353,29 @@ class JSBSimAircraft:
             alpha beyond the stall limit). The message names the airframe, speed, altitude
             and the profile's trim envelope.
         """
+        x, y, z, speed, psi, gamma, wind, sev, seed = self._validate(
+            position_m, speed_mps, psi_rad, gamma_rad, wind_enu_mps, turbulence_severity, turbulence_seed
+        )
+        self._restart()
+        lat, lon, h = self.frame.to_geodetic(x, y, z)
+        heading = self.frame.true_heading_from_psi(lat, lon, psi)
+        we, wn, wu = self.frame.enu_to_geodetic_enu(lat, lon, wind)
+        self._neutral(seed)
+        self._initial_condition(lat, lon, h, heading, speed, gamma, we, wn)
+        envelope = self.profile.trim_envelope
+        where = (
+            f"{self.profile.name} ({self.profile.jsbsim_model}) at {speed:.1f} m/s, {h:.0f} m, "
+            f"gamma {gamma_rad:+.4f} rad (profile trim envelope {envelope.describe()})"
+        )
+        self._trim(where)
+        throttle = self._check_trim(where)
+        self._engage(throttle, wu, sev)
+        return self.state()
+
+    # ------------------------------------------------------------------ the steps of a reset
+    @staticmethod
+    def _validate(position_m, speed_mps, psi_rad, gamma_rad, wind_enu_mps, turbulence_severity, turbulence_seed):
+        """:meth:`reset`'s arguments checked and as floats (a ``ValueError`` for a wrong one)."""
         x, y, z = (float(v) for v in position_m)
         speed = float(speed_mps)
         values = (x, y, z, speed, float(psi_rad), float(gamma_rad), *map(float, wind_enu_mps))
@@ -464,19 +388,21 @@ class JSBSimAircraft:
             raise ValueError(f"turbulence_severity must be an integer in 0..7, got {turbulence_severity!r}")
         if int(turbulence_seed) != turbulence_seed or turbulence_seed < 0:
             raise ValueError(f"turbulence_seed must be a non-negative integer, got {turbulence_seed!r}")
+        return x, y, z, speed, float(psi_rad), float(gamma_rad), wind_enu_mps, sev, turbulence_seed
 
+    def _restart(self) -> None:
+        """The FDM back to its initial state: a new one after a Newton trim, JSBSim's reset after a flight."""
         if self._ic_touched:
             # the Newton trim moved the initial condition's attitude, which JSBSim's setters
             # cannot put back to the bit: a new FDM, so that this reset trims as a fresh one
             self._build()
-        fdm = self._fdm
         if self._ever_reset:
             # turbulence off before the reset: JSBSim's reset runs one initial-condition pass with the
             # turbulence model cleared, which with turbulence still on makes its velocities NaN, and
             # the NaN stays in the airframe's own control filters (no later trim succeeds)
             for name in ("atmosphere/turb-type", "atmosphere/turbulence/milspec/severity", "pncag/engaged"):
                 self._set(name, 0.0)
-            fdm.reset_to_initial_conditions(0)
+            self._fdm.reset_to_initial_conditions(0)
             # the reset also restores the system's declared interface values: set the profile again
             self._set_gains()
         self._ever_reset = True
@@ -485,33 +411,17 @@ class JSBSimAircraft:
         self._cmd_enu = (0.0, 0.0, 0.0)
         self._jac = None
 
-        lat, lon, h = self.frame.to_geodetic(x, y, z)
-        heading = self.frame.true_heading_from_psi(lat, lon, float(psi_rad))
-        we, wn, wu = self.frame.enu_to_geodetic_enu(lat, lon, wind_enu_mps)
-
-        # autopilot off and every command neutral, so that a reused FDM trims like a fresh one
-        for name in (
-            "pncag/engaged",
-            "pncag/cmd/a-east-mps2",
-            "pncag/cmd/a-north-mps2",
-            "pncag/cmd/a-up-mps2",
-            "pncag/dist/elevator",
-            "fcs/aileron-cmd-norm",
-            "fcs/elevator-cmd-norm",
-            "fcs/rudder-cmd-norm",
-            "fcs/pitch-trim-cmd-norm",
-            "fcs/roll-trim-cmd-norm",
-            "fcs/yaw-trim-cmd-norm",
-            "atmosphere/wind-down-fps",
-            "atmosphere/turb-type",
-            "atmosphere/turbulence/milspec/severity",
-        ):
+    def _neutral(self, turbulence_seed: int) -> None:
+        """Autopilot off and every command neutral (:data:`_NEUTRAL`), so that a reused FDM trims like a fresh one."""
+        for name in _NEUTRAL:
             self._set(name, 0.0)
         for i in range(self.profile.throttle.engines):
             self._set(f"fcs/throttle-cmd-norm[{i}]", 0.0)  # a fresh FDM's value
         self._set("pncag/cmd/along-enable", 1.0 if self.along_track == "autothrottle" else 0.0)
         self._set("simulation/randomseed", int(turbulence_seed))
 
+    def _initial_condition(self, lat, lon, h, heading, speed, gamma, we, wn) -> None:
+        """JSBSim's initial condition: the geodetic position, the wind, the heading and the ground velocity."""
         self._set("ic/lat-geod-rad", lat)
         self._set("ic/long-gc-rad", lon)
         self._set("ic/h-sl-ft", h / FT)
@@ -526,16 +436,14 @@ class JSBSimAircraft:
         self._set("ic/vw-dir-deg", math.degrees(math.atan2(we, wn)) if w_h > 0.0 else 0.0)
         self._set("ic/psi-true-rad", heading)
         self._set("ic/phi-rad", 0.0)
-        cg = math.cos(float(gamma_rad))
+        cg = math.cos(gamma)
         self._set("ic/vn-fps", (speed * cg * math.cos(heading) + wn) / FT)
         self._set("ic/ve-fps", (speed * cg * math.sin(heading) + we) / FT)
-        self._set("ic/vd-fps", -speed * math.sin(float(gamma_rad)) / FT)
+        self._set("ic/vd-fps", -speed * math.sin(gamma) / FT)
 
-        envelope = self.profile.trim_envelope
-        where = (
-            f"{self.profile.name} ({self.profile.jsbsim_model}) at {speed:.1f} m/s, {h:.0f} m, "
-            f"gamma {gamma_rad:+.4f} rad (profile trim envelope {envelope.describe()})"
-        )
+    def _trim(self, where: str) -> None:
+        """Engines running, gear up, JSBSim's trim; the Newton trim where that fails (``trim_method``)."""
+        fdm = self._fdm
         jsbsim = jsbsim_module()
         jsbsim_failed = False
         try:
@@ -566,6 +474,8 @@ class JSBSimAircraft:
             self.trim_method = "newton"
             self.trim_residuals = result.residuals
 
+    def _check_trim(self, where: str) -> float:
+        """The trim refused where it needs what the profile forbids (alpha beyond stall, afterburner); its throttle."""
         alpha = self._get("aero/alpha-rad")
         if not math.isfinite(alpha) or alpha > self.profile.limits.alpha_stall_rad:
             raise TrimError(
@@ -584,22 +494,25 @@ class JSBSimAircraft:
                 f"trim of {where} needs throttle {throttle:.3f}, outside the profile's "
                 f"[{th.cmd_min:g}, {th.cmd_max:g}]{extra}"
             )
+        return throttle
 
+    def _engage(self, throttle: float, wind_up_mps: float, severity: int) -> None:
+        """The trim as the autopilot's references, the vertical wind and the turbulence on, the autopilot engaged."""
         self._set("pncag/trim/aileron", self._get("fcs/aileron-cmd-norm"))
         self._set("pncag/trim/rudder", self._get("fcs/rudder-cmd-norm"))
         self._set("pncag/trim/throttle", throttle)
         self._set("pncag/ref/speed-base-mps", self._get("velocities/vtrue-fps") * FT)
         self._set("pncag/ref/gamma0-rad", self._get("flight-path/gamma-rad"))
         self._set("pncag/ref/h0-m", self._get("position/h-sl-ft") * FT)
-        self._set("atmosphere/wind-down-fps", -wu / FT)
-        if sev > 0:
+        self._set("atmosphere/wind-down-fps", -wind_up_mps / FT)
+        if severity > 0:
             self._set("atmosphere/turb-type", _TURB_TYPE_TUSTIN)
-            self._set("atmosphere/turbulence/milspec/severity", sev)
-            self._set("atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps", _WIND20_FPS[sev])
+            self._set("atmosphere/turbulence/milspec/severity", severity)
+            self._set("atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps", _WIND20_FPS[severity])
         self._set("pncag/engaged", 1.0)
         self._trimmed = True
-        return self.state()
 
+    # ------------------------------------------------------------------ commands and stepping
     def set_command(
         self,
         command: GuidanceCommand | None = None,
@@ -728,31 +641,7 @@ class JSBSimAircraft:
         return AircraftState(position_m=pos, velocity_mps=vel)
 
     #: Names of the values :meth:`sample` returns after the state (units in the names; flags 0/1).
-    SAMPLE_COLUMNS = (
-        "phi_rad",
-        "theta_rad",
-        "psi_rad",
-        "alpha_rad",
-        "beta_rad",
-        "airspeed_mps",
-        "load_factor",
-        "elevator_rad",
-        "aileron_rad",
-        "rudder_rad",
-        "throttle_cmd",
-        "bank_cmd_rad",
-        "load_factor_cmd",
-        "accel_x_mps2",
-        "accel_y_mps2",
-        "accel_z_mps2",
-        "sat_bank",
-        "sat_roll_rate",
-        "sat_load_factor",
-        "sat_throttle",
-        "sat_aileron",
-        "sat_elevator",
-        "sat_rudder",
-    )
+    SAMPLE_COLUMNS = tuple(column for column, _ in _SAMPLE)
 
     def sample(self) -> tuple[AircraftState, tuple[float, ...]]:
         """The state and the :data:`SAMPLE_COLUMNS` values, from one projection call.
@@ -763,7 +652,7 @@ class JSBSimAircraft:
         """
         st = self.state()
         j00, j01, j10, j11 = self._jac
-        (phi, theta, hd, alpha, beta, vt, nz, de, da, dr, thr, bank, ncmd, an, ae, ad, *flags) = [
+        (phi, theta, hd, alpha, beta, vt, nz, de, da, dr, thr, bank, ncmd, ae, an, ad, *flags) = [
             get() for get in self._sample_getters
         ]
         se, cn = math.sin(hd), math.cos(hd)
