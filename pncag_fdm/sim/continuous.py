@@ -22,7 +22,7 @@ from ..core.state import AircraftState
 from ..dynamics.point_mass import command_accel, rhs_continuous
 from ..guidance.protocol import GuidanceLaw
 from ..scenarios.loader import Scenario
-from .result import SimulationResult, build_result
+from .result import SimulationResult, build_result, command_row
 from .seams import TruthSource
 
 
@@ -94,18 +94,7 @@ def simulate_continuous(
             own = _own(yk)
             rows.append((tk, *own.position_m, *own.velocity_mps))
             cmd, _ = law.step(own, truth(tk), mem)
-            a = command_accel(cmd)
-            cmds.append(
-                (
-                    int(cmd.mode),
-                    -1 if cmd.threat is None else cmd.threat,
-                    int(cmd.plane),
-                    cmd.side,
-                    cmd.a_h_mps2,
-                    cmd.a_v_mps2,
-                    *a,
-                )
-            )
+            cmds.append(command_row(cmd, command_accel(cmd)))
             next_k += 1
         if sol.status == 0:
             break

@@ -20,7 +20,7 @@ from ..core.randomness import RunSeeds
 from ..core.state import AircraftState
 from ..guidance.protocol import GuidanceLaw
 from ..scenarios.loader import Scenario
-from .result import COMMAND_COLUMNS, END_REASONS, OWN_COLUMNS, SimulationResult, build_result
+from .result import COMMAND_COLUMNS, END_REASONS, OWN_COLUMNS, SimulationResult, build_result, command_row
 from .seams import IntruderSource, OwnshipModel, TruthSource
 
 __all__ = [
@@ -121,18 +121,7 @@ def simulate(
             slot_owner.update((slot, i) for slot, i in enumerate(owner) if i >= 0)
             threat_owner.append(-1 if command.threat is None else slot_owner.get(command.threat, -1))
             seen_t.append(t)
-        a = command.accel_enu()
-        crow = (
-            int(command.mode),
-            -1 if command.threat is None else command.threat,
-            int(command.plane),
-            command.side,
-            command.a_h_mps2,
-            command.a_v_mps2,
-            a[0],
-            a[1],
-            a[2],
-        )
+        crow = command_row(command, command.accel_enu())
         model.set_command(command)
         n = min(per_update, total - k)
         try:

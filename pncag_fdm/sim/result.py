@@ -29,6 +29,21 @@ COMMAND_COLUMNS = (
 END_REASONS = ("goal", "duration", "stall", "overspeed", "ground", "non-finite", "trim-failure")
 
 
+def command_row(command, accel_enu) -> tuple:
+    """A guidance command as its row of :data:`COMMAND_COLUMNS` (``accel_enu``: the ENU vector flown)."""
+    return (
+        int(command.mode),
+        -1 if command.threat is None else command.threat,
+        int(command.plane),
+        command.side,
+        command.a_h_mps2,
+        command.a_v_mps2,
+        accel_enu[0],
+        accel_enu[1],
+        accel_enu[2],
+    )
+
+
 @dataclass(frozen=True)
 class SimulationResult:
     """The time histories of one encounter.
