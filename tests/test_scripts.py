@@ -123,3 +123,19 @@ def test_the_scripts_pools_give_the_same_figures_on_one_worker_and_on_two():
     one = _script("sensor_campaign.py", *args, "--workers", "1")
     assert figures(one) == figures(_script("sensor_campaign.py", *args, "--workers", "2"))
     assert "runs   3" in one
+
+
+def test_the_readmes_generated_key_tables_are_their_declarations(tmp_path):
+    """The [campaign] table in the README is markdown_table(campaign_keys()); a stale one is found and rewritten."""
+    from pncag_fdm.core.keys import markdown_table
+    from pncag_fdm.studies.campaign import campaign_keys
+
+    text = (ROOT / "README.md").read_text()
+    start, end = "<!-- campaign-keys:start -->\n", "<!-- campaign-keys:end -->"
+    assert text[text.index(start) + len(start) : text.index(end)] == markdown_table(campaign_keys())
+    stale = tmp_path / "README.md"
+    stale.write_text(text.replace("| `campaign.max_draws` |", "| `campaign.old_key` |"))
+    check = [sys.executable, str(ROOT / "scripts" / "readme_tables.py"), str(stale), "--check"]
+    assert subprocess.run(check, capture_output=True, text=True).returncode == 1
+    assert subprocess.run(check[:-1], capture_output=True, text=True).returncode == 0
+    assert stale.read_text() == text

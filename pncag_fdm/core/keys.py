@@ -17,14 +17,19 @@ from typing import Any
 from .errors import ScenarioError
 from .limits import MAX_MAGNITUDE
 
-__all__ = ["CHECKS", "KINDS", "REQUIRED", "Key", "check_fields", "key_error", "parse_table", "value_of"]
+__all__ = ["CHECKS", "KINDS", "REQUIRED", "Key", "check_fields", "key_error", "markdown_table", "parse_table", "value_of"]
 
 REQUIRED = object()  #: marker of a key without a default
 
-#: what a value can be: a string, a number, a whole number, true or false, three numbers, one of some strings
-KINDS = ("str", "float", "int", "bool", "vec3", "choice")
-#: the checks of a number: ``(0, inf)``, ``[0, inf)``, ``(0, 1]``, ``[0, 1]``, ``(0, 1)``, ``0..7`` and ``(0, 180]``
-CHECKS = ("", "positive", "nonnegative", "fraction", "probability", "open_probability", "severity", "half_width_deg")
+#: what a value can be: a string, a number, a whole number, true or false, three numbers, one of some strings,
+#: a list of distinct ones of some strings
+KINDS = ("str", "float", "int", "bool", "vec3", "choice", "choices")
+#: the checks of a number: ``(0, inf)``, ``[0, inf)``, ``(0, 1]``, ``[0, 1]``, ``(0, 1)``, ``0..7`` and ``(0, 180]``;
+#: of a string: not empty
+CHECKS = (
+    "", "positive", "nonnegative", "fraction", "probability", "open_probability", "severity", "half_width_deg",
+    "nonempty",
+)  # fmt: skip
 
 _EXPECTED = {
     "positive": ("a positive number", lambda x: x > 0.0),
@@ -57,7 +62,8 @@ class Key:
     check:
         One of :data:`CHECKS` (numbers, and whole numbers for ``nonnegative`` and ``severity``).
     choices:
-        The allowed strings of a ``choice`` key, or the inclusive ``(low, high)`` range of an ``int``.
+        The allowed strings of a ``choice`` or ``choices`` key, or the inclusive ``(low, high)`` range of
+        an ``int``.
     unit:
         The unit, for the README's sensor and tracker tables (``"-"`` when dimensionless).
     """
@@ -108,8 +114,8 @@ def _number(where: str, dotted: str, key: Key, raw: object, what: str | None = N
 def value_of(where: str, dotted: str, key: Key, raw: object) -> object:
     """``raw`` checked against ``key`` and converted (numbers to float, arrays to tuples)."""
     if key.kind == "str":
-        if not isinstance(raw, str):
-            raise key_error(where, dotted, "a string", raw)
+        if not isinstance(raw, str) or (key.check == "nonempty" and not raw):
+            raise key_error(where, dotted, "a string" if key.check != "nonempty" else "a non-empty string", raw)
         return raw
     if key.kind == "bool":
         if not isinstance(raw, bool):
@@ -119,6 +125,16 @@ def value_of(where: str, dotted: str, key: Key, raw: object) -> object:
         if raw not in key.choices:
             raise key_error(where, dotted, "one of " + ", ".join(repr(c) for c in key.choices), raw)
         return raw
+    if key.kind == "choices":
+        ok = (
+            isinstance(raw, list)
+            and raw
+            and len(set(map(repr, raw))) == len(raw)
+            and all(x in key.choices for x in raw)
+        )
+        if not ok:
+            raise key_error(where, dotted, "a list of distinct ones of " + ", ".join(key.choices), raw)
+        return tuple(raw)
     if key.kind == "vec3":
         if not (isinstance(raw, list) and len(raw) == 3):
             raise key_error(where, dotted, "an array of 3 numbers [east, north, up]", raw)
@@ -179,3 +195,30 @@ def check_fields(obj: Any, *, positive=(), nonnegative=(), probability=()) -> No
             v = getattr(obj, name)
             if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v) or not test(v):
                 raise ValueError(f"{cls}.{name} must be {what}, got {v!r}")
+
+
+def _cell(key: Key) -> str:
+    if key.required:
+        return "required"
+    if key.default is None:
+        return "none"
+    if isinstance(key.default, bool):
+        return str(key.default).lower()
+    if isinstance(key.default, str):
+        return f'"{key.default}"'
+    return repr(key.default)
+
+
+def markdown_table(keys: Iterable[Key]) -> str:
+    """``keys`` as the README's Markdown table: key, type (with the allowed values), default, meaning."""
+    lines = ["| key | type | default | meaning |", "| --- | --- | --- | --- |"]
+    for k in keys:
+        kind = k.kind
+        if k.kind in ("choice", "choices"):
+            kind += ": " + ", ".join(f"`{c}`" for c in k.choices)
+        elif k.kind == "int" and k.choices:
+            kind += f" {k.choices[0]:,} to {k.choices[1]:,}"
+        elif k.check == "nonnegative":
+            kind += " >= 0"
+        lines.append(f"| `{k.dotted}` | {kind} | {_cell(k)} | {k.doc} |")
+    return "\n".join(lines) + "\n"

@@ -72,9 +72,6 @@ _BLOCK = 4_000_000
 
 
 # ---------------------------------------------------------------------- planning
-#: the kinds of the [campaign] keys (load_campaign checks them)
-_CAMPAIGN_KINDS = {"name": "str", "encounters": "int", "seed": "int", "model": "str", "sensor": "str",
-                   "compiled": "bool", "avoidance": "array", "unstartable": "str", "max_draws": "int"}  # fmt: skip
 _EXPECTED = {"float": "a number", "int": "a whole number", "bool": "true or false", "number": "a number"}
 
 
@@ -101,7 +98,10 @@ def _schema_kind(key: str) -> str | None:
     """The kind of ``key`` in the package's key tables (``float``, ``int``, ``bool``, ``str``, ``vec3``, ...)."""
     section, _, name = key.rpartition(".")
     if section == "campaign":
-        return _CAMPAIGN_KINDS.get(name)
+        from .campaign import campaign_keys
+
+        kinds = {k.name: {"choice": "str", "choices": "array"}.get(k.kind, k.kind) for k in campaign_keys()}
+        return kinds.get(name)
     if section == "encounters":
         return "str" if name in ("source", "file") else "float" if name in MODEL_SOURCE_KEYS else None
     from ..scenarios.schema import KEYS

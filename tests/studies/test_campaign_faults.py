@@ -233,7 +233,11 @@ def test_a_campaign_whose_every_draw_starts_inside_the_region_is_refused_when_re
 @pytest.mark.parametrize(
     ("old", "new", "match"),
     [
-        ("[campaign]", '[campaign]\nunstartable = "skip"', "campaign.unstartable': expected one of redraw, reject"),
+        (
+            "[campaign]",
+            '[campaign]\nunstartable = "skip"',
+            "campaign.unstartable': expected one of 'redraw', 'reject', got 'skip'",
+        ),
         ("[campaign]", "[campaign]\nmax_draws = 0", "campaign.max_draws': expected a whole number from 1 to 1000"),
         ("[campaign]", '[campaign]\nmax_draws = 3\nunstartable = "reject"', "only with campaign.unstartable"),
     ],

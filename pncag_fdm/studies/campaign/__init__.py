@@ -35,6 +35,7 @@ from .config import (
     UNSTARTABLE,
     WELL_CLEAR_MARGIN,
     CampaignConfig,
+    campaign_keys,
     load_campaign,
 )
 from .drawing import Unstartable, draw_census, draw_encounter, draw_spawn_key, encounter_model, first_startable
@@ -57,6 +58,7 @@ __all__ = [
     "SOURCES",
     "SOURCE_FILE",
     "UNSTARTABLE",
+    "campaign_keys",
     "Unstartable",
     "WELL_CLEAR_MARGIN",
     "campaign_encounter",

@@ -7,6 +7,7 @@ import tomllib
 from pathlib import Path
 
 from ...core.errors import ScenarioError
+from ...core.keys import REQUIRED, Key, parse_table
 from ...guidance.registry import AVOIDANCE_LAWS
 from .drawing import Unstartable, draw_encounter, encounter_model
 
@@ -47,6 +48,30 @@ UNSTARTABLE = ("redraw", "reject")
 
 
 MAX_DRAWS = 10
+
+
+def campaign_keys() -> tuple[Key, ...]:
+    """The ``[campaign]`` table's keys: the one declaration its check, the sweeps and the README's table use."""
+    from ...sim.sources import SENSOR_CHOICES
+
+    return (
+        Key("campaign", "name", "str", REQUIRED, "The campaign's name (its flights' scenario names).", "nonempty"),
+        Key("campaign", "encounters", "int", REQUIRED, "How many encounters (0 to N-1) are flown.",
+            choices=(1, 10**8)),
+        Key("campaign", "seed", "int", REQUIRED, "Seed of every draw: encounter i from SeedSequence(seed, (i,)).",
+            "nonnegative"),
+        Key("campaign", "avoidance", "choices", REQUIRED, "The laws flown on every encounter (none: the baseline "
+            "of the ratios).", choices=AVOIDANCE_LAWS),
+        Key("campaign", "model", "choice", "point-mass", "The ownship model.", choices=MODELS),
+        Key("campaign", "sensor", "choice", "truth", "What the law knows of the intruders.",
+            choices=SENSOR_CHOICES),
+        Key("campaign", "compiled", "bool", True, "Point-mass flights the compiled path covers fly compiled."),
+        Key("campaign", "unstartable", "choice", None, "A draw that cannot start is drawn again (redraw, the "
+            "default for the random sources) or a rejected row (reject, the only choice for csv).",
+            choices=UNSTARTABLE),
+        Key("campaign", "max_draws", "int", MAX_DRAWS, "With redraw: the draws of one encounter tried before it "
+            "is rejected.", choices=(1, 1000)),
+    )  # fmt: skip
 
 
 @dataclasses.dataclass(frozen=True)
@@ -98,52 +123,14 @@ def load_campaign(path: str | Path, *, text: str | None = None) -> CampaignConfi
     e = data.get("encounters")
     if not isinstance(c, dict) or not isinstance(e, dict):
         raise ScenarioError(f"{path}: expected the tables [campaign] and [encounters]")
-    known = {"name", "encounters", "seed", "avoidance", "model", "sensor", "compiled", "unstartable", "max_draws"}
-    for k in c:
-        if k not in known:
-            raise ScenarioError(f"{path}: key 'campaign.{k}': unknown key (known: {', '.join(sorted(known))})")
-
-    def need(key, ok, expected):
-        v = c.get(key)
-        if v is None or not ok(v):
-            raise ScenarioError(f"{path}: key 'campaign.{key}': expected {expected}, got {v!r}")
-        return v
-
-    def is_int(v):
-        return isinstance(v, int) and not isinstance(v, bool)
-
-    name = need("name", lambda v: isinstance(v, str) and v, "a name")
-    n = need("encounters", lambda v: is_int(v) and 1 <= v <= 10**8, "a whole number from 1 to 1e8")
-    seed = need("seed", lambda v: is_int(v) and v >= 0, "a whole number >= 0")
-    avoid = need(
-        "avoidance",
-        lambda v: isinstance(v, list) and v and len(set(v)) == len(v) and all(a in AVOIDANCE_LAWS for a in v),
-        f"a list of distinct laws from {', '.join(AVOIDANCE_LAWS)}",
-    )
-    model = c.get("model", "point-mass")
-    if model not in MODELS:
-        raise ScenarioError(f"{path}: key 'campaign.model': expected one of {', '.join(MODELS)}, got {model!r}")
-    sensor = c.get("sensor", "truth")
-    from ...sim.sources import SENSOR_CHOICES
-
-    if sensor not in SENSOR_CHOICES:
-        raise ScenarioError(f"{path}: key 'campaign.sensor': expected one of {', '.join(SENSOR_CHOICES)}")
-    compiled = c.get("compiled", True)
-    if not isinstance(compiled, bool):
-        raise ScenarioError(f"{path}: key 'campaign.compiled': expected true or false, got {compiled!r}")
+    checked = parse_table(str(path), "campaign", c, campaign_keys())
+    name, n, seed, avoid = checked["name"], checked["encounters"], checked["seed"], checked["avoidance"]
+    model, sensor, compiled = checked["model"], checked["sensor"], checked["compiled"]
     source = e.get("source")
-    unstartable = c.get("unstartable", "reject" if source == "csv" else "redraw")
-    if unstartable not in UNSTARTABLE:
-        raise ScenarioError(
-            f"{path}: key 'campaign.unstartable': expected one of {', '.join(UNSTARTABLE)}, got {unstartable!r}"
-        )
+    unstartable = checked["unstartable"] or ("reject" if source == "csv" else "redraw")
     if unstartable == "redraw" and source == "csv":
         raise ScenarioError(f"{path}: key 'campaign.unstartable': expected \"reject\" (a CSV row cannot be redrawn)")
-    max_draws = c.get("max_draws", MAX_DRAWS)
-    if not is_int(max_draws) or not 1 <= max_draws <= 1000:
-        raise ScenarioError(
-            f"{path}: key 'campaign.max_draws': expected a whole number from 1 to 1000, got {max_draws!r}"
-        )
+    max_draws = checked["max_draws"]
     if "max_draws" in c and unstartable != "redraw":
         raise ScenarioError(f"{path}: key 'campaign.max_draws': only with campaign.unstartable = \"redraw\"")
     if source not in SOURCES:
