@@ -17,7 +17,10 @@ from typing import Any
 from .errors import ScenarioError
 from .limits import MAX_MAGNITUDE
 
-__all__ = ["CHECKS", "KINDS", "REQUIRED", "Key", "check_fields", "key_error", "markdown_table", "parse_table", "value_of"]
+__all__ = [
+    "CHECKS", "KINDS", "REQUIRED", "Key", "check_fields", "config_defaults", "config_values", "key_error",
+    "markdown_table", "parse_table", "value_of",
+]  # fmt: skip
 
 REQUIRED = object()  #: marker of a key without a default
 
@@ -66,6 +69,11 @@ class Key:
         an ``int``.
     unit:
         The unit, for the README's sensor and tracker tables (``"-"`` when dimensionless).
+    field:
+        The attribute of the configuration the key sets, when it is not the key's name (``azimuth_sigma_rad``
+        for ``azimuth_sigma_deg``).
+    scale:
+        The factor from the file's unit to the configuration's (SI, radians): ``DEG`` for a ``_deg`` key.
     """
 
     section: str
@@ -76,6 +84,8 @@ class Key:
     check: str = ""
     choices: tuple = ()
     unit: str = "-"
+    field: str = ""
+    scale: float = 1.0
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS or self.check not in CHECKS:
@@ -88,6 +98,25 @@ class Key:
     @property
     def required(self) -> bool:
         return self.default is REQUIRED
+
+    @property
+    def attribute(self) -> str:
+        """The configuration's attribute the key sets (its ``field``, else its name)."""
+        return self.field or self.name
+
+    def to_config(self, value):
+        """``value`` (in the file's unit) in the configuration's unit."""
+        return value if self.scale == 1.0 or value is None else value * self.scale
+
+
+def config_defaults(keys: Iterable[Key], section: str) -> dict[str, Any]:
+    """The defaults of ``section``'s keys as the configuration's attributes and units (a dataclass's defaults)."""
+    return {k.attribute: k.to_config(k.default) for k in keys if k.section == section}
+
+
+def config_values(keys: Iterable[Key], section: str, values: Mapping[str, Any]) -> dict[str, Any]:
+    """:func:`parse_table`'s ``values`` of ``section`` as the configuration's keyword arguments."""
+    return {k.attribute: k.to_config(values[k.name]) for k in keys if k.section == section}
 
 
 def key_error(where: str, dotted: str, expected: str, got: object = REQUIRED) -> ScenarioError:

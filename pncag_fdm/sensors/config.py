@@ -20,7 +20,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from pncag_fdm.core.keys import Key, check_fields, parse_table
+from pncag_fdm.core.keys import Key, check_fields, config_defaults, config_values, parse_table
 from pncag_fdm.core.units import DEG, FT, NMI
 
 __all__ = [
@@ -70,6 +70,156 @@ def nacv_sigma_mps(nacv: int) -> tuple[float, float]:
     return h95 / K95_2D, v95 / K95_1D
 
 
+#: every sensor scenario key with its default (scenario units), unit and meaning, and the configuration attribute
+#: it sets: the one declaration of the sensors' parameters (the dataclasses' defaults below come from it)
+SENSOR_KEYS: tuple[Key, ...] = (
+    Key(
+        "sensors",
+        "source",
+        "choice",
+        "radar+adsb",
+        "what feeds the guidance law: radar, adsb, radar+adsb (tracked) or truth (perfect information)",
+        choices=SOURCES,
+    ),
+    Key("sensors.radar", "enabled", "bool", True, "radar on/off"),
+    Key(
+        "sensors.radar",
+        "range_sigma_m",
+        "float",
+        21.34,
+        "range noise sigma (DO-365 App. Q proxy)",
+        "positive",
+        unit="m",
+    ),
+    Key("sensors.radar", "range_bias_m", "float", 15.24, "sigma of the per-run range bias", "nonnegative", unit="m"),
+    Key("sensors.radar", "range_rate_sigma_mps", "float", 3.0, "range-rate noise sigma", "positive", unit="m/s"),
+    Key(
+        "sensors.radar",
+        "range_rate_bias_mps",
+        "float",
+        2.4,
+        "sigma of the per-run range-rate bias",
+        "nonnegative",
+        unit="m/s",
+    ),
+    Key(
+        "sensors.radar",
+        "azimuth_sigma_deg",
+        "float",
+        1.0,
+        "local-level azimuth noise sigma",
+        "positive",
+        unit="deg",
+        field="azimuth_sigma_rad",
+        scale=DEG,
+    ),
+    Key(
+        "sensors.radar",
+        "azimuth_bias_deg",
+        "float",
+        0.5,
+        "sigma of the per-run azimuth bias",
+        "nonnegative",
+        unit="deg",
+        field="azimuth_bias_rad",
+        scale=DEG,
+    ),
+    Key(
+        "sensors.radar",
+        "elevation_sigma_deg",
+        "float",
+        1.0,
+        "elevation noise sigma",
+        "positive",
+        unit="deg",
+        field="elevation_sigma_rad",
+        scale=DEG,
+    ),
+    Key(
+        "sensors.radar",
+        "elevation_bias_deg",
+        "float",
+        0.5,
+        "sigma of the per-run elevation bias",
+        "nonnegative",
+        unit="deg",
+        field="elevation_bias_rad",
+        scale=DEG,
+    ),
+    Key("sensors.radar", "biases", "bool", True, "draw one constant bias per channel per run, N(0, bias^2)"),
+    Key(
+        "sensors.radar", "range_rate", "bool", True, "report range rate with each detection", field="measure_range_rate"
+    ),
+    Key(
+        "sensors.radar",
+        "field_of_regard_azimuth_deg",
+        "float",
+        110.0,
+        "half-width of the field of regard in body azimuth",
+        "half_width_deg",
+        unit="deg",
+        field="field_of_regard_azimuth_rad",
+        scale=DEG,
+    ),
+    Key(
+        "sensors.radar",
+        "field_of_regard_elevation_deg",
+        "float",
+        15.0,
+        "half-width of the field of regard in body elevation (at most 90)",
+        "half_width_deg",
+        unit="deg",
+        field="field_of_regard_elevation_rad",
+        scale=DEG,
+    ),
+    Key("sensors.radar", "max_range_m", "float", 15000.0, "maximum detection range (assumed)", "positive", unit="m"),
+    Key("sensors.radar", "update_rate_hz", "float", 1.0, "scan rate", "positive", unit="Hz"),
+    Key(
+        "sensors.radar",
+        "detection_probability",
+        "float",
+        0.95,
+        "probability of detection per scan inside the field of regard",
+        "probability",
+    ),
+    Key(
+        "sensors.radar",
+        "false_alarm_rate",
+        "float",
+        0.0,
+        "mean Poisson count of false alarms per scan",
+        "nonnegative",
+        unit="1/scan",
+    ),
+    Key("sensors.adsb", "enabled", "bool", True, "ADS-B In on/off (cooperative intruders only)"),
+    Key("sensors.adsb", "nacp", "int", 8, "NACp 1..11 (8: 92.6 m 95 % -> 37.8 m per axis)", choices=(1, 11)),
+    Key("sensors.adsb", "nacv", "int", 1, "NACv 1..4 (1: 10 m/s 95 % -> 4.09 m/s per axis)", choices=(1, 4)),
+    Key(
+        "sensors.adsb",
+        "altitude_sigma_m",
+        "float",
+        23.0,
+        "geometric altitude noise sigma (GVA 2: 45 m 95 %)",
+        "positive",
+        unit="m",
+    ),
+    Key(
+        "sensors.adsb",
+        "latency_s",
+        "float",
+        0.0,
+        "delay from time of applicability to reception",
+        "nonnegative",
+        unit="s",
+    ),
+    Key("sensors.adsb", "dropout_probability", "float", 0.02, "probability a report is lost", "probability"),
+    Key("sensors.adsb", "update_rate_hz", "float", 1.0, "report rate", "positive", unit="Hz"),
+)
+_RADAR = config_defaults(SENSOR_KEYS, "sensors.radar")
+_ADSB = config_defaults(SENSOR_KEYS, "sensors.adsb")
+_SUITE = config_defaults(SENSOR_KEYS, "sensors")
+
+
 @dataclass(frozen=True, slots=True, kw_only=True)
 class RadarConfig:
     """Air-to-air radar parameters (SI, radians).
@@ -102,23 +252,23 @@ class RadarConfig:
         range rate uniform in +-300 m/s.
     """
 
-    enabled: bool = True
-    range_sigma_m: float = 21.34
-    range_bias_m: float = 15.24
-    range_rate_sigma_mps: float = 3.0
-    range_rate_bias_mps: float = 2.4
-    azimuth_sigma_rad: float = 1.0 * DEG
-    azimuth_bias_rad: float = 0.5 * DEG
-    elevation_sigma_rad: float = 1.0 * DEG
-    elevation_bias_rad: float = 0.5 * DEG
-    biases: bool = True
-    measure_range_rate: bool = True
-    field_of_regard_azimuth_rad: float = 110.0 * DEG
-    field_of_regard_elevation_rad: float = 15.0 * DEG
-    max_range_m: float = 15_000.0
-    update_rate_hz: float = 1.0
-    detection_probability: float = 0.95
-    false_alarm_rate: float = 0.0
+    enabled: bool = _RADAR["enabled"]
+    range_sigma_m: float = _RADAR["range_sigma_m"]
+    range_bias_m: float = _RADAR["range_bias_m"]
+    range_rate_sigma_mps: float = _RADAR["range_rate_sigma_mps"]
+    range_rate_bias_mps: float = _RADAR["range_rate_bias_mps"]
+    azimuth_sigma_rad: float = _RADAR["azimuth_sigma_rad"]
+    azimuth_bias_rad: float = _RADAR["azimuth_bias_rad"]
+    elevation_sigma_rad: float = _RADAR["elevation_sigma_rad"]
+    elevation_bias_rad: float = _RADAR["elevation_bias_rad"]
+    biases: bool = _RADAR["biases"]
+    measure_range_rate: bool = _RADAR["measure_range_rate"]
+    field_of_regard_azimuth_rad: float = _RADAR["field_of_regard_azimuth_rad"]
+    field_of_regard_elevation_rad: float = _RADAR["field_of_regard_elevation_rad"]
+    max_range_m: float = _RADAR["max_range_m"]
+    update_rate_hz: float = _RADAR["update_rate_hz"]
+    detection_probability: float = _RADAR["detection_probability"]
+    false_alarm_rate: float = _RADAR["false_alarm_rate"]
 
     def __post_init__(self) -> None:
         check_fields(
@@ -171,13 +321,13 @@ class AdsbConfig:
         Report rate, Hz.
     """
 
-    enabled: bool = True
-    nacp: int = 8
-    nacv: int = 1
-    altitude_sigma_m: float = 23.0
-    latency_s: float = 0.0
-    dropout_probability: float = 0.02
-    update_rate_hz: float = 1.0
+    enabled: bool = _ADSB["enabled"]
+    nacp: int = _ADSB["nacp"]
+    nacv: int = _ADSB["nacv"]
+    altitude_sigma_m: float = _ADSB["altitude_sigma_m"]
+    latency_s: float = _ADSB["latency_s"]
+    dropout_probability: float = _ADSB["dropout_probability"]
+    update_rate_hz: float = _ADSB["update_rate_hz"]
 
     def __post_init__(self) -> None:
         check_fields(self, positive=("altitude_sigma_m", "update_rate_hz"), nonnegative=("latency_s",),
@@ -213,129 +363,13 @@ class SensorSuiteConfig:
         The two sensors' parameters.
     """
 
-    source: str = "radar+adsb"
+    source: str = _SUITE["source"]
     radar: RadarConfig = field(default_factory=RadarConfig)
     adsb: AdsbConfig = field(default_factory=AdsbConfig)
 
     def __post_init__(self) -> None:
         if self.source not in SOURCES:
             raise ValueError(f"SensorSuiteConfig.source must be one of {SOURCES}, got {self.source!r}")
-
-
-#: every sensor scenario key with its default (scenario units), unit and meaning
-SENSOR_KEYS: tuple[Key, ...] = (
-    Key(
-        "sensors",
-        "source",
-        "choice",
-        "radar+adsb",
-        "what feeds the guidance law: radar, adsb, radar+adsb (tracked) or truth (perfect information)",
-        choices=SOURCES,
-    ),
-    Key("sensors.radar", "enabled", "bool", True, "radar on/off"),
-    Key(
-        "sensors.radar",
-        "range_sigma_m",
-        "float",
-        21.34,
-        "range noise sigma (DO-365 App. Q proxy)",
-        "positive",
-        unit="m",
-    ),
-    Key("sensors.radar", "range_bias_m", "float", 15.24, "sigma of the per-run range bias", "nonnegative", unit="m"),
-    Key("sensors.radar", "range_rate_sigma_mps", "float", 3.0, "range-rate noise sigma", "positive", unit="m/s"),
-    Key(
-        "sensors.radar",
-        "range_rate_bias_mps",
-        "float",
-        2.4,
-        "sigma of the per-run range-rate bias",
-        "nonnegative",
-        unit="m/s",
-    ),
-    Key("sensors.radar", "azimuth_sigma_deg", "float", 1.0, "local-level azimuth noise sigma", "positive", unit="deg"),
-    Key(
-        "sensors.radar",
-        "azimuth_bias_deg",
-        "float",
-        0.5,
-        "sigma of the per-run azimuth bias",
-        "nonnegative",
-        unit="deg",
-    ),
-    Key("sensors.radar", "elevation_sigma_deg", "float", 1.0, "elevation noise sigma", "positive", unit="deg"),
-    Key(
-        "sensors.radar",
-        "elevation_bias_deg",
-        "float",
-        0.5,
-        "sigma of the per-run elevation bias",
-        "nonnegative",
-        unit="deg",
-    ),
-    Key("sensors.radar", "biases", "bool", True, "draw one constant bias per channel per run, N(0, bias^2)"),
-    Key("sensors.radar", "range_rate", "bool", True, "report range rate with each detection"),
-    Key(
-        "sensors.radar",
-        "field_of_regard_azimuth_deg",
-        "float",
-        110.0,
-        "half-width of the field of regard in body azimuth",
-        "half_width_deg",
-        unit="deg",
-    ),
-    Key(
-        "sensors.radar",
-        "field_of_regard_elevation_deg",
-        "float",
-        15.0,
-        "half-width of the field of regard in body elevation (at most 90)",
-        "half_width_deg",
-        unit="deg",
-    ),
-    Key("sensors.radar", "max_range_m", "float", 15000.0, "maximum detection range (assumed)", "positive", unit="m"),
-    Key("sensors.radar", "update_rate_hz", "float", 1.0, "scan rate", "positive", unit="Hz"),
-    Key(
-        "sensors.radar",
-        "detection_probability",
-        "float",
-        0.95,
-        "probability of detection per scan inside the field of regard",
-        "probability",
-    ),
-    Key(
-        "sensors.radar",
-        "false_alarm_rate",
-        "float",
-        0.0,
-        "mean Poisson count of false alarms per scan",
-        "nonnegative",
-        unit="1/scan",
-    ),
-    Key("sensors.adsb", "enabled", "bool", True, "ADS-B In on/off (cooperative intruders only)"),
-    Key("sensors.adsb", "nacp", "int", 8, "NACp 1..11 (8: 92.6 m 95 % -> 37.8 m per axis)", choices=(1, 11)),
-    Key("sensors.adsb", "nacv", "int", 1, "NACv 1..4 (1: 10 m/s 95 % -> 4.09 m/s per axis)", choices=(1, 4)),
-    Key(
-        "sensors.adsb",
-        "altitude_sigma_m",
-        "float",
-        23.0,
-        "geometric altitude noise sigma (GVA 2: 45 m 95 %)",
-        "positive",
-        unit="m",
-    ),
-    Key(
-        "sensors.adsb",
-        "latency_s",
-        "float",
-        0.0,
-        "delay from time of applicability to reception",
-        "nonnegative",
-        unit="s",
-    ),
-    Key("sensors.adsb", "dropout_probability", "float", 0.02, "probability a report is lost", "probability"),
-    Key("sensors.adsb", "update_rate_hz", "float", 1.0, "report rate", "positive", unit="Hz"),
-)
 
 
 #: largest mean false-alarm count per radar scan a scenario may ask for
@@ -384,32 +418,6 @@ def sensor_suite_from_mapping(table: Any, *, where: str, prefix: str = "sensors"
     if needs and not any((r, a)[("radar", "adsb").index(n)]["enabled"] for n in needs):
         off = " and ".join(f"{prefix}.{n}.enabled" for n in needs)
         raise ScenarioError(f"{where}: key '{prefix}.source': {source!r} needs {off} = true")
-    radar = RadarConfig(
-        enabled=r["enabled"],
-        range_sigma_m=r["range_sigma_m"],
-        range_bias_m=r["range_bias_m"],
-        range_rate_sigma_mps=r["range_rate_sigma_mps"],
-        range_rate_bias_mps=r["range_rate_bias_mps"],
-        azimuth_sigma_rad=r["azimuth_sigma_deg"] * DEG,
-        azimuth_bias_rad=r["azimuth_bias_deg"] * DEG,
-        elevation_sigma_rad=r["elevation_sigma_deg"] * DEG,
-        elevation_bias_rad=r["elevation_bias_deg"] * DEG,
-        biases=r["biases"],
-        measure_range_rate=r["range_rate"],
-        field_of_regard_azimuth_rad=r["field_of_regard_azimuth_deg"] * DEG,
-        field_of_regard_elevation_rad=r["field_of_regard_elevation_deg"] * DEG,
-        max_range_m=r["max_range_m"],
-        update_rate_hz=r["update_rate_hz"],
-        detection_probability=r["detection_probability"],
-        false_alarm_rate=r["false_alarm_rate"],
-    )
-    adsb = AdsbConfig(
-        enabled=a["enabled"],
-        nacp=a["nacp"],
-        nacv=a["nacv"],
-        altitude_sigma_m=a["altitude_sigma_m"],
-        latency_s=a["latency_s"],
-        dropout_probability=a["dropout_probability"],
-        update_rate_hz=a["update_rate_hz"],
-    )
+    radar = RadarConfig(**config_values(SENSOR_KEYS, "sensors.radar", r))
+    adsb = AdsbConfig(**config_values(SENSOR_KEYS, "sensors.adsb", a))
     return SensorSuiteConfig(source=t["source"], radar=radar, adsb=adsb)

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from pncag_fdm.core.keys import Key, check_fields, parse_table
+from pncag_fdm.core.keys import Key, check_fields, config_defaults, config_values, parse_table
 
 __all__ = ["TrackerConfig", "TRACKER_KEYS", "FILTERS", "BIAS_HANDLING", "tracker_config_from_mapping"]
 
@@ -15,82 +15,8 @@ FILTERS = ("ekf", "ukf")
 BIAS_HANDLING = ("states", "inflate", "none")
 
 
-@dataclass(frozen=True, slots=True, kw_only=True)
-class TrackerConfig:
-    """Tracker parameters (SI).
-
-    Attributes
-    ----------
-    filter:
-        ``"ekf"`` (filterpy ``ExtendedKalmanFilter``, default) or ``"ukf"`` (filterpy
-        ``UnscentedKalmanFilter``, Merwe sigma points alpha=1, beta=2, kappa=0) for radar tracks.
-        ADS-B tracks use the linear filterpy ``KalmanFilter`` (their measurement is linear).
-    process_noise_psd_m2ps3:
-        Spectral density ``q`` of the white-noise acceleration of the nearly-constant-velocity
-        model, per axis, m^2/s^3: ``Q(dt) = q [[dt^3/3, dt^2/2], [dt^2/2, dt]]`` per axis. The
-        default 10 keeps a 3 deg/s turn at 60 m/s (3.1 m/s^2) in track with a NEES near 4 in 2D;
-        with q = 1 that turn breaks the track (measured by ``scripts/tracker_consistency.py``).
-    gate_probability:
-        Chi-square gate on the innovation ``y' S^-1 y`` (probability the true detection is inside).
-    confirm_m, confirm_n:
-        M-of-N confirmation: a tentative radar track is confirmed with ``confirm_m`` hits within
-        its first ``confirm_n`` scans (the two initiation points count), deleted otherwise.
-    delete_after_s:
-        A track not updated for longer than this is deleted, s.
-    max_position_sigma_m:
-        A track whose largest position standard deviation exceeds this is deleted, m.
-    bias_handling:
-        One of :data:`BIAS_HANDLING`.
-    use_range_rate:
-        Use the radar range rate when the scan carries it.
-    adsb_fresh_s:
-        An ADS-B track updated within this time is preferred over a radar track of the same
-        intruder, s.
-    max_speed_mps:
-        Largest intruder speed considered by two-point initiation, m/s.
-    init_max_gap_s:
-        How long a single unassociated detection waits for its second point, s.
-    """
-
-    filter: str = "ekf"
-    process_noise_psd_m2ps3: float = 10.0
-    gate_probability: float = 0.999
-    confirm_m: int = 3
-    confirm_n: int = 4
-    delete_after_s: float = 15.0
-    max_position_sigma_m: float = 3000.0
-    bias_handling: str = "states"
-    use_range_rate: bool = True
-    adsb_fresh_s: float = 3.0
-    max_speed_mps: float = 400.0
-    init_max_gap_s: float = 2.5
-
-    def __post_init__(self) -> None:
-        if self.filter not in FILTERS:
-            raise ValueError(f"TrackerConfig.filter must be one of {FILTERS}, got {self.filter!r}")
-        if self.bias_handling not in BIAS_HANDLING:
-            raise ValueError(f"TrackerConfig.bias_handling must be one of {BIAS_HANDLING}, got {self.bias_handling!r}")
-        check_fields(
-            self,
-            positive=("process_noise_psd_m2ps3", "delete_after_s", "max_position_sigma_m", "max_speed_mps",
-                      "init_max_gap_s"),
-            nonnegative=("adsb_fresh_s",),
-            probability=("gate_probability",),
-        )  # fmt: skip
-        if not 0.0 < self.gate_probability < 1.0:
-            raise ValueError(f"TrackerConfig.gate_probability must lie in (0, 1), got {self.gate_probability}")
-        for name in ("confirm_m", "confirm_n"):
-            v = getattr(self, name)
-            if not isinstance(v, int) or isinstance(v, bool) or v < 1:
-                raise ValueError(f"TrackerConfig.{name} must be a positive integer, got {v!r}")
-        if not 2 <= self.confirm_m <= self.confirm_n:
-            raise ValueError(
-                f"TrackerConfig needs 2 <= confirm_m <= confirm_n (two-point initiation), "
-                f"got {self.confirm_m} of {self.confirm_n}"
-            )
-
-
-#: every tracker scenario key with its default, unit and meaning
+#: every tracker scenario key with its default, unit and meaning: the one declaration of the tracker's parameters
+#: (:class:`TrackerConfig`'s defaults come from it)
 TRACKER_KEYS: tuple[Key, ...] = (
     Key("tracker", "filter", "choice", "ekf", "radar track filter: ekf or ukf (filterpy 2.0.0)", choices=FILTERS),
     Key(
@@ -152,6 +78,82 @@ TRACKER_KEYS: tuple[Key, ...] = (
         unit="s",
     ),
 )
+_DEFAULTS = config_defaults(TRACKER_KEYS, "tracker")
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class TrackerConfig:
+    """Tracker parameters (SI).
+
+    Attributes
+    ----------
+    filter:
+        ``"ekf"`` (filterpy ``ExtendedKalmanFilter``, default) or ``"ukf"`` (filterpy
+        ``UnscentedKalmanFilter``, Merwe sigma points alpha=1, beta=2, kappa=0) for radar tracks.
+        ADS-B tracks use the linear filterpy ``KalmanFilter`` (their measurement is linear).
+    process_noise_psd_m2ps3:
+        Spectral density ``q`` of the white-noise acceleration of the nearly-constant-velocity
+        model, per axis, m^2/s^3: ``Q(dt) = q [[dt^3/3, dt^2/2], [dt^2/2, dt]]`` per axis. The
+        default 10 keeps a 3 deg/s turn at 60 m/s (3.1 m/s^2) in track with a NEES near 4 in 2D;
+        with q = 1 that turn breaks the track (measured by ``scripts/tracker_consistency.py``).
+    gate_probability:
+        Chi-square gate on the innovation ``y' S^-1 y`` (probability the true detection is inside).
+    confirm_m, confirm_n:
+        M-of-N confirmation: a tentative radar track is confirmed with ``confirm_m`` hits within
+        its first ``confirm_n`` scans (the two initiation points count), deleted otherwise.
+    delete_after_s:
+        A track not updated for longer than this is deleted, s.
+    max_position_sigma_m:
+        A track whose largest position standard deviation exceeds this is deleted, m.
+    bias_handling:
+        One of :data:`BIAS_HANDLING`.
+    use_range_rate:
+        Use the radar range rate when the scan carries it.
+    adsb_fresh_s:
+        An ADS-B track updated within this time is preferred over a radar track of the same
+        intruder, s.
+    max_speed_mps:
+        Largest intruder speed considered by two-point initiation, m/s.
+    init_max_gap_s:
+        How long a single unassociated detection waits for its second point, s.
+    """
+
+    filter: str = _DEFAULTS["filter"]
+    process_noise_psd_m2ps3: float = _DEFAULTS["process_noise_psd_m2ps3"]
+    gate_probability: float = _DEFAULTS["gate_probability"]
+    confirm_m: int = _DEFAULTS["confirm_m"]
+    confirm_n: int = _DEFAULTS["confirm_n"]
+    delete_after_s: float = _DEFAULTS["delete_after_s"]
+    max_position_sigma_m: float = _DEFAULTS["max_position_sigma_m"]
+    bias_handling: str = _DEFAULTS["bias_handling"]
+    use_range_rate: bool = _DEFAULTS["use_range_rate"]
+    adsb_fresh_s: float = _DEFAULTS["adsb_fresh_s"]
+    max_speed_mps: float = _DEFAULTS["max_speed_mps"]
+    init_max_gap_s: float = _DEFAULTS["init_max_gap_s"]
+
+    def __post_init__(self) -> None:
+        if self.filter not in FILTERS:
+            raise ValueError(f"TrackerConfig.filter must be one of {FILTERS}, got {self.filter!r}")
+        if self.bias_handling not in BIAS_HANDLING:
+            raise ValueError(f"TrackerConfig.bias_handling must be one of {BIAS_HANDLING}, got {self.bias_handling!r}")
+        check_fields(
+            self,
+            positive=("process_noise_psd_m2ps3", "delete_after_s", "max_position_sigma_m", "max_speed_mps",
+                      "init_max_gap_s"),
+            nonnegative=("adsb_fresh_s",),
+            probability=("gate_probability",),
+        )  # fmt: skip
+        if not 0.0 < self.gate_probability < 1.0:
+            raise ValueError(f"TrackerConfig.gate_probability must lie in (0, 1), got {self.gate_probability}")
+        for name in ("confirm_m", "confirm_n"):
+            v = getattr(self, name)
+            if not isinstance(v, int) or isinstance(v, bool) or v < 1:
+                raise ValueError(f"TrackerConfig.{name} must be a positive integer, got {v!r}")
+        if not 2 <= self.confirm_m <= self.confirm_n:
+            raise ValueError(
+                f"TrackerConfig needs 2 <= confirm_m <= confirm_n (two-point initiation), "
+                f"got {self.confirm_m} of {self.confirm_n}"
+            )
 
 
 def tracker_config_from_mapping(table: Any, *, where: str, prefix: str = "tracker") -> TrackerConfig:
@@ -175,4 +177,4 @@ def tracker_config_from_mapping(table: Any, *, where: str, prefix: str = "tracke
         raise ScenarioError(
             f"{where}: key '{prefix}.confirm_m': expected at most confirm_n = {v['confirm_n']}, got {v['confirm_m']!r}"
         )
-    return TrackerConfig(**v)
+    return TrackerConfig(**config_values(TRACKER_KEYS, "tracker", v))
