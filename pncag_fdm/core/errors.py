@@ -16,6 +16,14 @@ class ScenarioError(PncagError):
     """
 
 
+class UnknownKeyError(ScenarioError):
+    """A key that no table of the file declares; ``key`` is its full dotted name."""
+
+    def __init__(self, message: str, key: str):
+        super().__init__(message)
+        self.key = key
+
+
 class StartError(ScenarioError):
     """The scenario's start cannot be flown: an intruder starts inside the ownship's safety region.
 

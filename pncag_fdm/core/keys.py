@@ -14,12 +14,12 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from .errors import ScenarioError
+from .errors import ScenarioError, UnknownKeyError
 from .limits import MAX_MAGNITUDE
 
 __all__ = [
     "CHECKS", "KINDS", "REQUIRED", "Key", "check_fields", "config_defaults", "config_values", "key_error",
-    "markdown_table", "parse_table", "value_of",
+    "markdown_table", "parse_table", "unknown_key", "value_of",
 ]  # fmt: skip
 
 REQUIRED = object()  #: marker of a key without a default
@@ -119,6 +119,11 @@ def config_values(keys: Iterable[Key], section: str, values: Mapping[str, Any]) 
     return {k.attribute: k.to_config(values[k.name]) for k in keys if k.section == section}
 
 
+def unknown_key(where: str, dotted: str, known: Iterable[str]) -> UnknownKeyError:
+    """The error of a key no table declares: ``"{where}: key '{dotted}': unknown key (known: ...)"``."""
+    return UnknownKeyError(f"{where}: key '{dotted}': unknown key (known: {', '.join(sorted(known))})", dotted)
+
+
 def key_error(where: str, dotted: str, expected: str, got: object = REQUIRED) -> ScenarioError:
     """The error of a value: ``"{where}: key '{dotted}': expected {expected}, got {got!r}"``."""
     tail = "" if got is REQUIRED else f", got {got!r}"
@@ -202,7 +207,7 @@ def parse_table(where: str, label: str, table: object, keys: Iterable[Key], *, s
             continue
         dotted = f"{label}.{name}" if label else name
         if name not in mine:
-            raise ScenarioError(f"{where}: key '{dotted}': unknown key (known: {', '.join(sorted(mine))})")
+            raise unknown_key(where, dotted, mine)
         out[name] = value_of(where, dotted, mine[name], raw)
     for name, key in mine.items():
         if name not in out:

@@ -32,6 +32,7 @@ import numpy as np
 
 from ..core.errors import ScenarioError
 from ..core.frames import psi_to_heading_deg
+from ..core.keys import unknown_key
 
 #: the parametric keys, in the order they are drawn
 PARAMETERS = (
@@ -74,7 +75,7 @@ def check_parametric(spec: Mapping, *, where: str, prefix: str = "encounters") -
         out[key] = (float(pair[0]), float(pair[1]))
     unknown = sorted(set(spec) - set(out))
     if unknown:
-        raise ScenarioError(f"{where}: key '{prefix}.{unknown[0]}': unknown key (known: {', '.join(sorted(out))})")
+        raise unknown_key(where, f"{prefix}.{unknown[0]}", out)
     return out
 
 

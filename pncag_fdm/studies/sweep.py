@@ -26,7 +26,6 @@ from __future__ import annotations
 import csv
 import json
 import math
-import re
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -34,7 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from ..core.atomic import atomic_write_text
-from ..core.errors import PncagError
+from ..core.errors import PncagError, UnknownKeyError
 from ..core.toml import dumps
 from ..evaluation.statistics import weighted_quantile
 from .campaign import EVENTS, MODEL_SOURCE_KEYS, CampaignConfig, load_campaign, read_rows, run_campaign
@@ -175,12 +174,6 @@ def _set(mapping: dict, parts: list[str], value) -> dict:
     return out
 
 
-def _unknown_key(message: str, key: str) -> bool:
-    """Whether a validation ``message`` says that ``key`` (or a table on its path) is unknown."""
-    m = re.search(r"key '([^']*)': unknown key", message)
-    return m is not None and (key == m.group(1) or key.startswith(m.group(1) + "."))
-
-
 def plan_sweep(config: str | Path, key: str, values: str | list[str], out: str | Path | None = None) -> SweepPlan:
     """Check a sweep: the campaign file, ``key`` and every value (a comma-separated string or a list of texts).
 
@@ -236,9 +229,11 @@ def plan_sweep(config: str | Path, key: str, values: str | list[str], out: str |
         text = dumps(_set(data, parts, v))
         try:
             cfg = load_campaign(path, text=text)
-        except PncagError as exc:
-            if _unknown_key(str(exc), key):
+        except UnknownKeyError as exc:
+            if key == exc.key or key.startswith(exc.key + "."):  # the swept key (or a table on its path)
                 raise PncagError(f"--param {key}: not a key of the campaign file's schema: {exc}") from None
+            raise PncagError(f"--values: {key} = {t!r} is refused: {exc}") from None
+        except PncagError as exc:
             raise PncagError(f"--values: {key} = {t!r} is refused: {exc}") from None
         except Exception as exc:  # noqa: BLE001 - a check that raised is a refusal of the value, said in one line
             raise PncagError(f"--values: {key} = {t!r} is refused: {type(exc).__name__}: {exc}") from None

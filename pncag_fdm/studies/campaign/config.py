@@ -7,7 +7,7 @@ import tomllib
 from pathlib import Path
 
 from ...core.errors import ScenarioError
-from ...core.keys import REQUIRED, Key, parse_table
+from ...core.keys import REQUIRED, Key, parse_table, unknown_key
 from ...guidance.registry import AVOIDANCE_LAWS
 from .drawing import Unstartable, draw_encounter, encounter_model
 
@@ -188,7 +188,7 @@ def _check_source(source: str, raw: dict, where: str) -> dict:
 
         unknown = sorted(set(raw) - {"file"})
         if unknown:
-            raise ScenarioError(f"{where}: key 'encounters.{unknown[0]}': unknown key (known: file)")
+            raise unknown_key(where, f"encounters.{unknown[0]}", ("file",))
         f = raw.get("file")
         if not isinstance(f, str) or not f:
             raise ScenarioError(f"{where}: key 'encounters.file': expected the name of a CSV file of encounters")
@@ -198,7 +198,7 @@ def _check_source(source: str, raw: dict, where: str) -> dict:
     keys = dict(MODEL_SOURCE_KEYS)
     for k, v in raw.items():
         if k not in keys:
-            raise ScenarioError(f"{where}: key 'encounters.{k}': unknown key (known: {', '.join(sorted(keys))})")
+            raise unknown_key(where, f"encounters.{k}", keys)
         if isinstance(v, bool) or not isinstance(v, int | float) or not v > 0:
             raise ScenarioError(f"{where}: key 'encounters.{k}': expected a positive number, got {v!r}")
         keys[k] = float(v)
