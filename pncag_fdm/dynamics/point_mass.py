@@ -326,8 +326,3 @@ def rhs_continuous(state: np.ndarray | list[float], a_enu: Vec3) -> list[float]:
     psi_dot = (-ax * sp + ay * cp) / (v * max(cg, _COS_FLOOR))
     gam_dot = (-ax * sg * cp - ay * sg * sp + az * cg) / v
     return [v * cg * cp, v * cg * sp, v * sg, v_dot, psi_dot, gam_dot]
-
-
-def command_accel(command: GuidanceCommand) -> Vec3:
-    """ENU acceleration of a command evaluated at the current state (continuous law)."""
-    return command.accel_enu()

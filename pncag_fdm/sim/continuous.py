@@ -19,7 +19,7 @@ from scipy.integrate import solve_ivp
 from ..core.errors import ScenarioError
 from ..core.frames import velocity_from_angles
 from ..core.state import AircraftState
-from ..dynamics.point_mass import command_accel, rhs_continuous
+from ..dynamics.point_mass import rhs_continuous
 from ..guidance.protocol import GuidanceLaw
 from ..scenarios.loader import Scenario
 from .result import SimulationResult, build_result, command_row
@@ -65,7 +65,7 @@ def simulate_continuous(
 
         def rhs(tt, yy, mem=mem):
             cmd, _ = law.step(_own(yy), truth(tt), mem)
-            return rhs_continuous(yy, command_accel(cmd))
+            return rhs_continuous(yy, cmd.accel_enu())
 
         def switch(tt, yy, mem=mem):
             return 1.0 if law.step(_own(yy), truth(tt), mem)[1] == mem else -1.0
@@ -94,7 +94,7 @@ def simulate_continuous(
             own = _own(yk)
             rows.append((tk, *own.position_m, *own.velocity_mps))
             cmd, _ = law.step(own, truth(tk), mem)
-            cmds.append(command_row(cmd, command_accel(cmd)))
+            cmds.append(command_row(cmd, cmd.accel_enu()))
             next_k += 1
         if sol.status == 0:
             break
