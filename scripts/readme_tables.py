@@ -2,7 +2,8 @@
 
 Each table stands between ``<!-- NAME:start -->`` and ``<!-- NAME:end -->`` markers and is
 :func:`pncag_fdm.core.keys.markdown_table` of its keys: ``campaign-keys``, the ``[campaign]`` table
-(:func:`pncag_fdm.studies.campaign.campaign_keys`).
+(:func:`pncag_fdm.studies.campaign.campaign_keys`), and ``encounters-<source>-keys``, each source's
+``[encounters]`` keys (:func:`pncag_fdm.studies.campaign.encounter_keys`).
 
     python scripts/readme_tables.py [--check] [README.md]
 """
@@ -14,12 +15,15 @@ import sys
 from pathlib import Path
 
 from pncag_fdm.core.keys import markdown_table
-from pncag_fdm.studies.campaign import campaign_keys
+from pncag_fdm.studies.campaign import SOURCES, campaign_keys, encounter_keys
 
 
 def tables() -> dict[str, str]:
     """Each generated table of the README by its marker name."""
-    return {"campaign-keys": markdown_table(campaign_keys())}
+    out = {"campaign-keys": markdown_table(campaign_keys())}
+    for source in SOURCES:
+        out[f"encounters-{source}-keys"] = markdown_table(encounter_keys(source)[1:])  # without the source key
+    return out
 
 
 def rewrite(text: str) -> str:

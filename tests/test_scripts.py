@@ -126,13 +126,16 @@ def test_the_scripts_pools_give_the_same_figures_on_one_worker_and_on_two():
 
 
 def test_the_readmes_generated_key_tables_are_their_declarations(tmp_path):
-    """The [campaign] table in the README is markdown_table(campaign_keys()); a stale one is found and rewritten."""
+    """The README's key tables are their declarations ([campaign], each source's [encounters]); a stale one is
+    found and rewritten."""
     from pncag_fdm.core.keys import markdown_table
     from pncag_fdm.studies.campaign import campaign_keys
 
     text = (ROOT / "README.md").read_text()
     start, end = "<!-- campaign-keys:start -->\n", "<!-- campaign-keys:end -->"
     assert text[text.index(start) + len(start) : text.index(end)] == markdown_table(campaign_keys())
+    script = ROOT / "scripts" / "readme_tables.py"
+    assert subprocess.run([sys.executable, str(script), "--check"], capture_output=True, text=True).returncode == 0
     stale = tmp_path / "README.md"
     stale.write_text(text.replace("| `campaign.max_draws` |", "| `campaign.old_key` |"))
     check = [sys.executable, str(ROOT / "scripts" / "readme_tables.py"), str(stale), "--check"]

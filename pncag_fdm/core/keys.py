@@ -25,8 +25,8 @@ __all__ = [
 REQUIRED = object()  #: marker of a key without a default
 
 #: what a value can be: a string, a number, a whole number, true or false, three numbers, one of some strings,
-#: a list of distinct ones of some strings
-KINDS = ("str", "float", "int", "bool", "vec3", "choice", "choices")
+#: a list of distinct ones of some strings, a number or a pair [low, high] of numbers (a range to draw from)
+KINDS = ("str", "float", "int", "bool", "vec3", "choice", "choices", "range")
 #: the checks of a number: ``(0, inf)``, ``[0, inf)``, ``(0, 1]``, ``[0, 1]``, ``(0, 1)``, ``0..7`` and ``(0, 180]``;
 #: of a string: not empty
 CHECKS = (
@@ -169,6 +169,15 @@ def value_of(where: str, dotted: str, key: Key, raw: object) -> object:
         if not ok:
             raise key_error(where, dotted, "a list of distinct ones of " + ", ".join(key.choices), raw)
         return tuple(raw)
+    if key.kind == "range":
+        what = "a number or a pair [low, high]"
+        pair = raw if isinstance(raw, list) else [raw, raw]
+        if len(pair) != 2:
+            raise key_error(where, dotted, what, raw)
+        low, high = (_number(where, dotted, key, x, what) for x in pair)
+        if low > high:
+            raise key_error(where, dotted, what + " with low <= high", raw)
+        return (low, high)
     if key.kind == "vec3":
         if not (isinstance(raw, list) and len(raw) == 3):
             raise key_error(where, dotted, "an array of 3 numbers [east, north, up]", raw)
@@ -254,5 +263,7 @@ def markdown_table(keys: Iterable[Key]) -> str:
             kind += f" {k.choices[0]:,} to {k.choices[1]:,}"
         elif k.check == "nonnegative":
             kind += " >= 0"
+        elif k.check == "positive":
+            kind += " > 0"
         lines.append(f"| `{k.dotted}` | {kind} | {_cell(k)} | {k.doc} |")
     return "\n".join(lines) + "\n"

@@ -30,9 +30,8 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from ..core.errors import ScenarioError
 from ..core.frames import psi_to_heading_deg
-from ..core.keys import unknown_key
+from ..core.keys import REQUIRED, Key, parse_table
 
 #: the parametric keys, in the order they are drawn
 PARAMETERS = (
@@ -44,39 +43,62 @@ PARAMETERS = (
     "relative_heading_deg",
     "intruder_vertical_rate_mps",
 )
-#: parameters that must be positive
-_POSITIVE = ("t_cpa_s", "own_speed_mps")
 #: seconds flown after the closest approach
 AFTER_CPA_S = 60.0
 
+#: the ``[encounters]`` keys of the parametric source (the table in the module docstring), each a range to draw
+#: from uniformly (or one number) except the ownship's altitude
+PARAMETRIC_KEYS = (
+    Key(
+        "encounters",
+        "hmd_m",
+        "range",
+        REQUIRED,
+        "signed horizontal miss distance at t_cpa_s (+: intruder to the right of v_own - v_intruder)",
+        unit="m",
+    ),
+    Key(
+        "encounters",
+        "vmd_m",
+        "range",
+        REQUIRED,
+        "signed vertical miss distance at t_cpa_s (+: intruder above)",
+        unit="m",
+    ),
+    Key(
+        "encounters",
+        "t_cpa_s",
+        "range",
+        REQUIRED,
+        "time of the straight flights' horizontal closest approach",
+        "positive",
+        unit="s",
+    ),
+    Key(
+        "encounters", "own_speed_mps", "range", REQUIRED, "ownship speed (level, heading north)", "positive", unit="m/s"
+    ),
+    Key("encounters", "intruder_speed_mps", "range", REQUIRED, "intruder horizontal speed", "nonnegative", unit="m/s"),
+    Key(
+        "encounters",
+        "relative_heading_deg",
+        "range",
+        REQUIRED,
+        "intruder heading minus ownship heading, clockwise (180: head-on)",
+        unit="deg",
+    ),
+    Key("encounters", "intruder_vertical_rate_mps", "range", REQUIRED, "intruder vertical rate (constant)", unit="m/s"),
+    Key("encounters", "own_altitude_m", "float", REQUIRED, "ownship altitude", unit="m"),
+)
+
 
 def check_parametric(spec: Mapping, *, where: str, prefix: str = "encounters") -> dict[str, tuple[float, float]]:
-    """``spec`` checked: each parameter a number or a ``[low, high]`` pair; ``own_altitude_m`` a number.
+    """``spec`` checked against :data:`PARAMETRIC_KEYS`: each parameter a number or a ``[low, high]`` pair.
 
     Returns ``name -> (low, high)`` (equal for a fixed value) and ``own_altitude_m -> (a, a)``.
     """
-    out: dict[str, tuple[float, float]] = {}
-    for key in (*PARAMETERS, "own_altitude_m"):
-        if key not in spec:
-            raise ScenarioError(f"{where}: missing key '{prefix}.{key}'")
-        raw = spec[key]
-        pair = raw if isinstance(raw, list | tuple) else [raw, raw]
-        if key == "own_altitude_m" and isinstance(raw, list | tuple):
-            raise ScenarioError(f"{where}: key '{prefix}.{key}': expected a number, got {raw!r}")
-        ok = len(pair) == 2 and all(
-            isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v) and abs(v) <= 1e9 for v in pair
-        )
-        if not ok or pair[0] > pair[1]:
-            raise ScenarioError(f"{where}: key '{prefix}.{key}': expected a number or a pair [low, high], got {raw!r}")
-        if key in _POSITIVE and not pair[0] > 0.0:
-            raise ScenarioError(f"{where}: key '{prefix}.{key}': expected positive values, got {raw!r}")
-        if key == "intruder_speed_mps" and pair[0] < 0.0:
-            raise ScenarioError(f"{where}: key '{prefix}.{key}': expected values >= 0, got {raw!r}")
-        out[key] = (float(pair[0]), float(pair[1]))
-    unknown = sorted(set(spec) - set(out))
-    if unknown:
-        raise unknown_key(where, f"{prefix}.{unknown[0]}", out)
-    return out
+    out = parse_table(where, prefix, spec, PARAMETRIC_KEYS)
+    out["own_altitude_m"] = (out["own_altitude_m"], out["own_altitude_m"])
+    return {k: out[k] for k in (*PARAMETERS, "own_altitude_m")}
 
 
 def parametric_encounter(

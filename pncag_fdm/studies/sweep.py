@@ -36,7 +36,7 @@ from ..core.atomic import atomic_write_text
 from ..core.errors import PncagError, UnknownKeyError
 from ..core.toml import dumps
 from ..evaluation.statistics import weighted_quantile
-from .campaign import EVENTS, MODEL_SOURCE_KEYS, CampaignConfig, load_campaign, read_rows, run_campaign
+from .campaign import EVENTS, CampaignConfig, load_campaign, read_rows, run_campaign
 
 __all__ = [
     "METRICS",
@@ -102,7 +102,10 @@ def _schema_kind(key: str) -> str | None:
         kinds = {k.name: {"choice": "str", "choices": "array"}.get(k.kind, k.kind) for k in campaign_keys()}
         return kinds.get(name)
     if section == "encounters":
-        return "str" if name in ("source", "file") else "float" if name in MODEL_SOURCE_KEYS else None
+        from .campaign import encounter_keys
+
+        kinds = {k.name: {"choice": "str", "range": None}.get(k.kind, k.kind) for k in encounter_keys()}
+        return kinds.get(name)
     from ..scenarios.schema import KEYS
     from ..sensors import SENSOR_KEYS
     from ..tracking import TRACKER_KEYS

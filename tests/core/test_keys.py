@@ -37,3 +37,17 @@ def test_the_markdown_table_shows_kind_choices_range_and_default():
     table = markdown_table((LAWS, n)).splitlines()
     assert table[2] == "| `campaign.avoidance` | choices: `pncag`, `mvp`, `none` | required | laws |"
     assert table[3] == "| `campaign.max_draws` | int 1 to 1,000 | 10 | draws |"
+
+
+def test_a_range_is_a_number_or_an_ordered_pair_each_end_checked():
+    speed = Key("encounters", "intruder_speed_mps", "range", REQUIRED, "speed", "nonnegative")
+    assert value_of("f.toml", "encounters.intruder_speed_mps", speed, 40) == (40.0, 40.0)
+    assert value_of("f.toml", "encounters.intruder_speed_mps", speed, [40.0, 160]) == (40.0, 160.0)
+    for raw, what in (
+        ([160.0, 40.0], "a number or a pair \\[low, high\\] with low <= high"),
+        ([1.0, 2.0, 3.0], "a number or a pair \\[low, high\\]"),
+        ([-1.0, 5.0], "a number >= 0"),
+        ("fast", "a number or a pair \\[low, high\\]"),
+    ):
+        with pytest.raises(ScenarioError, match=f"key 'encounters.intruder_speed_mps': expected {what}, got"):
+            value_of("f.toml", "encounters.intruder_speed_mps", speed, raw)

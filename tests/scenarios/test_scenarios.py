@@ -127,7 +127,7 @@ def test_readme_documents_every_key():
     rows = dict(
         (m.group(1), (m.group(2), m.group(3)))
         for m in re.finditer(r"^\| `([a-z0-9_\[\].]+)` \| (\w+) \| ([^|]+) \|", text, flags=re.M)
-        if not m.group(1).startswith(("sensors.", "tracker.", "campaign."))
+        if not m.group(1).startswith(("sensors.", "tracker.", "campaign.", "encounters."))
     )
     expected = {
         (k.dotted if k.section != "intruder" else f"intruder[].{k.name}"): (k.kind, _default_cell(k)) for k in KEYS

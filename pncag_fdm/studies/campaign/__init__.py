@@ -36,6 +36,7 @@ from .config import (
     WELL_CLEAR_MARGIN,
     CampaignConfig,
     campaign_keys,
+    encounter_keys,
     load_campaign,
 )
 from .drawing import Unstartable, draw_census, draw_encounter, draw_spawn_key, encounter_model, first_startable
@@ -59,6 +60,7 @@ __all__ = [
     "SOURCE_FILE",
     "UNSTARTABLE",
     "campaign_keys",
+    "encounter_keys",
     "Unstartable",
     "WELL_CLEAR_MARGIN",
     "campaign_encounter",

@@ -7,7 +7,7 @@ import tomllib
 from pathlib import Path
 
 from ...core.errors import ScenarioError
-from ...core.keys import REQUIRED, Key, parse_table, unknown_key
+from ...core.keys import REQUIRED, Key, parse_table
 from ...guidance.registry import AVOIDANCE_LAWS
 from .drawing import Unstartable, draw_encounter, encounter_model
 
@@ -177,31 +177,45 @@ def _check_first_draw(cfg: CampaignConfig) -> None:
 MODEL_SOURCE_KEYS = {"own_speed_mps": 60.0, "own_altitude_m": 1500.0, "t_cpa_s": 150.0, "duration_s": 180.0}
 
 
+def encounter_keys(source: str | None = None) -> tuple[Key, ...]:
+    """The ``[encounters]`` table's keys: ``source``, then those of one source (all three without ``source``)."""
+    from ...encounters.parametric import PARAMETRIC_KEYS
+
+    docs = {
+        "own_speed_mps": ("the ownship's cruise speed, north", "m/s"),
+        "own_altitude_m": ("the ownship's altitude", "m"),
+        "t_cpa_s": ("the time of the unequipped closest approach", "s"),
+        "duration_s": ("the flight's duration", "s"),
+    }
+    by_source = {
+        "mit-ll-uncor": tuple(
+            Key("encounters", k, "float", v, docs[k][0], "positive", unit=docs[k][1])
+            for k, v in MODEL_SOURCE_KEYS.items()
+        ),
+        "parametric": PARAMETRIC_KEYS,
+        "csv": (Key("encounters", "file", "str", REQUIRED, "the CSV file of encounters, relative to the campaign "
+                    "file (pncag_fdm.encounters.table)", "nonempty"),),
+    }  # fmt: skip
+    head = (Key("encounters", "source", "choice", REQUIRED, "where the encounters come from", choices=SOURCES),)
+    if source is None:
+        return head + tuple(k for ks in by_source.values() for k in ks)
+    return head + by_source[source]
+
+
 def _check_source(source: str, raw: dict, where: str) -> dict:
-    """The ``[encounters]`` keys checked once: parametric ranges, or the model source's numbers."""
+    """The ``[encounters]`` keys checked once: parametric ranges, the CSV file, or the model source's numbers."""
     if source == "parametric":
         from ...encounters.parametric import check_parametric
 
         return check_parametric(raw, where=where)
+    values = parse_table(where, "encounters", {"source": source, **raw}, encounter_keys(source))
     if source == "csv":
         from ...encounters.table import load_encounter_table
 
-        unknown = sorted(set(raw) - {"file"})
-        if unknown:
-            raise unknown_key(where, f"encounters.{unknown[0]}", ("file",))
-        f = raw.get("file")
-        if not isinstance(f, str) or not f:
-            raise ScenarioError(f"{where}: key 'encounters.file': expected the name of a CSV file of encounters")
-        p = Path(f)
+        p = Path(values["file"])
         p = p if p.is_absolute() else Path(where).parent / p
         return {"file": str(p), "rows": load_encounter_table(p, key="encounters.file")}
-    keys = dict(MODEL_SOURCE_KEYS)
-    for k, v in raw.items():
-        if k not in keys:
-            raise unknown_key(where, f"encounters.{k}", keys)
-        if isinstance(v, bool) or not isinstance(v, int | float) or not v > 0:
-            raise ScenarioError(f"{where}: key 'encounters.{k}': expected a positive number, got {v!r}")
-        keys[k] = float(v)
+    keys = {k: values[k] for k in MODEL_SOURCE_KEYS}
     if not keys["t_cpa_s"] < keys["duration_s"]:
         raise ScenarioError(f"{where}: key 'encounters.t_cpa_s': expected a time before encounters.duration_s")
     return keys
