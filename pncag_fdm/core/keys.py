@@ -18,8 +18,8 @@ from .errors import ScenarioError, UnknownKeyError
 from .limits import MAX_MAGNITUDE
 
 __all__ = [
-    "CHECKS", "KINDS", "REQUIRED", "Key", "check_fields", "config_defaults", "config_values", "key_error",
-    "markdown_table", "parse_table", "unknown_key", "value_of",
+    "CHECKS", "KINDS", "REQUIRED", "Key", "check_fields", "config_defaults", "config_values", "default_cell",
+    "key_error", "markdown_table", "parse_table", "unknown_key", "value_of",
 ]  # fmt: skip
 
 REQUIRED = object()  #: marker of a key without a default
@@ -240,7 +240,8 @@ def check_fields(obj: Any, *, positive=(), nonnegative=(), probability=()) -> No
                 raise ValueError(f"{cls}.{name} must be {what}, got {v!r}")
 
 
-def _cell(key: Key) -> str:
+def default_cell(key: Key) -> str:
+    """A key's default as the README's tables write it: required, none, true/false, "text" or the number."""
     if key.required:
         return "required"
     if key.default is None:
@@ -265,5 +266,5 @@ def markdown_table(keys: Iterable[Key]) -> str:
             kind += " >= 0"
         elif k.check == "positive":
             kind += " > 0"
-        lines.append(f"| `{k.dotted}` | {kind} | {_cell(k)} | {k.doc} |")
+        lines.append(f"| `{k.dotted}` | {kind} | {default_cell(k)} | {k.doc} |")
     return "\n".join(lines) + "\n"

@@ -155,6 +155,14 @@ MAX_ORIGIN_LAT_DEG = 89.0
 _fail = key_error
 
 
+def starts_inside(own_position_m, intruder_position_m, guidance: PNCAGParams) -> bool:
+    """Whether an intruder at ``intruder_position_m`` is inside the ownship's safety region: the circle of
+    ``safety_radius_m`` (2D law), or the cylinder of that radius and ``safety_half_height_m`` (3D law)."""
+    dx, dy, dz = (intruder_position_m[q] - own_position_m[q] for q in range(3))
+    inside_h = math.hypot(dx, dy) <= guidance.safety_radius_m
+    return inside_h and (guidance.law == "2d" or abs(dz) <= guidance.safety_half_height_m)
+
+
 def _table(where: str, label: str, section: str, table: object) -> dict[str, object]:
     """The scenario table ``section`` (named ``label``) checked against its rows of :data:`KEYS`."""
     return parse_table(where, label, table, [k for k in KEYS if k.section == section])
@@ -307,11 +315,7 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
     if abs(own.gamma_rad) >= 0.5 * math.pi:
         raise _fail(where, "ownship.flight_path_deg", "an angle strictly between -90 and 90", o["flight_path_deg"])
     for i, intr in enumerate(intruders):
-        dx = intr.position_m[0] - own.position_m[0]
-        dy = intr.position_m[1] - own.position_m[1]
-        dz = intr.position_m[2] - own.position_m[2]
-        inside_h = math.hypot(dx, dy) <= params.safety_radius_m
-        if inside_h and (law == "2d" or abs(dz) <= params.safety_half_height_m):
+        if starts_inside(own.position_m, intr.position_m, params):
             err = _fail(
                 where,
                 f"intruder[{i}].position_m",

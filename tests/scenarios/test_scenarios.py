@@ -7,6 +7,7 @@ from pathlib import Path
 import pytest
 
 from pncag_fdm.core.errors import ScenarioError
+from pncag_fdm.core.keys import default_cell
 from pncag_fdm.core.units import DEG
 from pncag_fdm.scenarios.loader import load_scenario, shipped_scenarios
 from pncag_fdm.scenarios.schema import KEYS
@@ -109,18 +110,6 @@ def test_bad_files(tmp_path):
     assert load_scenario(bom).name == "paper-2d-case1"
 
 
-def _default_cell(key):
-    if key.required:
-        return "required"
-    if key.default is None:
-        return "none"
-    if isinstance(key.default, bool):
-        return str(key.default).lower()
-    if isinstance(key.default, str):
-        return f'"{key.default}"'
-    return repr(key.default)
-
-
 def test_readme_documents_every_key():
     """The README's table of scenario keys lists exactly the loader's keys, with their types and defaults."""
     text = (ROOT / "README.md").read_text()
@@ -130,7 +119,7 @@ def test_readme_documents_every_key():
         if not m.group(1).startswith(("sensors.", "tracker.", "campaign.", "encounters."))
     )
     expected = {
-        (k.dotted if k.section != "intruder" else f"intruder[].{k.name}"): (k.kind, _default_cell(k)) for k in KEYS
+        (k.dotted if k.section != "intruder" else f"intruder[].{k.name}"): (k.kind, default_cell(k)) for k in KEYS
     }
     assert {k: (t, d.strip()) for k, (t, d) in rows.items()} == expected
 

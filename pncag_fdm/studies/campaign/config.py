@@ -9,7 +9,7 @@ from pathlib import Path
 from ...core.errors import ScenarioError
 from ...core.keys import REQUIRED, Key, parse_table
 from ...guidance.registry import AVOIDANCE_LAWS
-from .drawing import Unstartable, draw_encounter, encounter_model
+from .drawing import Unstartable, encounter_model, first_start
 
 SOURCES = ("mit-ll-uncor", "parametric", "csv")
 
@@ -160,17 +160,13 @@ def _check_first_draw(cfg: CampaignConfig) -> None:
     A draw that cannot start (:class:`StartError`) is no mistake, unless no draw of encounter 0 can:
     then the ranges make every encounter unstartable.
     """
-    model = encounter_model(cfg)
-    reason = ""
-    for k in range(cfg.max_draws):
-        try:
-            draw_encounter(cfg, 0, model, k)
-            return
-        except Unstartable as exc:
-            reason = str(exc)
-    if cfg.source == "csv":
-        return  # the row is a rejected row of the campaign
-    raise ScenarioError(f"{reason} (no draw of encounter 0 could start in campaign.max_draws = {cfg.max_draws})")
+    try:
+        first_start(cfg, 0, encounter_model(cfg))
+    except Unstartable as exc:
+        if cfg.source != "csv":  # a CSV row that cannot start is a rejected row of the campaign
+            raise ScenarioError(
+                f"{exc} (no draw of encounter 0 could start in campaign.max_draws = {cfg.max_draws})"
+            ) from None
 
 
 #: the keys of the encounter model's source and their defaults

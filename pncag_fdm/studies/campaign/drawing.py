@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import math
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -41,7 +40,7 @@ def draw_encounter(cfg: CampaignConfig, index: int, model, draw: int = 0):
 
     A draw that cannot start raises :class:`Unstartable` (a :class:`StartError` of the scenario).
     """
-    from ...scenarios.loader import from_mapping
+    from ...scenarios.loader import from_mapping, starts_inside
 
     rng = np.random.default_rng(np.random.SeedSequence(cfg.seed, spawn_key=draw_spawn_key(index, draw)))
     where = cfg.path
@@ -93,8 +92,7 @@ def draw_encounter(cfg: CampaignConfig, index: int, model, draw: int = 0):
     }
     g = sc.guidance
     p0 = intruder.state_at(0.0).position_m
-    dx, dy, dz = (p0[q] - sc.ownship.position_m[q] for q in range(3))
-    if math.hypot(dx, dy) <= g.safety_radius_m and (g.law == "2d" or abs(dz) <= g.safety_half_height_m):
+    if starts_inside(sc.ownship.position_m, p0, g):
         raise Unstartable(
             f"{where}: encounter {index}: the drawn intruder starts inside the ownship's safety region "
             f"(guidance.safety_radius_m{'' if g.law == '2d' else ', guidance.safety_half_height_m'}) "
@@ -121,19 +119,15 @@ def draw_census(cfg: CampaignConfig, encounters: int | None = None, *, progress:
     first_error = None
     bar = Progress(n, enabled=progress, unit="draws")
     for i in range(n):
-        for k in range(cfg.max_draws):
-            try:
-                draw_encounter(cfg, i, model, k)
-            except Unstartable:
-                continue
-            except Exception as exc:  # noqa: BLE001 - counted, as a campaign would have a row of it
-                failed += 1
-                first_error = first_error or f"encounter {i}: {type(exc).__name__}: {exc}"
-                break
-            by_draw[k] = by_draw.get(k, 0) + 1
-            break
-        else:
+        try:
+            k = first_start(cfg, i, model)[0]
+        except Unstartable:
             rejected += 1
+        except Exception as exc:  # noqa: BLE001 - counted, as a campaign would have a row of it
+            failed += 1
+            first_error = first_error or f"encounter {i}: {type(exc).__name__}: {exc}"
+        else:
+            by_draw[k] = by_draw.get(k, 0) + 1
         if i % 1000 == 999 or i == n - 1:
             bar.advance(1000 if i % 1000 == 999 else n % 1000)
     return {
@@ -146,13 +140,24 @@ def draw_census(cfg: CampaignConfig, encounters: int | None = None, *, progress:
     }
 
 
+def first_start(cfg: CampaignConfig, index: int, model, draws=None):
+    """Encounter ``index``'s first draw that starts, of ``draws`` (default: its ``max_draws`` draws in order):
+    ``(k, scenario, drawn)``. When none starts, the last draw's :class:`Unstartable` is raised."""
+    last = None
+    for k in range(cfg.max_draws) if draws is None else draws:
+        try:
+            return (k, *draw_encounter(cfg, index, model, k))
+        except Unstartable as exc:
+            last = exc
+    raise last
+
+
 def first_startable(cfg: CampaignConfig, model):
     """The scenario of the campaign's first draw that starts (encounter 0's first such draw, as a rule)."""
     first = None
     for i in range(cfg.encounters):
-        for k in range(cfg.max_draws):
-            try:
-                return draw_encounter(cfg, i, model, k)[0]
-            except Unstartable as exc:
-                first = first or exc
+        try:
+            return first_start(cfg, i, model)[1]
+        except Unstartable as exc:
+            first = first or exc
     raise PncagError(f"no draw of the campaign can start ({first})")

@@ -6,7 +6,7 @@ from pathlib import Path
 
 from ...core.errors import PncagError
 from .config import CampaignConfig, load_campaign
-from .drawing import Unstartable, draw_encounter, draw_spawn_key, encounter_model
+from .drawing import Unstartable, draw_spawn_key, encounter_model, first_start
 
 #: the campaign folder's note of where its file was (its relative paths are relative to that)
 SOURCE_FILE = "campaign-source.txt"
@@ -58,15 +58,11 @@ def campaign_encounter(folder: str | Path, index: int):
     mine = [r for r in read_rows(folder) if r["encounter"] == index]
     if mine and mine[0]["rejected"]:
         raise PncagError(f"--encounter {index}: the campaign rejected it ({mine[0]['error']})")
-    model = encounter_model(cfg)
-    draws = [mine[0]["draw"]] if mine else range(cfg.max_draws)
-    for k in draws:
-        try:
-            scenario, drawn = draw_encounter(cfg, index, model, k)
-            return cfg, scenario, {**drawn, "draw": k}, draw_spawn_key(index, k)
-        except Unstartable as exc:
-            reason = str(exc)
-    raise PncagError(f"--encounter {index}: no draw of it can start ({reason})")
+    try:
+        k, scenario, drawn = first_start(cfg, index, encounter_model(cfg), [mine[0]["draw"]] if mine else None)
+    except Unstartable as exc:
+        raise PncagError(f"--encounter {index}: no draw of it can start ({exc})") from None
+    return cfg, scenario, {**drawn, "draw": k}, draw_spawn_key(index, k)
 
 
 def read_rows(out: str | Path) -> list[dict]:
