@@ -187,15 +187,13 @@ class TrajectoryIntruder:
         """
         t = np.asarray(times_s, dtype=float)
         n = len(t)
+        if t.ndim != 1 or n < 2:
+            raise ValueError(f"from_rates needs at least two times (one interval of controls), got {t.size}")
         rates = [np.broadcast_to(np.asarray(r, dtype=float), (n - 1,)) for r in
                  (speed_rate_mps2, vertical_rate_mps, turn_rate_rad_s)]  # fmt: skip
         x, y, z = (float(c) for c in position_m)
         v, psi = float(speed_mps), float(psi_rad)
-        hdot = rates[1][0] if n > 1 else v * math.sin(gamma_rad)
-        if n < 2:
-            vh = math.sqrt(max(v * v - hdot * hdot, 0.0))
-            vel0 = (vh * math.cos(psi), vh * math.sin(psi), hdot)
-            return cls(name, t[:1], [(x, y, z)], [vel0], cooperative)
+        hdot = rates[1][0]
         # every substep at once: the speed and heading are sequential sums (np.cumsum adds in order, as a
         # loop would), the velocities and Simpson's increments elementwise, the positions sequential sums
         m = (n - 1) * substeps

@@ -34,6 +34,13 @@ def test_speed_and_climb_rates():
     )
 
 
+@pytest.mark.parametrize("times", [[0.0], [], [[0.0, 1.0]]])
+def test_integrated_rates_need_one_interval(times):
+    """Controls act over intervals: fewer than two times is refused by name, not by the table's constructor."""
+    with pytest.raises(ValueError, match="from_rates needs at least two times"):
+        TrajectoryIntruder.from_rates("a", (0.0, 0.0, 0.0), 50.0, 0.0, 0.0, times, 0.0, 0.0, 0.0)
+
+
 def test_table_with_velocities_is_met_at_its_nodes_and_extrapolated_straight():
     t = (0.0, 10.0, 20.0)
     p = ((0.0, 0.0, 100.0), (1000.0, 100.0, 100.0), (2000.0, 400.0, 120.0))
