@@ -152,29 +152,151 @@ def _intruder_figures(result, i: int) -> tuple[dict, dict[str, np.ndarray]]:
     nmac = (dh < NMAC_HORIZONTAL_M) & (np.abs(dz) < NMAC_VERTICAL_M)
     from ..sim.sources import track_errors_at
 
-    pos_err, vel_err = track_errors_at(result, i, k)
-    figures = {
-        "name": result.scenario.intruders[i].name,
-        "track_position_error_at_cpa_m": pos_err,
-        "track_velocity_error_at_cpa_mps": vel_err,
-        "min_range_m": float(rng[k]),
-        "t_cpa_s": t_cpa,
-        "min_horizontal_range_m": float(dh.min()),
-        "vertical_separation_at_cpa_m": float(abs(dz[k])),
-        "hmd_m": float(dh[k]),
-        "vmd_m": float(abs(dz[k])),
-        "min_normalized_separation": float(norm.min()),
-        "t_min_normalized_separation_s": float(c["t_s"][int(np.argmin(norm))]),
-        "time_as_threat_s": float(w[threat].sum()),
+    figures = intruder_entry(
+        result.scenario.intruders[i].name,
+        track_errors=track_errors_at(result, i, k),
+        min_range_m=float(rng[k]),
+        t_cpa_s=t_cpa,
+        min_horizontal_range_m=float(dh.min()),
+        hmd_m=float(dh[k]),
+        vmd_m=float(abs(dz[k])),
+        min_normalized_separation=float(norm.min()),
+        t_min_normalized_separation_s=float(c["t_s"][int(np.argmin(norm))]),
+        time_as_threat_s=float(w[threat].sum()),
+        tracks=tracks,
+        first_track_time_s=first_track,
+        time_tracked_s=float(w[tracked].sum()),
+        first_avoidance_time_s=first_avoid,
+        nmac=bool(nmac.any()),
+        well_clear=well_clear,
+    )
+    return figures, losses
+
+
+def intruder_entry(
+    name: str,
+    *,
+    min_range_m: float,
+    t_cpa_s: float,
+    min_horizontal_range_m: float,
+    hmd_m: float,
+    vmd_m: float,
+    min_normalized_separation: float,
+    t_min_normalized_separation_s: float,
+    time_as_threat_s: float,
+    time_tracked_s: float,
+    nmac: bool,
+    well_clear: dict,
+    first_track_time_s: float | None = 0.0,
+    first_avoidance_time_s: float | None = None,
+    tracks: list[int] | None = None,
+    track_errors: tuple[float | None, float | None] = (None, None),
+) -> dict:
+    """An intruder's entry of a summary (the module's figures), from the figures a flight measured.
+
+    The one place the entry's keys are written: :func:`summarize` and the compiled campaign path
+    (:mod:`pncag_fdm.studies.compiled`) both build it here. ``well_clear`` holds :func:`_loss_figures`'
+    keys for every definition of :data:`WELL_CLEAR`; ``track_errors`` the track's position and velocity
+    errors at the closest approach (``None`` on perfect information); ``first_track_time_s`` is ``0`` on
+    perfect information, ``None`` for an intruder never tracked.
+    """
+    first_avoid = first_avoidance_time_s
+    return {
+        "name": name,
+        "track_position_error_at_cpa_m": track_errors[0],
+        "track_velocity_error_at_cpa_mps": track_errors[1],
+        "min_range_m": min_range_m,
+        "t_cpa_s": t_cpa_s,
+        "min_horizontal_range_m": min_horizontal_range_m,
+        "vertical_separation_at_cpa_m": vmd_m,
+        "hmd_m": hmd_m,
+        "vmd_m": vmd_m,
+        "min_normalized_separation": min_normalized_separation,
+        "t_min_normalized_separation_s": t_min_normalized_separation_s,
+        "time_as_threat_s": time_as_threat_s,
         "tracks": tracks,
-        "first_track_time_s": first_track,
-        "time_tracked_s": float(w[tracked].sum()),
-        "time_to_cpa_at_first_track_s": None if first_track is None else t_cpa - first_track,
-        "time_to_cpa_at_first_avoidance_s": None if first_avoid is None else t_cpa - first_avoid,
-        "nmac": bool(nmac.any()),
+        "first_track_time_s": first_track_time_s,
+        "time_tracked_s": time_tracked_s,
+        "time_to_cpa_at_first_track_s": None if first_track_time_s is None else t_cpa_s - first_track_time_s,
+        "time_to_cpa_at_first_avoidance_s": None if first_avoid is None else t_cpa_s - first_avoid,
+        "nmac": nmac,
         **well_clear,
     }
-    return figures, losses
+
+
+def flight_entry(
+    scenario,
+    *,
+    model: str,
+    end_reason: str,
+    flight_time_s: float,
+    end_m,
+    max_accel_cmd_mps2: float,
+    max_accel_cmd_avoidance_mps2: float,
+    mode_switches: int,
+    time_in_avoidance_s: float,
+    time_avoiding_horizontally_s: float,
+    time_avoiding_vertically_s: float,
+    max_lateral_deviation_m: float,
+    max_vertical_deviation_m: float,
+    path_length_m: float,
+    along_end_m: float | None,
+    v0_mps: float,
+    intruders: list[dict],
+    well_clear: dict,
+) -> dict:
+    """A flight's summary (the module's figures) from the figures it measured and its intruders' entries
+    (:func:`intruder_entry`); ``well_clear`` is the union of the intruders' losses (:func:`_loss_figures`).
+
+    The one place the summary's keys are written (see :func:`intruder_entry`). The closest approach is
+    that of the intruder of least minimum range; the goal delay is ``flight_time_s - along_end_m / v0_mps``
+    (``None`` without a course, ``along_end_m`` ``None``, or without a speed).
+    """
+    sc = scenario
+    goal = sc.ownship.goal_m
+    delay = flight_time_s - along_end_m / v0_mps if along_end_m is not None and v0_mps > 0.0 else None
+    summary = {
+        "scenario": sc.name,
+        "model": model,
+        "law": sc.guidance.law,
+        "safety_radius_m": sc.guidance.safety_radius_m,
+        "safety_half_height_m": sc.guidance.safety_half_height_m,
+        "origin_lat_deg": sc.origin_lat_deg,
+        "origin_lon_deg": sc.origin_lon_deg,
+        "goal_m": list(goal),
+        "start_m": list(sc.ownship.position_m),
+        "end_reason": end_reason,
+        "flight_time_s": flight_time_s,
+        "reached_goal": end_reason == "goal",
+        "goal_miss_m": math.dist(end_m, goal),
+        "min_range_m": None,
+        "min_horizontal_range_m": None,
+        "min_normalized_separation": None,
+        "t_cpa_s": None,
+        "hmd_m": None,
+        "vmd_m": None,
+        "nmac": any(p["nmac"] for p in intruders),
+        "max_accel_cmd_mps2": max_accel_cmd_mps2,
+        "max_accel_cmd_avoidance_mps2": max_accel_cmd_avoidance_mps2,
+        "mode_switches": mode_switches,
+        "time_in_avoidance_s": time_in_avoidance_s,
+        "time_avoiding_horizontally_s": time_avoiding_horizontally_s,
+        "time_avoiding_vertically_s": time_avoiding_vertically_s,
+        "max_lateral_deviation_m": max_lateral_deviation_m,
+        "max_vertical_deviation_m": max_vertical_deviation_m,
+        "path_length_m": path_length_m,
+        "goal_delay_s": delay,
+        "intruders": intruders,
+    }
+    if intruders:
+        closest = min(intruders, key=lambda p: p["min_range_m"])
+        summary["min_range_m"] = closest["min_range_m"]
+        summary["t_cpa_s"] = closest["t_cpa_s"]
+        summary["hmd_m"], summary["vmd_m"] = closest["hmd_m"], closest["vmd_m"]
+        summary["min_horizontal_range_m"] = min(p["min_horizontal_range_m"] for p in intruders)
+        summary["min_normalized_separation"] = min(p["min_normalized_separation"] for p in intruders)
+    summary.update(well_clear)
+    return summary
 
 
 def summarize(result) -> dict:
@@ -197,59 +319,38 @@ def summarize(result) -> dict:
         lateral = (lx * ey - ly * ex) / length
         frac = np.clip(along / length, 0.0, 1.0)
     else:
+        along = None
         lateral = np.hypot(ex, ey)
         frac = np.zeros_like(t)
     vertical = c["own_z_m"] - (z0 + frac * (gz - z0))
-    v0 = math.hypot(c["own_vx_mps"][0], c["own_vy_mps"][0])
-    delay = float(t[-1] - along[-1] / v0) if length > 0.0 and v0 > 0.0 else None
     modes = c["mode"][1:] if len(t) > 1 else c["mode"]
     path = float(np.sum(np.sqrt(np.diff(c["own_x_m"]) ** 2 + np.diff(c["own_y_m"]) ** 2 + np.diff(c["own_z_m"]) ** 2)))
-    goal_miss = math.dist((c["own_x_m"][-1], c["own_y_m"][-1], c["own_z_m"][-1]), sc.ownship.goal_m)
-    summary = {
-        "scenario": sc.name,
-        "model": result.model,
-        "law": sc.guidance.law,
-        "safety_radius_m": sc.guidance.safety_radius_m,
-        "safety_half_height_m": sc.guidance.safety_half_height_m,
-        "origin_lat_deg": sc.origin_lat_deg,
-        "origin_lon_deg": sc.origin_lon_deg,
-        "goal_m": list(sc.ownship.goal_m),
-        "start_m": list(sc.ownship.position_m),
-        "end_reason": result.end_reason,
-        "flight_time_s": float(t[-1]),
-        "reached_goal": result.end_reason == "goal",
-        "goal_miss_m": goal_miss,
-        "min_range_m": None,
-        "min_horizontal_range_m": None,
-        "min_normalized_separation": None,
-        "t_cpa_s": None,
-        "hmd_m": None,
-        "vmd_m": None,
-        "nmac": any(p["nmac"] for p in per),
-        "max_accel_cmd_mps2": float(a_cmd.max()),
-        "max_accel_cmd_avoidance_mps2": float(a_cmd[avoid].max()) if avoid.any() else 0.0,
-        "mode_switches": int(np.count_nonzero(np.diff(modes))),
-        "time_in_avoidance_s": float(w[avoid].sum()),
-        "time_avoiding_horizontally_s": float(w[avoid & (c["plane"] == Plane.HORIZONTAL)].sum()),
-        "time_avoiding_vertically_s": float(w[avoid & (c["plane"] == Plane.VERTICAL)].sum()),
-        "max_lateral_deviation_m": float(np.abs(lateral).max()),
-        "max_vertical_deviation_m": float(np.abs(vertical).max()),
-        "path_length_m": path,
-        "goal_delay_s": delay,
-        "intruders": per,
-    }
-    if per:
-        closest = min(per, key=lambda p: p["min_range_m"])
-        summary["min_range_m"] = closest["min_range_m"]
-        summary["t_cpa_s"] = closest["t_cpa_s"]
-        summary["hmd_m"], summary["vmd_m"] = closest["hmd_m"], closest["vmd_m"]
-        summary["min_horizontal_range_m"] = min(p["min_horizontal_range_m"] for p in per)
-        summary["min_normalized_separation"] = min(p["min_normalized_separation"] for p in per)
+    well_clear = {}
     for wc in WELL_CLEAR:  # with any intruder: the union of the losses
         loss = np.zeros(len(t), dtype=bool)
         for _, losses in flown:
             loss |= losses[wc.name]
-        summary.update(_loss_figures(wc.name, t, w, loss))
+        well_clear.update(_loss_figures(wc.name, t, w, loss))
+    summary = flight_entry(
+        sc,
+        model=result.model,
+        end_reason=result.end_reason,
+        flight_time_s=float(t[-1]),
+        end_m=(c["own_x_m"][-1], c["own_y_m"][-1], c["own_z_m"][-1]),
+        max_accel_cmd_mps2=float(a_cmd.max()),
+        max_accel_cmd_avoidance_mps2=float(a_cmd[avoid].max()) if avoid.any() else 0.0,
+        mode_switches=int(np.count_nonzero(np.diff(modes))),
+        time_in_avoidance_s=float(w[avoid].sum()),
+        time_avoiding_horizontally_s=float(w[avoid & (c["plane"] == Plane.HORIZONTAL)].sum()),
+        time_avoiding_vertically_s=float(w[avoid & (c["plane"] == Plane.VERTICAL)].sum()),
+        max_lateral_deviation_m=float(np.abs(lateral).max()),
+        max_vertical_deviation_m=float(np.abs(vertical).max()),
+        path_length_m=path,
+        along_end_m=None if along is None else float(along[-1]),
+        v0_mps=math.hypot(c["own_vx_mps"][0], c["own_vy_mps"][0]),
+        intruders=per,
+        well_clear=well_clear,
+    )
     summary.update(result.info)
     return summary
 

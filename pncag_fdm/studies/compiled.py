@@ -37,14 +37,40 @@ _GUARD = 1.0 + 1e-9
 _MISS_MARGIN = 1.0 + 1e-6
 _TWO_PI = 2.0 * math.pi
 
-# the kernel's output vector
+#: the kernel's parameter vector, by name (:func:`fly_laws` fills it by name, the kernel reads ``_P.<name>``)
+_PARAMS = (
+    "dt", "total", "per_update", "x", "y", "z", "speed", "psi", "wind_x", "wind_y", "wind_z", "goal_x", "goal_y",
+    "goal_z", "goal_radius", "equipped", "navigation_constant", "safety_radius", "navigation_gain", "tie_tolerance",
+    "lookahead", "max_accel", "probe",
+)  # fmt: skip
+#: the kernel's output vector, by name (the kernel writes ``_O.<name>``, :func:`fly_laws` reads the names)
 _OUT = (
     "samples", "goal", "t_end", "x_end", "y_end", "z_end", "min_range", "t_cpa", "hmd", "vmd", "min_dh",
     "min_norm", "t_min_norm", "nmac", "lowc_do365", "t_first_do365", "time_do365", "lowc_f3442", "t_first_f3442",
     "time_f3442", "time_avoid", "t_first_avoid", "max_a", "max_a_avoid", "switches", "max_lat", "max_vert", "path",
     "time_total", "along_end", "v0", "triggered",
 )  # fmt: skip
-_I = {name: i for i, name in enumerate(_OUT)}
+#: the well-clear definitions' numbers, by name
+_WELL_CLEAR = ("dmod1", "zthr1", "hmdstar1", "taumod1", "dmod2", "zthr2")
+#: an intruder's motion for the kernel: its kind, then a straight line (position, velocity) or a steady turn
+#: (position, speed, heading, flight-path angle, turn rate); ``_TABLE``: the track is given as arrays
+_LINE = ("kind", "x", "y", "z", "a", "b", "c", "turn_rate")
+_TABLE, _STRAIGHT, _TURNING = 0.0, 1.0, 2.0
+
+
+def _slots(names: tuple[str, ...]):
+    """The slot of each name in a vector laid out as ``names``: ``_slots(names).<name>`` (a tuple of
+    integers, which numba compiles as constants)."""
+    from collections import namedtuple
+
+    return namedtuple("Slots", names)(*range(len(names)))
+
+
+_P = _slots(_PARAMS)
+_O = _slots(_OUT)
+_W = _slots(_WELL_CLEAR)
+_L = _slots(_LINE)
+_N_OUT = len(_OUT)
 
 
 def unsupported(scenario, avoidance: str, sensor: str | None) -> str | None:
@@ -96,26 +122,29 @@ def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = ()) 
     intr = scenario.intruders[0]
     if isinstance(intr, Intruder) and intr.turn_rate_rad_s == 0.0:
         # straight: the kernel computes Intruder.track's p + t v itself, the same operations
-        line = np.array([1.0, *intr.position_m, *intr.velocity_mps, 0.0])
+        line = np.array([_STRAIGHT, *intr.position_m, *intr.velocity_mps, 0.0])
         ip = iv = np.empty((0, 3))
     else:
-        line = np.zeros(8)
+        line = np.zeros(len(_LINE))  # _TABLE
         if isinstance(intr, Intruder):  # turning
-            line[:] = (2.0, *intr.position_m, intr.speed_mps, intr.psi_rad, intr.gamma_rad, intr.turn_rate_rad_s)
+            line[:] = (_TURNING, *intr.position_m, intr.speed_mps, intr.psi_rad, intr.gamma_rad, intr.turn_rate_rad_s)
         ip, iv = (np.ascontiguousarray(a) for a in intr.track(t))
 
     def kernel(avoidance: str, probe: bool) -> dict:
-        params = np.array(
-            [
-                dt, float(total), float(per_update), *own.position_m, own.speed_mps, own.psi_rad, *scenario.wind_mps,
-                *own.goal_m, scenario.goal_radius_m, 1.0 if avoidance == "pncag" else 0.0, g.navigation_constant,
-                g.safety_radius_m, g.navigation_gain, g.tie_tolerance_rad, g.lookahead_s, g.max_accel_mps2,
-                1.0 if probe else 0.0,
-            ],
-            dtype=float,
-        )  # fmt: skip
+        values = {
+            "dt": dt, "total": float(total), "per_update": float(per_update),
+            "x": own.position_m[0], "y": own.position_m[1], "z": own.position_m[2],
+            "speed": own.speed_mps, "psi": own.psi_rad,
+            "wind_x": scenario.wind_mps[0], "wind_y": scenario.wind_mps[1], "wind_z": scenario.wind_mps[2],
+            "goal_x": own.goal_m[0], "goal_y": own.goal_m[1], "goal_z": own.goal_m[2],
+            "goal_radius": scenario.goal_radius_m, "equipped": 1.0 if avoidance == "pncag" else 0.0,
+            "navigation_constant": g.navigation_constant, "safety_radius": g.safety_radius_m,
+            "navigation_gain": g.navigation_gain, "tie_tolerance": g.tie_tolerance_rad, "lookahead": g.lookahead_s,
+            "max_accel": g.max_accel_mps2, "probe": 1.0 if probe else 0.0,
+        }  # fmt: skip
+        params = np.array([values[name] for name in _PARAMS], dtype=float)
         out = _kernel(params, t, ip, iv, line, _WC)
-        return {name: float(out[i]) for name, i in _I.items()}
+        return {name: float(out[i]) for i, name in enumerate(_OUT)}
 
     flown: dict[str, dict] = {}
     if "none" in laws:
@@ -134,7 +163,7 @@ def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = ()) 
     return rows
 
 
-#: the well-clear definitions' numbers, in the kernel's order
+#: the well-clear definitions' numbers, laid out as _WELL_CLEAR
 _WC = np.array([DO365.dmod_m, DO365.zthr_m, DO365.hmd_star_m, DO365.taumod_s, F3442.dmod_m, F3442.zthr_m])
 
 
@@ -143,12 +172,12 @@ def _opt(x: float) -> float | None:
 
 
 def _summary(scenario, avoidance: str, o: dict) -> dict:
-    """The nested summary of :func:`pncag_fdm.evaluation.metrics.summarize`, from the kernel's figures."""
-    g = scenario.guidance
-    own = scenario.ownship
-    goal = own.goal_m
+    """The nested summary of :func:`pncag_fdm.evaluation.metrics.summarize`, from the kernel's figures, built
+    by the same functions (:func:`~pncag_fdm.evaluation.metrics.intruder_entry`,
+    :func:`~pncag_fdm.evaluation.metrics.flight_entry`)."""
+    from ..evaluation.metrics import flight_entry, intruder_entry
+
     t_cpa = o["t_cpa"]
-    first_avoid = _opt(o["t_first_avoid"])
     well_clear = {}
     for name in ("do365", "f3442"):
         lost = o[f"lowc_{name}"] > 0.0
@@ -159,64 +188,44 @@ def _summary(scenario, avoidance: str, o: dict) -> dict:
                 f"time_in_lowc_{name}_s": o[f"time_{name}"],
             }
         )
-    per = {
-        "name": scenario.intruders[0].name,
-        "track_position_error_at_cpa_m": None,
-        "track_velocity_error_at_cpa_mps": None,
-        "min_range_m": o["min_range"],
-        "t_cpa_s": t_cpa,
-        "min_horizontal_range_m": o["min_dh"],
-        "vertical_separation_at_cpa_m": o["vmd"],
-        "hmd_m": o["hmd"],
-        "vmd_m": o["vmd"],
-        "min_normalized_separation": o["min_norm"],
-        "t_min_normalized_separation_s": o["t_min_norm"],
-        "time_as_threat_s": o["time_avoid"],
-        "tracks": None,
-        "first_track_time_s": 0.0,
-        "time_tracked_s": o["time_total"],
-        "time_to_cpa_at_first_track_s": t_cpa,
-        "time_to_cpa_at_first_avoidance_s": None if first_avoid is None else t_cpa - first_avoid,
-        "nmac": o["nmac"] > 0.0,
-        **well_clear,
-    }
-    x0, y0, _ = own.position_m
-    length = math.hypot(goal[0] - x0, goal[1] - y0)
+    per = intruder_entry(
+        scenario.intruders[0].name,
+        min_range_m=o["min_range"],
+        t_cpa_s=t_cpa,
+        min_horizontal_range_m=o["min_dh"],
+        hmd_m=o["hmd"],
+        vmd_m=o["vmd"],
+        min_normalized_separation=o["min_norm"],
+        t_min_normalized_separation_s=o["t_min_norm"],
+        time_as_threat_s=o["time_avoid"],
+        time_tracked_s=o["time_total"],
+        first_avoidance_time_s=_opt(o["t_first_avoid"]),
+        nmac=o["nmac"] > 0.0,
+        well_clear=well_clear,
+    )
+    x0, y0, _ = scenario.ownship.position_m
+    goal = scenario.ownship.goal_m
     end = "goal" if o["goal"] > 0.0 else "duration"
-    summary = {
-        "scenario": scenario.name,
-        "model": "point-mass",
-        "law": g.law,
-        "safety_radius_m": g.safety_radius_m,
-        "safety_half_height_m": g.safety_half_height_m,
-        "origin_lat_deg": scenario.origin_lat_deg,
-        "origin_lon_deg": scenario.origin_lon_deg,
-        "goal_m": list(goal),
-        "start_m": list(own.position_m),
-        "end_reason": end,
-        "flight_time_s": o["t_end"],
-        "reached_goal": end == "goal",
-        "goal_miss_m": math.dist((o["x_end"], o["y_end"], o["z_end"]), goal),
-        "min_range_m": o["min_range"],
-        "min_horizontal_range_m": o["min_dh"],
-        "min_normalized_separation": o["min_norm"],
-        "t_cpa_s": t_cpa,
-        "hmd_m": o["hmd"],
-        "vmd_m": o["vmd"],
-        "nmac": per["nmac"],
-        "max_accel_cmd_mps2": o["max_a"],
-        "max_accel_cmd_avoidance_mps2": o["max_a_avoid"],
-        "mode_switches": int(o["switches"]),
-        "time_in_avoidance_s": o["time_avoid"],
-        "time_avoiding_horizontally_s": o["time_avoid"],
-        "time_avoiding_vertically_s": 0.0,
-        "max_lateral_deviation_m": o["max_lat"],
-        "max_vertical_deviation_m": o["max_vert"],
-        "path_length_m": o["path"],
-        "goal_delay_s": o["t_end"] - o["along_end"] / o["v0"] if length > 0.0 and o["v0"] > 0.0 else None,
-        "intruders": [per],
-    }
-    summary.update(well_clear)  # one intruder: the union of the losses is its own
+    summary = flight_entry(
+        scenario,
+        model="point-mass",
+        end_reason=end,
+        flight_time_s=o["t_end"],
+        end_m=(o["x_end"], o["y_end"], o["z_end"]),
+        max_accel_cmd_mps2=o["max_a"],
+        max_accel_cmd_avoidance_mps2=o["max_a_avoid"],
+        mode_switches=int(o["switches"]),
+        time_in_avoidance_s=o["time_avoid"],
+        time_avoiding_horizontally_s=o["time_avoid"],  # the 2D law avoids in the horizontal plane only
+        time_avoiding_vertically_s=0.0,
+        max_lateral_deviation_m=o["max_lat"],
+        max_vertical_deviation_m=o["max_vert"],
+        path_length_m=o["path"],
+        along_end_m=o["along_end"] if math.hypot(goal[0] - x0, goal[1] - y0) > 0.0 else None,
+        v0_mps=o["v0"],
+        intruders=[per],
+        well_clear=well_clear,  # one intruder: the union of the losses is its own
+    )
     summary["avoidance"] = avoidance
     return summary
 
@@ -309,30 +318,32 @@ def _wrap(a):
 def _kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar path
     # a turning intruder: the law sees Intruder.state_at (math), the figures Intruder.track (numpy), as on
     # the scalar path
-    turning = line[0] == 2.0
-    t_psi, t_w = line[5], line[7]
-    t_vh = line[4] * math.cos(line[6])
-    t_vz = line[4] * math.sin(line[6])
+    turning = line[_L.kind] == _TURNING
+    t_psi, t_w = line[_L.b], line[_L.turn_rate]  # heading, turn rate
+    t_vh = line[_L.a] * math.cos(line[_L.c])  # speed, flight-path angle
+    t_vz = line[_L.a] * math.sin(line[_L.c])
     t_r = t_vh / t_w if turning else 0.0
-    if line[0] == 1.0:  # a straight intruder: its track here
+    if line[_L.kind] == _STRAIGHT:  # a straight intruder (position; velocity in a, b, c): its track here
         ip = np.empty((t.size, 3))
         iv = np.empty((t.size, 3))
         for jj in range(t.size):
             for c in range(3):
-                ip[jj, c] = line[1 + c] + t[jj] * line[4 + c]
-                iv[jj, c] = line[4 + c]
-    h = params[0]
-    total = int(params[1])
-    per_update = int(params[2])
-    x, y, z = params[3], params[4], params[5]
-    speed, psi0 = params[6], params[7]
-    wx, wy, wz = params[8], params[9], params[10]
-    gx, gy, gz = params[11], params[12], params[13]
-    goal_r = params[14]
+                ip[jj, c] = line[_L.x + c] + t[jj] * line[_L.a + c]
+                iv[jj, c] = line[_L.a + c]
+    h = params[_P.dt]
+    total = int(params[_P.total])
+    per_update = int(params[_P.per_update])
+    x, y, z = params[_P.x], params[_P.y], params[_P.z]
+    speed, psi0 = params[_P.speed], params[_P.psi]
+    wx, wy, wz = params[_P.wind_x], params[_P.wind_y], params[_P.wind_z]
+    gx, gy, gz = params[_P.goal_x], params[_P.goal_y], params[_P.goal_z]
+    goal_r = params[_P.goal_radius]
     goal_r2 = goal_r * goal_r
-    equipped = params[15] > 0.0
-    nav_n, rp, gain, tie, lookahead, amax = params[16], params[17], params[18], params[19], params[20], params[21]
-    dmod1, zthr1, hmdstar1, taumod1, dmod2, zthr2 = wc[0], wc[1], wc[2], wc[3], wc[4], wc[5]
+    equipped = params[_P.equipped] > 0.0
+    nav_n, rp, gain = params[_P.navigation_constant], params[_P.safety_radius], params[_P.navigation_gain]
+    tie, lookahead, amax = params[_P.tie_tolerance], params[_P.lookahead], params[_P.max_accel]
+    dmod1, zthr1, hmdstar1, taumod1 = wc[_W.dmod1], wc[_W.zthr1], wc[_W.hmdstar1], wc[_W.taumod1]
+    dmod2, zthr2 = wc[_W.dmod2], wc[_W.zthr2]
     nmac_h, nmac_v = NMAC_HORIZONTAL_M, NMAC_VERTICAL_M
     # the model's state (PointMass.reset): the reference frame is the air mass
     vtx, vty, vtz = wx, wy, wz
@@ -350,8 +361,8 @@ def _kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar
     threat = -1
     side = 0
     # figures
-    out = np.full(32, np.nan)
-    probe = params[22] > 0.0
+    out = np.full(_N_OUT, np.nan)
+    probe = params[_P.probe] > 0.0
     triggered = 0.0
     min_range = np.inf
     t_cpa = hmd = vmd = 0.0
@@ -394,8 +405,8 @@ def _kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar
         if turning:  # Intruder.state_at, the same operations (math's sine and cosine, not numpy's)
             tj = t[j]
             psi_t = t_psi + t_w * tj
-            lpx = line[1] + t_r * (math.sin(psi_t) - math.sin(t_psi))
-            lpy = line[2] - t_r * (math.cos(psi_t) - math.cos(t_psi))
+            lpx = line[_L.x] + t_r * (math.sin(psi_t) - math.sin(t_psi))
+            lpy = line[_L.y] - t_r * (math.cos(psi_t) - math.cos(t_psi))
             ivx, ivy, ivz = t_vh * math.cos(psi_t), t_vh * math.sin(psi_t), t_vz
         else:
             lpx, lpy = ip[j, 0], ip[j, 1]
@@ -647,15 +658,16 @@ def _kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar
     if length > 0.0:
         max_lat = max_lat_num / length
         along = ((x - x0) * lx + (y - y0) * ly) / length
-    out[0] = j + 1
-    out[1] = goal
-    out[2] = t[j]
-    out[3], out[4], out[5] = x, y, z
-    out[6], out[7], out[8], out[9] = min_range, t_cpa, hmd, vmd
-    out[10], out[11], out[12], out[13] = min_dh, min_norm, t_min_norm, nmac
-    out[14], out[15], out[16] = lost1, t1, time1
-    out[17], out[18], out[19] = lost2, t2, time2
-    out[20], out[21], out[22], out[23] = time_avoid, first_avoid, max_a, max_a_avoid
-    out[24], out[25], out[26], out[27] = switches, max_lat, max_vert, path
-    out[28], out[29], out[30], out[31] = time_total, along, v0, triggered
+    out[_O.samples] = j + 1
+    out[_O.goal] = goal
+    out[_O.t_end] = t[j]
+    out[_O.x_end], out[_O.y_end], out[_O.z_end] = x, y, z
+    out[_O.min_range], out[_O.t_cpa], out[_O.hmd], out[_O.vmd] = min_range, t_cpa, hmd, vmd
+    out[_O.min_dh], out[_O.min_norm], out[_O.t_min_norm], out[_O.nmac] = min_dh, min_norm, t_min_norm, nmac
+    out[_O.lowc_do365], out[_O.t_first_do365], out[_O.time_do365] = lost1, t1, time1
+    out[_O.lowc_f3442], out[_O.t_first_f3442], out[_O.time_f3442] = lost2, t2, time2
+    out[_O.time_avoid], out[_O.t_first_avoid] = time_avoid, first_avoid
+    out[_O.max_a], out[_O.max_a_avoid] = max_a, max_a_avoid
+    out[_O.switches], out[_O.max_lat], out[_O.max_vert], out[_O.path] = switches, max_lat, max_vert, path
+    out[_O.time_total], out[_O.along_end], out[_O.v0], out[_O.triggered] = time_total, along, v0, triggered
     return out

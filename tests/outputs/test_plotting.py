@@ -214,3 +214,36 @@ def test_runs_with_extreme_but_valid_values_are_drawn(case3, tmp_path):
     paths = plot_run(dataclasses.replace(case3, columns=cols), tmp_path / "figs")
     for p in paths:
         _check_png(p)
+
+
+def _campaign_rows(laws, n=6):
+    rows = []
+    for i in range(n):
+        for law in laws:
+            eq = law != "none"
+            rows.append({"encounter": i, "avoidance": law, "error": "", "weight": 1.0, "nmac": (not eq) and i == 0,
+                         "lowc_do365": i < 2, "min_horizontal_range_m": 100.0 * (i + 1) + 500.0 * eq,
+                         "hmd_m": 50.0 * i, "vmd_m": 10.0 * i})  # fmt: skip
+    return rows
+
+
+def _manoeuvre(n):
+    return {"n": n, "mean": 1.0, "p95": 2.0}
+
+
+def test_campaign_figures_come_from_their_table_and_a_figure_its_laws_cannot_draw_is_left_out():
+    """The campaign's figures are CAMPAIGN_FIGURES in that order; the paired figures (hmd_vmd, risk_ratio)
+    need an unequipped and an equipped law, and the manoeuvre figure a manoeuvre statistic."""
+    from pncag_fdm.outputs.plotting import CAMPAIGN_FIGURES, make_campaign_figures
+
+    stats = {"avoidance": {"none": {"manoeuvre": {"max_lateral_deviation_m": _manoeuvre(6)}},
+                           "pncag": {"risk_ratio": 0.0, "risk_ratio_ci95": [0.0, 3.0], "lowc_ratio": 1.0,
+                                     "manoeuvre": {"max_lateral_deviation_m": _manoeuvre(6)}}}}  # fmt: skip
+    figs = make_campaign_figures(_campaign_rows(("none", "pncag")), stats)
+    assert list(figs) == list(CAMPAIGN_FIGURES)
+    hmd_vmd = figs["hmd_vmd"].axes[0]
+    # the events by the equipped outcome: encounters 0 and 1 lost well clear; 2..5 kept it
+    counts = sorted(line.get_label() for line in hmd_vmd.get_lines())
+    assert counts == ["kept well clear (4)", "lost DO-365 well clear (2)"]
+    only_none = make_campaign_figures(_campaign_rows(("none",)), {"avoidance": {"none": {}}})
+    assert list(only_none) == ["separation"]

@@ -159,3 +159,20 @@ def test_a_turning_intruder_and_a_reached_goal_agree():
                 else:
                     assert x == b[k], (name, avoidance, k)
         assert b["end_reason"] == "goal" or name == "turning-intruder-2d"
+
+
+def test_every_named_slot_of_the_kernel_is_used_and_no_unnamed_one():
+    """The kernel's vectors are read and written by name: each parameter is read, each output written, and
+    no slot is reached by a bare index (a slot added to a table but not to the kernel fails here)."""
+    import inspect
+    import re
+
+    source = inspect.getsource(compiled._kernel)
+    for prefix, names in (("_P", compiled._PARAMS), ("_O", compiled._OUT), ("_W", compiled._WELL_CLEAR)):
+        assert set(re.findall(rf"\b{prefix}\.(\w+)", source)) == set(names), prefix
+    # a straight line's position and velocity are read as vectors from their first slot (_L.x + c, _L.a + c);
+    # a turn starts at an altitude its track carries
+    assert set(re.findall(r"\b_L\.(\w+)", source)) == set(compiled._LINE) - {"z"}
+    assert not re.search(r"\b(params|out|wc|line)\[\d", source)
+    written = set(re.findall(r"\b(?:out\[_O\.(\w+)\])", source))
+    assert written == set(compiled._OUT)

@@ -44,7 +44,7 @@ The package by section: :mod:`.common` (size, decimation, helpers, saving), :mod
 :mod:`.comparison`, :mod:`.campaign` and :mod:`.sweep`.
 """
 
-from .campaign import MANOEUVRE_FIGURES, MAX_SCATTER, make_campaign_figures, plot_campaign
+from .campaign import CAMPAIGN_FIGURES, MANOEUVRE_FIGURES, MAX_SCATTER, make_campaign_figures, plot_campaign
 from .common import (
     ACHIEVED_ACCEL_COLUMNS,
     COMMAND_ACCEL_COLUMNS,
@@ -62,6 +62,7 @@ from .sweep import SWEEP_FIGURES, SWEEP_LOG_SPAN, make_sweep_figures, plot_sweep
 
 __all__ = [
     "ACHIEVED_ACCEL_COLUMNS",
+    "CAMPAIGN_FIGURES",
     "COMMAND_ACCEL_COLUMNS",
     "COMPARISON_FIGURES",
     "DPI",
