@@ -15,12 +15,15 @@ import sys
 from pathlib import Path
 
 from pncag_fdm.core.keys import markdown_table
+from pncag_fdm.scenarios.schema import KEYS
 from pncag_fdm.studies.campaign import SOURCES, campaign_keys, encounter_keys
 
 
 def tables() -> dict[str, str]:
     """Each generated table of the README by its marker name."""
-    out = {"campaign-keys": markdown_table(campaign_keys())}
+    # the scenario file's keys; an intruder's are those of each [[intruder]] table
+    scenario = markdown_table(KEYS).replace("| `intruder.", "| `intruder[].")
+    out = {"scenario-keys": scenario, "campaign-keys": markdown_table(campaign_keys())}
     for source in SOURCES:
         out[f"encounters-{source}-keys"] = markdown_table(encounter_keys(source)[1:])  # without the source key
     return out

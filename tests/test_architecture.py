@@ -44,7 +44,7 @@ ROLE_FOLDERS = ("core", "sim", "evaluation", "outputs", "studies")
 LAYERS = (
     {"core", "sim", "evaluation", "outputs", "studies"},  # the role folders' own __init__: they import nothing
     {"core.units", "core.errors", "core.version", "core.limits", "core.frames", "core.state", "core.randomness",
-     "core.keys", "core.atomic", "core.progress", "core.geodesy", "core.toml"},
+     "core.keys", "core.atomic", "core.progress", "core.geodesy", "core.toml", "core.standards"},
     {"guidance"},
     {"dynamics", "sensors", "tracking", "fdm"},
     {"scenarios"},

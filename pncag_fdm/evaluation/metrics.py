@@ -30,15 +30,17 @@ goal was reached; ``None`` without a course or a speed).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
-from ..core.units import FT
+from ..core.standards import DO365, F3442, NMAC_HORIZONTAL_M, NMAC_VERTICAL_M, WELL_CLEAR, WellClear
 from ..guidance.types import Mode, Plane
 
-NMAC_HORIZONTAL_M = 500.0 * FT
-NMAC_VERTICAL_M = 100.0 * FT
+__all__ = [
+    "DO365", "F3442", "NMAC_HORIZONTAL_M", "NMAC_VERTICAL_M", "WELL_CLEAR", "WellClear", "flatten_summary",
+    "flight_entry", "intruder_entry", "intruder_figures", "loss_of_well_clear", "normalized_separation", "summarize",
+    "summary_row",
+]  # fmt: skip
 
 
 def normalized_separation(dh_m, dz_m, law: str, safety_radius_m: float, safety_half_height_m: float):
@@ -50,32 +52,6 @@ def normalized_separation(dh_m, dz_m, law: str, safety_radius_m: float, safety_h
     if law == "3d":
         return np.maximum(np.asarray(dh_m) / safety_radius_m, np.abs(dz_m) / safety_half_height_m)
     return np.asarray(dh_m) / safety_radius_m
-
-
-@dataclass(frozen=True)
-class WellClear:
-    """A well-clear definition (REFERENCE.md section 3; NASA/TM-2014-218280, DAIDALUS).
-
-    Loss of well clear iff ``|dz| <= ZTHR`` and (``|s| <= DMOD`` or (``s . v < 0`` and
-    ``0 <= tau_mod <= TAUMOD`` and ``HMD <= HMD*``)), with ``s``, ``v`` the horizontal relative position
-    and velocity, ``tau_mod = (DMOD^2 - |s|^2) / (s . v)`` and ``HMD`` the horizontal miss distance of
-    the straight relative motion; TCOA 0. Comparisons inclusive. Without a time term (``taumod_s``
-    ``None``) it is a cylinder.
-    """
-
-    name: str
-    dmod_m: float
-    zthr_m: float
-    hmd_star_m: float | None = None
-    taumod_s: float | None = None
-
-
-#: RTCA DO-365 (Phase I) well clear: DMOD = HMD* = 4000 ft, ZTHR 450 ft, modified tau 35 s, TCOA 0. The
-#: standard's 4000 ft, not DAIDALUS's 0.66 nmi (4010.2 ft)
-DO365 = WellClear("do365", 4000.0 * FT, 450.0 * FT, 4000.0 * FT, 35.0)
-#: ASTM F3442 (small UAS) well clear: a cylinder of 2000 ft and 250 ft
-F3442 = WellClear("f3442", 2000.0 * FT, 250.0 * FT)
-WELL_CLEAR = (DO365, F3442)
 
 
 def loss_of_well_clear(sx, sy, vx, vy, dz, wc: WellClear) -> np.ndarray:

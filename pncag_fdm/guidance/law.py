@@ -35,6 +35,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import ClassVar
 
+from ..core.standards import DO365
 from . import pncag2d, pncag3d
 from .navigation import navigation_accel
 from .types import (
@@ -49,6 +50,8 @@ from .types import (
 )
 
 LAWS = ("2d", "3d")
+#: the regions the law can protect: the paper's safety circle, or DO-365's well-clear volume
+REGIONS = ("paper", "do365")
 
 
 @dataclass(frozen=True, slots=True)
@@ -90,6 +93,16 @@ class PNCAGParams:
         as in the paper) leaves the law unbounded. The law is singular on the safety
         boundary (``tan(lambda)`` of Eq. 2 as ``R_T -> R_p``): an airframe that lags the
         command reaches the boundary still closing and is asked for an unbounded turn there.
+    region:
+        The region the law protects: ``"paper"`` (the safety circle of radius ``R_p``, reached at the
+        circle, as in the paper) or ``"do365"`` (2D: DO-365's horizontal well clear, see
+        :func:`.pncag2d.well_clear_gain`): the cone is that of the circle of radius
+        :attr:`protected_radius_m`, and the command drives the relative velocity to its edge by the
+        modified-tau horizon :attr:`horizon_s` instead of at the circle.
+    region_margin:
+        ``do365``: the protected radius is ``(1 + margin) HMD*``, a fraction.
+    region_time_margin_s:
+        ``do365``: the horizon is DO-365's modified tau threshold plus this, s.
     """
 
     law: str = "2d"
@@ -107,10 +120,37 @@ class PNCAGParams:
     blind_time_s: float = 0.25
     threat_coast_s: float = 5.0
     max_accel_mps2: float = math.inf
+    region: str = "paper"
+    region_margin: float = 0.1
+    region_time_margin_s: float = 5.0
+
+    @property
+    def protected_radius_m(self) -> float:
+        """The radius of the circle whose cone the law avoids, m: ``R_p``, or ``(1 + margin) HMD*``."""
+        if self.region == "do365":
+            return (1.0 + self.region_margin) * DO365.hmd_star_m
+        return self.safety_radius_m
+
+    @property
+    def horizon_s(self) -> float:
+        """The time before the tangent point by which the cone's edge must be reached, s (0: at it)."""
+        if self.region == "do365":
+            return DO365.taumod_s + self.region_time_margin_s
+        return 0.0
 
     def __post_init__(self) -> None:
         if self.law not in LAWS:
             raise ValueError(f"law must be one of {LAWS}, got {self.law!r}")
+        if self.region not in REGIONS:
+            raise ValueError(f"region must be one of {REGIONS}, got {self.region!r}")
+        if self.region != "paper" and self.law != "2d":
+            raise ValueError(f"region {self.region!r} is built for the 2D law only")
+        if not (math.isfinite(self.region_margin) and self.region_margin >= 0.0):
+            raise ValueError(f"region_margin must be a non-negative finite number, got {self.region_margin!r}")
+        if not (math.isfinite(self.region_time_margin_s) and self.region_time_margin_s >= 0.0):
+            raise ValueError(
+                f"region_time_margin_s must be a non-negative finite number, got {self.region_time_margin_s!r}"
+            )
         for name in (
             "navigation_constant",
             "safety_radius_m",
@@ -187,13 +227,13 @@ class PNCAG:
     # -- threat assessment ---------------------------------------------------------------
     def _in_conflict(self, own: AircraftState, intruder: AircraftState, geom: pncag2d.Geometry2D) -> bool:
         if self.params.law == "2d":
-            hit = pncag2d.in_obstacle_cone(geom, self.params.safety_radius_m)
+            hit = pncag2d.in_obstacle_cone(geom, self.params.protected_radius_m)
         else:
             hit = pncag3d.in_conflict_3d(own, intruder, self._p3d)
         return hit and time_to_cpa_s(own, intruder, self.params.law == "3d") <= self.params.lookahead_s
 
     def _is_past(self, geom: pncag2d.Geometry2D) -> bool:
-        return geom.range_rate_mps >= 0.0 and geom.range_m >= self.params.safety_radius_m
+        return geom.range_rate_mps >= 0.0 and geom.range_m >= self.params.protected_radius_m
 
     def step(
         self,
@@ -264,7 +304,7 @@ class PNCAG:
             g = geoms[threat]
             if side == 0:
                 side = pncag2d.choose_side(g, p.tie_tolerance_rad)
-            a_h = pncag2d.avoidance_accel(g, p.navigation_constant, p.safety_radius_m, side)
+            a_h = pncag2d.avoidance_accel(g, p.navigation_constant, p.protected_radius_m, side, p.horizon_s)
             cmd = GuidanceCommand(Mode.AVOIDANCE, threat, a_h, 0.0, u, Plane.HORIZONTAL, side)
             return cmd, GuidanceMemory(Mode.AVOIDANCE, threat, side, Plane.HORIZONTAL)
         a_h, a_v, plane, side, vertical = pncag3d.avoidance_command_3d_lean(

@@ -174,8 +174,13 @@ def theta_rate_eq2(geom: Geometry2D, safety_radius_m: float) -> float:
     )
 
 
-def avoidance_accel(geom: Geometry2D, navigation_constant: float, safety_radius_m: float, side: int) -> float:
+def avoidance_accel(
+    geom: Geometry2D, navigation_constant: float, safety_radius_m: float, side: int, horizon_s: float = 0.0
+) -> float:
     """Eq. (1), ``a = N v_rel theta_dot`` normal to ``v_rel``; the escape law inside the circle.
+
+    With a ``horizon_s`` (the well-clear region) the command is Eq. (1) times :func:`well_clear_gain`,
+    which reaches the cone's edge that long before the tangent point.
 
     Parameters
     ----------
@@ -187,6 +192,8 @@ def avoidance_accel(geom: Geometry2D, navigation_constant: float, safety_radius_
         ``R_p``, m.
     side:
         +1 left, -1 right.
+    horizon_s:
+        ``T``, s; 0 (the paper's law) leaves Eq. (1) as it is.
 
     Returns
     -------
@@ -194,10 +201,47 @@ def avoidance_accel(geom: Geometry2D, navigation_constant: float, safety_radius_
         Acceleration normal to ``v_rel``, m/s^2, positive turning ``v_rel`` counter-clockwise.
     """
     if geom.range_m > safety_radius_m:
-        return navigation_constant * geom.v_rel_mps * avoidance_rate(geom, safety_radius_m, side)
+        a = navigation_constant * geom.v_rel_mps * avoidance_rate(geom, safety_radius_m, side)
+        if horizon_s > 0.0:
+            a *= well_clear_gain(geom, safety_radius_m, horizon_s)
+        return a
     return escape_accel(
         geom.los_angle_rad, geom.psi_rel_rad, geom.v_rel_mps, navigation_constant, safety_radius_m, side
     )
+
+
+#: the well-clear gain's time-to-go floor, as a fraction of the horizon (see :func:`well_clear_gain`)
+HORIZON_FLOOR = 0.25
+
+
+def well_clear_gain(geom: Geometry2D, radius_m: float, horizon_s: float) -> float:
+    r"""The factor that makes Eq. (1) reach the cone's edge ``T = horizon_s`` before the tangent point.
+
+        The paper's law reaches the edge of the cone at the tangent point: with ``eps`` the angle of
+        ``v_rel`` from the collision avoidance vector and ``t_go = sqrt(R_T^2 - R^2) / v_rel`` the time to
+        the tangent point, the linearized law (small ``eps``, constant ``v_rel``; the rate of the vector is
+        ``eps / t_go``) gives :math:`\dotarepsilon = (1 - N)\,arepsilon / t_{go}`, so
+        :math:`arepsilon = arepsilon_0 (t_{go}/t_{go,0})^{N-1}`: the edge is met only at the circle.
+        DO-365's well clear is lost as soon as the modified tau falls under its threshold with the miss
+        under HMD*: on a course tangent to the circle of radius ``R >= HMD*`` that time is about
+        ``TAUMOD`` before the tangent point, when the paper's law still has the error
+        :math:`arepsilon_0 (T / t_{go,0})^{N-1}` left. Eq. (1) times ``k = t_go / (t_go - T)`` gives
+        :math:`\dotarepsilon = arepsilon\,(1/t_{go} - N/(t_{go} - T))`, whose solution
+
+        .. math:: arepsilon = arepsilon_0\,rac{t_{go,0}}{t_{go}}\left(rac{t_{go} - T}{t_{go,0} - T}
+    ight)^{N}
+
+        vanishes at ``t_go = T``, with the command :math:`a = N v_{rel} arepsilon / (t_{go} - T)
+        \propto (t_{go} - T)^{N-1}`, which vanishes there for ``N > 1`` (the paper's ``N > 2`` holds a
+        fortiori). At ``T = 0`` it is the paper's law and its solution. The paper's final time becomes the
+        horizon: the manoeuvre ends ``T`` before the tangent point. The gain's time to go is floored at
+        ``HORIZON_FLOOR * T``, so that a conflict found inside the horizon is flown at a bounded gain
+        (``k <= t_go / (HORIZON_FLOOR T)``) rather than an infinite one.
+    """
+    if geom.v_rel_mps == 0.0:  # no relative motion: no time to go, Eq. (1) is zero anyway
+        return 1.0
+    t_go = math.sqrt(geom.range_m * geom.range_m - radius_m * radius_m) / geom.v_rel_mps
+    return t_go / max(t_go - horizon_s, HORIZON_FLOOR * horizon_s)
 
 
 def escape_accel(

@@ -242,6 +242,9 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
                 raise ScenarioError(f"{where}: missing key 'guidance.{k}' (required by law = '3d')")
         if not alt_min < alt_max:
             raise _fail(where, "guidance.altitude_max_m", f"a value above guidance.altitude_min_m = {alt_min}", alt_max)
+    if g["region"] != "paper" and law != "2d":
+        raise _fail(where, "guidance.region", "'paper' with law = '3d' (the well-clear region is built for the 2D law)",
+                    g["region"])  # fmt: skip
     params = PNCAGParams(
         law=law,
         navigation_constant=g["navigation_constant"],
@@ -258,6 +261,9 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
         blind_time_s=g["blind_time_s"],
         threat_coast_s=g["threat_coast_s"],
         max_accel_mps2=math.inf if g["max_accel_mps2"] is None else g["max_accel_mps2"],
+        region=g["region"],
+        region_margin=g["region_margin"],
+        region_time_margin_s=g["region_time_margin_s"],
     )
     if m["margin"] < 1.0:
         raise _fail(where, "mvp.margin", "a number >= 1", m["margin"])

@@ -148,6 +148,32 @@ KEYS: tuple[Key, ...] = (
         "positive",
     ),
     Key(
+        "guidance",
+        "region",
+        "choice",
+        "paper",
+        "The region the law protects: `paper` (the safety circle of radius `safety_radius_m`, as in the paper) or "
+        "`do365` (2D: DO-365's horizontal well clear: the cone of a circle of `(1 + region_margin) HMD*`, its edge "
+        "reached `TAUMOD + region_time_margin_s` before the tangent point; not in the paper).",
+        choices=("paper", "do365"),
+    ),
+    Key(
+        "guidance",
+        "region_margin",
+        "float",
+        0.1,
+        "`do365`: the protected radius's margin over HMD*, a fraction.",
+        "nonnegative",
+    ),
+    Key(
+        "guidance",
+        "region_time_margin_s",
+        "float",
+        5.0,
+        "`do365`: the horizon's margin over DO-365's modified tau threshold (35 s), s.",
+        "nonnegative",
+    ),
+    Key(
         "mvp",
         "lookahead_s",
         "float",

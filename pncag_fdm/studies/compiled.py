@@ -28,7 +28,8 @@ from numba import njit
 from numba.core import cgutils, types
 from numba.extending import intrinsic
 
-from ..evaluation.metrics import DO365, F3442, NMAC_HORIZONTAL_M, NMAC_VERTICAL_M
+from ..core.standards import DO365, F3442, NMAC_HORIZONTAL_M, NMAC_VERTICAL_M
+from ..guidance.pncag2d import HORIZON_FLOOR
 
 __all__ = ["fly", "fly_laws", "unsupported"]
 
@@ -41,7 +42,7 @@ _TWO_PI = 2.0 * math.pi
 _PARAMS = (
     "dt", "total", "per_update", "x", "y", "z", "speed", "psi", "wind_x", "wind_y", "wind_z", "goal_x", "goal_y",
     "goal_z", "goal_radius", "equipped", "navigation_constant", "safety_radius", "navigation_gain", "tie_tolerance",
-    "lookahead", "max_accel", "probe",
+    "lookahead", "max_accel", "probe", "protected_radius", "horizon",
 )  # fmt: skip
 #: the kernel's output vector, by name (the kernel writes ``_O.<name>``, :func:`fly_laws` reads the names)
 _OUT = (
@@ -141,6 +142,7 @@ def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = ()) 
             "navigation_constant": g.navigation_constant, "safety_radius": g.safety_radius_m,
             "navigation_gain": g.navigation_gain, "tie_tolerance": g.tie_tolerance_rad, "lookahead": g.lookahead_s,
             "max_accel": g.max_accel_mps2, "probe": 1.0 if probe else 0.0,
+            "protected_radius": g.protected_radius_m, "horizon": g.horizon_s,
         }  # fmt: skip
         params = np.array([values[name] for name in _PARAMS], dtype=float)
         out = _kernel(params, t, ip, iv, line, _WC)
@@ -340,7 +342,9 @@ def _kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar
     goal_r = params[_P.goal_radius]
     goal_r2 = goal_r * goal_r
     equipped = params[_P.equipped] > 0.0
-    nav_n, rp, gain = params[_P.navigation_constant], params[_P.safety_radius], params[_P.navigation_gain]
+    # the law's circle (R_p, or the well-clear region's radius) and the figures' R_p
+    nav_n, rp, gain = params[_P.navigation_constant], params[_P.protected_radius], params[_P.navigation_gain]
+    r_norm, horizon = params[_P.safety_radius], params[_P.horizon]
     tie, lookahead, amax = params[_P.tie_tolerance], params[_P.lookahead], params[_P.max_accel]
     dmod1, zthr1, hmdstar1, taumod1 = wc[_W.dmod1], wc[_W.zthr1], wc[_W.hmdstar1], wc[_W.taumod1]
     dmod2, zthr2 = wc[_W.dmod2], wc[_W.zthr2]
@@ -469,6 +473,9 @@ def _kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar
                     tan_lam = rp / math.sqrt(rng * rng - rp * rp)
                     lam_dot = -(rdot / rng) * tan_lam
                     a_h = nav_n * vrel * (los + side * lam_dot)
+                    if horizon > 0.0 and vrel != 0.0:  # pncag2d.well_clear_gain
+                        t_go = math.sqrt(rng * rng - rp * rp) / vrel
+                        a_h *= t_go / max(t_go - horizon, HORIZON_FLOOR * horizon)
                 else:
                     err = _wrap(phi + math.pi - psi_rel)
                     if abs(abs(err) - math.pi) < 1e-9:
@@ -648,7 +655,7 @@ def _kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar
             if near_h:
                 if dh < min_dh:
                     min_dh = dh
-                nr = dh / rp
+                nr = dh / r_norm
                 if nr < min_norm:
                     min_norm, t_min_norm = nr, t[jj]
             if near_r:

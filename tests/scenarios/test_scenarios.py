@@ -111,11 +111,12 @@ def test_bad_files(tmp_path):
 
 
 def test_readme_documents_every_key():
-    """The README's table of scenario keys lists exactly the loader's keys, with their types and defaults."""
+    """The README's table of scenario keys (written by scripts/readme_tables.py) lists exactly the loader's
+    keys, with their types and defaults."""
     text = (ROOT / "README.md").read_text()
     rows = dict(
         (m.group(1), (m.group(2), m.group(3)))
-        for m in re.finditer(r"^\| `([a-z0-9_\[\].]+)` \| (\w+) \| ([^|]+) \|", text, flags=re.M)
+        for m in re.finditer(r"^\| `([a-z0-9_\[\].]+)` \| (\w+)[^|]* \| ([^|]+) \|", text, flags=re.M)
         if not m.group(1).startswith(("sensors.", "tracker.", "campaign.", "encounters."))
     )
     expected = {

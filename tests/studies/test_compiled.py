@@ -78,6 +78,23 @@ def test_a_few_encounters_agree_with_the_scalar_path():
 def test_a_thousand_random_encounters_agree_with_the_scalar_path_to_1e_9():
     scenarios = _encounters(1000, seed=2024)
     assert _worst(scenarios, "pncag") <= 1e-9
+
+
+WELL_CLEAR = {**TEMPLATE, "guidance": {**TEMPLATE["guidance"], "region": "do365", "region_margin": 0.15}}
+
+
+def test_the_well_clear_region_agrees_with_the_scalar_path():
+    """The well-clear region (pncag2d.well_clear_gain, the protected radius) flown both ways: the same rows."""
+    scenarios = _encounters(20, seed=11, template=WELL_CLEAR)
+    assert _worst(scenarios, "pncag") <= 1e-9
+    rows = [compiled.fly(sc, "pncag") for sc in scenarios]
+    assert any(r["time_in_avoidance_s"] > 0.0 for r in rows)
+
+
+@pytest.mark.slow
+def test_a_thousand_random_encounters_with_the_well_clear_region_agree_to_1e_9():
+    scenarios = _encounters(1000, seed=2025, template=WELL_CLEAR)
+    assert _worst(scenarios, "pncag") <= 1e-9
     assert _worst(scenarios[:200], "none") <= 1e-9
 
 

@@ -1,0 +1,120 @@
+"""The PNCAG law's well-clear region (guidance.region = "do365"): its derivation and its boundary.
+
+The derivation (:func:`pncag_fdm.guidance.pncag2d.well_clear_gain`): Eq. (1) times ``t_go / (t_go - T)``
+drives the angle ``eps`` of the relative velocity from the collision avoidance vector as
+``eps_0 (t_go0 / t_go) ((t_go - T) / (t_go0 - T))^N``, which is the paper's ``eps_0 (t_go / t_go0)^(N-1)``
+at ``T = 0``. The region's boundary is DO-365's horizontal well clear (with HMD* = DMOD) as the metrics
+test it (:func:`pncag_fdm.evaluation.metrics.loss_of_well_clear`).
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from pncag_fdm.core.errors import ScenarioError
+from pncag_fdm.core.standards import DO365
+from pncag_fdm.evaluation.metrics import loss_of_well_clear, summarize
+from pncag_fdm.guidance import pncag2d
+from pncag_fdm.guidance.law import PNCAGParams
+from pncag_fdm.guidance.types import AircraftState
+from pncag_fdm.scenarios.loader import from_mapping
+from pncag_fdm.sim.loop import run
+
+R_W = 1.1 * DO365.hmd_star_m  # the region's radius at the default margin, m
+
+
+def _scenario(region, intruder, *, duration_s=90.0, law="2d", **guidance):
+    return from_mapping(
+        {
+            "name": "wc", "source": "test", "origin_lat_deg": 40.0, "origin_lon_deg": -75.0,
+            "ownship": {"position_m": [0.0, 0.0, 1500.0], "speed_mps": 100.0, "heading_deg": 90.0,
+                        "goal_m": [40000.0, 0.0, 1500.0]},
+            "intruder": [{"name": "a", **intruder}],
+            "guidance": {"law": law, "safety_radius_m": R_W, "rate_hz": 20.0, "region": region, **guidance},
+            "simulation": {"dt_s": 0.01, "duration_s": duration_s},
+        },
+        where="test",
+    )  # fmt: skip
+
+
+@pytest.mark.parametrize(("region", "horizon_s"), [("paper", 0.0), ("do365", DO365.taumod_s + 5.0)])
+def test_the_angle_to_the_avoidance_vector_follows_the_linear_solution(region, horizon_s):
+    """A stationary intruder (|v_rel| constant, the linearization's assumption), eps_0 = 0.03 rad: the flown
+    angle follows the solution to 1 % until 10 s before the horizon (the linearization's own error is of order
+    eps_0 = 3 % at most, 0.4 % measured; nearer the horizon the angle is under 1e-4 rad and the 20 Hz update's
+    lag, not the law, sets its last digits), and with the region it is under 1e-4 rad 5 s before the horizon."""
+    y = -10000.0 * math.tan(math.asin(R_W / 10000.0) - 0.03)
+    result = run(_scenario(region, {"position_m": [10000.0, y, 1500.0], "speed_mps": 0.0, "heading_deg": 0.0}),
+                 model="point-mass", avoidance="pncag")  # fmt: skip
+    c = result.columns
+    rx, ry = c["int0_x_m"] - c["own_x_m"], c["int0_y_m"] - c["own_y_m"]
+    r, v = np.hypot(rx, ry), np.hypot(c["own_vx_mps"], c["own_vy_mps"])
+    eps = np.arctan2(c["own_vy_mps"], c["own_vx_mps"]) - (np.arctan2(ry, rx) + np.arcsin(R_W / r))
+    t_go = np.sqrt(r * r - R_W * R_W) / v
+    n = 3.0
+    predicted = eps[0] * (t_go[0] / t_go) * ((t_go - horizon_s) / (t_go[0] - horizon_s)) ** n
+    big = t_go > horizon_s + 10.0
+    assert big.sum() > 1000
+    assert np.max(np.abs(eps[big] / predicted[big] - 1.0)) < 0.01
+    if horizon_s > 0.0:
+        at_horizon = np.argmin(np.abs(t_go - (horizon_s + 5.0)))
+        assert abs(eps[at_horizon]) < 1e-4 < abs(eps[0]) / 100.0
+    else:  # the paper's law still has (45 / t_go0)^2 of the angle left there
+        at = np.argmin(np.abs(t_go - 45.0))
+        assert abs(eps[at]) == pytest.approx(abs(eps[0]) * (45.0 / t_go[0]) ** 2, rel=0.01)
+
+
+def test_head_on_the_paper_region_loses_do365_well_clear_and_the_well_clear_region_keeps_it():
+    """Head-on at 200 m/s closing from 12 km (t_go0 about 60 s): the paper's law meets the cone's edge only at
+    the circle and still has (40/60)^2 of the angle at the modified-tau horizon, a projected miss under HMD*;
+    with the region the edge is met by the horizon."""
+    intruder = {"position_m": [12000.0, 0.0, 1500.0], "speed_mps": 100.0, "heading_deg": 270.0}
+    out = {}
+    for region in ("paper", "do365"):
+        s = summarize(run(_scenario(region, intruder), model="point-mass", avoidance="pncag"))
+        out[region] = s
+        assert s["hmd_m"] >= R_W * (1.0 - 1e-3)  # both pass the circle (the paper's law, at it)
+    assert out["paper"]["lowc_do365"] and not out["do365"]["lowc_do365"]
+    # the earlier manoeuvre is the larger one (3.4 m/s^2 against 1.1), and stays under half a g here
+    assert out["paper"]["max_accel_cmd_avoidance_mps2"] < out["do365"]["max_accel_cmd_avoidance_mps2"] < 0.5 * 9.80665
+
+
+def test_the_regions_boundary_is_do365_horizontal_well_clear_on_random_states():
+    """With no margin the region's conflict test (the cone of the HMD* circle, closing) says exactly whether
+    the straight relative motion loses DO-365 well clear (co-altitude), by the metrics' own test along it."""
+    rng = np.random.default_rng(365)
+    agree = checked = 0
+    for _ in range(2000):
+        r = rng.uniform(1.05, 8.0) * DO365.dmod_m
+        phi = rng.uniform(-math.pi, math.pi)
+        speed = rng.uniform(10.0, 300.0)
+        psi = rng.uniform(-math.pi, math.pi)
+        own = AircraftState((0.0, 0.0, 1000.0), (speed * math.cos(psi), speed * math.sin(psi), 0.0))
+        intr = AircraftState((r * math.cos(phi), r * math.sin(phi), 1000.0), (0.0, 0.0, 0.0))
+        g = pncag2d.geometry_2d(own, intr)
+        hmd = abs(g.rx_m * g.vry_mps - g.ry_m * g.vrx_mps) / g.v_rel_mps
+        if abs(hmd - DO365.hmd_star_m) < 1e-6 * DO365.hmd_star_m:
+            continue  # on the boundary: the cone is open, the standard's test inclusive
+        t_cpa = max(0.0, (g.rx_m * g.vrx_mps + g.ry_m * g.vry_mps) / g.v_rel_mps**2)
+        t = np.concatenate((np.linspace(0.0, 2.0 * t_cpa + 1.0, 4001), [t_cpa]))
+        sx, sy = g.rx_m - g.vrx_mps * t, g.ry_m - g.vry_mps * t  # intruder minus ownship along the motion
+        lost = loss_of_well_clear(sx, sy, -g.vrx_mps + 0.0 * t, -g.vry_mps + 0.0 * t, 0.0 * t, DO365).any()
+        checked += 1
+        agree += pncag2d.in_obstacle_cone(g, DO365.hmd_star_m) == lost
+    assert checked > 1900 and agree == checked
+
+
+def test_the_region_is_refused_where_it_is_not_built():
+    with pytest.raises(ValueError, match="region must be one of"):
+        PNCAGParams(region="f3442")
+    with pytest.raises(ValueError, match="2D law only"):
+        PNCAGParams(law="3d", region="do365")
+    with pytest.raises(ValueError, match="region_margin"):
+        PNCAGParams(region="do365", region_margin=-0.1)
+    intruder = {"position_m": [16000.0, 0.0, 1500.0], "speed_mps": 100.0, "heading_deg": 270.0}
+    with pytest.raises(ScenarioError, match="guidance.region"):
+        _scenario("do365", intruder, law="3d", altitude_min_m=100.0, altitude_max_m=5000.0)
+    assert PNCAGParams().protected_radius_m == PNCAGParams().safety_radius_m and PNCAGParams().horizon_s == 0.0
+    p = PNCAGParams(region="do365", region_margin=0.2, region_time_margin_s=3.0)
+    assert p.protected_radius_m == pytest.approx(1.2 * 4000.0 * 0.3048) and p.horizon_s == 38.0
