@@ -309,3 +309,29 @@ def test_three_laws_side_by_side_on_the_same_encounters(tmp_path):
     table = (tmp_path / "out" / "campaign.md").read_text().splitlines()
     assert [r.split(" | ")[0] for r in table[2:5]] == ["| none", "| pncag", "| mvp"]
     assert table[2].split(" | ")[3] == "-" and table[4].split(" | ")[3].startswith("0 [0, ")
+
+
+@pytest.mark.slow
+def test_the_well_clear_region_keeps_do365_well_clear_where_the_paper_region_loses_it(tmp_path):
+    """1,000 MIT LL encounters (docs/campaign/mitll-2d-wellclear.toml's first 1,000, seed 2026) flown with the
+    paper's region and with the well-clear region, on the compiled path. Over 10,000 of them the LoWC ratio is
+    0.23 [0.18, 0.29] with the paper's region and 0.05 [0.03, 0.08] with the well-clear one (README, "A law
+    that keeps DO-365 well clear"); here the region must lose well clear in fewer encounters, induce no more
+    losses, and keep its ratio under 0.15 (at 1,000 encounters the ratio's interval is about twice as wide as
+    at 10,000: 0.15 is the 10,000-encounter upper bound, 0.08, widened by that factor) with every command
+    within its 20 m/s^2 bound."""
+    from pathlib import Path
+
+    text = (Path(__file__).parents[2] / "docs" / "campaign" / "mitll-2d-wellclear.toml").read_text()
+    text = text.replace("encounters = 10000", "encounters = 1000")
+    stats = {}
+    for region in ("paper", "do365"):
+        cfg = _config(tmp_path, text.replace('region = "do365"', f'region = "{region}"'), f"{region}.toml")
+        stats[region] = run_campaign(cfg, tmp_path / region, progress=False)["avoidance"]["pncag"]
+        rows = [r for r in read_rows(tmp_path / region) if r["avoidance"] == "pncag"]
+        assert all(r["engine"] == "compiled" for r in rows) and max(r["max_accel_cmd_mps2"] for r in rows) <= 20.0 * (
+            1.0 + 1e-9
+        )
+    paper, wc = stats["paper"], stats["do365"]
+    assert wc["induced_lowc"] <= paper["induced_lowc"]
+    assert wc["lowc_ratio"] < paper["lowc_ratio"] and wc["lowc_ratio"] <= 0.15
