@@ -315,10 +315,10 @@ def test_three_laws_side_by_side_on_the_same_encounters(tmp_path):
 def test_the_well_clear_region_keeps_do365_well_clear_where_the_paper_region_loses_it(tmp_path):
     """1,000 MIT LL encounters (docs/campaign/mitll-2d-wellclear.toml's first 1,000, seed 2026) flown with the
     paper's region and with the well-clear region, on the compiled path. Over 10,000 of them the LoWC ratio is
-    0.23 [0.18, 0.29] with the paper's region and 0.05 [0.03, 0.08] with the well-clear one (README, "A law
-    that keeps DO-365 well clear"); here the region must lose well clear in fewer encounters, induce no more
-    losses, and keep its ratio under 0.15 (at 1,000 encounters the ratio's interval is about twice as wide as
-    at 10,000: 0.15 is the 10,000-encounter upper bound, 0.08, widened by that factor) with every command
+    0.23 [0.18, 0.29] with the paper's region and 0.05 [0.03, 0.08] with the well-clear one (README, "Results:
+    the well-clear region"). Here the region must lose well clear in fewer encounters, induce no more losses,
+    and keep its ratio under 0.15: at 1,000 encounters the ratio's interval is about twice as wide as at
+    10,000, and 0.15 is the 10,000-encounter upper bound, 0.08, widened by that factor. Every command stays
     within its 20 m/s^2 bound."""
     from pathlib import Path
 
