@@ -38,8 +38,8 @@ from ..guidance.types import Mode, Plane
 
 __all__ = [
     "DO365", "F3442", "NMAC_HORIZONTAL_M", "NMAC_VERTICAL_M", "WELL_CLEAR", "WellClear", "flatten_summary",
-    "flight_entry", "intruder_entry", "intruder_figures", "loss_of_well_clear", "normalized_separation", "summarize",
-    "summary_row",
+    "flight_entry", "intruder_entry", "intruder_figures", "loss_entry", "loss_of_well_clear", "normalized_separation",
+    "summarize", "summary_row",
 ]  # fmt: skip
 
 
@@ -85,13 +85,19 @@ def intruder_figures(result, i: int) -> dict:
     return _intruder_figures(result, i)[0]
 
 
-def _loss_figures(name: str, t: np.ndarray, w: np.ndarray, loss: np.ndarray) -> dict:
-    """``lowc_<name>``, ``t_first_lowc_<name>_s`` and ``time_in_lowc_<name>_s`` of a loss mask."""
+def loss_entry(name: str, t_first_s: float | None, time_in_s: float) -> dict:
+    """``lowc_<name>``, ``t_first_lowc_<name>_s`` and ``time_in_lowc_<name>_s`` of a summary: lost iff there is
+    a first time of loss (``None``: never lost). The one place these keys are written."""
     return {
-        f"lowc_{name}": bool(loss.any()),
-        f"t_first_lowc_{name}_s": float(t[np.argmax(loss)]) if loss.any() else None,
-        f"time_in_lowc_{name}_s": float(w[loss].sum()),
+        f"lowc_{name}": t_first_s is not None,
+        f"t_first_lowc_{name}_s": t_first_s,
+        f"time_in_lowc_{name}_s": time_in_s,
     }
+
+
+def _loss_figures(name: str, t: np.ndarray, w: np.ndarray, loss: np.ndarray) -> dict:
+    """:func:`loss_entry` of a loss mask over the samples ``t`` with step weights ``w``."""
+    return loss_entry(name, float(t[np.argmax(loss)]) if loss.any() else None, float(w[loss].sum()))
 
 
 def _intruder_figures(result, i: int) -> tuple[dict, dict[str, np.ndarray]]:
@@ -171,7 +177,7 @@ def intruder_entry(
     """An intruder's entry of a summary (the module's figures), from the figures a flight measured.
 
     The one place the entry's keys are written: :func:`summarize` and the compiled campaign path
-    (:mod:`pncag_fdm.studies.compiled`) both build it here. ``well_clear`` holds :func:`_loss_figures`'
+    (:mod:`pncag_fdm.studies.compiled`) both build it here. ``well_clear`` holds :func:`loss_entry`'
     keys for every definition of :data:`WELL_CLEAR`; ``track_errors`` the track's position and velocity
     errors at the closest approach (``None`` on perfect information); ``first_track_time_s`` is ``0`` on
     perfect information, ``None`` for an intruder never tracked.
@@ -222,7 +228,7 @@ def flight_entry(
     well_clear: dict,
 ) -> dict:
     """A flight's summary (the module's figures) from the figures it measured and its intruders' entries
-    (:func:`intruder_entry`); ``well_clear`` is the union of the intruders' losses (:func:`_loss_figures`).
+    (:func:`intruder_entry`); ``well_clear`` is the union of the intruders' losses (:func:`loss_entry`).
 
     The one place the summary's keys are written (see :func:`intruder_entry`). The closest approach is
     that of the intruder of least minimum range; the goal delay is ``flight_time_s - along_end_m / v0_mps``

@@ -217,26 +217,25 @@ HORIZON_FLOOR = 0.25
 def well_clear_gain(geom: Geometry2D, radius_m: float, horizon_s: float) -> float:
     r"""The factor that makes Eq. (1) reach the cone's edge ``T = horizon_s`` before the tangent point.
 
-        The paper's law reaches the edge of the cone at the tangent point: with ``eps`` the angle of
-        ``v_rel`` from the collision avoidance vector and ``t_go = sqrt(R_T^2 - R^2) / v_rel`` the time to
-        the tangent point, the linearized law (small ``eps``, constant ``v_rel``; the rate of the vector is
-        ``eps / t_go``) gives :math:`\dotarepsilon = (1 - N)\,arepsilon / t_{go}`, so
-        :math:`arepsilon = arepsilon_0 (t_{go}/t_{go,0})^{N-1}`: the edge is met only at the circle.
-        DO-365's well clear is lost as soon as the modified tau falls under its threshold with the miss
-        under HMD*: on a course tangent to the circle of radius ``R >= HMD*`` that time is about
-        ``TAUMOD`` before the tangent point, when the paper's law still has the error
-        :math:`arepsilon_0 (T / t_{go,0})^{N-1}` left. Eq. (1) times ``k = t_go / (t_go - T)`` gives
-        :math:`\dotarepsilon = arepsilon\,(1/t_{go} - N/(t_{go} - T))`, whose solution
+    The paper's law reaches the edge of the cone at the tangent point: with ``eps`` the angle of
+    ``v_rel`` from the collision avoidance vector and ``t_go = sqrt(R_T^2 - R^2) / v_rel`` the time to
+    the tangent point, the linearized law (small ``eps``, constant ``v_rel``; the rate of the vector is
+    ``eps / t_go``) gives :math:`\dot\varepsilon = (1 - N)\,\varepsilon / t_{go}`, so
+    :math:`\varepsilon = \varepsilon_0 (t_{go}/t_{go,0})^{N-1}`: the edge is met only at the circle.
+    DO-365's well clear is lost as soon as the modified tau falls under its threshold with the miss
+    under HMD*: on a course tangent to the circle of radius ``R >= HMD*`` that time is about
+    ``TAUMOD`` before the tangent point, when the paper's law still has the error
+    :math:`\varepsilon_0 (T / t_{go,0})^{N-1}` left. Eq. (1) times ``k = t_go / (t_go - T)`` gives
+    :math:`\dot\varepsilon = \varepsilon\,(1/t_{go} - N/(t_{go} - T))`, whose solution
 
-        .. math:: arepsilon = arepsilon_0\,rac{t_{go,0}}{t_{go}}\left(rac{t_{go} - T}{t_{go,0} - T}
-    ight)^{N}
+    .. math:: \varepsilon = \varepsilon_0\,\frac{t_{go,0}}{t_{go}}\left(\frac{t_{go} - T}{t_{go,0} - T}\right)^{N}
 
-        vanishes at ``t_go = T``, with the command :math:`a = N v_{rel} arepsilon / (t_{go} - T)
-        \propto (t_{go} - T)^{N-1}`, which vanishes there for ``N > 1`` (the paper's ``N > 2`` holds a
-        fortiori). At ``T = 0`` it is the paper's law and its solution. The paper's final time becomes the
-        horizon: the manoeuvre ends ``T`` before the tangent point. The gain's time to go is floored at
-        ``HORIZON_FLOOR * T``, so that a conflict found inside the horizon is flown at a bounded gain
-        (``k <= t_go / (HORIZON_FLOOR T)``) rather than an infinite one.
+    vanishes at ``t_go = T``, with the command :math:`a = N v_{rel} \varepsilon / (t_{go} - T)
+    \propto (t_{go} - T)^{N-1}`, which vanishes there for ``N > 1`` (the paper's ``N > 2`` holds a
+    fortiori). At ``T = 0`` it is the paper's law and its solution. The paper's final time becomes the
+    horizon: the manoeuvre ends ``T`` before the tangent point. The gain's time to go is floored at
+    ``HORIZON_FLOOR * T``, so that a conflict found inside the horizon is flown at a bounded gain
+    (``k <= t_go / (HORIZON_FLOOR T)``) rather than an infinite one.
     """
     if geom.v_rel_mps == 0.0:  # no relative motion: no time to go, Eq. (1) is zero anyway
         return 1.0

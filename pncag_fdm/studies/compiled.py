@@ -126,7 +126,8 @@ def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = ()) 
         line = np.array([_STRAIGHT, *intr.position_m, *intr.velocity_mps, 0.0])
         ip = iv = np.empty((0, 3))
     else:
-        line = np.zeros(len(_LINE))  # _TABLE
+        line = np.zeros(len(_LINE))
+        line[_L.kind] = _TABLE
         if isinstance(intr, Intruder):  # turning
             line[:] = (_TURNING, *intr.position_m, intr.speed_mps, intr.psi_rad, intr.gamma_rad, intr.turn_rate_rad_s)
         ip, iv = (np.ascontiguousarray(a) for a in intr.track(t))
@@ -177,19 +178,12 @@ def _summary(scenario, avoidance: str, o: dict) -> dict:
     """The nested summary of :func:`pncag_fdm.evaluation.metrics.summarize`, from the kernel's figures, built
     by the same functions (:func:`~pncag_fdm.evaluation.metrics.intruder_entry`,
     :func:`~pncag_fdm.evaluation.metrics.flight_entry`)."""
-    from ..evaluation.metrics import flight_entry, intruder_entry
+    from ..evaluation.metrics import flight_entry, intruder_entry, loss_entry
 
     t_cpa = o["t_cpa"]
     well_clear = {}
-    for name in ("do365", "f3442"):
-        lost = o[f"lowc_{name}"] > 0.0
-        well_clear.update(
-            {
-                f"lowc_{name}": lost,
-                f"t_first_lowc_{name}_s": o[f"t_first_{name}"] if lost else None,
-                f"time_in_lowc_{name}_s": o[f"time_{name}"],
-            }
-        )
+    for name in ("do365", "f3442"):  # the first time of a loss is NaN where there was none
+        well_clear.update(loss_entry(name, _opt(o[f"t_first_{name}"]), o[f"time_{name}"]))
     per = intruder_entry(
         scenario.intruders[0].name,
         min_range_m=o["min_range"],
@@ -205,8 +199,6 @@ def _summary(scenario, avoidance: str, o: dict) -> dict:
         nmac=o["nmac"] > 0.0,
         well_clear=well_clear,
     )
-    x0, y0, _ = scenario.ownship.position_m
-    goal = scenario.ownship.goal_m
     end = "goal" if o["goal"] > 0.0 else "duration"
     summary = flight_entry(
         scenario,
@@ -223,7 +215,7 @@ def _summary(scenario, avoidance: str, o: dict) -> dict:
         max_lateral_deviation_m=o["max_lat"],
         max_vertical_deviation_m=o["max_vert"],
         path_length_m=o["path"],
-        along_end_m=o["along_end"] if math.hypot(goal[0] - x0, goal[1] - y0) > 0.0 else None,
+        along_end_m=_opt(o["along_end"]),  # NaN without a course
         v0_mps=o["v0"],
         intruders=[per],
         well_clear=well_clear,  # one intruder: the union of the losses is its own
@@ -391,7 +383,7 @@ def _kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar
     max_vert = 0.0
     path = 0.0
     time_total = 0.0
-    along = 0.0
+    along = np.nan  # the progress along the course at the end (none without a course)
     goal = 0.0
     # the initial sample's velocity
     cg = math.cos(ugam)
