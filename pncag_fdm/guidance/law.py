@@ -26,17 +26,23 @@ Switching rule (documented here because the paper has none beyond Table 1):
   ``preempt_ratio`` (default 0.8) times the current threat's, a hysteresis that
   stops two similar threats from trading places at every update.
 * **Navigation.** With no threat the ownship homes on its goal (:mod:`.navigation`).
+* **Tracks.** An entry that is a :class:`~.types.ThreatEstimate` (a track with its covariance) is
+  treated as :mod:`.uncertainty` says when ``params.uncertainty.mode`` is ``"aware"`` (the default):
+  its region grows with the track's error and is latched for the avoidance, it is taken only when
+  confirmed, released with hysteresis, and (2D) flown one-sided with a bounded command. The truth is
+  flown as the paper's law flies it.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import ClassVar
 
 from ..core.standards import DO365
 from . import pncag2d, pncag3d
+from . import uncertainty as unc
 from .navigation import navigation_accel
 from .types import (
     DEFAULT_TIE_TOLERANCE_RAD,
@@ -103,6 +109,8 @@ class PNCAGParams:
         ``do365``: the protected radius is ``(1 + margin) HMD*``, a fraction.
     region_time_margin_s:
         ``do365``: the horizon is DO-365's modified tau threshold plus this, s.
+    uncertainty:
+        How a tracked entry is treated (:class:`~.uncertainty.UncertaintyParams`).
     """
 
     law: str = "2d"
@@ -123,6 +131,7 @@ class PNCAGParams:
     region: str = "paper"
     region_margin: float = 0.1
     region_time_margin_s: float = 5.0
+    uncertainty: unc.UncertaintyParams = unc.UncertaintyParams()
 
     @property
     def protected_radius_m(self) -> float:
@@ -184,11 +193,18 @@ class GuidanceMemory:
     vertical: int = 0  #: 3D: +1 over, -1 under the cylinder once chosen (Table 4), 0 not yet
     last_seen: AircraftState | None = None  #: the threat's last estimate (for coasting it)
     last_seen_t_s: float = -math.inf  #: when it was seen, s
+    #: a tracked threat's region, latched when it was taken: radius and half height, m (NaN: the params')
+    radius_m: float = math.nan
+    half_height_m: float = math.nan
+    past_since_s: float = math.nan  #: a tracked threat has been past since then, s (NaN: it is not)
+    #: tracked conflicts not yet taken, as ``(slot, time their conflict began)``
+    pending: tuple[tuple[int, float], ...] = ()
 
 
 def _seen(mem: GuidanceMemory, last_seen: AircraftState | None, t_s: float) -> GuidanceMemory:
     """``mem`` with the threat's last estimate and its time (``dataclasses.replace``, cheaper)."""
-    return GuidanceMemory(mem.mode, mem.threat, mem.side, mem.plane, mem.vertical, last_seen, t_s)
+    return GuidanceMemory(mem.mode, mem.threat, mem.side, mem.plane, mem.vertical, last_seen, t_s,
+                          mem.radius_m, mem.half_height_m, mem.past_since_s, mem.pending)  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -225,15 +241,33 @@ class PNCAG:
             )
 
     # -- threat assessment ---------------------------------------------------------------
-    def _in_conflict(self, own: AircraftState, intruder: AircraftState, geom: pncag2d.Geometry2D) -> bool:
+    def _in_conflict(
+        self, own: AircraftState, intruder: AircraftState, geom: pncag2d.Geometry2D, radius_m: float, p3d
+    ) -> bool:
         if self.params.law == "2d":
-            hit = pncag2d.in_obstacle_cone(geom, self.params.protected_radius_m)
+            hit = pncag2d.in_obstacle_cone(geom, radius_m)
         else:
-            hit = pncag3d.in_conflict_3d(own, intruder, self._p3d)
+            hit = pncag3d.in_conflict_3d(own, intruder, p3d)
         return hit and time_to_cpa_s(own, intruder, self.params.law == "3d") <= self.params.lookahead_s
 
-    def _is_past(self, geom: pncag2d.Geometry2D) -> bool:
-        return geom.range_rate_mps >= 0.0 and geom.range_m >= self.params.protected_radius_m
+    def _is_past(self, geom: pncag2d.Geometry2D, radius_m: float) -> bool:
+        return geom.range_rate_mps >= 0.0 and geom.range_m >= radius_m
+
+    def _region(self, own: AircraftState, entry: AircraftState) -> tuple[float, float, object]:
+        """The region of ``entry``: radius, half height (NaN: the params') and the 3D parameters to fly it."""
+        u = self.params.uncertainty
+        if not unc.tracked(u, entry):
+            return math.nan, math.nan, self._p3d
+        radius = self.params.protected_radius_m + unc.radius_inflation_m(u, own, entry)
+        if self.params.law == "2d":
+            return radius, math.nan, None
+        half = self.params.safety_half_height_m + unc.half_height_inflation_m(u, own, entry)
+        return radius, half, self._latched_3d(radius, half)
+
+    def _latched_3d(self, radius_m: float, half_height_m: float):
+        if self._p3d is None or math.isnan(radius_m):
+            return self._p3d
+        return replace(self._p3d, safety_radius_m=radius_m, safety_half_height_m=half_height_m)
 
     def step(
         self,
@@ -258,18 +292,26 @@ class PNCAG:
             elif memory.last_seen is not None and t_s - memory.last_seen_t_s <= self.params.threat_coast_s:
                 intruders = list(intruders) + [None] * max(0, i + 1 - len(intruders))
                 intruders[i] = coasted(memory.last_seen, memory.last_seen_t_s, t_s)
-        cmd, mem = self._step(own, intruders, memory)
+        cmd, mem = self._step(own, intruders, memory, t_s)
         if t_s is not None and mem.threat is not None:
             if mem.threat == memory.threat and memory.last_seen is not None:
                 mem = _seen(mem, memory.last_seen, memory.last_seen_t_s)
             else:  # a new threat: seen now
                 mem = _seen(mem, intruders[mem.threat], t_s)
-        return bounded_command(cmd, self.params.max_accel_mps2), mem
+        limit = self.params.max_accel_mps2
+        if mem.threat is not None and unc.tracked(self.params.uncertainty, intruders[mem.threat]):
+            limit = min(limit, self.params.uncertainty.max_accel_mps2)
+        return bounded_command(cmd, limit), mem
 
     def _step(
-        self, own: AircraftState, intruders: Sequence[AircraftState], memory: GuidanceMemory
+        self,
+        own: AircraftState,
+        intruders: Sequence[AircraftState | None],
+        memory: GuidanceMemory,
+        t_s: float | None = None,
     ) -> tuple[GuidanceCommand, GuidanceMemory]:
         p = self.params
+        u = p.uncertainty
         geoms = []
         for intr in intruders:
             try:
@@ -277,46 +319,88 @@ class PNCAG:
             except ValueError:
                 geoms.append(None)
         threat, side, plane, vertical = memory.threat, memory.side, memory.plane, memory.vertical
-        if threat is not None and (threat >= len(intruders) or geoms[threat] is None or self._is_past(geoms[threat])):
-            threat, side, plane, vertical = None, 0, Plane.NONE, 0
-        best, best_t = None, math.inf
+        radius, half, past_since = memory.radius_m, memory.half_height_m, memory.past_since_s
+        if threat is not None:
+            g = geoms[threat] if threat < len(intruders) else None
+            if g is None:
+                threat = None
+            elif self._is_past(g, p.protected_radius_m if math.isnan(radius) else radius):
+                if unc.tracked(u, intruders[threat]) and t_s is not None:  # release with hysteresis
+                    past_since = t_s if math.isnan(past_since) else past_since
+                    if t_s - past_since >= u.release_s - 1e-9:
+                        threat = None
+                else:
+                    threat = None
+            else:
+                past_since = math.nan
+            if threat is None:
+                side, plane, vertical, radius, half, past_since = 0, Plane.NONE, 0, math.nan, math.nan, math.nan
+        began = dict(memory.pending)
+        pending = []
+        best, best_t, best_region = None, math.inf, None
         for i, (intr, g) in enumerate(zip(intruders, geoms, strict=True)):
-            if i == threat or g is None or not self._in_conflict(own, intr, g):
+            if i == threat or g is None:
+                continue
+            region = self._region(own, intr)
+            r_i = p.protected_radius_m if math.isnan(region[0]) else region[0]
+            if not self._in_conflict(own, intr, g, r_i, region[2]):
                 continue
             t = time_to_cpa_s(own, intr, p.law == "3d")
+            if unc.tracked(u, intr) and t_s is not None:  # a tracked conflict: taken once confirmed
+                since = began.get(i, t_s)
+                if not unc.gates_pass(u, intr, t_s - since, t):
+                    pending.append((i, since))
+                    continue
             if t < best_t:
-                best, best_t = i, t
+                best, best_t, best_region = i, t, region
         if best is not None and (
             threat is None or best_t < p.preempt_ratio * time_to_cpa_s(own, intruders[threat], p.law == "3d")
         ):
-            threat, side, plane, vertical = best, 0, Plane.NONE, 0
+            threat, side, plane, vertical, past_since = best, 0, Plane.NONE, 0, math.nan
+            radius, half = best_region[0], best_region[1]
+        pending = tuple(pending)
         if threat is None:
             a_h, a_v = navigation_accel(own, self.goal_m, p.navigation_gain, vertical=p.law == "3d")
             cmd = GuidanceCommand(Mode.NAVIGATION, None, a_h, a_v, own.velocity_mps)
-            return cmd, GuidanceMemory()
+            return cmd, GuidanceMemory(pending=pending)
         intr = intruders[threat]
-        u = (
+        u_rel = (
             own.velocity_mps[0] - intr.velocity_mps[0],
             own.velocity_mps[1] - intr.velocity_mps[1],
             own.velocity_mps[2] - intr.velocity_mps[2],
         )
+        is_tracked = unc.tracked(u, intr)
+        if not math.isnan(past_since):  # past, held for the release: no avoidance command (straight flight)
+            cmd = GuidanceCommand(Mode.AVOIDANCE, threat, 0.0, 0.0, u_rel, plane if p.law == "3d" else Plane.HORIZONTAL,
+                                  side)  # fmt: skip
+            return cmd, GuidanceMemory(Mode.AVOIDANCE, threat, side, plane, vertical, radius_m=radius,
+                                       half_height_m=half, past_since_s=past_since, pending=pending)  # fmt: skip
         if p.law == "2d":
             g = geoms[threat]
+            r = p.protected_radius_m if math.isnan(radius) else radius
             if side == 0:
-                side = pncag2d.choose_side(g, p.tie_tolerance_rad)
-            a_h = pncag2d.avoidance_accel(g, p.navigation_constant, p.protected_radius_m, side, p.horizon_s)
-            cmd = GuidanceCommand(Mode.AVOIDANCE, threat, a_h, 0.0, u, Plane.HORIZONTAL, side)
-            return cmd, GuidanceMemory(Mode.AVOIDANCE, threat, side, Plane.HORIZONTAL)
+                if is_tracked:
+                    side = unc.side_from_miss(u, own, intr, g.relative_bearing_rad, g.range_m)
+                else:
+                    side = pncag2d.choose_side(g, p.tie_tolerance_rad)
+            a_h = pncag2d.avoidance_accel(g, p.navigation_constant, r, side, p.horizon_s)
+            if is_tracked and g.range_m > r and side * a_h < 0.0:  # one-sided: never back toward the intruder
+                if side * g.relative_bearing_rad >= g.cone_half_angle(r):
+                    a_h = 0.0
+            cmd = GuidanceCommand(Mode.AVOIDANCE, threat, a_h, 0.0, u_rel, Plane.HORIZONTAL, side)
+            return cmd, GuidanceMemory(Mode.AVOIDANCE, threat, side, Plane.HORIZONTAL, radius_m=radius,
+                                       past_since_s=past_since, pending=pending)  # fmt: skip
         a_h, a_v, plane, side, vertical = pncag3d.avoidance_command_3d_lean(
             own,
             intr,
-            self._p3d,
+            self._latched_3d(radius, half),
             side=side,
             plane=plane if p.latch_plane and plane != Plane.NONE else None,
             vertical_direction=vertical,
         )
-        cmd = GuidanceCommand(Mode.AVOIDANCE, threat, a_h, a_v, u, plane, side)
-        return cmd, GuidanceMemory(Mode.AVOIDANCE, threat, side, plane, vertical)
+        cmd = GuidanceCommand(Mode.AVOIDANCE, threat, a_h, a_v, u_rel, plane, side)
+        return cmd, GuidanceMemory(Mode.AVOIDANCE, threat, side, plane, vertical, radius_m=radius, half_height_m=half,
+                                   past_since_s=past_since, pending=pending)  # fmt: skip
 
 
 def time_to_cpa_s(own: AircraftState, intruder: AircraftState, vertical: bool) -> float:

@@ -69,6 +69,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from typing import ClassVar
 
+from . import uncertainty as unc
 from .navigation import navigation_accel
 from .types import AircraftState, GuidanceCommand, Mode, Plane, Vec3, bounded_command, coasted
 
@@ -115,6 +116,11 @@ class MVPParams:
         An active conflict whose entry goes missing is kept this long on its last estimate, s.
     max_accel_mps2:
         Bound on the command's magnitude (``guidance.max_accel_mps2``), m/s^2.
+    uncertainty:
+        How a tracked entry is treated (the scenario's ``[uncertainty]``): with ``mode = "aware"`` a
+        tracked conflict's zone is grown as PNCAG's is (:func:`.uncertainty.radius_inflation_m`, and the
+        half height with the cylinder), computed when the conflict is found and latched for it; MVP
+        flies the grown zone as it flies the plain one. ``"off"``: BlueSky's MVP on the track as is.
     """
 
     safety_radius_m: float = 1000.0
@@ -131,6 +137,7 @@ class MVPParams:
     navigation_gain: float = 3.0
     threat_coast_s: float = 5.0
     max_accel_mps2: float = math.inf
+    uncertainty: unc.UncertaintyParams = unc.UncertaintyParams()
 
     def __post_init__(self) -> None:
         for name in ("safety_radius_m", "safety_half_height_m", "lookahead_s", "time_constant_s",
@@ -159,12 +166,13 @@ class MVPParams:
 
 @dataclass(frozen=True, slots=True)
 class Conflict:
-    """One active conflict: its slot, the plane its change is flown in, its last estimate."""
+    """One active conflict: its slot, the plane its change is flown in, its last estimate, its zone's growth."""
 
     slot: int
     plane: Plane
     last_seen: AircraftState
     last_seen_t_s: float
+    grown_m: tuple[float, float] = (0.0, 0.0)  #: what the radius and half height grew by (a track's error), m
 
 
 @dataclass(frozen=True, slots=True)
@@ -297,15 +305,33 @@ class MVP:
     def initial_memory(self) -> MVPMemory:
         return MVPMemory()
 
-    def _in_conflict(self, pred: Prediction | None) -> bool:
+    def _zone(self, grown_m: tuple[float, float]) -> MVPParams:
+        """The parameters with the zone grown by ``grown_m`` (radius, half height)."""
+        if grown_m == (0.0, 0.0):
+            return self.params
+        p = self.params
+        return replace(p, safety_radius_m=p.safety_radius_m + grown_m[0],
+                       safety_half_height_m=p.safety_half_height_m + grown_m[1])  # fmt: skip
+
+    def _growth(self, own: AircraftState, entry: AircraftState) -> tuple[float, float]:
+        u = self.params.uncertainty
+        if not unc.tracked(u, entry):
+            return (0.0, 0.0)
+        vertical = unc.half_height_inflation_m(u, own, entry) if self.params.cylinder else 0.0
+        return (unc.radius_inflation_m(u, own, entry), vertical)
+
+    def _in_conflict(self, pred: Prediction | None, p: MVPParams | None = None) -> bool:
         """The straight relative motion is inside the zone at some time from now to ``lookahead_s``."""
         if pred is None:
             return False
-        span = intrusion_interval(pred, self.params)
-        return span is not None and span[1] > 0.0 and span[0] <= self.params.lookahead_s
+        p = self.params if p is None else p
+        span = intrusion_interval(pred, p)
+        return span is not None and span[1] > 0.0 and span[0] <= p.lookahead_s
 
-    def _is_past(self, own: AircraftState, intruder: AircraftState, pred: Prediction | None) -> bool:
-        p = self.params
+    def _is_past(
+        self, own: AircraftState, intruder: AircraftState, pred: Prediction | None, p: MVPParams | None = None
+    ) -> bool:
+        p = self.params if p is None else p
         if pred is None:
             return True
         inside = pred.range_h_m < p.safety_radius_m and (
@@ -338,7 +364,7 @@ class MVP:
                 entry = coasted(c.last_seen, c.last_seen_t_s, t_s)
             else:
                 continue
-            if not self._is_past(own, entry, predict(own, entry)):
+            if not self._is_past(own, entry, predict(own, entry), self._zone(c.grown_m)):
                 active.append(c)
                 entries.append(entry)
         known = {c.slot for c in active}
@@ -346,8 +372,10 @@ class MVP:
             if entry is None or i in known:
                 continue
             pred = predict(own, entry)
-            if self._in_conflict(pred):
-                active.append(Conflict(i, choose_plane(pred, p), entry, t_now))
+            grown = self._growth(own, entry)
+            pc = self._zone(grown)
+            if self._in_conflict(pred, pc):
+                active.append(Conflict(i, choose_plane(pred, pc), entry, t_now, grown))
                 entries.append(entry)
         if not active:
             return self._navigate(own, memory)
@@ -357,7 +385,7 @@ class MVP:
             pred = predict(own, entry)
             if pred is None:
                 continue
-            d = velocity_change(own, entry, pred, c.plane, p)
+            d = velocity_change(own, entry, pred, c.plane, self._zone(c.grown_m))
             dvx, dvy, dvz = dvx + d[0], dvy + d[1], dvz + d[2]
             if pred.t_cpa_s < urgent_t:
                 urgent, urgent_t = c, pred.t_cpa_s

@@ -21,6 +21,7 @@ __all__ = [
     "GuidanceCommand",
     "Mode",
     "Plane",
+    "ThreatEstimate",
     "Vec3",
     "normal_accel_enu",
 ]
@@ -29,6 +30,48 @@ __all__ = [
 #: the scenario key ``guidance.tie_tolerance_deg`` and both laws' parameters default to it
 DEFAULT_TIE_TOLERANCE_DEG = 1e-4
 DEFAULT_TIE_TOLERANCE_RAD = DEFAULT_TIE_TOLERANCE_DEG * DEG
+
+
+#: a 6x6 covariance of ``[x, y, z, vx, vy, vz]`` (ENU, m and m/s), as nested tuples
+Covariance6 = tuple[tuple[float, ...], ...]
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class ThreatEstimate(AircraftState):
+    """What the law is told of an intruder on tracks: the estimate, its covariance and its track's age.
+
+    An :class:`AircraftState` (so every law flies it as it flies the truth) with what the
+    uncertainty-aware laws (:mod:`.uncertainty`) read: the covariance of the *relative* state the law
+    uses, ``[position, velocity]`` of the intruder minus the ownship's, which is the track's covariance
+    plus any ownship navigation error (none where the ownship's state is known exactly, as here). A
+    plain :class:`AircraftState` is perfect information: zero covariance, a track as mature as can be.
+
+    Attributes
+    ----------
+    covariance:
+        6x6 covariance of ``[x, y, z, vx, vy, vz]`` of the relative state, ENU, SI units (a 2D track's
+        vertical rows and columns are zero).
+    updates:
+        Measurements the track has used.
+    age_s:
+        Time since the track's first measurement, s.
+    """
+
+    covariance: Covariance6 = ((0.0,) * 6,) * 6
+    updates: int = 0
+    age_s: float = 0.0
+
+    def horizontal_miss_variance(self, nx: float, ny: float, t_s: float) -> tuple[float, float]:
+        """Variances along the horizontal unit vector ``(nx, ny)`` of the position and of the velocity times ``t_s``.
+
+        ``(n' P_pp n, t^2 n' P_vv n)``: the two parts of the error of the predicted miss distance across the
+        relative motion ``t_s`` ahead (their cross term is left to the caller: see
+        :func:`.uncertainty.miss_sigmas`).
+        """
+        c = self.covariance
+        pp = nx * nx * c[0][0] + 2.0 * nx * ny * c[0][1] + ny * ny * c[1][1]
+        vv = nx * nx * c[3][3] + 2.0 * nx * ny * c[3][4] + ny * ny * c[4][4]
+        return max(pp, 0.0), max(vv, 0.0) * t_s * t_s
 
 
 class Mode(enum.IntEnum):
@@ -133,7 +176,24 @@ def bounded_command(cmd: GuidanceCommand, limit_mps2: float) -> GuidanceCommand:
 
 
 def coasted(last_seen: AircraftState, last_seen_t_s: float, t_s: float) -> AircraftState:
-    """A lost track's last estimate carried to ``t_s`` at its constant velocity (how both laws coast a threat)."""
+    """A lost track's last estimate carried to ``t_s`` at its constant velocity (how both laws coast a threat).
+
+    A :class:`ThreatEstimate` stays one: its covariance is carried by the same motion, ``F P F'`` (no
+    process noise: a lower bound on the coasted error), and its age grows.
+    """
     dt = t_s - last_seen_t_s
     q, w = last_seen.position_m, last_seen.velocity_mps
-    return AircraftState((q[0] + w[0] * dt, q[1] + w[1] * dt, q[2] + w[2] * dt), w)
+    position = (q[0] + w[0] * dt, q[1] + w[1] * dt, q[2] + w[2] * dt)
+    if not isinstance(last_seen, ThreatEstimate):
+        return AircraftState(position, w)
+    return ThreatEstimate(
+        position, w, constant_velocity_covariance(last_seen.covariance, dt), last_seen.updates, last_seen.age_s + dt
+    )
+
+
+def constant_velocity_covariance(c: Covariance6, dt: float) -> Covariance6:
+    """``F P F'`` for the constant-velocity transition ``F = [[I, dt I], [0, I]]`` of a 6x6 covariance."""
+    # rows of F P: position rows gain dt times the velocity rows
+    fp = [[c[i][j] + dt * c[i + 3][j] for j in range(6)] if i < 3 else list(c[i]) for i in range(6)]
+    # (F P) F': position columns gain dt times the velocity columns
+    return tuple(tuple(fp[i][j] + dt * fp[i][j + 3] if j < 3 else fp[i][j] for j in range(6)) for i in range(6))

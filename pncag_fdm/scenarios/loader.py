@@ -20,6 +20,7 @@ from ..core.state import AircraftState, Vec3
 from ..core.units import DEG
 from ..guidance.law import PNCAGParams
 from ..guidance.mvp import MVPParams
+from ..guidance.uncertainty import UncertaintyParams
 from .intruders import Intruder, IntruderMotion
 from .schema import INFORMATION_SECTIONS, KEYS, SECTIONS
 
@@ -168,6 +169,14 @@ def _table(where: str, label: str, section: str, table: object) -> dict[str, obj
     return parse_table(where, label, table, [k for k in KEYS if k.section == section])
 
 
+def _uncertainty(where: str, u: dict) -> UncertaintyParams:
+    """The ``[uncertainty]`` table as the laws' parameters."""
+    if u["velocity_z_score_max"] < u["velocity_z_score_min"]:
+        raise _fail(where, "uncertainty.velocity_z_score_max", "a z-score at least uncertainty.velocity_z_score_min",
+                    u["velocity_z_score_max"])  # fmt: skip
+    return UncertaintyParams(**u)
+
+
 def from_mapping(data: dict, *, where: str) -> Scenario:
     """Validate a parsed scenario mapping; ``where`` names it in error messages."""
     top_raw = {k: v for k, v in data.items() if k not in SECTIONS + INFORMATION_SECTIONS}
@@ -183,6 +192,7 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
     s = _table(where, "simulation", "simulation", data["simulation"])
     env = _table(where, "environment", "environment", data.get("environment", {}))
     m = _table(where, "mvp", "mvp", data.get("mvp", {}))
+    unc = _table(where, "uncertainty", "uncertainty", data.get("uncertainty", {}))
     if not -MAX_ORIGIN_LAT_DEG <= top["origin_lat_deg"] <= MAX_ORIGIN_LAT_DEG:
         raise _fail(
             where, "origin_lat_deg", f"a latitude in [-{MAX_ORIGIN_LAT_DEG:g}, {MAX_ORIGIN_LAT_DEG:g}]",
@@ -264,6 +274,7 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
         region=g["region"],
         region_margin=g["region_margin"],
         region_time_margin_s=g["region_time_margin_s"],
+        uncertainty=_uncertainty(where, unc),
     )
     if m["margin"] < 1.0:
         raise _fail(where, "mvp.margin", "a number >= 1", m["margin"])
@@ -287,6 +298,7 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
         navigation_gain=params.navigation_gain,
         threat_coast_s=params.threat_coast_s,
         max_accel_mps2=params.max_accel_mps2,
+        uncertainty=params.uncertainty,
     )
     dt, rate = s["dt_s"], g["rate_hz"]
     if dt > s["duration_s"]:

@@ -11,6 +11,7 @@ from __future__ import annotations
 from ..core.keys import REQUIRED, Key
 from ..core.limits import MAX_MAGNITUDE
 from ..guidance.types import DEFAULT_TIE_TOLERANCE_DEG
+from ..guidance.uncertainty import DEFAULT_MAX_ACCEL_MPS2
 
 __all__ = ["KEYS", "MAX_MAGNITUDE", "REQUIRED", "Key"]
 
@@ -234,6 +235,122 @@ KEYS: tuple[Key, ...] = (
         'MVP, `resume = "route"`: the aim point\'s distance ahead on the route, in seconds of flight.',
         "positive",
     ),
+    Key(
+        "uncertainty",
+        "mode",
+        "choice",
+        "aware",
+        "How PNCAG and MVP treat a track (no effect on perfect information): `aware`, the region grown by the "
+        "track's error and latched, entry on a mature and persistent conflict, release with hysteresis, a "
+        "one-sided and bounded command (`pncag_fdm.guidance.uncertainty`); `off`: a track flown as if it were "
+        "the truth, as the paper's law does.",
+        choices=("aware", "off"),
+    ),
+    Key(
+        "uncertainty",
+        "position_z_score",
+        "float",
+        1.5,
+        "`aware`: z-score of the horizontal position error in the radius's growth (DO-365B `h_pos_z_score`).",
+        "nonnegative",
+    ),
+    Key(
+        "uncertainty",
+        "velocity_z_score_min",
+        "float",
+        0.5,
+        "`aware`: z-score of the velocity error at zero range (DO-365B `h_vel_z_score_min`).",
+        "nonnegative",
+    ),
+    Key(
+        "uncertainty",
+        "velocity_z_score_max",
+        "float",
+        1.0,
+        "`aware`: z-score of the velocity error at `velocity_z_distance_m` and beyond (DO-365B `h_vel_z_score_max`).",
+        "nonnegative",
+    ),
+    Key(
+        "uncertainty",
+        "velocity_z_distance_m",
+        "float",
+        9260.0,
+        "`aware`: the range over which the velocity z-score ramps, m (5 nmi, DO-365B `h_vel_z_distance`).",
+        "positive",
+    ),
+    Key(
+        "uncertainty",
+        "vertical_position_z_score",
+        "float",
+        0.75,
+        "`aware`, 3D: z-score of the altitude error in the half height's growth (DO-365B `v_pos_z_score`).",
+        "nonnegative",
+    ),
+    Key(
+        "uncertainty",
+        "vertical_velocity_z_score",
+        "float",
+        1.5,
+        "`aware`, 3D: z-score of the vertical-rate error (DO-365B `v_vel_z_score`).",
+        "nonnegative",
+    ),
+    Key(
+        "uncertainty",
+        "inflation_horizon_s",
+        "float",
+        60.0,
+        "`aware`: the velocity error's lever arm is the time to closest approach capped at this, s.",
+        "nonnegative",
+    ),
+    Key(
+        "uncertainty",
+        "max_inflation_m",
+        "float",
+        1000.0,
+        "`aware`: cap on the radius's growth, m (the half height's: a third of it).",
+        "nonnegative",
+    ),
+    Key(
+        "uncertainty",
+        "persistence_s",
+        "float",
+        2.0,
+        "`aware`: a tracked conflict must hold this long before it is taken, s.",
+        "nonnegative",
+    ),
+    Key(
+        "uncertainty",
+        "maturity_updates",
+        "int",
+        5,
+        "`aware`: a track must have used this many measurements before its conflict is taken.",
+        "nonnegative",
+    ),
+    Key(
+        "uncertainty",
+        "urgent_time_s",
+        "float",
+        25.0,
+        "`aware`: below this time to closest approach the persistence and maturity gates are waived, s.",
+        "nonnegative",
+    ),
+    Key(
+        "uncertainty",
+        "release_s",
+        "float",
+        5.0,
+        "`aware`: a tracked threat is released after it has been past this long (DAIDALUS `hysteresis_time`), s.",
+        "nonnegative",
+    ),
+    Key(
+        "uncertainty",
+        "max_accel_mps2",
+        "float",
+        DEFAULT_MAX_ACCEL_MPS2,
+        "`aware`: bound on the command while avoiding a tracked threat, m/s^2 (default `g sqrt(3)`, a level "
+        "turn at load factor 2, 60 deg of bank; `guidance.max_accel_mps2` still applies).",
+        "positive",
+    ),
     Key("ownship", "position_m", "vec3", REQUIRED, "Start (east, north, altitude), m."),
     Key("ownship", "speed_mps", "float", REQUIRED, "Start speed (true airspeed in still air), m/s.", "positive"),
     Key("ownship", "heading_deg", "float", REQUIRED, "Start heading, from north, clockwise, deg."),
@@ -329,7 +446,7 @@ KEYS: tuple[Key, ...] = (
     ),
 )
 
-SECTIONS = ("", "guidance", "mvp", "ownship", "intruder", "simulation", "environment")
+SECTIONS = ("", "guidance", "mvp", "uncertainty", "ownship", "intruder", "simulation", "environment")
 #: Tables validated by the sensor and tracker configurations (their keys: ``pncag_fdm.sensors.SENSOR_KEYS``,
 #: ``pncag_fdm.tracking.TRACKER_KEYS``).
 INFORMATION_SECTIONS = ("sensors", "tracker")

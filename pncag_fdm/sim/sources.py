@@ -23,6 +23,7 @@ import math
 
 from ..core.randomness import RunSeeds
 from ..core.state import AircraftState
+from ..guidance.types import ThreatEstimate, constant_velocity_covariance
 
 SENSOR_CHOICES = ("truth", "radar", "adsb", "radar+adsb")
 
@@ -58,7 +59,7 @@ class TrackedSource:
         self._slot_of: dict[tuple, int] = {}
         self._next_slot = 0
         self._base_t = -math.inf
-        self._base: list[tuple[int, tuple, tuple]] = []
+        self._base: list[tuple[int, tuple, tuple, tuple, int, float]] = []
 
     def _slots(self, estimates) -> list[int]:
         """Slot of each estimate: its track identity's, a new slot for an identity never seen before.
@@ -76,15 +77,16 @@ class TrackedSource:
             out.append(slot)
         return out
 
-    def __call__(self, t_s: float, own: AircraftState) -> list[AircraftState | None]:
-        """The tracks predicted to ``t_s``, by slot.
+    def __call__(self, t_s: float, own: AircraftState) -> list[ThreatEstimate | None]:
+        """The tracks predicted to ``t_s``, by slot, each with its covariance (:class:`ThreatEstimate`).
 
         The tracker processes the measurements and is asked for its estimates after every
         measurement, and at least every :attr:`REFRESH_S` (then with no measurement: its deletion
         rules still apply, so a silent intruder's track is dropped); in between, each track's
         mean is carried to ``t_s`` by its constant-velocity motion, ``p + v (t - t_k)``, which is
-        the filter's own prediction of the mean (a track's covariance, which the law does not
-        use, is not propagated there).
+        the filter's own prediction of the mean, and its covariance by the same motion, ``F P F'``
+        (the process noise of less than :attr:`REFRESH_S` left out). The covariance is that of the
+        relative state too: the ownship's state is known exactly here.
         """
         measurements = []
         if self.radar is not None and self.radar.due(t_s) or self.adsb is not None:
@@ -104,16 +106,32 @@ class TrackedSource:
             self._base_t = t_s
             ests = self.tracker.estimates(t_s)
             self._base = [
-                (slot, tuple(map(float, e.position_m)), tuple(map(float, e.velocity_mps)))
+                (slot, tuple(map(float, e.position_m)), tuple(map(float, e.velocity_mps)), _covariance6(e),
+                 e.updates, t_s - e.started_s if math.isfinite(e.started_s) else 0.0)
                 for slot, e in zip(self._slots(ests), ests, strict=True)
-            ]
+            ]  # fmt: skip
         dt = t_s - self._base_t
-        seen: list[AircraftState | None] = [None] * self._next_slot
-        for slot, p, v in self._base:
+        seen: list[ThreatEstimate | None] = [None] * self._next_slot
+        for slot, p, v, c, updates, age in self._base:
             if slot >= len(seen):
                 seen.extend([None] * (slot + 1 - len(seen)))
-            seen[slot] = AircraftState((p[0] + v[0] * dt, p[1] + v[1] * dt, p[2] + v[2] * dt), v)
+            seen[slot] = ThreatEstimate(
+                (p[0] + v[0] * dt, p[1] + v[1] * dt, p[2] + v[2] * dt),
+                v,
+                constant_velocity_covariance(c, dt) if dt > 0.0 else c,
+                updates,
+                age + dt,
+            )
         return seen
+
+
+def _covariance6(e) -> tuple[tuple[float, ...], ...]:
+    """A track's covariance as the 6x6 of ``[x, y, z, vx, vy, vz]`` (a 2D track's vertical rows zero)."""
+    c = e.covariance
+    if e.dimension == 3:
+        return tuple(tuple(float(x) for x in row) for row in c)
+    index = (0, 1, None, 2, 3, None)
+    return tuple(tuple(0.0 if i is None or j is None else float(c[i][j]) for j in index) for i in index)
 
 
 def information_source(scenario, sensor: str | None = None, seed: int | RunSeeds = 0):

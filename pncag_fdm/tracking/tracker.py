@@ -107,6 +107,10 @@ class TrackEstimate:
         Normalised innovation squared of the last update, or ``None`` (initiation, truth).
     nis_dof:
         Degrees of freedom of ``last_nis`` (the measurement dimension).
+    updates:
+        Measurements the track has used (a radar track's two-point initiation counts two).
+    started_s:
+        Time of the track's first measurement, s.
     """
 
     track_id: int
@@ -121,6 +125,8 @@ class TrackEstimate:
     dimension: int = 3
     last_nis: float | None = None
     nis_dof: int = 0
+    updates: int = 0
+    started_s: float = math.nan
 
     def __post_init__(self) -> None:
         n = 2 * self.dimension
@@ -325,6 +331,8 @@ class _Track:
     hits: list = field(default_factory=list)
     last_nis: float | None = None
     nis_dof: int = 0
+    updates: int = 1  #: measurements the track has used (two-point initiation counts two)
+    started_s: float = math.nan  #: time of the track's first measurement, s
 
 
 class Tracker:
@@ -476,6 +484,7 @@ class Tracker:
                 tr.last_nis = tr.filt.update(zs[j, :mi], r_eff[:mi, :mi], own_p, own_v, use_rr[i])
                 tr.nis_dof = mi
                 tr.last_update = scan.t_s
+                tr.updates += 1
                 tr.truth_id = dets[j].truth_id
                 tr.up_m = float(own_p[2])
                 used[j] = True
@@ -562,6 +571,7 @@ class Tracker:
         tr = _Track(
             track_id=self._next_id, source="radar", filt=filt, t=scan.t_s, last_update=scan.t_s,
             confirmed=cfg.confirm_m <= 2, truth_id=truth_id, up_m=float(own_p1[2]), hits=[True, True],
+            updates=2, started_s=stub.t,
         )  # fmt: skip
         self._next_id += 1
         self._radar.append(tr)
@@ -582,7 +592,7 @@ class Tracker:
             kf.H = np.eye(2 * dim)
             self._adsb[rep.truth_id] = _Track(
                 track_id=self._next_id, source="adsb", filt=kf, t=rep.t_s, last_update=rep.t_s,
-                confirmed=True, truth_id=rep.truth_id, up_m=float(rep.position_m[2]),
+                confirmed=True, truth_id=rep.truth_id, up_m=float(rep.position_m[2]), started_s=rep.t_s,
             )  # fmt: skip
             self._next_id += 1
             return
@@ -596,6 +606,7 @@ class Tracker:
             kf.predict()
         kf.update(z, R=r)
         tr.t = tr.last_update = rep.t_s
+        tr.updates += 1
         tr.up_m = float(rep.position_m[2])
         tr.last_nis = float(kf.y @ kf.SI @ kf.y)
         tr.nis_dof = 2 * dim
@@ -627,7 +638,7 @@ class Tracker:
         return TrackEstimate(
             track_id=tr.track_id, t_s=float(t_s), position_m=pos, velocity_mps=vel, covariance=p,
             source=tr.source, confirmed=tr.confirmed, last_update_s=tr.last_update, truth_id=tr.truth_id,
-            dimension=dim, last_nis=tr.last_nis, nis_dof=tr.nis_dof,
+            dimension=dim, last_nis=tr.last_nis, nis_dof=tr.nis_dof, updates=tr.updates, started_s=tr.started_s,
         )  # fmt: skip
 
     def _choose(self, t_s, radar: list[TrackEstimate], adsb: list[TrackEstimate]):

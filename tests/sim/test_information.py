@@ -177,8 +177,13 @@ def test_continuous_law_refuses_sensors():
 
 def test_tracks_are_predicted_to_the_guidance_time():
     """Between tracker updates the source carries each track's mean to the guidance time: the same
-    mean as the tracker's own prediction (constant-velocity model) to rounding."""
+    mean as the tracker's own prediction (constant-velocity model) to rounding. Its covariance is carried
+    by the same motion without the process noise: the tracker's own prediction less ``Q(dt)`` (the CV
+    model's discretisation composes exactly, ``F(b) Q(a) F(b)' + Q(b) = Q(a + b)``), and the law is told
+    the track's updates."""
+    from pncag_fdm.guidance.types import ThreatEstimate
     from pncag_fdm.sim.sources import information_source
+    from pncag_fdm.tracking.models import cv_process_noise
 
     sc = load_scenario("paper-2d-case2")
     src = information_source(sc, "radar", seed=2)
@@ -194,6 +199,11 @@ def test_tracks_are_predicted_to_the_guidance_time():
             est = next(e for e in src.tracker.estimates(t) if src._slot_of.get(("radar", e.track_id)) == 0)
             assert np.allclose(seen[0].position_m, est.position_m, rtol=0, atol=1e-6)
             assert np.allclose(seen[0].velocity_mps, est.velocity_mps, rtol=0, atol=1e-9)
+            assert isinstance(seen[0], ThreatEstimate) and seen[0].updates == est.updates >= 2
+            q = cv_process_noise(2, t - src._base_t, sc.tracker.process_noise_psd_m2ps3)
+            mine = np.array(seen[0].covariance)
+            assert np.allclose(mine[np.ix_([0, 1, 3, 4], [0, 1, 3, 4])] + q, est.covariance, rtol=1e-9, atol=1e-9)
+            assert not mine[2].any() and not mine[:, 5].any()  # a 2D track: no vertical error
             checked += 1
     assert checked > 50
 
@@ -218,16 +228,20 @@ def test_a_lost_and_restarted_track_is_a_new_threat_and_the_summary_names_both_t
 
     Its track is deleted after 15 s without detections (21 s), the law coasts it 5 s and releases it; the
     track restarted after the blind period is a new slot, which the law takes as a new threat. The
-    evaluation associates both tracks with the one intruder.
+    evaluation associates both tracks with the one intruder. The law flies the tracks as the paper's law
+    does (``uncertainty.mode = "off"``): the aware law's larger region leaves the restarted track clear
+    of conflict, and the subject here is the slots, not the region.
     """
     from pncag_fdm.dynamics.point_mass import PointMass
     from pncag_fdm.guidance.registry import build_law
+    from pncag_fdm.guidance.uncertainty import UncertaintyParams
     from pncag_fdm.sim.loop import simulate
     from pncag_fdm.sim.sources import information_source
 
     sc = load_scenario("two-intruders-2d")
     src = _BlindedRadar(information_source(sc, "radar", seed=1), 6.0, 24.0)
     law = build_law(sc)
+    law = dataclasses.replace(law, params=dataclasses.replace(law.params, uncertainty=UncertaintyParams(mode="off")))
     result = simulate(sc, PointMass(sc.dt_s), law=law, model_name="point-mass", intruder_source=src)
     s = summarize(result)
     head_on = s["intruders"][0]

@@ -1,0 +1,237 @@
+"""The uncertainty-aware law (pncag_fdm.guidance.uncertainty): each gate by a constructed geometry that the
+paper's law, flying the same track as if it were the truth (``mode = "off"``), gets wrong.
+
+Geometry: the ownship at the origin flying north at 150 m/s, intruders ahead flying south at 100 m/s, the
+paper's region (R_p = 1000 m), so that each number below follows from the closest approach by hand.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from pncag_fdm.core.state import AircraftState
+from pncag_fdm.guidance import pncag2d
+from pncag_fdm.guidance import uncertainty as unc
+from pncag_fdm.guidance.law import PNCAG, GuidanceMemory, PNCAGParams
+from pncag_fdm.guidance.mvp import MVP, MVPParams
+from pncag_fdm.guidance.types import Mode, ThreatEstimate, coasted, constant_velocity_covariance
+
+GOAL = (0.0, 40000.0, 5000.0)
+OWN = AircraftState((0.0, 0.0, 5000.0), (0.0, 150.0, 0.0))
+AWARE = unc.UncertaintyParams()
+OFF = unc.UncertaintyParams(mode="off")
+
+
+def _cov(sp=50.0, sv=2.0):
+    """A diagonal covariance: horizontal position sigma ``sp`` m, velocity sigma ``sv`` m/s (vertical zero)."""
+    d = (sp * sp, sp * sp, 0.0, sv * sv, sv * sv, 0.0)
+    return tuple(tuple(d[i] if i == j else 0.0 for j in range(6)) for i in range(6))
+
+
+def _track(x, y, vy=-100.0, vx=0.0, updates=20, cov=None):
+    return ThreatEstimate((x, y, 5000.0), (vx, vy, 0.0), _cov() if cov is None else cov, updates, updates * 1.0)
+
+
+def _law(u=AWARE, **kw):
+    return PNCAG(PNCAGParams(uncertainty=u, **kw), GOAL)
+
+
+def test_the_radius_grows_by_the_z_scored_miss_error_by_hand():
+    """Head-on 12.5 km ahead, closing at 250 m/s: t_cpa = 50 s. Across the relative motion (east-west)
+    sigma_p = 50 m, sigma_v = 2 m/s; z_v at 12.5 km (beyond 5 nmi) is 1.0:
+    growth = 1.5 * 50 + 1.0 * 2 * 50 = 175 m."""
+    tr = _track(0.0, 12500.0)
+    assert unc.lever_arm_s(AWARE, OWN, tr) == pytest.approx(50.0, rel=1e-12)
+    assert unc.radius_inflation_m(AWARE, OWN, tr) == pytest.approx(175.0, rel=1e-12)
+    # at 4630 m (2.5 nmi) z_v is halfway, 0.75; t_cpa = 18.52 s
+    near = _track(0.0, 4630.0)
+    assert unc.radius_inflation_m(AWARE, OWN, near) == pytest.approx(75.0 + 0.75 * 2.0 * 4630.0 / 250.0, rel=1e-9)
+    # the truth, and a track with the law told to ignore its error, grow nothing
+    assert unc.radius_inflation_m(AWARE, OWN, AircraftState(tr.position_m, tr.velocity_mps)) == 0.0
+    assert unc.radius_inflation_m(OFF, OWN, tr) == 0.0
+    # the cap
+    big = _track(0.0, 12500.0, cov=_cov(2000.0, 50.0))
+    assert unc.radius_inflation_m(AWARE, OWN, big) == AWARE.max_inflation_m
+
+
+def test_the_grown_region_is_latched_for_the_avoidance():
+    """The radius is taken with the threat; a later, better track does not shrink it while the avoidance lasts."""
+    law = _law()
+    tr = _track(0.0, 12500.0, cov=_cov(200.0, 5.0))
+    _, mem = law.step(OWN, [tr], GuidanceMemory(), t_s=0.0)
+    _, mem = law.step(OWN, [tr], mem, t_s=3.0)  # persistent for 3 s: taken
+    assert mem.mode == Mode.AVOIDANCE
+    grown = 1000.0 + 1.5 * 200.0 + 1.0 * 5.0 * 50.0
+    assert mem.radius_m == pytest.approx(grown, rel=1e-12)
+    better = dataclasses.replace(tr, covariance=_cov(10.0, 0.1))
+    _, mem2 = law.step(OWN, [better], mem, t_s=3.05)
+    assert mem2.radius_m == mem.radius_m
+
+
+def test_a_conflict_seen_once_is_not_taken_until_it_persists():
+    """One update puts the track's relative velocity in the cone (miss 400 m), the next out of it (miss 1400 m):
+    the paper's law enters avoidance on the first and stays until the intruder is past; the aware law waits
+    persistence_s (2 s) and never enters."""
+    noisy = _track(400.0, 12500.0)
+    clear = _track(1400.0 + 400.0, 12500.0)
+    cmd_off, mem_off = _law(OFF).step(OWN, [noisy], GuidanceMemory(), t_s=0.0)
+    assert cmd_off.mode == Mode.AVOIDANCE
+    assert _law(OFF).step(OWN, [clear], mem_off, t_s=0.05)[0].mode == Mode.AVOIDANCE  # kept: not past
+    law = _law()
+    cmd, mem = law.step(OWN, [noisy], GuidanceMemory(), t_s=0.0)
+    assert cmd.mode == Mode.NAVIGATION and mem.pending == ((0, 0.0),)
+    cmd, mem = law.step(OWN, [clear], mem, t_s=0.05)
+    assert cmd.mode == Mode.NAVIGATION and mem.pending == ()
+    # held from 0 s: taken at 2 s, not before
+    _, m1 = law.step(OWN, [noisy], GuidanceMemory(), t_s=0.0)
+    assert law.step(OWN, [noisy], m1, t_s=1.9)[0].mode == Mode.NAVIGATION
+    assert law.step(OWN, [noisy], m1, t_s=2.0)[0].mode == Mode.AVOIDANCE
+
+
+def test_a_young_track_is_not_taken_unless_the_conflict_is_urgent():
+    """A track of 2 updates (two-point initiation) on a head-on at 50 s is not taken however long it persists;
+    at 5 updates it is; at 20 s to go (under urgent_time_s, 25 s) it is taken at once, young or not."""
+    law = _law()
+    young = _track(0.0, 12500.0, updates=2)
+    _, mem = law.step(OWN, [young], GuidanceMemory(), t_s=0.0)
+    assert law.step(OWN, [young], mem, t_s=10.0)[0].mode == Mode.NAVIGATION
+    assert law.step(OWN, [dataclasses.replace(young, updates=5)], mem, t_s=10.0)[0].mode == Mode.AVOIDANCE
+    urgent = _track(0.0, 5000.0, updates=2)  # 20 s
+    assert law.step(OWN, [urgent], GuidanceMemory(), t_s=0.0)[0].mode == Mode.AVOIDANCE
+    # the truth knows no gate: taken at once (as the paper's law does)
+    truth = AircraftState(young.position_m, young.velocity_mps)
+    assert law.step(OWN, [truth], GuidanceMemory(), t_s=0.0)[0].mode == Mode.AVOIDANCE
+
+
+def test_a_tracked_threat_is_released_after_the_hysteresis_with_no_command_meanwhile():
+    """Past (opening, outside the radius): the paper's law releases at once; the aware law holds the threat for
+    release_s (5 s) flying straight (no avoidance command), releases it then, and a threat that closes again
+    inside the hold is kept with its hold reset."""
+    law = _law()
+    tr = _track(0.0, 5000.0)
+    _, mem = law.step(OWN, [tr], GuidanceMemory(), t_s=0.0)
+    assert mem.mode == Mode.AVOIDANCE
+    past_own = AircraftState((1500.0, 6000.0, 5000.0), (0.0, 150.0, 0.0))
+    past = _track(0.0, 5500.0)
+    assert _law(OFF).step(past_own, [past], dataclasses.replace(mem), t_s=10.0)[0].mode == Mode.NAVIGATION
+    cmd, m2 = law.step(past_own, [past], mem, t_s=10.0)
+    assert cmd.mode == Mode.AVOIDANCE and cmd.a_h_mps2 == 0.0 and cmd.a_v_mps2 == 0.0 and m2.past_since_s == 10.0
+    cmd, m3 = law.step(past_own, [past], m2, t_s=14.9)
+    assert cmd.mode == Mode.AVOIDANCE and m3.past_since_s == 10.0
+    cmd, m4 = law.step(past_own, [past], m3, t_s=15.0)
+    assert cmd.mode == Mode.NAVIGATION and m4.threat is None
+    closing = _track(1500.0, 9000.0)  # ahead again, closing
+    _, m5 = law.step(past_own, [closing], m3, t_s=14.9)
+    assert m5.threat == 0 and math.isnan(m5.past_since_s)
+
+
+def test_the_command_never_turns_the_relative_velocity_back_toward_the_intruder():
+    """The threat taken on the right; the relative velocity then lies 0.3 rad right of the line of sight, outside
+    the cone (lambda = asin(1175/10000) = 0.118 rad). The paper's law turns it back toward the cone's edge, that
+    is toward the intruder (a positive, counter-clockwise command for a right-side avoidance); the aware law
+    commands nothing."""
+    law = _law()
+    tr = _track(0.0, 12500.0)
+    _, mem = law.step(OWN, [tr], GuidanceMemory(), t_s=0.0)
+    _, mem = law.step(OWN, [tr], mem, t_s=2.0)
+    assert mem.side == -1 and mem.mode == Mode.AVOIDANCE
+    # the relative velocity 0.3 rad right of the LOS (north): ownship velocity (v_rel - v_T)
+    vrel = 250.0
+    own = AircraftState((0.0, 2500.0, 5000.0), (vrel * math.sin(0.3), vrel * math.cos(0.3) - 100.0, 0.0))
+    cmd_off, _ = PNCAG(dataclasses.replace(law.params, uncertainty=OFF), GOAL).step(own, [tr], mem, t_s=2.05)
+    assert cmd_off.a_h_mps2 > 0.0
+    g = pncag2d.geometry_2d(own, tr)
+    assert -g.relative_bearing_rad > g.cone_half_angle(mem.radius_m)
+    cmd, _ = law.step(own, [tr], mem, t_s=2.05)
+    assert cmd.mode == Mode.AVOIDANCE and cmd.a_h_mps2 == 0.0
+
+
+def test_the_command_on_a_track_is_bounded_by_the_airframe():
+    """Late, 1.6 km from a 1000 m region closing at 250 m/s: the paper's law (Eq. 1, its tan(lambda) gain) asks
+    for more than three times the bound; on a track the aware law's command is bounded by g sqrt(3) =
+    16.99 m/s^2, the direction kept."""
+    tr = _track(150.0, 1600.0, updates=20, cov=_cov(1.0, 0.01))
+    own = OWN
+    cmd_off, _ = _law(OFF).step(own, [tr], GuidanceMemory(), t_s=0.0)
+    assert abs(cmd_off.a_h_mps2) > 3.0 * unc.DEFAULT_MAX_ACCEL_MPS2
+    cmd, _ = _law().step(own, [tr], GuidanceMemory(), t_s=0.0)
+    assert abs(cmd.a_h_mps2) == pytest.approx(unc.DEFAULT_MAX_ACCEL_MPS2, rel=1e-12)
+    assert math.copysign(1.0, cmd.a_h_mps2) == math.copysign(1.0, cmd_off.a_h_mps2)
+    assert unc.DEFAULT_MAX_ACCEL_MPS2 == pytest.approx(9.80665 * math.sqrt(2.0**2 - 1.0), abs=0.005)
+
+
+def test_a_miss_within_the_tracks_error_is_a_tie_broken_to_the_right():
+    """The intruder's track 30 m east of the ownship's path, 12.5 km ahead: the relative velocity passes 30 m to
+    its left, so the paper's law (by the sign of the bearing) turns left, across the intruder's path if the
+    truth is the other side. sigma_m = hypot(50, 2 * 50) = 112 m, z_p sigma_m = 168 m > 30 m: a tie, right."""
+    tr = _track(30.0, 12500.0)
+    _, m_off = _law(OFF).step(OWN, [tr], GuidanceMemory(), t_s=0.0)
+    assert m_off.side == +1
+    law = _law()
+    _, mem = law.step(OWN, [tr], GuidanceMemory(), t_s=0.0)
+    _, mem = law.step(OWN, [tr], mem, t_s=2.0)
+    assert mem.side == -1
+    # a miss well beyond the error keeps its side
+    wide = _track(400.0, 12500.0)
+    _, mem = law.step(OWN, [wide], GuidanceMemory(), t_s=0.0)
+    _, mem = law.step(OWN, [wide], mem, t_s=2.0)
+    assert mem.side == +1
+
+
+def test_on_the_truth_the_aware_law_is_the_paper_law():
+    """The aware law on plain states (perfect information) gives the paper's law's commands and memories, on
+    random conflicts and through whole avoidances (the bit-identity of the paper cases rests on it)."""
+    rng = np.random.default_rng(22)
+    aware, off = _law(), _law(OFF)
+    for _ in range(300):
+        x, y = rng.uniform(-3000, 3000), rng.uniform(2000, 15000)
+        vx, vy = rng.uniform(-60, 60), rng.uniform(-150, 0)
+        intr = AircraftState((x, y, 5000.0), (vx, vy, 0.0))
+        ma, mo = GuidanceMemory(), GuidanceMemory()
+        for k in range(3):
+            t = 0.5 * k
+            ca, ma = aware.step(OWN, [intr], ma, t_s=t)
+            co, mo = off.step(OWN, [intr], mo, t_s=t)
+            assert ca == co and ma == mo
+
+
+def test_a_coasted_track_keeps_its_covariance_carried_by_the_motion():
+    """coasted() of a ThreatEstimate is a ThreatEstimate with F P F' (constant velocity) and its age grown."""
+    rng = np.random.default_rng(3)
+    a = rng.normal(size=(6, 6))
+    p = a @ a.T
+    tr = ThreatEstimate((0.0, 0.0, 0.0), (10.0, 0.0, 0.0), tuple(map(tuple, p)), 7, 3.0)
+    c = coasted(tr, 1.0, 3.5)
+    f = np.eye(6)
+    f[:3, 3:] = 2.5 * np.eye(3)
+    assert isinstance(c, ThreatEstimate) and c.updates == 7 and c.age_s == 5.5
+    assert np.allclose(np.array(c.covariance), f @ p @ f.T, rtol=1e-12, atol=1e-12)
+    assert c.position_m == (25.0, 0.0, 0.0)
+    assert np.allclose(np.array(constant_velocity_covariance(tuple(map(tuple, p)), 0.0)), p, rtol=0, atol=0)
+
+
+def test_mvp_grows_its_zone_by_the_same_error():
+    """Head-on with the track's miss 1100 m east (outside f R_p = 1050 m): plain MVP sees no conflict; with the
+    track's error (growth 175 m) the zone is 1175 m (x f), it resolves, and the conflict keeps its growth."""
+    p = MVPParams(safety_radius_m=1000.0, margin=1.05, lookahead_s=120.0)
+    tr = _track(1100.0, 12500.0)
+    own = OWN
+    plain = MVP(dataclasses.replace(p, uncertainty=OFF), GOAL)
+    assert plain.step(own, [tr], plain.initial_memory(), 0.0)[0].mode == Mode.NAVIGATION
+    law = MVP(p, GOAL)
+    cmd, mem = law.step(own, [tr], law.initial_memory(), 0.0)
+    assert cmd.mode == Mode.AVOIDANCE
+    grown = unc.radius_inflation_m(AWARE, own, tr)
+    assert mem.active[0].grown_m == (pytest.approx(grown, rel=1e-12), 0.0)
+    assert grown == pytest.approx(1.5 * 50.0 + 1.0 * 2.0 * 50.0, rel=1e-9)
+
+
+def test_the_keys_are_checked():
+    with pytest.raises(ValueError, match="mode"):
+        unc.UncertaintyParams(mode="maybe")
+    with pytest.raises(ValueError, match="velocity_z_score_max"):
+        unc.UncertaintyParams(velocity_z_score_min=1.0, velocity_z_score_max=0.5)
+    with pytest.raises(ValueError, match="persistence_s"):
+        unc.UncertaintyParams(persistence_s=-1.0)
