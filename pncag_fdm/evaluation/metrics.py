@@ -341,9 +341,9 @@ def flatten_summary(summary: dict) -> dict:
     """A nested summary as one flat row of scalars (``str``, ``int``, ``float``, ``bool`` or ``None``).
 
     A vector ``key = [x, y, z]`` becomes ``key_x``, ``key_y``, ``key_z``; intruder ``i``'s figures
-    become ``int{i}_<figure>``; a list of integers (an intruder's ``tracks``) becomes a string of
-    them joined by ``;``; ``n_intruders`` counts the intruders. The campaigns store one such row
-    per flight.
+    become ``int{i}_<figure>``; an intruder's ``tracks`` (a list of slots, of any length, three
+    included) becomes a string of them joined by ``;``; ``n_intruders`` counts the intruders. The
+    campaigns store one such row per flight.
     """
     row: dict = {}
 
@@ -351,7 +351,8 @@ def flatten_summary(summary: dict) -> dict:
         if isinstance(value, dict):
             raise TypeError(f"nested table under {key!r}")
         if isinstance(value, list | tuple):
-            if len(value) == 3 and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value):
+            vector = len(value) == 3 and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)
+            if vector and not key.endswith("_tracks"):
                 for axis, v in zip("xyz", value, strict=True):
                     row[f"{key}_{axis}"] = float(v)
             else:

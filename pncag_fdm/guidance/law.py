@@ -100,13 +100,16 @@ class PNCAGParams:
         boundary (``tan(lambda)`` of Eq. 2 as ``R_T -> R_p``): an airframe that lags the
         command reaches the boundary still closing and is asked for an unbounded turn there.
     region:
-        The region the law protects: ``"paper"`` (the safety circle of radius ``R_p``, reached at the
-        circle, as in the paper) or ``"do365"`` (2D: DO-365's horizontal well clear, see
-        :func:`.pncag2d.well_clear_gain`): the cone is that of the circle of radius
+        The region the law protects: ``"paper"`` (the safety circle or cylinder of ``R_p`` and ``R_h``,
+        reached at its edge, as in the paper) or ``"do365"``, DO-365's well clear: in 2D
+        (:func:`.pncag2d.well_clear_gain`) the cone is that of the circle of radius
         :attr:`protected_radius_m`, and the command drives the relative velocity to its edge by the
-        modified-tau horizon :attr:`horizon_s` instead of at the circle.
+        modified-tau horizon :attr:`horizon_s` instead of at the circle; in 3D the cylinder is that of
+        :attr:`protected_radius_m` and :attr:`protected_half_height_m`, swept :attr:`horizon_s` of
+        relative motion toward the ownship (:mod:`.pncag3d.command`, "The well-clear region").
     region_margin:
-        ``do365``: the protected radius is ``(1 + margin) HMD*``, a fraction.
+        ``do365``: the protected radius is ``(1 + margin) HMD*`` and the half height ``(1 + margin) ZTHR``,
+        a fraction.
     region_time_margin_s:
         ``do365``: the horizon is DO-365's modified tau threshold plus this, s.
     uncertainty:
@@ -141,6 +144,13 @@ class PNCAGParams:
         return self.safety_radius_m
 
     @property
+    def protected_half_height_m(self) -> float:
+        """The half height of the 3D law's cylinder, m: ``R_h``, or ``(1 + margin) ZTHR``."""
+        if self.region == "do365":
+            return (1.0 + self.region_margin) * DO365.zthr_m
+        return self.safety_half_height_m
+
+    @property
     def horizon_s(self) -> float:
         """The time before the tangent point by which the cone's edge must be reached, s (0: at it)."""
         if self.region == "do365":
@@ -152,8 +162,6 @@ class PNCAGParams:
             raise ValueError(f"law must be one of {LAWS}, got {self.law!r}")
         if self.region not in REGIONS:
             raise ValueError(f"region must be one of {REGIONS}, got {self.region!r}")
-        if self.region != "paper" and self.law != "2d":
-            raise ValueError(f"region {self.region!r} is built for the 2D law only")
         if not (math.isfinite(self.region_margin) and self.region_margin >= 0.0):
             raise ValueError(f"region_margin must be a non-negative finite number, got {self.region_margin!r}")
         if not (math.isfinite(self.region_time_margin_s) and self.region_time_margin_s >= 0.0):
@@ -229,14 +237,15 @@ class PNCAG:
                 "_p3d",
                 pncag3d.PNCAG3DParams(
                     navigation_constant=p.navigation_constant,
-                    safety_radius_m=p.safety_radius_m,
-                    safety_half_height_m=p.safety_half_height_m,
+                    safety_radius_m=p.protected_radius_m,
+                    safety_half_height_m=p.protected_half_height_m,
                     altitude_min_m=p.altitude_min_m,
                     altitude_max_m=p.altitude_max_m,
                     tie_tolerance_rad=p.tie_tolerance_rad,
                     latch_plane=p.latch_plane,
                     vertical_hold_time_s=p.vertical_hold_time_s,
                     blind_time_s=p.blind_time_s,
+                    horizon_s=p.horizon_s,
                 ),
             )
 
@@ -261,7 +270,7 @@ class PNCAG:
         radius = self.params.protected_radius_m + unc.radius_inflation_m(u, own, entry)
         if self.params.law == "2d":
             return radius, math.nan, None
-        half = self.params.safety_half_height_m + unc.half_height_inflation_m(u, own, entry)
+        half = self.params.protected_half_height_m + unc.half_height_inflation_m(u, own, entry)
         return radius, half, self._latched_3d(radius, half)
 
     def _latched_3d(self, radius_m: float, half_height_m: float):
@@ -335,6 +344,10 @@ class PNCAG:
                 past_since = math.nan
             if threat is None:
                 side, plane, vertical, radius, half, past_since = 0, Plane.NONE, 0, math.nan, math.nan, math.nan
+            elif not math.isnan(radius):  # the latched region may shrink as the track improves, never grow
+                now = self._region(own, intruders[threat])
+                radius = min(radius, now[0])
+                half = half if math.isnan(half) else min(half, now[1])
         began = dict(memory.pending)
         pending = []
         best, best_t, best_region = None, math.inf, None

@@ -119,7 +119,8 @@ class MVPParams:
     uncertainty:
         How a tracked entry is treated (the scenario's ``[uncertainty]``): with ``mode = "aware"`` a
         tracked conflict's zone is grown as PNCAG's is (:func:`.uncertainty.radius_inflation_m`, and the
-        half height with the cylinder), computed when the conflict is found and latched for it; MVP
+        half height with the cylinder), computed when the conflict is found and latched for it (it may
+        shrink as the track improves, never grow); MVP
         flies the grown zone as it flies the plain one. ``"off"``: BlueSky's MVP on the track as is.
     """
 
@@ -364,6 +365,9 @@ class MVP:
                 entry = coasted(c.last_seen, c.last_seen_t_s, t_s)
             else:
                 continue
+            if c.grown_m != (0.0, 0.0):  # the latched growth may shrink as the track improves, never grow
+                now = self._growth(own, entry)
+                c = replace(c, grown_m=(min(c.grown_m[0], now[0]), min(c.grown_m[1], now[1])))
             if not self._is_past(own, entry, predict(own, entry), self._zone(c.grown_m)):
                 active.append(c)
                 entries.append(entry)

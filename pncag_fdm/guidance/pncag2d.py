@@ -237,9 +237,14 @@ def well_clear_gain(geom: Geometry2D, radius_m: float, horizon_s: float) -> floa
     ``HORIZON_FLOOR * T``, so that a conflict found inside the horizon is flown at a bounded gain
     (``k <= t_go / (HORIZON_FLOOR T)``) rather than an infinite one.
     """
-    if geom.v_rel_mps == 0.0:  # no relative motion: no time to go, Eq. (1) is zero anyway
+    return well_clear_gain_values(geom.range_m, radius_m, geom.v_rel_mps, horizon_s)
+
+
+def well_clear_gain_values(range_m: float, radius_m: float, v_rel_mps: float, horizon_s: float) -> float:
+    """:func:`well_clear_gain` from plain floats (horizontal range, radius, ``|v_rel|``, horizon); the 3D law's too."""
+    if v_rel_mps == 0.0:  # no relative motion: no time to go, Eq. (1) is zero anyway
         return 1.0
-    t_go = math.sqrt(geom.range_m * geom.range_m - radius_m * radius_m) / geom.v_rel_mps
+    t_go = math.sqrt(range_m * range_m - radius_m * radius_m) / v_rel_mps
     return t_go / max(t_go - horizon_s, HORIZON_FLOOR * horizon_s)
 
 

@@ -12,8 +12,10 @@ is flown exactly as without this module, so a truth run does not move.
   z-scores of DAIDALUS's sensor uncertainty mitigation (``WCV_TAUMOD_SUM``, DO-365B settings
   ``h_pos_z_score`` 1.5 and ``h_vel_z_score`` from 0.5 at zero range to 1.0 at 5 nmi). The 3D law's half
   height grows by ``v_pos_z_score sigma_z + v_vel_z_score sigma_vz t`` (0.75 and 1.5). The inflation is
-  computed when a threat is taken and *latched* for that avoidance: a region that breathes with each
-  update is a target that moves, which PN chases. It is capped at ``max_inflation_m``.
+  computed when a threat is taken and *latched* for that avoidance: it may shrink as the track improves
+  (the one-sided command below then simply waits, it does not steer back), but it never grows again, since
+  a region that breathes with the noise of each update is a target that moves, which PN chases. It is
+  capped at ``max_inflation_m``. (MVP latches its grown zone the same way.)
 * **Entry on a confirmed threat** (:func:`gates_pass`): a tracked intruder becomes the threat only once
   its track has used ``maturity_updates`` measurements and its conflict has held for ``persistence_s``
   (DAIDALUS's alerting counts *M of N* over its updates for the same purpose), unless the time to the

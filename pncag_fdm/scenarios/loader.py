@@ -252,9 +252,6 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
                 raise ScenarioError(f"{where}: missing key 'guidance.{k}' (required by law = '3d')")
         if not alt_min < alt_max:
             raise _fail(where, "guidance.altitude_max_m", f"a value above guidance.altitude_min_m = {alt_min}", alt_max)
-    if g["region"] != "paper" and law != "2d":
-        raise _fail(where, "guidance.region", "'paper' with law = '3d' (the well-clear region is built for the 2D law)",
-                    g["region"])  # fmt: skip
     params = PNCAGParams(
         law=law,
         navigation_constant=g["navigation_constant"],

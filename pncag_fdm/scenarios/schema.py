@@ -153,9 +153,11 @@ KEYS: tuple[Key, ...] = (
         "region",
         "choice",
         "paper",
-        "The region the law protects: `paper` (the safety circle of radius `safety_radius_m`, as in the paper) or "
-        "`do365` (2D: DO-365's horizontal well clear: the cone of a circle of `(1 + region_margin) HMD*`, its edge "
-        "reached `TAUMOD + region_time_margin_s` before the tangent point; not in the paper).",
+        "The region the law protects: `paper` (the safety circle or cylinder of `safety_radius_m` and "
+        "`safety_half_height_m`, as in the paper) or `do365` (DO-365's well clear, not in the paper: 2D, the cone "
+        "of a circle of `(1 + region_margin) HMD*`, its edge reached `TAUMOD + region_time_margin_s` before the "
+        "tangent point; 3D, the cylinder of `(1 + region_margin) HMD*` and `(1 + region_margin) ZTHR` swept that "
+        "long toward the ownship).",
         choices=("paper", "do365"),
     ),
     Key(
@@ -163,7 +165,7 @@ KEYS: tuple[Key, ...] = (
         "region_margin",
         "float",
         0.1,
-        "`do365`: the protected radius's margin over HMD*, a fraction.",
+        "`do365`: the protected radius's margin over HMD* (and in 3D the half height's over ZTHR), a fraction.",
         "nonnegative",
     ),
     Key(

@@ -28,6 +28,29 @@ TRACKER_KEYS: tuple[Key, ...] = (
         "positive",
         unit="m^2/s^3",
     ),
+    Key(
+        "tracker",
+        "adaptive_process_noise",
+        "bool",
+        False,
+        "radar tracks: scale q by the fading-memory average of NIS per degree of freedom (at least 1)",
+    ),
+    Key(
+        "tracker",
+        "adaptive_memory",
+        "float",
+        0.7,
+        "adaptive q: weight of the past in the NIS average, in (0, 1]",
+        "fraction",
+    ),
+    Key(
+        "tracker",
+        "adaptive_max_scale",
+        "float",
+        30.0,
+        "adaptive q: largest scale of q",
+        "positive",
+    ),
     Key("tracker", "gate_probability", "float", 0.999, "chi-square gate probability", "open_probability"),
     Key("tracker", "confirm_m", "int", 3, "M of M-of-N confirmation", choices=(2, 100)),
     Key("tracker", "confirm_n", "int", 4, "N of M-of-N confirmation", choices=(2, 100)),
@@ -96,6 +119,13 @@ class TrackerConfig:
         model, per axis, m^2/s^3: ``Q(dt) = q [[dt^3/3, dt^2/2], [dt^2/2, dt]]`` per axis. The
         default 10 keeps a 3 deg/s turn at 60 m/s (3.1 m/s^2) in track with a NEES near 4 in 2D;
         with q = 1 that turn breaks the track (measured by ``scripts/tracker_consistency.py``).
+    adaptive_process_noise, adaptive_memory, adaptive_max_scale:
+        Radar tracks: after each update the fading-memory average ``nu = a nu + (1 - a) NIS / m`` of the
+        NIS per measured channel (``a`` the memory, ``nu`` starting at 1, its expected value) scales ``q``
+        by ``min(max(nu, 1), max_scale)`` for the next prediction: a manoeuvre the constant-velocity
+        model does not expect shows as innovations larger than their covariance says, and the track's
+        covariance grows with them (adjustable process noise, Bar-Shalom, Li and Kirubarajan 2001,
+        section 11.2).
     gate_probability:
         Chi-square gate on the innovation ``y' S^-1 y`` (probability the true detection is inside).
     confirm_m, confirm_n:
@@ -120,6 +150,9 @@ class TrackerConfig:
 
     filter: str = _DEFAULTS["filter"]
     process_noise_psd_m2ps3: float = _DEFAULTS["process_noise_psd_m2ps3"]
+    adaptive_process_noise: bool = _DEFAULTS["adaptive_process_noise"]
+    adaptive_memory: float = _DEFAULTS["adaptive_memory"]
+    adaptive_max_scale: float = _DEFAULTS["adaptive_max_scale"]
     gate_probability: float = _DEFAULTS["gate_probability"]
     confirm_m: int = _DEFAULTS["confirm_m"]
     confirm_n: int = _DEFAULTS["confirm_n"]

@@ -400,12 +400,14 @@ def run_turn(
     turn_rate_rad_s: float = np.radians(3.0),
     speed_mps: float = 60.0,
     duration_s: float = 90.0,
+    adaptive: bool = False,
 ) -> TurnResult:
     """An intruder in a level coordinated turn (default 3 deg/s at 60 m/s) seen by the default radar.
 
     The ownship flies east at 50 m/s at 1000 m; the intruder flies straight north for 20 s from
     ``[4000, -1500]`` m, then turns left at ``turn_rate_rad_s`` (lateral acceleration
-    ``speed * rate``, 3.1 m/s^2 by default) until ``duration_s``. Radar: defaults with biases off,
+    ``speed * rate``, 3.1 m/s^2 by default) until ``duration_s``. ``adaptive``: the tracker's adaptive
+    process noise (``TrackerConfig.adaptive_process_noise``). Radar: defaults with biases off,
     detection probability 1, full field of regard. Scored: the scans of the turn.
     """
     dim = dimension
@@ -413,7 +415,7 @@ def run_turn(
         RadarConfig(), biases=False, detection_probability=1.0, max_range_m=1e6,
         field_of_regard_azimuth_rad=np.pi, field_of_regard_elevation_rad=np.pi / 2,
     )  # fmt: skip
-    tcfg = TrackerConfig(filter=filter, process_noise_psd_m2ps3=q)
+    tcfg = TrackerConfig(filter=filter, process_noise_psd_m2ps3=q, adaptive_process_noise=adaptive)
     t_turn = 20.0
     steps = int(duration_s) + 1
     pos_e, vel_e, meas_e, nees_all, lost = [], [], [], [], 0

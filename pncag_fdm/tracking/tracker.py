@@ -178,8 +178,12 @@ class _RadarUKF(UnscentedKalmanFilter):
 class _RadarFilter:
     """A filterpy EKF or UKF on the CV model with optional bias states and the radar model."""
 
-    def __init__(self, kind, dim, q, x0, p0, rr, bias_rows):
+    def __init__(self, kind, dim, q, x0, p0, rr, bias_rows, adaptive=None):
         self.kind, self.dim, self.q, self.rr = kind, dim, q, rr
+        #: adaptive process noise: ``(memory, max_scale)``, or None; ``scale`` multiplies ``q``
+        self.adaptive = adaptive
+        self.scale = 1.0
+        self.nis_average = 1.0
         self.bias_rows = tuple(bias_rows)
         self.nb = len(self.bias_rows)
         n = x0.size
@@ -217,10 +221,11 @@ class _RadarFilter:
         return self.f.P
 
     def _cv(self, dt: float) -> tuple[np.ndarray, np.ndarray]:
-        """``F(dt)`` and ``Q(dt)`` (read-only), kept for the last ``dt`` (scans come at a fixed rate)."""
-        if dt != self._dt:
-            self._dt = dt
-            self._fq = (cv_transition(self.dim, dt, self.nb), cv_process_noise(self.dim, dt, self.q, self.nb))
+        """``F(dt)`` and ``Q(dt)`` (read-only), kept for the last ``dt`` and scale (scans come at a fixed rate)."""
+        if (dt, self.scale) != self._dt:
+            self._dt = (dt, self.scale)
+            q = self.q * self.scale
+            self._fq = (cv_transition(self.dim, dt, self.nb), cv_process_noise(self.dim, dt, q, self.nb))
         return self._fq
 
     def predict(self, dt: float) -> None:
@@ -300,7 +305,12 @@ class _RadarFilter:
             f.update(z, R=r, own_p=own_p, own_v=own_v, rr=rr)
         self._lin = None
         y = f.y
-        return float(f.SI.dot(y).dot(y))
+        nis = float(f.SI.dot(y).dot(y))
+        if self.adaptive is not None:
+            memory, max_scale = self.adaptive
+            self.nis_average = memory * self.nis_average + (1.0 - memory) * nis / y.size
+            self.scale = min(max(self.nis_average, 1.0), max_scale)
+        return nis
 
 
 def _given(x, value):
@@ -567,7 +577,8 @@ class Tracker:
         p = a @ cov_in @ a.T
         p[dim : 2 * dim, dim : 2 * dim] += cfg.process_noise_psd_m2ps3 * big_t / 3.0 * np.eye(dim)
         x = np.concatenate([p1, (p1 - p0) / big_t, np.zeros(nb)])
-        filt = _RadarFilter(cfg.filter, dim, cfg.process_noise_psd_m2ps3, x, p, rr, rows)
+        adaptive = (cfg.adaptive_memory, cfg.adaptive_max_scale) if cfg.adaptive_process_noise else None
+        filt = _RadarFilter(cfg.filter, dim, cfg.process_noise_psd_m2ps3, x, p, rr, rows, adaptive)
         tr = _Track(
             track_id=self._next_id, source="radar", filt=filt, t=scan.t_s, last_update=scan.t_s,
             confirmed=cfg.confirm_m <= 2, truth_id=truth_id, up_m=float(own_p1[2]), hits=[True, True],

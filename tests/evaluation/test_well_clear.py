@@ -60,3 +60,13 @@ def test_tau_mod_of_the_closing_cases_is_what_the_table_says():
     v35 = (3000.0**2 - dmod**2) / (3000.0 * 35.0)
     assert np.all(loss_of_well_clear([3000.0], [0.0], [-v35 * (1 + 1e-12)], [0.0], [0.0], DO365))
     assert not np.any(loss_of_well_clear([3000.0], [0.0], [-v35 * (1 - 1e-9)], [0.0], [0.0], DO365))
+
+
+def test_a_flat_row_joins_an_intruders_tracks_whatever_their_number():
+    """Three track slots are a list of slots, not a vector (they once became int0_tracks_x, _y, _z)."""
+    from pncag_fdm.evaluation.metrics import flatten_summary
+
+    for tracks, joined in (([0], "0"), ([0, 2], "0;2"), ([0, 2, 5], "0;2;5"), ([1, 2, 3, 4], "1;2;3;4")):
+        row = flatten_summary({"miss_m": [1.0, 2.0, 3.0], "intruders": [{"tracks": tracks}]})
+        assert row["int0_tracks"] == joined and "int0_tracks_x" not in row
+        assert (row["miss_m_x"], row["miss_m_y"], row["miss_m_z"]) == (1.0, 2.0, 3.0)

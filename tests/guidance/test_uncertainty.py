@@ -57,7 +57,7 @@ def test_the_radius_grows_by_the_z_scored_miss_error_by_hand():
 
 
 def test_the_grown_region_is_latched_for_the_avoidance():
-    """The radius is taken with the threat; a later, better track does not shrink it while the avoidance lasts."""
+    """The radius is taken with the threat; a worse track later does not grow it, a better one shrinks it."""
     law = _law()
     tr = _track(0.0, 12500.0, cov=_cov(200.0, 5.0))
     _, mem = law.step(OWN, [tr], GuidanceMemory(), t_s=0.0)
@@ -65,9 +65,14 @@ def test_the_grown_region_is_latched_for_the_avoidance():
     assert mem.mode == Mode.AVOIDANCE
     grown = 1000.0 + 1.5 * 200.0 + 1.0 * 5.0 * 50.0
     assert mem.radius_m == pytest.approx(grown, rel=1e-12)
-    better = dataclasses.replace(tr, covariance=_cov(10.0, 0.1))
-    _, mem2 = law.step(OWN, [better], mem, t_s=3.05)
+    worse = dataclasses.replace(tr, covariance=_cov(400.0, 8.0))
+    _, mem2 = law.step(OWN, [worse], mem, t_s=3.05)
     assert mem2.radius_m == mem.radius_m
+    better = dataclasses.replace(tr, covariance=_cov(10.0, 0.1))
+    _, mem3 = law.step(OWN, [better], mem2, t_s=3.1)
+    assert mem3.radius_m == pytest.approx(1000.0 + unc.radius_inflation_m(AWARE, OWN, better), rel=1e-12)
+    _, mem4 = law.step(OWN, [tr], mem3, t_s=3.15)
+    assert mem4.radius_m == mem3.radius_m
 
 
 def test_a_conflict_seen_once_is_not_taken_until_it_persists():

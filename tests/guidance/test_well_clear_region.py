@@ -108,13 +108,80 @@ def test_the_regions_boundary_is_do365_horizontal_well_clear_on_random_states():
 def test_the_region_is_refused_where_it_is_not_built():
     with pytest.raises(ValueError, match="region must be one of"):
         PNCAGParams(region="f3442")
-    with pytest.raises(ValueError, match="2D law only"):
-        PNCAGParams(law="3d", region="do365")
     with pytest.raises(ValueError, match="region_margin"):
         PNCAGParams(region="do365", region_margin=-0.1)
-    intruder = {"position_m": [16000.0, 0.0, 1500.0], "speed_mps": 100.0, "heading_deg": 270.0}
     with pytest.raises(ScenarioError, match="guidance.region"):
-        _scenario("do365", intruder, law="3d", altitude_min_m=100.0, altitude_max_m=5000.0)
+        _scenario("f3442", {"position_m": [16000.0, 0.0, 1500.0], "speed_mps": 100.0, "heading_deg": 270.0})
     assert PNCAGParams().protected_radius_m == PNCAGParams().safety_radius_m and PNCAGParams().horizon_s == 0.0
     p = PNCAGParams(region="do365", region_margin=0.2, region_time_margin_s=3.0)
     assert p.protected_radius_m == pytest.approx(1.2 * 4000.0 * 0.3048) and p.horizon_s == 38.0
+    # 3D: the cylinder of (1 + m) HMD* and (1 + m) ZTHR (450 ft), DO-365's table 2-20
+    p3 = PNCAGParams(law="3d", region="do365", region_margin=0.1)
+    assert p3.protected_half_height_m == pytest.approx(1.1 * 450.0 * 0.3048, rel=1e-12)
+    assert PNCAGParams(law="3d").protected_half_height_m == PNCAGParams(law="3d").safety_half_height_m
+
+
+def _head_on_3d(region, dz_m, *, radius_m=1341.0, half_m=151.0):
+    """Head-on at 100 m/s each from 16 km (CPA at 80 s), the intruder ``dz_m`` above: the campaign's cylinder."""
+    return from_mapping(
+        {
+            "name": "wc3", "source": "test", "origin_lat_deg": 40.0, "origin_lon_deg": -75.0,
+            "ownship": {"position_m": [0.0, 0.0, 1500.0], "speed_mps": 100.0, "heading_deg": 90.0,
+                        "goal_m": [40000.0, 0.0, 1500.0]},
+            "intruder": [{"name": "a", "position_m": [16000.0, 0.0, 1500.0 + dz_m], "speed_mps": 100.0,
+                          "heading_deg": 270.0}],
+            "guidance": {"law": "3d", "safety_radius_m": radius_m, "safety_half_height_m": half_m,
+                         "altitude_min_m": 0.0, "altitude_max_m": 10000.0, "rate_hz": 20.0, "region": region},
+            "simulation": {"dt_s": 0.01, "duration_s": 120.0},
+        },
+        where="test",
+    )  # fmt: skip
+
+
+@pytest.mark.parametrize("dz_m", [-60.0, 40.0])
+def test_the_3d_law_reaches_the_height_before_the_modified_tau_horizon(dz_m):
+    """Head-on with the intruder a little above or below. The paper's region (a 1341 m, 151 m cylinder, the
+    campaign's) is reached at its front edge: the law passes over or under at about 151 m but loses DO-365 well
+    clear (the vertical separation is still under ZTHR = 137 m when the modified tau falls under 35 s). With the
+    well-clear region the cylinder of 1.1 HMD* and 1.1 ZTHR is swept TAUMOD + 5 s toward the ownship: the height
+    is there before the horizontal test starts, and well clear is kept (the metrics' own DO-365 test)."""
+    paper = summarize(run(_head_on_3d("paper", dz_m), model="point-mass", avoidance="pncag"))
+    assert paper["lowc_do365"] and not paper["nmac"]
+    wc = run(_head_on_3d("do365", dz_m), model="point-mass", avoidance="pncag")
+    s = summarize(wc)
+    assert not s["lowc_do365"] and not s["nmac"]
+    c = wc.columns
+    # the avoidance was vertical, over a head-on below and under one above, and its height reached: at the
+    # closest approach the vertical separation is at least the cylinder's half height (to the hold's 1 %)
+    dz = c["own_z_m"] - c["int0_z_m"]
+    k = int(np.argmin(np.hypot(c["int0_x_m"] - c["own_x_m"], c["int0_y_m"] - c["own_y_m"])))
+    assert math.copysign(1.0, dz[k]) == -math.copysign(1.0, dz_m)
+    assert abs(dz[k]) >= 0.99 * 1.1 * DO365.zthr_m
+    # it was there 35 s before the closest approach
+    t = c["t_s"]
+    k35 = int(np.argmin(np.abs(t - (t[k] - DO365.taumod_s))))
+    assert abs(dz[k35]) >= 0.99 * 1.1 * DO365.zthr_m
+
+
+def test_the_3d_swept_region_is_the_paper_law_without_a_horizon():
+    """horizon_s = 0 flies the paper's 3D law: the commands of the lean and full evaluations, with and without
+    the field, agree on random geometries (the rows of the paper cases rest on it)."""
+    from pncag_fdm.guidance import pncag3d
+
+    rng = np.random.default_rng(5)
+    base = pncag3d.PNCAG3DParams(navigation_constant=3.0, safety_radius_m=1341.0, safety_half_height_m=151.0)
+    swept = pncag3d.PNCAG3DParams(navigation_constant=3.0, safety_radius_m=1341.0, safety_half_height_m=151.0,
+                                  horizon_s=40.0)  # fmt: skip
+    differ = 0
+    for _ in range(500):
+        own = AircraftState((0.0, 0.0, 3000.0), (rng.uniform(-150, 150), rng.uniform(50, 150), rng.uniform(-5, 5)))
+        intr = AircraftState((rng.uniform(-3000, 3000), rng.uniform(4000, 15000), 3000.0 + rng.uniform(-300, 300)),
+                             (rng.uniform(-60, 60), rng.uniform(-150, 0), rng.uniform(-5, 5)))  # fmt: skip
+        lean = pncag3d.avoidance_command_3d_lean(own, intr, base)
+        full = pncag3d.avoidance_command_3d(own, intr, base)
+        assert lean[:4] == full[:4]
+        lean_s = pncag3d.avoidance_command_3d_lean(own, intr, swept)
+        full_s = pncag3d.avoidance_command_3d(own, intr, swept)
+        assert lean_s[:4] == full_s[:4]
+        differ += lean_s[:2] != lean[:2]
+    assert differ > 50  # the horizon changes the command where it acts (92 of these 500)

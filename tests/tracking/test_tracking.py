@@ -373,3 +373,14 @@ def test_track_estimate_validation():
     with pytest.raises(ValueError, match="covariance"):
         TrackEstimate(1, 0.0, (0, 0, 0), (0, 0, 0), np.eye(4), "radar", True, 0.0, dimension=3)
     assert cv_process_noise(2, 1.0, 2.0)[0, 0] == pytest.approx(2.0 / 3.0)  # q dt^3 / 3
+
+
+def test_adaptive_process_noise_keeps_a_mismatched_track_honest():
+    """A 3 deg/s turn at 60 m/s (3.1 m/s^2) tracked with q = 3 m^2/s^3, a model that does not expect it (20 runs,
+    seed 0): the NIS-scaled q keeps more tracks (lost 4 of 20 -> 1) and brings the NEES toward the state count
+    n = 4 (9.8 -> 6.5, measured)."""
+    from pncag_fdm.tracking.consistency import run_turn
+
+    plain, adaptive = run_turn(q=3.0, runs=20, seed=0), run_turn(q=3.0, runs=20, seed=0, adaptive=True)
+    assert adaptive.lost_runs < plain.lost_runs
+    assert 4.0 < adaptive.nees_mean < 0.8 * plain.nees_mean

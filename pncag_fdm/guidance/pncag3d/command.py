@@ -1,4 +1,25 @@
-"""The 3D law's command: Eqs. (39)-(40) with the selection (73), and the terminal phases of a vertical avoidance."""
+r"""The 3D law's command: Eqs. (39)-(40) with the selection (73), and the terminal phases of a vertical avoidance.
+
+The well-clear region (``params.horizon_s = T > 0``, not in the paper)
+---------------------------------------------------------------------
+DO-365's well clear is lost when the horizontal test holds (the modified tau under ``TAUMOD`` with the
+miss under ``HMD*``, or the range under ``DMOD``) *and* the vertical separation is under ``ZTHR``. On a
+converging course the horizontal test starts about ``TAUMOD`` before the horizontal closest approach,
+long before the ownship is at the cylinder's front edge, where the paper's vertical PN brings it to the
+cylinder's height: the vertical separation must be there ``T`` earlier. The region is therefore the
+cylinder swept ``T`` of relative motion back toward the ownship: the set of relative positions from
+which the straight relative motion reaches the cylinder within ``T``. Its front edge along the
+horizontal ray is ``T V_xy`` nearer than the cylinder's, ``Rbar' = Rbar - T V_xy``, with the same rate
+(``V_xy`` constant), so Eq. (39)'s PN is unchanged in form and aims at the swept edge: it reaches the
+height ``R_h`` over or under the intruder ``T`` before the cylinder. Within the blind time of the swept
+edge and still short of the height, the vertical PN aims at the cylinder's own front edge (the paper's
+law, late); once over or under the face, the hold keeps the clearance as without the region. The
+horizontal command is Eq. (39) times :func:`~pncag_fdm.guidance.pncag2d.well_clear_gain` (the 2D
+derivation, with the horizontal range and ``V_xy``), and the plane selection (73) compares the rates
+the two planes then demand: ``|theta_h_dot|`` times that gain against ``eta |theta_v_dot|`` of the swept
+edge. What survives of the paper's analysis is the 2D law's (see the 2D gain): PN on a fixed point, so
+the linear solution holds with the time to go to the swept edge in place of the edge's.
+"""
 
 from __future__ import annotations
 
@@ -7,7 +28,7 @@ import math
 from dataclasses import dataclass
 
 from ...core.state import AircraftState, Vec3
-from ..pncag2d import escape_accel
+from ..pncag2d import escape_accel, well_clear_gain_values
 from ..types import Plane
 from .candidates import (
     Band,
@@ -215,18 +236,24 @@ def _evaluate_3d(
     else:
         band = _MIDDLE
     inside = rxy < radius
+    horizon = params.horizon_s
+    sweep = horizon * vxy  # the swept region's front edge is this much nearer (the well-clear region)
     if full:
         cands = build_candidates(own, intruder, params, g, frame)
 
-        def rate(e: Edge) -> float:
+    if full and horizon == 0.0:
+
+        def rate(e: Edge, swept: bool = True) -> float:
             return cands[e].theta_v_dot_rad_s
 
     else:
 
-        def rate(e: Edge) -> float:
+        def rate(e: Edge, swept: bool = True) -> float:
             dz = z_t + (half if (e is _UF or e is _UR) else -half) - z
-            sigma = -1.0 if (e is _UF or e is _DF) else 1.0
-            return edge_values(sigma, dz, b, c, s_ray, missed, vxy, psidot, dzdot)[2]
+            front = e is _UF or e is _DF
+            sigma = -1.0 if front else 1.0
+            bb = b + sweep if front and swept and sweep > 0.0 else b
+            return edge_values(sigma, dz, bb, c, s_ray, missed, vxy, psidot, dzdot)[2]
 
     edge = choose_edge_by_rate(rate, band, inside, z >= z_t, vertical_direction)
     tvd = rate(edge)
@@ -234,6 +261,9 @@ def _evaluate_3d(
     s = side if side else (1 if g[7] > params.tie_tolerance_rad else -1)
     hor = horizontal_rate_values(rxy, g[8], g[5], g[9], radius, s)
     th, thd = (None, None) if hor is None else hor
+    gain_h = 1.0
+    if horizon > 0.0 and thd is not None:
+        gain_h = well_clear_gain_values(rxy, radius, vxy, horizon)
     # inside the cylinder itself during a horizontal avoidance: keep escaping horizontally (the 2D law's
     # escape inside the circle); over or under it, or in a vertical one, the vertical hold
     escape = thd is None and band is _MIDDLE and params.latch_plane and plane == _HORIZONTAL
@@ -254,7 +284,7 @@ def _evaluate_3d(
     elif latched:
         chosen = plane if type(plane) is Plane else Plane(plane)
     else:
-        chosen = select_plane(thd, tvd, eta)
+        chosen = select_plane(thd * gain_h, tvd, eta)
     n = params.navigation_constant
     speed = g[4]
     sigma = 1 if upper else -1
@@ -262,17 +292,21 @@ def _evaluate_3d(
     hdot = -sigma * dzdot
     if full or chosen is _VERTICAL:
         blind = params.blind_time_s * vxy
-        phase, pn_edge = _vertical_phase(inside, missed, b, s_ray, h, hdot, upper, blind)
+        swept = False
+        if sweep > 0.0 and not inside and not missed and h < 0.0 and -b - s_ray - sweep > blind:
+            phase, pn_edge, swept = VerticalPhase.REACH, (_UF if upper else _DF), True  # the swept edge
+        else:
+            phase, pn_edge = _vertical_phase(inside, missed, b, s_ray, h, hdot, upper, blind)
         pn = 0.0
         if pn_edge is not None:
-            pn = n * speed * (tvd if pn_edge is edge else rate(pn_edge))
+            pn = n * speed * (tvd if pn_edge is edge and (swept or sweep == 0.0) else rate(pn_edge, swept))
         a_v_vertical = vertical_command(
             phase, sigma, h, hdot, pn, vxy / speed if speed > 0.0 else 0.0, params.vertical_hold_time_s
         )
     if escape:
         a_h, a_v = escape_accel(g[5], g[6], vxy, n, radius, s), 0.0
     elif chosen is _HORIZONTAL:
-        a_h, a_v = n * vxy * thd, 0.0
+        a_h, a_v = n * vxy * thd * gain_h, 0.0
     else:
         a_h, a_v = 0.0, a_v_vertical
     if full:

@@ -44,6 +44,11 @@ class PNCAG3DParams:
         Within this time of the front edge (``Rbar < blind_time_s V_xy``) the vertical PN is
         switched off (no command), s, >= 0: PN's command grows as ``ZEM / t_go^2`` there and
         a sampled law meets that singularity at its last update before the edge.
+    horizon_s:
+        ``T``, s, >= 0; 0 (the paper's law) leaves Eqs. (39)-(40) as they are. With ``T > 0`` (DO-365's
+        well-clear region, see "The well-clear region" in :mod:`.command`) the vertical PN aims at the
+        front edge of the cylinder swept ``T`` of relative motion toward the ownship, and the horizontal
+        command is multiplied by :func:`~pncag_fdm.guidance.pncag2d.well_clear_gain`.
     """
 
     navigation_constant: float
@@ -55,8 +60,11 @@ class PNCAG3DParams:
     latch_plane: bool = True
     vertical_hold_time_s: float = 2.0
     blind_time_s: float = 0.25
+    horizon_s: float = 0.0
 
     def __post_init__(self) -> None:
+        if not (math.isfinite(self.horizon_s) and self.horizon_s >= 0.0):
+            raise ValueError(f"horizon_s must be a non-negative finite number, got {self.horizon_s!r}")
         _check_finite_positive("navigation_constant", self.navigation_constant)
         _check_finite_positive("safety_radius_m", self.safety_radius_m)
         _check_finite_positive("safety_half_height_m", self.safety_half_height_m)
