@@ -91,7 +91,7 @@ class UncertaintyParams:
     velocity_z_distance_m: float = FIVE_NMI_M
     vertical_position_z_score: float = 0.75
     vertical_velocity_z_score: float = 1.5
-    inflation_horizon_s: float = 60.0
+    inflation_horizon_s: float = 30.0
     max_inflation_m: float = 1000.0
     persistence_s: float = 2.0
     maturity_updates: int = 5

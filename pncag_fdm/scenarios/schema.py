@@ -300,7 +300,7 @@ KEYS: tuple[Key, ...] = (
         "uncertainty",
         "inflation_horizon_s",
         "float",
-        60.0,
+        30.0,
         "`aware`: the velocity error's lever arm is the time to closest approach capped at this, s.",
         "nonnegative",
     ),

@@ -39,12 +39,13 @@ def _law(u=AWARE, **kw):
 
 
 def test_the_radius_grows_by_the_z_scored_miss_error_by_hand():
-    """Head-on 12.5 km ahead, closing at 250 m/s: t_cpa = 50 s. Across the relative motion (east-west)
-    sigma_p = 50 m, sigma_v = 2 m/s; z_v at 12.5 km (beyond 5 nmi) is 1.0:
-    growth = 1.5 * 50 + 1.0 * 2 * 50 = 175 m."""
+    """Head-on 12.5 km ahead, closing at 250 m/s: t_cpa = 50 s, the lever arm capped at inflation_horizon_s
+    (30 s). Across the relative motion (east-west) sigma_p = 50 m, sigma_v = 2 m/s; z_v at 12.5 km (beyond
+    5 nmi) is 1.0: growth = 1.5 * 50 + 1.0 * 2 * 30 = 135 m."""
     tr = _track(0.0, 12500.0)
-    assert unc.lever_arm_s(AWARE, OWN, tr) == pytest.approx(50.0, rel=1e-12)
-    assert unc.radius_inflation_m(AWARE, OWN, tr) == pytest.approx(175.0, rel=1e-12)
+    assert unc.lever_arm_s(AWARE, OWN, tr) == pytest.approx(30.0, rel=1e-12)
+    assert unc.radius_inflation_m(AWARE, OWN, tr) == pytest.approx(135.0, rel=1e-12)
+    assert unc.lever_arm_s(dataclasses.replace(AWARE, inflation_horizon_s=60.0), OWN, tr) == pytest.approx(50.0)
     # at 4630 m (2.5 nmi) z_v is halfway, 0.75; t_cpa = 18.52 s
     near = _track(0.0, 4630.0)
     assert unc.radius_inflation_m(AWARE, OWN, near) == pytest.approx(75.0 + 0.75 * 2.0 * 4630.0 / 250.0, rel=1e-9)
@@ -63,7 +64,7 @@ def test_the_grown_region_is_latched_for_the_avoidance():
     _, mem = law.step(OWN, [tr], GuidanceMemory(), t_s=0.0)
     _, mem = law.step(OWN, [tr], mem, t_s=3.0)  # persistent for 3 s: taken
     assert mem.mode == Mode.AVOIDANCE
-    grown = 1000.0 + 1.5 * 200.0 + 1.0 * 5.0 * 50.0
+    grown = 1000.0 + 1.5 * 200.0 + 1.0 * 5.0 * 30.0
     assert mem.radius_m == pytest.approx(grown, rel=1e-12)
     worse = dataclasses.replace(tr, covariance=_cov(400.0, 8.0))
     _, mem2 = law.step(OWN, [worse], mem, t_s=3.05)
@@ -134,7 +135,7 @@ def test_a_tracked_threat_is_released_after_the_hysteresis_with_no_command_meanw
 
 def test_the_command_never_turns_the_relative_velocity_back_toward_the_intruder():
     """The threat taken on the right; the relative velocity then lies 0.3 rad right of the line of sight, outside
-    the cone (lambda = asin(1175/10000) = 0.118 rad). The paper's law turns it back toward the cone's edge, that
+    the cone (lambda = asin(1135/10000) = 0.114 rad). The paper's law turns it back toward the cone's edge, that
     is toward the intruder (a positive, counter-clockwise command for a right-side avoidance); the aware law
     commands nothing."""
     law = _law()
@@ -170,7 +171,8 @@ def test_the_command_on_a_track_is_bounded_by_the_airframe():
 def test_a_miss_within_the_tracks_error_is_a_tie_broken_to_the_right():
     """The intruder's track 30 m east of the ownship's path, 12.5 km ahead: the relative velocity passes 30 m to
     its left, so the paper's law (by the sign of the bearing) turns left, across the intruder's path if the
-    truth is the other side. sigma_m = hypot(50, 2 * 50) = 112 m, z_p sigma_m = 168 m > 30 m: a tie, right."""
+    truth is the other side. sigma_m = hypot(50, 2 * 30) = 78 m (the lever arm capped at 30 s), z_p sigma_m =
+    117 m > 30 m: a tie, right."""
     tr = _track(30.0, 12500.0)
     _, m_off = _law(OFF).step(OWN, [tr], GuidanceMemory(), t_s=0.0)
     assert m_off.side == +1
@@ -219,7 +221,7 @@ def test_a_coasted_track_keeps_its_covariance_carried_by_the_motion():
 
 def test_mvp_grows_its_zone_by_the_same_error():
     """Head-on with the track's miss 1100 m east (outside f R_p = 1050 m): plain MVP sees no conflict; with the
-    track's error (growth 175 m) the zone is 1175 m (x f), it resolves, and the conflict keeps its growth."""
+    track's error (growth 135 m) the zone is 1135 m (x f), it resolves, and the conflict keeps its growth."""
     p = MVPParams(safety_radius_m=1000.0, margin=1.05, lookahead_s=120.0)
     tr = _track(1100.0, 12500.0)
     own = OWN
@@ -230,7 +232,7 @@ def test_mvp_grows_its_zone_by_the_same_error():
     assert cmd.mode == Mode.AVOIDANCE
     grown = unc.radius_inflation_m(AWARE, own, tr)
     assert mem.active[0].grown_m == (pytest.approx(grown, rel=1e-12), 0.0)
-    assert grown == pytest.approx(1.5 * 50.0 + 1.0 * 2.0 * 50.0, rel=1e-9)
+    assert grown == pytest.approx(1.5 * 50.0 + 1.0 * 2.0 * 30.0, rel=1e-9)
 
 
 def test_the_keys_are_checked():

@@ -25,7 +25,9 @@ CHUNK = 50
 #: a campaign's guidance unless its [guidance] says otherwise: the 3D law with its safety cylinder sized
 #: 10 % above DO-365's well-clear thresholds (4000 ft, 450 ft), so that a flight that keeps the cylinder
 #: clear keeps well clear too (with the paper's R_p = 1 km a grazing flight loses it by construction,
-#: REFERENCE.md section 3); the paper's sizes are one [guidance] table away
+#: REFERENCE.md section 3), protected as DO-365's well-clear region (``region = "do365"``: the cylinder swept
+#: the modified-tau horizon toward the ownship, so that its height is reached when well clear asks for it);
+#: the paper's sizes and region are one [guidance] table away
 WELL_CLEAR_MARGIN = 0.10
 
 
@@ -35,6 +37,7 @@ GUIDANCE_DEFAULTS = {
     "safety_half_height_m": (1.0 + WELL_CLEAR_MARGIN) * 450.0 * 0.3048,
     "altitude_min_m": 0.0,
     "altitude_max_m": 15000.0,
+    "region": "do365",
 }
 
 
