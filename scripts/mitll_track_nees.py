@@ -7,9 +7,11 @@ after the track is confirmed the normalised estimation error squared of the *rel
 is recorded. A consistent covariance gives a mean NEES of the state count ``n`` and about 2.5 % of samples
 above ``chi2.ppf(0.975, n)``; the samples are split by what the intruder was doing over the last 10 s
 (``steady``: turn rate under 0.5 deg/s and speed change under 0.2 m/s^2; ``manoeuvring`` otherwise).
-One line per figure, for each ``--q`` (the tracker's ``process_noise_psd_m2ps3``) and ``--adaptive``::
+One line per figure, for each ``--q`` (the tracker's ``process_noise_psd_m2ps3``), and with ``--adaptive``
+(``tracker.adaptive_process_noise``) and ``--imm`` (``tracker.motion_model = "imm"``) beside the plain
+filter::
 
-    python scripts/mitll_track_nees.py CONFIG.toml [--encounters 200] [--sensor radar] [--q 0.5 2 8]
+    python scripts/mitll_track_nees.py CONFIG.toml [--encounters 200] [--sensor radar] [--q 0.5 2 8] [--imm]
 """
 
 from __future__ import annotations
@@ -73,8 +75,6 @@ def nees_samples(cfg, encounters: int, sensor: str, tracker_changes: dict, seed_
                 x = np.array(list(e.position_m) + list(e.velocity_mps))[rows]
                 xt = np.array(list(truth.position_m) + list(truth.velocity_mps))[rows]
                 err = x - xt
-                if dim == 2:
-                    err = err  # the 2D track's state is [e, n, ve, vn]
                 p = np.asarray(e.covariance)
                 values.append(float(err @ np.linalg.solve(p, err)))
                 flags.append(_manoeuvring(intr, t))
@@ -90,6 +90,7 @@ def main(argv=None) -> int:
     ap.add_argument("--q", type=float, nargs="*", default=None,
                     help="process noise PSDs to try, m^2/s^3 (default: the campaign's tracker's)")  # fmt: skip
     ap.add_argument("--adaptive", action="store_true", help="also with tracker.adaptive_process_noise on")
+    ap.add_argument("--imm", action="store_true", help="also with tracker.motion_model = 'imm'")
     args = ap.parse_args(argv)
     try:
         cfg = load_campaign(args.config)
@@ -98,8 +99,11 @@ def main(argv=None) -> int:
         if args.encounters < 1:
             raise PncagError(f"--encounters {args.encounters}: expected at least 1")
         runs = [({}, "default q")] if args.q is None else [({"process_noise_psd_m2ps3": q}, f"q {q:g}") for q in args.q]
+        base = list(runs)
         if args.adaptive:
-            runs += [({**c, "adaptive_process_noise": True}, label + " adaptive") for c, label in list(runs)]
+            runs += [({**c, "adaptive_process_noise": True}, label + " adaptive") for c, label in base]
+        if args.imm:
+            runs += [({**c, "motion_model": "imm"}, label + " imm") for c, label in base]
         for changes, label in runs:
             t0 = time.perf_counter()
             v, man, n = nees_samples(cfg, args.encounters, args.sensor, changes)

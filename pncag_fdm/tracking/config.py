@@ -7,12 +7,15 @@ from typing import Any
 
 from pncag_fdm.core.keys import Key, check_fields, config_defaults, config_values, parse_table
 
-__all__ = ["TrackerConfig", "TRACKER_KEYS", "FILTERS", "BIAS_HANDLING", "tracker_config_from_mapping"]
+__all__ = ["TrackerConfig", "TRACKER_KEYS", "FILTERS", "BIAS_HANDLING", "MOTION_MODELS", "tracker_config_from_mapping"]
 
 FILTERS = ("ekf", "ukf")
 #: ``states``: per-track radar bias states with the sensor's bias prior (the default);
 #: ``inflate``: R + diag(bias^2), no states; ``none``: biases ignored
 BIAS_HANDLING = ("states", "inflate", "none")
+#: ``cv``: one constant-velocity filter per radar track; ``imm``: an interacting multiple model of two
+#: constant-velocity filters, a quiet and a manoeuvring one
+MOTION_MODELS = ("cv", "imm")
 
 
 #: every tracker scenario key with its default, unit and meaning: the one declaration of the tracker's parameters
@@ -27,6 +30,32 @@ TRACKER_KEYS: tuple[Key, ...] = (
         "white-noise acceleration spectral density q per axis",
         "positive",
         unit="m^2/s^3",
+    ),
+    Key(
+        "tracker",
+        "motion_model",
+        "choice",
+        "imm",
+        "radar tracks: cv (one constant-velocity filter) or imm (constant-velocity filters of q and "
+        "imm_q_ratio q, interacting)",
+        choices=MOTION_MODELS,
+    ),
+    Key("tracker", "imm_q_ratio", "float", 20.0, "imm: the manoeuvring model's q over the quiet one's", "positive"),
+    Key(
+        "tracker",
+        "imm_switch_probability",
+        "float",
+        0.05,
+        "imm: probability per scan of switching model (the Markov matrix's off-diagonal)",
+        "fraction",
+    ),
+    Key(
+        "tracker",
+        "imm_initial_probability",
+        "float",
+        0.1,
+        "imm: the manoeuvring model's probability when a track starts",
+        "fraction",
     ),
     Key(
         "tracker",
@@ -119,6 +148,11 @@ class TrackerConfig:
         model, per axis, m^2/s^3: ``Q(dt) = q [[dt^3/3, dt^2/2], [dt^2/2, dt]]`` per axis. The
         default 10 keeps a 3 deg/s turn at 60 m/s (3.1 m/s^2) in track with a NEES near 4 in 2D;
         with q = 1 that turn breaks the track (measured by ``scripts/tracker_consistency.py``).
+    motion_model, imm_q_ratio, imm_switch_probability, imm_initial_probability:
+        ``"imm"``: each radar track is an interacting multiple model of two constant-velocity filters, of
+        ``q`` and ``imm_q_ratio q`` (``tracker._RadarIMM``), switching with ``imm_switch_probability`` per
+        scan, the second starting at ``imm_initial_probability``; the track reports the mixture. ``"cv"``:
+        one filter of ``q``.
     adaptive_process_noise, adaptive_memory, adaptive_max_scale:
         Radar tracks: after each update the fading-memory average ``nu = a nu + (1 - a) NIS / m`` of the
         NIS per measured channel (``a`` the memory, ``nu`` starting at 1, its expected value) scales ``q``
@@ -150,6 +184,10 @@ class TrackerConfig:
 
     filter: str = _DEFAULTS["filter"]
     process_noise_psd_m2ps3: float = _DEFAULTS["process_noise_psd_m2ps3"]
+    motion_model: str = _DEFAULTS["motion_model"]
+    imm_q_ratio: float = _DEFAULTS["imm_q_ratio"]
+    imm_switch_probability: float = _DEFAULTS["imm_switch_probability"]
+    imm_initial_probability: float = _DEFAULTS["imm_initial_probability"]
     adaptive_process_noise: bool = _DEFAULTS["adaptive_process_noise"]
     adaptive_memory: float = _DEFAULTS["adaptive_memory"]
     adaptive_max_scale: float = _DEFAULTS["adaptive_max_scale"]
@@ -167,6 +205,10 @@ class TrackerConfig:
     def __post_init__(self) -> None:
         if self.filter not in FILTERS:
             raise ValueError(f"TrackerConfig.filter must be one of {FILTERS}, got {self.filter!r}")
+        if self.motion_model not in MOTION_MODELS:
+            raise ValueError(f"TrackerConfig.motion_model must be one of {MOTION_MODELS}, got {self.motion_model!r}")
+        if self.motion_model == "imm" and self.adaptive_process_noise:
+            raise ValueError("TrackerConfig: adaptive_process_noise is for motion_model = 'cv'")
         if self.bias_handling not in BIAS_HANDLING:
             raise ValueError(f"TrackerConfig.bias_handling must be one of {BIAS_HANDLING}, got {self.bias_handling!r}")
         check_fields(
@@ -209,5 +251,10 @@ def tracker_config_from_mapping(table: Any, *, where: str, prefix: str = "tracke
     if v["confirm_m"] > v["confirm_n"]:
         raise ScenarioError(
             f"{where}: key '{prefix}.confirm_m': expected at most confirm_n = {v['confirm_n']}, got {v['confirm_m']!r}"
+        )
+    if v["motion_model"] == "imm" and v["adaptive_process_noise"]:
+        raise ScenarioError(
+            f"{where}: key '{prefix}.adaptive_process_noise': expected false with motion_model = \"imm\" "
+            "(the IMM's manoeuvring model does that job)"
         )
     return TrackerConfig(**config_values(TRACKER_KEYS, "tracker", v))

@@ -248,8 +248,10 @@ def run_consistency(
     on, detection probability 1, no false alarms and a field of regard / range wide enough never to
     lose the target (this checks the filter, not the sensor coverage). Scoring starts at the scan
     of M-of-N confirmation (the third with the default 3 of 4). ``tracker`` sets the other tracker
-    parameters (its filter, q, bias handling and gate probability are replaced by the arguments);
-    the gate is open by default (see the module docstring).
+    parameters (its filter, q, bias handling and gate probability are replaced by the arguments, and
+    its motion model by ``cv``: the check is of the constant-velocity filter against truth drawn from
+    that filter's own model, which the predicted NEES variance assumes); the gate is open by default
+    (see the module docstring).
     """
     dim = dimension
     base = radar if radar is not None else RadarConfig()
@@ -260,6 +262,7 @@ def run_consistency(
     tcfg = replace(
         tracker if tracker is not None else TrackerConfig(),
         filter=filter, process_noise_psd_m2ps3=q, bias_handling=bias_handling, gate_probability=gate_probability,
+        motion_model="cv",
     )  # fmt: skip
     first = tcfg.confirm_m - 1
     k_scored = steps - first
@@ -401,13 +404,15 @@ def run_turn(
     speed_mps: float = 60.0,
     duration_s: float = 90.0,
     adaptive: bool = False,
+    motion_model: str = "cv",
 ) -> TurnResult:
     """An intruder in a level coordinated turn (default 3 deg/s at 60 m/s) seen by the default radar.
 
     The ownship flies east at 50 m/s at 1000 m; the intruder flies straight north for 20 s from
     ``[4000, -1500]`` m, then turns left at ``turn_rate_rad_s`` (lateral acceleration
     ``speed * rate``, 3.1 m/s^2 by default) until ``duration_s``. ``adaptive``: the tracker's adaptive
-    process noise (``TrackerConfig.adaptive_process_noise``). Radar: defaults with biases off,
+    process noise (``TrackerConfig.adaptive_process_noise``); ``motion_model``: the tracker's (``cv`` by
+    default, the filter whose ``q`` is compared; ``imm`` its quiet model's ``q``). Radar: defaults with biases off,
     detection probability 1, full field of regard. Scored: the scans of the turn.
     """
     dim = dimension
@@ -415,7 +420,9 @@ def run_turn(
         RadarConfig(), biases=False, detection_probability=1.0, max_range_m=1e6,
         field_of_regard_azimuth_rad=np.pi, field_of_regard_elevation_rad=np.pi / 2,
     )  # fmt: skip
-    tcfg = TrackerConfig(filter=filter, process_noise_psd_m2ps3=q, adaptive_process_noise=adaptive)
+    tcfg = TrackerConfig(
+        filter=filter, process_noise_psd_m2ps3=q, adaptive_process_noise=adaptive, motion_model=motion_model
+    )
     t_turn = 20.0
     steps = int(duration_s) + 1
     pos_e, vel_e, meas_e, nees_all, lost = [], [], [], [], 0

@@ -217,6 +217,11 @@ class _RadarFilter:
         return self.f.x
 
     @property
+    def q_effective(self) -> float:
+        """The process noise the next prediction uses, m^2/s^3 (``q`` times the adaptive scale)."""
+        return self.q * self.scale
+
+    @property
     def P(self) -> np.ndarray:  # noqa: N802 - filterpy's name
         return self.f.P
 
@@ -265,14 +270,7 @@ class _RadarFilter:
         tens of m/s) from being over-confident; a threshold of 0.5 gave an EKF NEES of about 7
         instead of 6 over the first ten scans (100 runs, 3D).
         """
-        if not self.rr:
-            return False
-        d = self.dim
-        p = self.f.P
-        sp = largest_sigma(p, 0, d)
-        sv = largest_sigma(p, d, d)
-        r = float(np.linalg.norm(self.f.x[:d] - own_p[:d]))
-        return sp * sv <= 0.1 * sigma_rr * r
+        return self.rr and _range_rate_usable(self.f.x, self.f.P, self.dim, own_p, sigma_rr)
 
     def _linearise(self, own_p, own_v, rr):
         """``(h(x), H(x))`` at the current state, computed once per state and scan geometry."""
@@ -310,6 +308,99 @@ class _RadarFilter:
             memory, max_scale = self.adaptive
             self.nis_average = memory * self.nis_average + (1.0 - memory) * nis / y.size
             self.scale = min(max(self.nis_average, 1.0), max_scale)
+        return nis
+
+
+def _range_rate_usable(x, p, dim: int, own_p, sigma_rr: float) -> bool:
+    """``sigma_p sigma_v / r <= 0.1 sigma_rr`` (see :meth:`_RadarFilter.range_rate_usable`)."""
+    sp = largest_sigma(p, 0, dim)
+    sv = largest_sigma(p, dim, dim)
+    r = float(np.linalg.norm(x[:dim] - own_p[:dim]))
+    return sp * sv <= 0.1 * sigma_rr * r
+
+
+class _RadarIMM:
+    """An interacting multiple model (IMM) of constant-velocity radar filters that differ in ``q`` alone.
+
+    Blom and Bar-Shalom's cycle (Bar-Shalom, Li and Kirubarajan 2001, section 11.6) at every scan: the model
+    probabilities ``mu`` are mixed through the Markov matrix (``switch`` off the diagonal), each model's
+    filter starts from its mixed estimate and predicts with its own ``q``; a detection updates every model
+    and re-weights ``mu`` by the Gaussian likelihood of its innovation. The track reports the mixture's
+    mean and covariance, spread of the means included, so a manoeuvre that the quiet model cannot follow
+    shows in the covariance as soon as the likelihoods shift, and in part before (the loud model's share).
+    Gating and the range-rate test use the mixture. Same interface as :class:`_RadarFilter`.
+    """
+
+    def __init__(self, kind, dim, qs, x0, p0, rr, bias_rows, switch, mu0):
+        self.models = [_RadarFilter(kind, dim, q, np.array(x0, float), np.array(p0, float), rr, bias_rows)
+                       for q in qs]  # fmt: skip
+        self.qs = np.array(qs, float)
+        self.dim, self.rr, self.bias_rows = dim, rr, tuple(bias_rows)
+        k = len(qs)
+        self.trans = np.full((k, k), switch / (k - 1))
+        np.fill_diagonal(self.trans, 1.0 - switch)
+        self.mu = np.array(mu0, float)
+        self._combine()
+
+    def _combine(self) -> None:
+        xs = [m.x for m in self.models]
+        x = sum(w * xi for w, xi in zip(self.mu, xs, strict=True))
+        p = sum(w * (m.P + np.outer(xi - x, xi - x)) for w, m, xi in zip(self.mu, self.models, xs, strict=True))
+        self._x, self._p = x, 0.5 * (p + p.T)
+
+    @property
+    def x(self) -> np.ndarray:
+        return self._x
+
+    @property
+    def P(self) -> np.ndarray:  # noqa: N802 - filterpy's name
+        return self._p
+
+    @property
+    def q_effective(self) -> float:
+        """The mixture's process noise for a prediction between scans, ``sum mu_j q_j``, m^2/s^3."""
+        return float(self.mu @ self.qs)
+
+    def predict(self, dt: float) -> None:
+        """Mix, then predict each model by ``dt`` s with its own ``q``; ``mu`` becomes the predicted one."""
+        if dt == 0.0:
+            return
+        c = self.trans.T @ self.mu  # c_j = sum_i p_ij mu_i
+        w = self.trans * self.mu[:, None] / np.where(c > 0.0, c, 1.0)[None, :]  # w[i, j] = mu_{i|j}
+        xs = [m.x.copy() for m in self.models]
+        ps = [m.P.copy() for m in self.models]
+        for j, m in enumerate(self.models):
+            x0 = sum(w[i, j] * xs[i] for i in range(len(xs)))
+            p0 = sum(w[i, j] * (ps[i] + np.outer(xs[i] - x0, xs[i] - x0)) for i in range(len(xs)))
+            m.f.x, m.f.P = x0, 0.5 * (p0 + p0.T)
+            m.predict(dt)
+        self.mu = c / c.sum()
+        self._combine()
+
+    def range_rate_usable(self, own_p, sigma_rr: float) -> bool:
+        return self.rr and _range_rate_usable(self._x, self._p, self.dim, own_p, sigma_rr)
+
+    def predicted(self, own_p, own_v, r, rr):
+        """The mixture's linearised predicted measurement and its covariance S (for gating)."""
+        h, hj = radar_h_and_jacobian(self._x, own_p, own_v, self.dim, rr, self.bias_rows)
+        return h, hj @ self._p @ hj.T + r
+
+    def update(self, z, r, own_p, own_v, rr) -> float:
+        """Update every model, re-weight ``mu`` by the likelihoods; return the mixture's prior NIS."""
+        h, s = self.predicted(own_p, own_v, r, rr)
+        y = radar_residual(z, h)
+        nis = float(y @ np.linalg.solve(s, y))
+        loglik = []
+        for m in self.models:
+            m.update(z, r, own_p, own_v, rr)
+            ym, sm = m.f.y, m.f.S
+            _, logdet = np.linalg.slogdet(2.0 * math.pi * sm)
+            loglik.append(-0.5 * (float(ym @ np.linalg.solve(sm, ym)) + logdet))
+        ll = np.array(loglik)
+        post = self.mu * np.exp(ll - ll.max())
+        if post.sum() > 0.0 and np.isfinite(post).all():
+            self.mu = post / post.sum()
+        self._combine()
         return nis
 
 
@@ -577,8 +668,13 @@ class Tracker:
         p = a @ cov_in @ a.T
         p[dim : 2 * dim, dim : 2 * dim] += cfg.process_noise_psd_m2ps3 * big_t / 3.0 * np.eye(dim)
         x = np.concatenate([p1, (p1 - p0) / big_t, np.zeros(nb)])
-        adaptive = (cfg.adaptive_memory, cfg.adaptive_max_scale) if cfg.adaptive_process_noise else None
-        filt = _RadarFilter(cfg.filter, dim, cfg.process_noise_psd_m2ps3, x, p, rr, rows, adaptive)
+        if cfg.motion_model == "imm":
+            q = cfg.process_noise_psd_m2ps3
+            filt = _RadarIMM(cfg.filter, dim, (q, q * cfg.imm_q_ratio), x, p, rr, rows, cfg.imm_switch_probability,
+                             (1.0 - cfg.imm_initial_probability, cfg.imm_initial_probability))  # fmt: skip
+        else:
+            adaptive = (cfg.adaptive_memory, cfg.adaptive_max_scale) if cfg.adaptive_process_noise else None
+            filt = _RadarFilter(cfg.filter, dim, cfg.process_noise_psd_m2ps3, x, p, rr, rows, adaptive)
         tr = _Track(
             track_id=self._next_id, source="radar", filt=filt, t=scan.t_s, last_update=scan.t_s,
             confirmed=cfg.confirm_m <= 2, truth_id=truth_id, up_m=float(own_p1[2]), hits=[True, True],
@@ -634,7 +730,8 @@ class Tracker:
         if dt > 0.0:
             f = cv_transition(dim, dt)
             x = f @ x
-            p = f @ p @ f.T + cv_process_noise(dim, dt, self.config.process_noise_psd_m2ps3)
+            q = getattr(tr.filt, "q_effective", self.config.process_noise_psd_m2ps3)
+            p = f @ p @ f.T + cv_process_noise(dim, dt, q)
         return x, p
 
     def _estimate(self, tr: _Track, t_s: float) -> TrackEstimate:

@@ -233,6 +233,13 @@ def test_mvp_grows_its_zone_by_the_same_error():
     grown = unc.radius_inflation_m(AWARE, own, tr)
     assert mem.active[0].grown_m == (pytest.approx(grown, rel=1e-12), 0.0)
     assert grown == pytest.approx(1.5 * 50.0 + 1.0 * 2.0 * 30.0, rel=1e-9)
+    # latched: a worse track does not grow it, a better one shrinks it
+    worse = dataclasses.replace(tr, covariance=_cov(300.0, 10.0))
+    _, mem2 = law.step(own, [worse], mem, 0.05)
+    assert mem2.active[0].grown_m == mem.active[0].grown_m
+    better = dataclasses.replace(tr, covariance=_cov(10.0, 0.5))
+    _, mem3 = law.step(own, [better], mem2, 0.1)
+    assert mem3.active[0].grown_m[0] == pytest.approx(1.5 * 10.0 + 1.0 * 0.5 * 30.0, rel=1e-9)
 
 
 def test_the_keys_are_checked():

@@ -179,8 +179,8 @@ def test_tracks_are_predicted_to_the_guidance_time():
     """Between tracker updates the source carries each track's mean to the guidance time: the same
     mean as the tracker's own prediction (constant-velocity model) to rounding. Its covariance is carried
     by the same motion without the process noise: the tracker's own prediction less ``Q(dt)`` (the CV
-    model's discretisation composes exactly, ``F(b) Q(a) F(b)' + Q(b) = Q(a + b)``), and the law is told
-    the track's updates."""
+    model's discretisation composes exactly, ``F(b) Q(a) F(b)' + Q(b) = Q(a + b)``; ``q`` is the track's
+    effective one, the IMM's mixture ``sum mu_j q_j``), and the law is told the track's updates."""
     from pncag_fdm.guidance.types import ThreatEstimate
     from pncag_fdm.sim.sources import information_source
     from pncag_fdm.tracking.models import cv_process_noise
@@ -200,7 +200,8 @@ def test_tracks_are_predicted_to_the_guidance_time():
             assert np.allclose(seen[0].position_m, est.position_m, rtol=0, atol=1e-6)
             assert np.allclose(seen[0].velocity_mps, est.velocity_mps, rtol=0, atol=1e-9)
             assert isinstance(seen[0], ThreatEstimate) and seen[0].updates == est.updates >= 2
-            q = cv_process_noise(2, t - src._base_t, sc.tracker.process_noise_psd_m2ps3)
+            q_eff = next(tr for tr in src.tracker._radar if tr.track_id == est.track_id).filt.q_effective
+            q = cv_process_noise(2, t - src._base_t, q_eff)
             mine = np.array(seen[0].covariance)
             assert np.allclose(mine[np.ix_([0, 1, 3, 4], [0, 1, 3, 4])] + q, est.covariance, rtol=1e-9, atol=1e-9)
             assert not mine[2].any() and not mine[:, 5].any()  # a 2D track: no vertical error

@@ -384,3 +384,16 @@ def test_adaptive_process_noise_keeps_a_mismatched_track_honest():
     plain, adaptive = run_turn(q=3.0, runs=20, seed=0), run_turn(q=3.0, runs=20, seed=0, adaptive=True)
     assert adaptive.lost_runs < plain.lost_runs
     assert 4.0 < adaptive.nees_mean < 0.8 * plain.nees_mean
+
+
+def test_the_imm_follows_a_turn_that_its_quiet_model_alone_loses():
+    """The 3 deg/s turn with q = 1 m^2/s^3: the constant-velocity filter loses the track in all 20 runs; the IMM
+    of q and 20 q (the default motion model) keeps every run, with a NEES near the state count n = 4 (seed 0,
+    measured 3.4; RMS velocity error 5.8 m/s, the constant-velocity filter of q = 10 has 5.7)."""
+    from pncag_fdm.tracking.consistency import run_turn
+
+    cv = run_turn(q=1.0, runs=20, seed=0)
+    imm = run_turn(q=1.0, runs=20, seed=0, motion_model="imm")
+    assert cv.lost_runs == 20 and imm.lost_runs == 0
+    assert 2.0 < imm.nees_mean < 8.0
+    assert TrackerConfig().motion_model == "imm"
