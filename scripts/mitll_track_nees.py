@@ -7,9 +7,9 @@ after the track is confirmed the normalised estimation error squared of the *rel
 is recorded. A consistent covariance gives a mean NEES of the state count ``n`` and about 2.5 % of samples
 above ``chi2.ppf(0.975, n)``; the samples are split by what the intruder was doing over the last 10 s
 (``steady``: turn rate under 0.5 deg/s and speed change under 0.2 m/s^2; ``manoeuvring`` otherwise).
-One line per figure, for each ``--q`` (the tracker's ``process_noise_psd_m2ps3``), and with ``--adaptive``
-(``tracker.adaptive_process_noise``) and ``--imm`` (``tracker.motion_model = "imm"``) beside the plain
-filter::
+One line per figure, for each ``--q`` (the tracker's ``process_noise_psd_m2ps3``): the constant-velocity
+filter (``tracker.motion_model = "cv"``), and with ``--adaptive`` its adaptive process noise
+(``tracker.adaptive_process_noise``) and with ``--imm`` the IMM (``"imm"``, the default) beside it::
 
     python scripts/mitll_track_nees.py CONFIG.toml [--encounters 200] [--sensor radar] [--q 0.5 2 8] [--imm]
 """
@@ -98,12 +98,13 @@ def main(argv=None) -> int:
             raise PncagError(f"{args.config}: key 'encounters.source': expected 'mit-ll-uncor', got {cfg.source!r}")
         if args.encounters < 1:
             raise PncagError(f"--encounters {args.encounters}: expected at least 1")
-        runs = [({}, "default q")] if args.q is None else [({"process_noise_psd_m2ps3": q}, f"q {q:g}") for q in args.q]
-        base = list(runs)
+        qs = [({}, "default q")] if args.q is None else [({"process_noise_psd_m2ps3": q}, f"q {q:g}") for q in args.q]
+        runs = [({**c, "motion_model": "cv"}, label + " cv") for c, label in qs]
         if args.adaptive:
-            runs += [({**c, "adaptive_process_noise": True}, label + " adaptive") for c, label in base]
+            runs += [({**c, "motion_model": "cv", "adaptive_process_noise": True}, label + " cv adaptive")
+                     for c, label in qs]  # fmt: skip
         if args.imm:
-            runs += [({**c, "motion_model": "imm"}, label + " imm") for c, label in base]
+            runs += [({**c, "motion_model": "imm"}, label + " imm") for c, label in qs]
         for changes, label in runs:
             t0 = time.perf_counter()
             v, man, n = nees_samples(cfg, args.encounters, args.sensor, changes)

@@ -142,3 +142,17 @@ def test_the_readmes_generated_key_tables_are_their_declarations(tmp_path):
     assert subprocess.run(check, capture_output=True, text=True).returncode == 1
     assert subprocess.run(check[:-1], capture_output=True, text=True).returncode == 0
     assert stale.read_text() == text
+
+
+@pytest.mark.slow
+def test_the_imm_tracks_of_manoeuvring_mit_ll_intruders_are_honest():
+    """scripts/mitll_track_nees.py on the first 60 encounters of docs/campaign/mitll-2d-wellclear-radar.toml.
+    While the intruder manoeuvres (about 1,200 samples) the constant-velocity track's NEES is 1.6 n (measured:
+    its covariance under-reports the error) and the IMM's is 0.98 n. The IMM's must lie within 20 % of n: the
+    samples are correlated from scan to scan (about five to one, README "Sensors and tracking"), so some 240
+    independent samples of 4 degrees of freedom, a relative standard deviation of sqrt(2 / 960) = 4.6 % for
+    their mean; 20 % is four of those. The constant-velocity track's must be above 1.3 n, outside that band."""
+    out = _script("mitll_track_nees.py", "docs/campaign/mitll-2d-wellclear-radar.toml", "--encounters", "60", "--imm")
+    found = dict(re.findall(r"^track NEES/n \[radar, default q (cv|imm), manoeuvring\]: (\d+\.\d+)", out, flags=re.M))
+    assert set(found) == {"cv", "imm"}
+    assert 0.8 <= float(found["imm"]) <= 1.2 and float(found["cv"]) > 1.3

@@ -361,7 +361,7 @@ class PNCAG:
             t = time_to_cpa_s(own, intr, p.law == "3d")
             if unc.tracked(u, intr) and t_s is not None:  # a tracked conflict: taken once confirmed
                 since = began.get(i, t_s)
-                if not unc.gates_pass(u, intr, t_s - since, t):
+                if not unc.gates_pass(u, intr, t_s - since, t, unc.radius_growth_m(u, own, intr)):
                     pending.append((i, since))
                     continue
             if t < best_t:
@@ -397,7 +397,7 @@ class PNCAG:
                 else:
                     side = pncag2d.choose_side(g, p.tie_tolerance_rad)
             a_h = pncag2d.avoidance_accel(g, p.navigation_constant, r, side, p.horizon_s)
-            if is_tracked and g.range_m > r and side * a_h < 0.0:  # one-sided: never back toward the intruder
+            if is_tracked and u.one_sided and g.range_m > r and side * a_h < 0.0:  # never back toward the intruder
                 if side * g.relative_bearing_rad >= g.cone_half_angle(r):
                     a_h = 0.0
             cmd = GuidanceCommand(Mode.AVOIDANCE, threat, a_h, 0.0, u_rel, Plane.HORIZONTAL, side)

@@ -17,9 +17,11 @@ is flown exactly as without this module, so a truth run does not move.
   a region that breathes with the noise of each update is a target that moves, which PN chases. It is
   capped at ``max_inflation_m``. (MVP latches its grown zone the same way.)
 * **Entry on a confirmed threat** (:func:`gates_pass`): a tracked intruder becomes the threat only once
-  its track has used ``maturity_updates`` measurements and its conflict has held for ``persistence_s``
-  (DAIDALUS's alerting counts *M of N* over its updates for the same purpose), unless the time to the
-  closest approach is under ``urgent_time_s``, when waiting costs more than a false entry.
+  its track has used ``maturity_updates`` measurements, its conflict has held for ``persistence_s``
+  (DAIDALUS's alerting counts *M of N* over its updates for the same purpose) and the region's growth is
+  within ``max_inflation_m`` (a track whose predicted miss is uncertain by more than that cannot tell a
+  conflict from a wide miss: a young track's velocity, far away), unless the time to the closest approach
+  is under ``urgent_time_s``, when waiting costs more than a false entry (the growth is then capped).
 * **Release with hysteresis:** a tracked threat is released only after it has been past (range opening,
   outside the latched radius) for ``release_s`` (DAIDALUS's ``hysteresis_time``), so that a range rate that
   flickers with the noise about the closest approach does not end the avoidance and start it again. While
@@ -80,6 +82,9 @@ class UncertaintyParams:
         Below this time to the closest approach the persistence and maturity gates are waived, s.
     release_s:
         A tracked threat is released after it has been past for this long, s.
+    one_sided:
+        2D: the one-sided command (module docstring); ``False`` lets PN turn ``v_rel`` back to the latched
+        cone's edge from outside, as the paper's law does.
     max_accel_mps2:
         Bound on the command of an avoidance of a tracked threat, m/s^2.
     """
@@ -97,6 +102,7 @@ class UncertaintyParams:
     maturity_updates: int = 5
     urgent_time_s: float = 25.0
     release_s: float = 5.0
+    one_sided: bool = True
     max_accel_mps2: float = DEFAULT_MAX_ACCEL_MPS2
 
     def __post_init__(self) -> None:
@@ -166,14 +172,18 @@ def miss_sigmas(p: UncertaintyParams, own: AircraftState, entry: ThreatEstimate)
     return math.sqrt(pp), math.sqrt(vv)
 
 
-def radius_inflation_m(p: UncertaintyParams, own: AircraftState, entry: AircraftState | None) -> float:
-    """What the protected radius grows by for ``entry``: ``z_p sigma_p + z_v sigma_v t``, capped; 0 untracked, m."""
+def radius_growth_m(p: UncertaintyParams, own: AircraftState, entry: AircraftState | None) -> float:
+    """``z_p sigma_p + z_v sigma_v t`` for ``entry``, uncapped; 0 untracked, m."""
     if not tracked(p, entry):
         return 0.0
     s_p, s_v = miss_sigmas(p, own, entry)
     rx, ry, *_ = _relative(own, entry)
-    grow = p.position_z_score * s_p + velocity_z_score(p, math.hypot(rx, ry)) * s_v
-    return min(grow, p.max_inflation_m)
+    return p.position_z_score * s_p + velocity_z_score(p, math.hypot(rx, ry)) * s_v
+
+
+def radius_inflation_m(p: UncertaintyParams, own: AircraftState, entry: AircraftState | None) -> float:
+    """What the protected radius grows by for ``entry``: :func:`radius_growth_m`, capped; 0 untracked, m."""
+    return min(radius_growth_m(p, own, entry), p.max_inflation_m)
 
 
 def half_height_inflation_m(p: UncertaintyParams, own: AircraftState, entry: AircraftState | None) -> float:
@@ -187,11 +197,21 @@ def half_height_inflation_m(p: UncertaintyParams, own: AircraftState, entry: Air
     return min(grow, p.max_inflation_m / 3.0)
 
 
-def gates_pass(p: UncertaintyParams, entry: ThreatEstimate, conflict_for_s: float, t_cpa_s: float) -> bool:
-    """Whether a tracked conflict may be taken: mature and persistent, or urgent (module docstring)."""
+def gates_pass(
+    p: UncertaintyParams, entry: ThreatEstimate, conflict_for_s: float, t_cpa_s: float, growth_m: float = 0.0
+) -> bool:
+    """Whether a tracked conflict may be taken: mature, persistent and known well enough, or urgent.
+
+    ``growth_m`` is the radius's uncapped growth (:func:`radius_growth_m`): above ``max_inflation_m`` the
+    track cannot tell a conflict from a miss by a wide margin, and the law waits for a better one.
+    """
     if t_cpa_s <= p.urgent_time_s:
         return True
-    return entry.updates >= p.maturity_updates and conflict_for_s >= p.persistence_s - 1e-9
+    return (
+        entry.updates >= p.maturity_updates
+        and conflict_for_s >= p.persistence_s - 1e-9
+        and growth_m <= p.max_inflation_m
+    )
 
 
 def side_from_miss(

@@ -346,6 +346,14 @@ KEYS: tuple[Key, ...] = (
     ),
     Key(
         "uncertainty",
+        "one_sided",
+        "bool",
+        True,
+        "`aware`, 2D: no command that turns the relative velocity back toward the intruder from outside the "
+        "latched cone (`false`: PN pulls it back to the cone's edge, as the paper's law does).",
+    ),
+    Key(
+        "uncertainty",
         "max_accel_mps2",
         "float",
         DEFAULT_MAX_ACCEL_MPS2,

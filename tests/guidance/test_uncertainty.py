@@ -249,3 +249,22 @@ def test_the_keys_are_checked():
         unc.UncertaintyParams(velocity_z_score_min=1.0, velocity_z_score_max=0.5)
     with pytest.raises(ValueError, match="persistence_s"):
         unc.UncertaintyParams(persistence_s=-1.0)
+
+
+def test_a_conflict_the_track_cannot_tell_from_a_wide_miss_waits_for_a_better_track():
+    """A mature, persistent conflict whose track is too uncertain (growth 1.5 * 400 + 1.0 * 20 * 30 = 1200 m,
+    above max_inflation_m = 1000 m; a young track's velocity far away) is not taken: the paper's law would
+    turn for a miss it cannot know. With a better track (growth 135 m) it is; 20 s from the closest approach
+    (under urgent_time_s) it is taken at once, its growth capped."""
+    law = _law()
+    vague = _track(2000.0, 12500.0, cov=_cov(400.0, 20.0))
+    assert unc.radius_growth_m(AWARE, OWN, vague) == pytest.approx(1200.0, rel=1e-12)
+    _, mem = law.step(OWN, [vague], GuidanceMemory(), t_s=0.0)
+    assert law.step(OWN, [vague], mem, t_s=5.0)[0].mode == Mode.NAVIGATION
+    assert _law(OFF).step(OWN, [_track(900.0, 12500.0)], GuidanceMemory(), t_s=0.0)[0].mode == Mode.AVOIDANCE
+    sharp = _track(900.0, 12500.0)
+    _, m2 = law.step(OWN, [sharp], GuidanceMemory(), t_s=0.0)
+    assert law.step(OWN, [sharp], m2, t_s=2.0)[0].mode == Mode.AVOIDANCE
+    urgent = _track(1500.0, 5000.0, cov=_cov(400.0, 40.0))
+    cmd, m3 = law.step(OWN, [urgent], GuidanceMemory(), t_s=0.0)
+    assert cmd.mode == Mode.AVOIDANCE and m3.radius_m == 1000.0 + AWARE.max_inflation_m

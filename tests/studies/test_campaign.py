@@ -335,3 +335,54 @@ def test_the_well_clear_region_keeps_do365_well_clear_where_the_paper_region_los
     paper, wc = stats["paper"], stats["do365"]
     assert wc["induced_lowc"] <= paper["induced_lowc"]
     assert wc["lowc_ratio"] < paper["lowc_ratio"] and wc["lowc_ratio"] <= 0.15
+
+
+@pytest.mark.slow
+def test_the_uncertainty_aware_law_on_radar_resolves_more_and_induces_fewer_losses(tmp_path):
+    """150 MIT LL encounters on radar tracks (docs/campaign/mitll-2d-wellclear-radar.toml's first 150, seed
+    2026), the 2D law with the well-clear region, flown with the uncertainty-aware logic and without it
+    (``uncertainty.mode = "off"``, the paper's law on the tracks). Measured on these 150: the law flying the
+    tracks as truth induces 5 losses of well clear and resolves 71 of 90; the aware law induces none and
+    resolves 87 (README, "Results: the well-clear region on radar and ADS-B"). Here the aware law must
+    induce fewer losses, resolve more, keep its ratio under 0.3 (the issue's target on radar) and its
+    avoidance commands within the tracked bound, g sqrt(3)."""
+    from pathlib import Path
+
+    from pncag_fdm.guidance.uncertainty import DEFAULT_MAX_ACCEL_MPS2
+
+    text = (Path(__file__).parents[2] / "docs" / "campaign" / "mitll-2d-wellclear-radar.toml").read_text()
+    text = text.replace("encounters = 1000", "encounters = 150").replace(
+        'avoidance = ["none", "pncag", "mvp"]', 'avoidance = ["none", "pncag"]'
+    )
+    stats = {}
+    for mode in ("aware", "off"):
+        cfg = _config(tmp_path, text.replace('mode = "aware"', f'mode = "{mode}"'), f"{mode}.toml")
+        stats[mode] = run_campaign(cfg, tmp_path / mode, progress=False)["avoidance"]["pncag"]
+        if mode == "aware":
+            rows = [r for r in read_rows(tmp_path / mode) if r["avoidance"] == "pncag"]
+            assert max(r["max_accel_cmd_avoidance_mps2"] for r in rows) <= DEFAULT_MAX_ACCEL_MPS2 * (1.0 + 1e-9)
+    aware, off = stats["aware"], stats["off"]
+    assert aware["induced_lowc"] < off["induced_lowc"] and aware["resolved_lowc"] > off["resolved_lowc"]
+    assert aware["lowc_ratio"] <= 0.3
+
+
+@pytest.mark.slow
+def test_the_3d_well_clear_region_keeps_well_clear_where_the_paper_cylinder_loses_it(tmp_path):
+    """150 MIT LL encounters of docs/campaign/mitll-3d-wellclear.toml (seed 2026, perfect information), the 3D
+    law with the swept well-clear region and with the paper's region (the same 1341 m, 151 m cylinder, reached
+    at its front edge). Over the first 1,000 the paper's region keeps most losses (README, "Results: the
+    well-clear region in 3D"); the swept region must lose well clear in fewer encounters, induce no more, and
+    keep its ratio under 0.2 (the issue's target is 0.1; 150 encounters rest on about 20 effective flights)."""
+    from pathlib import Path
+
+    text = (Path(__file__).parents[2] / "docs" / "campaign" / "mitll-3d-wellclear.toml").read_text()
+    text = text.replace("encounters = 2000", "encounters = 150").replace(
+        'avoidance = ["none", "pncag", "mvp"]', 'avoidance = ["none", "pncag"]'
+    )
+    stats = {}
+    for region in ("paper", "do365"):
+        cfg = _config(tmp_path, text.replace("[guidance]\n", f'[guidance]\nregion = "{region}"\n'), f"{region}.toml")
+        stats[region] = run_campaign(cfg, tmp_path / region, progress=False)["avoidance"]["pncag"]
+    paper, wc = stats["paper"], stats["do365"]
+    assert wc["induced_lowc"] <= paper["induced_lowc"] and wc["resolved_lowc"] > paper["resolved_lowc"]
+    assert wc["lowc_ratio"] < paper["lowc_ratio"] and wc["lowc_ratio"] <= 0.2
