@@ -6,10 +6,13 @@ Both paths fly the same encounters in this process, interleaved in rounds so tha
 affects both alike; the ratio is of the rates. Drawing the encounters is not timed (it is the same for
 both paths); the compiled kernel is compiled (or loaded from numba's cache) before timing.
 
-    python scripts/bench_campaign.py [--encounters N] [--scalar M] [--jsbsim K] [--rounds R] [--seed S]
+    python scripts/bench_campaign.py [--encounters N] [--scalar M] [--jsbsim K] [--draws D] [--rounds R] [--seed S]
 
 Prints ``point-mass campaign encounters/s: X``, ``scalar point-mass encounters/s: Y``,
-``batch/scalar ratio: R`` and ``jsbsim campaign encounters/s per worker: Z``.
+``batch/scalar ratio: R``, ``jsbsim campaign encounters/s per worker: Z`` and ``mit-ll draws/s: W``: a
+whole draw of an MIT LL campaign's encounter (the two tracks from the model, their pairing, the
+scenario), with the dynamic network compiled (:mod:`pncag_fdm.encounters.sampling`), beside the same draws
+with the Python loop it replaces (``EncounterModel.compiled = False``), the same encounters in rounds.
 """
 
 from __future__ import annotations
@@ -73,6 +76,55 @@ rate_hz = 20.0
 """
 
 
+MITLL_CAMPAIGN = """
+[campaign]
+name = "bench-draws"
+encounters = {n}
+seed = 11
+avoidance = ["none"]
+
+[encounters]
+source = "mit-ll-uncor"
+own_speed_mps = 150.0
+own_altitude_m = 4000.0
+t_cpa_s = 150.0
+duration_s = 180.0
+"""
+
+
+def draws_per_s(n: int, rounds: int) -> None:
+    """Print the MIT LL draw rate, compiled and with the Python loop, and their ratio."""
+    from pncag_fdm.studies.campaign import load_campaign
+    from pncag_fdm.studies.campaign.drawing import Unstartable, draw_encounter, encounter_model
+
+    with tempfile.TemporaryDirectory() as d:
+        path = Path(d) / "draws.toml"
+        path.write_text(MITLL_CAMPAIGN.format(n=n))
+        cfg = load_campaign(path)
+    model = encounter_model(cfg)
+
+    def rate(compiled_sampler: bool) -> float:
+        model.compiled = compiled_sampler
+        t0 = time.perf_counter()
+        for i in range(n):
+            try:
+                draw_encounter(cfg, i, model)
+            except Unstartable:
+                pass
+        return n / (time.perf_counter() - t0)
+
+    rate(True)  # compile, or load the cache
+    fast, slow = [], []
+    for _ in range(rounds):
+        fast.append(rate(True))
+        slow.append(rate(False))
+    model.compiled = True
+    ratios = [f / s for f, s in zip(fast, slow, strict=True)]
+    print(f"mit-ll draws/s: {statistics.median(fast):.0f} (rounds {', '.join(f'{v:.0f}' for v in fast)}; "
+          f"Python loop {statistics.median(slow):.0f}, ratio {statistics.median(ratios):.2f}, "
+          f"spread [{min(ratios):.2f}, {max(ratios):.2f}])")  # fmt: skip
+
+
 def encounters(count: int, seed: int):
     ranges = check_parametric(RANGES, where="bench")
     out, i = [], 0
@@ -91,6 +143,7 @@ def main() -> None:
     ap.add_argument("--encounters", type=int, default=200, help="encounters per round on the compiled path")
     ap.add_argument("--scalar", type=int, default=3, help="encounters per round on the scalar path")
     ap.add_argument("--jsbsim", type=int, default=4, help="JSBSim campaign encounters (one worker)")
+    ap.add_argument("--draws", type=int, default=300, help="MIT LL draws per round (0: none)")
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args()
@@ -125,6 +178,8 @@ def main() -> None:
             wall = time.perf_counter() - t0
         assert stats["failed"] == 0, stats
         print(f"jsbsim campaign encounters/s per worker: {2 * args.jsbsim / wall:.2f} ({args.jsbsim} encounters x 2)")
+    if args.draws > 0:
+        draws_per_s(args.draws, args.rounds)
 
 
 if __name__ == "__main__":

@@ -36,6 +36,7 @@ import numpy as np
 
 from ..core.errors import PncagError
 from ..core.units import FT, KT
+from .sampling import TransitionTables, reference_controls
 
 __all__ = ["EncounterModel", "SampledTrack", "KT", "FPM"]
 
@@ -149,6 +150,9 @@ class EncounterModel:
             if b is not None and len(b) != self.r[i] + 1:
                 raise ModelFileError(f"{source}: variable {self.labels[i]} has {self.r[i]} bins but {len(b)} edges")
         self.resample_rates = tuple(float(x) for x in _numbers(sections["resample_rates"], source, "resample_rates"))
+        self._tables = TransitionTables.of(n, self._dynamic, self.transition, self.boundaries, self.resample_rates)
+        #: sample the dynamic network compiled (:mod:`.sampling`) or with the Python loop it replaces
+        self.compiled = True
 
     @classmethod
     def shipped(cls) -> EncounterModel:
@@ -224,22 +228,13 @@ class EncounterModel:
                 break
         else:
             raise RuntimeError("no initial state with a vertical speed below its airspeed in 1000 draws")
-        out = np.empty((len(dyn), duration_s))
-        n = len(VARIABLES)
-        full = state + [0] * len(dyn)
-        for t in range(duration_s):
-            out[:, t] = values
-            # next second: draw each (t+1) variable from the current (partly updated) state
-            for k, node in enumerate(self.transition):
-                j = node.configuration(full)
-                full[n + k] = _draw(node, j, rng, current=full[dyn[k]])
-            for k, i in enumerate(dyn):
-                new = full[n + k]
-                if new != full[i]:
-                    full[i] = new
-                    values[k] = self._value(i, new, rng)
-                elif rng.random() < self.resample_rates[i]:
-                    values[k] = self._value(i, new, rng)
+        # each second: record the values, then draw each (t+1) variable from the current (partly updated)
+        # state; a variable whose bin changed gets a new value, one that kept it at its resample rate
+        # (compiled: pncag_fdm.encounters.sampling, the same draws from the same generator)
+        if self.compiled:
+            out = self._tables.controls(rng, state, values, duration_s)
+        else:
+            out = reference_controls(self, rng, state, values, duration_s)
         return SampledTrack(tuple(state), altitude, speed, out[0].copy(), out[1].copy(), out[2].copy())
 
 

@@ -8,6 +8,7 @@ from scipy.stats import chisquare
 
 from pncag_fdm.encounters import FPM, KT, EncounterModel
 from pncag_fdm.encounters.model import VARIABLES, ModelFileError
+from pncag_fdm.encounters.sampling import reference_controls
 
 
 @pytest.fixture(scope="module")
@@ -113,3 +114,28 @@ def test_a_bad_model_file_is_a_one_line_error(tmp_path):
     assert "\n" not in str(err.value)
     with pytest.raises(ModelFileError, match="cannot read"):
         EncounterModel.from_file(tmp_path / "none.txt")
+
+
+def test_the_compiled_dynamic_network_draws_what_the_python_loop_draws():
+    """200 tracks of 180 s from random initial states: the compiled loop (pncag_fdm.encounters.sampling) gives
+    the Python loop's controls to the bit and leaves the generator where the loop leaves it."""
+    model = EncounterModel.shipped()
+    seeds = np.random.default_rng(7)
+    for _ in range(200):
+        seed = int(seeds.integers(2**32))
+        setup = np.random.default_rng(seed)
+        state = list(model.sample_initial(setup))
+        values = [model._value(i, state[i], setup) for i in model._dynamic]
+        a, b = np.random.default_rng(seed + 1), np.random.default_rng(seed + 1)
+        compiled = model._tables.controls(a, state, values, 180)
+        reference = reference_controls(model, b, state, values, 180)
+        assert np.array_equal(compiled, reference)
+        assert a.random() == b.random()
+    # and a whole draw through the model's switch
+    slow = EncounterModel.shipped()
+    slow.compiled = False
+    for seed in range(20):
+        x = model.sample_track(np.random.default_rng(seed), 120)
+        y = slow.sample_track(np.random.default_rng(seed), 120)
+        assert x.bins == y.bins and np.array_equal(x.h_dot_fpm, y.h_dot_fpm)
+        assert np.array_equal(x.v_dot_kt_s, y.v_dot_kt_s) and np.array_equal(x.psi_dot_deg_s, y.psi_dot_deg_s)
