@@ -342,10 +342,11 @@ def test_the_uncertainty_aware_law_on_radar_resolves_more_and_induces_fewer_loss
     """150 MIT LL encounters on radar tracks (docs/campaign/mitll-2d-wellclear-radar.toml's first 150, seed
     2026), the 2D law with the well-clear region, flown with the uncertainty-aware logic and without it
     (``uncertainty.mode = "off"``, the paper's law on the tracks). Measured on these 150: the law flying the
-    tracks as truth induces 5 losses of well clear and resolves 71 of 90; the aware law induces none and
-    resolves 87 (README, "Results: the well-clear region on radar and ADS-B"). Here the aware law must
-    induce fewer losses, resolve more, keep its ratio under 0.3 (the issue's target on radar) and its
-    avoidance commands within the tracked bound, g sqrt(3)."""
+    tracks as truth induces 4 losses of well clear and resolves 73 of 90 (ratio 0.50); the aware law induces
+    none and resolves 87 (ratio 0.009; over 1,000 encounters 0.51 and 0.019, README "Results: the
+    well-clear region on radar and ADS-B tracks"). Here the aware law must induce fewer losses, resolve
+    more, keep its ratio under 0.3 (the issue's target on radar) and its avoidance commands within the
+    tracked bound, g sqrt(3)."""
     from pathlib import Path
 
     from pncag_fdm.guidance.uncertainty import DEFAULT_MAX_ACCEL_MPS2
