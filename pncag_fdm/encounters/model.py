@@ -36,9 +36,9 @@ import numpy as np
 
 from ..core.errors import PncagError
 from ..core.units import FT, KT
-from .sampling import TransitionTables, reference_controls
+from .sampling import TransitionTables
 
-__all__ = ["EncounterModel", "SampledTrack", "KT", "FPM"]
+__all__ = ["EncounterModel", "SampledTrack", "KT", "FPM", "reference_controls"]
 
 #: one foot per minute, m/s (a knot is pncag_fdm.core.units.KT)
 FPM = FT / 60.0
@@ -312,3 +312,24 @@ def _nodes(graph: np.ndarray, r: tuple[int, ...], counts: np.ndarray, variables,
     if pos != counts.size:
         raise ModelFileError(f"{source}: section {what}: {counts.size - pos} counts left over")
     return tuple(nodes)
+
+
+def reference_controls(model, rng: np.random.Generator, state, values, duration_s: int) -> np.ndarray:
+    """:func:`.sampling.dynamic_controls` as a plain Python loop over ``model``'s own nodes (the reference)."""
+    dyn = model._dynamic
+    out = np.empty((len(dyn), duration_s))
+    n = len(VARIABLES)
+    full = list(state) + [0] * len(dyn)
+    values = list(values)
+    for t in range(duration_s):
+        out[:, t] = values
+        for k, node in enumerate(model.transition):
+            full[n + k] = _draw(node, node.configuration(full), rng, current=full[dyn[k]])
+        for k, i in enumerate(dyn):
+            new = full[n + k]
+            if new != full[i]:
+                full[i] = new
+                values[k] = model._value(i, new, rng)
+            elif rng.random() < model.resample_rates[i]:
+                values[k] = model._value(i, new, rng)
+    return out

@@ -5,8 +5,8 @@ continuous values: a Python loop of a few thousand calls per track, which cost m
 encounter on the compiled path. :func:`dynamic_controls` is that loop compiled, drawing from the caller's
 ``numpy.random.Generator`` itself (numba shares its bit generator and draws ``random()`` and
 ``uniform()`` as NumPy does), so a track is the same, draw for draw, as the loop it replaces, which
-:func:`reference_controls` keeps (for the tests, and as the benchmark's baseline). :class:`TransitionTables`
-holds the network's tables as flat arrays.
+:func:`pncag_fdm.encounters.model.reference_controls` keeps (for the tests, and as the benchmark's
+baseline). :class:`TransitionTables` holds the network's tables as flat arrays.
 """
 
 from __future__ import annotations
@@ -143,27 +143,4 @@ def dynamic_controls(
                 values[d] = _value(rng, edges, nedges, d, new)
             elif rng.random() < resample[d]:
                 values[d] = _value(rng, edges, nedges, d, new)
-    return out
-
-
-def reference_controls(model, rng: np.random.Generator, state, values, duration_s: int) -> np.ndarray:
-    """:func:`dynamic_controls` as a plain Python loop over ``model``'s own nodes (the reference)."""
-    from .model import VARIABLES, _draw
-
-    dyn = model._dynamic
-    out = np.empty((len(dyn), duration_s))
-    n = len(VARIABLES)
-    full = list(state) + [0] * len(dyn)
-    values = list(values)
-    for t in range(duration_s):
-        out[:, t] = values
-        for k, node in enumerate(model.transition):
-            full[n + k] = _draw(node, node.configuration(full), rng, current=full[dyn[k]])
-        for k, i in enumerate(dyn):
-            new = full[n + k]
-            if new != full[i]:
-                full[i] = new
-                values[k] = model._value(i, new, rng)
-            elif rng.random() < model.resample_rates[i]:
-                values[k] = model._value(i, new, rng)
     return out

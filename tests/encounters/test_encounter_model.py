@@ -7,8 +7,7 @@ import pytest
 from scipy.stats import chisquare
 
 from pncag_fdm.encounters import FPM, KT, EncounterModel
-from pncag_fdm.encounters.model import VARIABLES, ModelFileError
-from pncag_fdm.encounters.sampling import reference_controls
+from pncag_fdm.encounters.model import VARIABLES, ModelFileError, reference_controls
 
 
 @pytest.fixture(scope="module")
