@@ -371,9 +371,11 @@ def test_the_uncertainty_aware_law_on_radar_resolves_more_and_induces_fewer_loss
 def test_the_3d_well_clear_region_keeps_well_clear_where_the_paper_cylinder_loses_it(tmp_path):
     """150 MIT LL encounters of docs/campaign/mitll-3d-wellclear.toml (seed 2026, perfect information), the 3D
     law with the swept well-clear region and with the paper's region (the same 1341 m, 151 m cylinder, reached
-    at its front edge). Over the first 1,000 the paper's region keeps most losses (README, "Results: the
-    well-clear region in 3D"); the swept region must lose well clear in fewer encounters, induce no more, and
-    keep its ratio under 0.2 (the issue's target is 0.1; 150 encounters rest on about 20 effective flights)."""
+    at its front edge). Measured on these 150: the paper's region 1.28 (2 induced, 14 resolved), the swept one
+    0.010 (0 / 73); over the first 1,000, 0.78 and 0.13 (README, "Results: the well-clear region in 3D"). The
+    swept region must lose well clear in fewer encounters, induce no more, and keep its ratio under 0.2 (the
+    issue's target is 0.1; 150 encounters rest on about 20 effective flights, and the 500-encounter ratio is
+    0.12)."""
     from pathlib import Path
 
     text = (Path(__file__).parents[2] / "docs" / "campaign" / "mitll-3d-wellclear.toml").read_text()
