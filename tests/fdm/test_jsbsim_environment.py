@@ -133,10 +133,19 @@ def test_command_bounded_at_the_seam():
 
 @pytest.mark.slow
 def test_noisy_tracks_near_the_boundary_keep_the_altitude():
-    """On radar tracks the law's command spikes where the ownship meets the safety circle
-    (tan(lambda) of Eq. 2); bounded at the seam and with a horizontal command flown as horizontal,
-    the 2D encounter keeps its altitude and reaches the goal (seed 2 spiked to 56 m/s^2)."""
-    r = run(load_scenario("paper-2d-case1"), model="jsbsim", sensor="radar", seed=2)
+    """On radar tracks the paper's law (``uncertainty.mode = "off"``) spikes where the ownship meets the safety
+    circle (tan(lambda) of Eq. 2); bounded at the seam and with a horizontal command flown as horizontal,
+    the 2D encounter keeps its altitude and reaches the goal (seed 2 spiked to 56 m/s^2). The
+    uncertainty-aware law (the default) bounds its own command on a track (g sqrt(3)): the same flight
+    keeps its altitude and reaches the goal too, its avoidance command within that bound."""
+    from pncag_fdm.guidance.uncertainty import DEFAULT_MAX_ACCEL_MPS2, UncertaintyParams
+
+    sc = load_scenario("paper-2d-case1")
+    off = dataclasses.replace(sc, guidance=dataclasses.replace(sc.guidance, uncertainty=UncertaintyParams(mode="off")))
+    r = run(off, model="jsbsim", sensor="radar", seed=2)
     s = summarize(r)
     assert s["reached_goal"] and s["max_vertical_deviation_m"] < 50.0
     assert r.columns["sat_command"].sum() > 0
+    aware = summarize(run(sc, model="jsbsim", sensor="radar", seed=2))
+    assert aware["reached_goal"] and aware["max_vertical_deviation_m"] < 50.0
+    assert aware["max_accel_cmd_avoidance_mps2"] <= DEFAULT_MAX_ACCEL_MPS2 * (1.0 + 1e-9)
