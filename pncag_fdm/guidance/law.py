@@ -262,16 +262,18 @@ class PNCAG:
     def _is_past(self, geom: pncag2d.Geometry2D, radius_m: float) -> bool:
         return geom.range_rate_mps >= 0.0 and geom.range_m >= radius_m
 
-    def _region(self, own: AircraftState, entry: AircraftState) -> tuple[float, float, object]:
-        """The region of ``entry``: radius, half height (NaN: the params') and the 3D parameters to fly it."""
+    def _region(self, own: AircraftState, entry: AircraftState) -> tuple[float, float, object, float]:
+        """The region of ``entry``: radius, half height (NaN: the params'), the 3D parameters to fly it, and
+        the radius's uncapped growth (for the track-quality gate; 0 untracked)."""
         u = self.params.uncertainty
         if not unc.tracked(u, entry):
-            return math.nan, math.nan, self._p3d
-        radius = self.params.protected_radius_m + unc.radius_inflation_m(u, own, entry)
+            return math.nan, math.nan, self._p3d, 0.0
+        growth = unc.radius_growth_m(u, own, entry)
+        radius = self.params.protected_radius_m + min(growth, u.max_inflation_m)
         if self.params.law == "2d":
-            return radius, math.nan, None
+            return radius, math.nan, None, growth
         half = self.params.protected_half_height_m + unc.half_height_inflation_m(u, own, entry)
-        return radius, half, self._latched_3d(radius, half)
+        return radius, half, self._latched_3d(radius, half), growth
 
     def _latched_3d(self, radius_m: float, half_height_m: float):
         if self._p3d is None or math.isnan(radius_m):
@@ -361,7 +363,7 @@ class PNCAG:
             t = time_to_cpa_s(own, intr, p.law == "3d")
             if unc.tracked(u, intr) and t_s is not None:  # a tracked conflict: taken once confirmed
                 since = began.get(i, t_s)
-                if not unc.gates_pass(u, intr, t_s - since, t, unc.radius_growth_m(u, own, intr)):
+                if not unc.gates_pass(u, intr, t_s - since, t, region[3]):
                     pending.append((i, since))
                     continue
             if t < best_t:
