@@ -1,18 +1,23 @@
-"""Campaign speed: the compiled point-mass path against the scalar one, and JSBSim per worker.
+"""Campaign speed: the compiled point-mass path against the scalar one, per law and sensor, and JSBSim per worker.
 
-The issue's setting: the 2D law, dt 0.01 s, guidance at 20 Hz, 200 s encounters (parametric: straight
-intruders, t_cpa 140 s and 60 s after it), unequipped and equipped each counted as one encounter flown.
-Both paths fly the same encounters in this process, interleaved in rounds so that the machine's drift
-affects both alike; the ratio is of the rates. Drawing the encounters is not timed (it is the same for
-both paths); the compiled kernel is compiled (or loaded from numba's cache) before timing.
+The setting: dt 0.01 s, guidance at 20 Hz, 200 s encounters (parametric: straight intruders, t_cpa 140 s
+and 60 s after it). Each case flies its law and the unequipped ownship on the same encounters, each flight
+counted as one encounter flown: ``2d`` the 2D law, ``3d`` the 3D law (its cylinder of 1341 m and 151 m),
+``mvp`` MVP in 2D (heading and speed), each on ``truth`` and on the default ``radar``. Both paths fly the
+same encounters in this process, interleaved in rounds so that the machine's drift affects both alike; the
+ratio is of the rates. Drawing the encounters is not timed (it is the same for both paths); each kernel is
+compiled (or loaded from numba's cache) before timing. A case the compiled path does not fly (see
+:func:`pncag_fdm.studies.compiled.unsupported`) prints its scalar rate and why.
 
-    python scripts/bench_campaign.py [--encounters N] [--scalar M] [--jsbsim K] [--draws D] [--rounds R] [--seed S]
+    python scripts/bench_campaign.py [--encounters N] [--scalar M] [--jsbsim K] [--draws D] [--rounds R]
+                                     [--seed S] [--cases 2d-truth,mvp-truth,...]
 
-Prints ``point-mass campaign encounters/s: X``, ``scalar point-mass encounters/s: Y``,
-``batch/scalar ratio: R``, ``jsbsim campaign encounters/s per worker: Z`` and ``mit-ll draws/s: W``: a
-whole draw of an MIT LL campaign's encounter (the two tracks from the model, their pairing, the
-scenario), with the dynamic network compiled (:mod:`pncag_fdm.encounters.sampling`), beside the same draws
-with the Python loop it replaces (``EncounterModel.compiled = False``), the same encounters in rounds.
+Prints, a line each, ``point-mass campaign encounters/s [2d truth]: X`` (and ``[3d truth]``, ``[mvp
+truth]``, ``[2d radar]``, ``[3d radar]``, ``[mvp radar]``) with the scalar path's rate, the ratio and its
+spread over the rounds; ``jsbsim campaign encounters/s per worker: Z``; and ``mit-ll draws/s: W``: a whole
+draw of an MIT LL campaign's encounter (the two tracks from the model, their pairing, the scenario), with
+the dynamic network compiled (:mod:`pncag_fdm.encounters.sampling`), beside the same draws with the Python
+loop it replaces (``EncounterModel.compiled = False``), the same encounters in rounds.
 """
 
 from __future__ import annotations
@@ -125,17 +130,63 @@ def draws_per_s(n: int, rounds: int) -> None:
           f"spread [{min(ratios):.2f}, {max(ratios):.2f}])")  # fmt: skip
 
 
-def encounters(count: int, seed: int):
+#: the cases, by name: (the guidance table's changes, the law flown beside the unequipped ownship, the sensor)
+CASES = {
+    "2d-truth": ({}, "pncag", "truth"),
+    "3d-truth": ({"law": "3d", "safety_half_height_m": 151.0, "altitude_min_m": 0.0, "altitude_max_m": 15000.0},
+                 "pncag", "truth"),
+    "mvp-truth": ({}, "mvp", "truth"),
+    "2d-radar": ({}, "pncag", "radar"),
+    "3d-radar": ({"law": "3d", "safety_half_height_m": 151.0, "altitude_min_m": 0.0, "altitude_max_m": 15000.0},
+                 "pncag", "radar"),
+    "mvp-radar": ({}, "mvp", "radar"),
+}  # fmt: skip
+
+
+def encounters(count: int, seed: int, guidance: dict | None = None):
     ranges = check_parametric(RANGES, where="bench")
+    template = {**TEMPLATE, "guidance": {**TEMPLATE["guidance"], **(guidance or {})}}
     out, i = [], 0
     while len(out) < count:
         rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(i,)))
         i += 1
         try:
-            out.append(from_mapping(parametric_encounter(rng, ranges, TEMPLATE, name=f"e{i}")[0], where="bench"))
+            out.append(from_mapping(parametric_encounter(rng, ranges, template, name=f"e{i}")[0], where="bench"))
         except ScenarioError:
             continue
     return out
+
+
+def bench_case(name: str, n_fast: int, n_slow: int, rounds: int, seed: int) -> None:
+    """Print one case's line: the compiled rate (if it flies compiled), the scalar one and their ratio."""
+    guidance, law, sensor = CASES[name]
+    laws = ("none", law)
+    scs = encounters(max(n_fast, n_slow * rounds), seed, guidance)
+    why = next((w for a in laws if (w := compiled.unsupported(scs[0], a, sensor)) is not None), None)
+    if why is None:
+        compiled.fly_laws(scs[0], laws)  # compile, or load the cache
+    fast, slow = [], []
+    for r in range(rounds):
+        if why is None:
+            t0 = time.perf_counter()
+            for sc in scs[:n_fast]:
+                for a in laws:  # each law on its own, as a campaign with only that law would
+                    compiled.fly(sc, a)
+            fast.append(2 * n_fast / (time.perf_counter() - t0))
+        t0 = time.perf_counter()
+        for sc in scs[r * n_slow : (r + 1) * n_slow]:
+            for a in laws:
+                summary_row(run(sc, model="point-mass", avoidance=a, sensor=sensor, seed=seed))
+        slow.append(2 * n_slow / (time.perf_counter() - t0))
+    label = f"point-mass campaign encounters/s [{name.replace('-', ' ')}]"
+    y = statistics.median(slow)
+    scalar = f"scalar {y:.2f} (rounds {', '.join(f'{v:.2f}' for v in slow)})"
+    if why is not None:
+        print(f"{label}: not compiled ({why}); {scalar}")
+        return
+    ratios = [f / s for f, s in zip(fast, slow, strict=True)]
+    print(f"{label}: {statistics.median(fast):.0f} (rounds {', '.join(f'{v:.0f}' for v in fast)}); {scalar}; "
+          f"ratio {statistics.median(ratios):.0f} (spread [{min(ratios):.0f}, {max(ratios):.0f}])")  # fmt: skip
 
 
 def main() -> None:
@@ -146,26 +197,14 @@ def main() -> None:
     ap.add_argument("--draws", type=int, default=300, help="MIT LL draws per round (0: none)")
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--cases", default=",".join(CASES), help=f"comma-separated, of {', '.join(CASES)}")
     args = ap.parse_args()
-    scs = encounters(args.encounters, args.seed)
-    compiled.fly(scs[0], "pncag")  # compile, or load the cache
-    fast, slow = [], []
-    for r in range(args.rounds):
-        t0 = time.perf_counter()
-        for sc in scs:
-            for a in ("none", "pncag"):
-                compiled.fly(sc, a)
-        fast.append(2 * len(scs) / (time.perf_counter() - t0))
-        t0 = time.perf_counter()
-        for sc in scs[r * args.scalar : (r + 1) * args.scalar]:
-            for a in ("none", "pncag"):
-                summary_row(run(sc, model="point-mass", avoidance=a))
-        slow.append(2 * args.scalar / (time.perf_counter() - t0))
-    x, y = statistics.median(fast), statistics.median(slow)
-    ratios = [f / s for f, s in zip(fast, slow, strict=True)]
-    print(f"point-mass campaign encounters/s: {x:.0f} (rounds {', '.join(f'{v:.0f}' for v in fast)})")
-    print(f"scalar point-mass encounters/s: {y:.2f} (rounds {', '.join(f'{v:.2f}' for v in slow)})")
-    print(f"batch/scalar ratio: {statistics.median(ratios):.0f} (spread [{min(ratios):.0f}, {max(ratios):.0f}])")
+    cases = [c for c in args.cases.split(",") if c]
+    unknown = [c for c in cases if c not in CASES]
+    if unknown:
+        ap.error(f"--cases: unknown case {unknown[0]!r}; expected some of {', '.join(CASES)}")
+    for name in cases:
+        bench_case(name, args.encounters, args.scalar, args.rounds, args.seed)
     if args.jsbsim > 0:
         from pncag_fdm.studies.campaign import load_campaign, run_campaign
 

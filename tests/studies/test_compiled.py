@@ -16,6 +16,7 @@ from pncag_fdm.evaluation.metrics import summary_row
 from pncag_fdm.scenarios.loader import from_mapping
 from pncag_fdm.sim.loop import run
 from pncag_fdm.studies import compiled
+from pncag_fdm.studies.compiled import common, pncag2d
 
 RANGES = {
     "hmd_m": [-1500.0, 1500.0],
@@ -137,15 +138,11 @@ def test_the_hypot_of_the_compiled_path_is_pythons_to_the_bit():
     rng = np.random.default_rng(0)
     a = rng.normal(size=20000) * 10.0 ** rng.integers(-3, 6, 20000)
     b = rng.normal(size=20000) * 10.0 ** rng.integers(-3, 6, 20000)
-    assert all(compiled._hypot(x, y) == math.hypot(x, y) for x, y in zip(a, b, strict=True))
-    assert (
-        compiled._hypot(0.0, 0.0) == 0.0
-        and compiled._hypot(-3.0, 4.0) == 5.0
-        and math.isinf(compiled._hypot(math.inf, 1.0))
-    )
+    assert all(common.hypot(x, y) == math.hypot(x, y) for x, y in zip(a, b, strict=True))
+    assert common.hypot(0.0, 0.0) == 0.0 and common.hypot(-3.0, 4.0) == 5.0 and math.isinf(common.hypot(math.inf, 1.0))
     big = [(1e308, 1e307), (1.5e308, 2e300), (2.0**1023, 2.0**1022)]  # the exponent's largest values
-    assert all(compiled._hypot(x, y) == math.hypot(x, y) for x, y in big)
-    assert math.isnan(compiled._hypot(math.nan, 1.0)) and compiled._hypot(1.0, 0.0) == 1.0
+    assert all(common.hypot(x, y) == math.hypot(x, y) for x, y in big)
+    assert math.isnan(common.hypot(math.nan, 1.0)) and common.hypot(1.0, 0.0) == 1.0
 
 
 def test_an_equipped_flight_that_never_leaves_navigation_is_the_unequipped_one():
@@ -184,12 +181,12 @@ def test_every_named_slot_of_the_kernel_is_used_and_no_unnamed_one():
     import inspect
     import re
 
-    source = inspect.getsource(compiled._kernel)
-    for prefix, names in (("_P", compiled._PARAMS), ("_O", compiled._OUT), ("_W", compiled._WELL_CLEAR)):
+    source = inspect.getsource(pncag2d.kernel)
+    for prefix, names in (("_P", pncag2d.PARAMS), ("OUT_AT", common.OUT), ("WC_AT", common.WELL_CLEAR)):
         assert set(re.findall(rf"\b{prefix}\.(\w+)", source)) == set(names), prefix
     # a straight line's position and velocity are read as vectors from their first slot (_L.x + c, _L.a + c);
     # a turn starts at an altitude its track carries
-    assert set(re.findall(r"\b_L\.(\w+)", source)) == set(compiled._LINE) - {"z"}
+    assert set(re.findall(r"\bLINE_AT\.(\w+)", source)) == set(common.LINE) - {"z"}
     assert not re.search(r"\b(params|out|wc|line)\[\d", source)
-    written = set(re.findall(r"\b(?:out\[_O\.(\w+)\])", source))
-    assert written == set(compiled._OUT)
+    written = set(re.findall(r"\b(?:out\[OUT_AT\.(\w+)\])", source))
+    assert written == set(common.OUT)

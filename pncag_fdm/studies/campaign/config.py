@@ -29,6 +29,11 @@ CHUNK = 50
 #: the modified-tau horizon toward the ownship, so that its height is reached when well clear asks for it);
 #: the paper's sizes and region are one [guidance] table away
 WELL_CLEAR_MARGIN = 0.10
+#: the well-clear region's margin (``guidance.region_margin``): a cylinder of 1.2 HMD* and 1.2 ZTHR swept the
+#: modified-tau horizon. On 2,000 MIT LL encounters (docs/campaign/mitll-3d-wellclear.toml) the 3D law's LoWC
+#: ratio is 0.050 with it and 0.114 with 0.1, for 2 m more of mean vertical deviation (README, "Results: the
+#: well-clear region in 3D")
+REGION_MARGIN = 0.20
 
 
 GUIDANCE_DEFAULTS = {
@@ -38,6 +43,7 @@ GUIDANCE_DEFAULTS = {
     "altitude_min_m": 0.0,
     "altitude_max_m": 15000.0,
     "region": "do365",
+    "region_margin": REGION_MARGIN,
 }
 
 

@@ -1,0 +1,208 @@
+"""Compiled point-mass flights for campaigns: one ownship, one intruder, perfect information, flown and
+scored in one loop.
+
+A campaign on the point-mass model flies the same small problem 10^5 times. :func:`fly` flies such a
+flight in a loop compiled by numba and returns the row :func:`pncag_fdm.evaluation.metrics.summary_row`
+gives for :func:`pncag_fdm.sim.loop.run` on the same scenario, computed in the same loop with no
+trajectory kept. Two kernels:
+
+* :mod:`.pncag2d`: the 2D law (:class:`pncag_fdm.guidance.law.PNCAG`, 2D) and the unequipped ownship of a
+  2D, level start, on the point mass's level turns;
+* :mod:`.baseline`: MVP (:class:`pncag_fdm.guidance.mvp.MVP`, 2D and 3D, each of its options) and the
+  unequipped ownship with the 3D law's vertical navigation, on every integrator of
+  :class:`pncag_fdm.dynamics.point_mass.PointMass`;
+
+and :mod:`.common`, what they share (the output's layout, the float functions that give CPython's results
+to the bit, the exact minima).
+
+Why numba: the laws are scalar control flow (mode switching, the avoidance side, the escape inside the
+circle, the plane of a resolution, the arc or the straight step of the model) that numpy over a batch of
+encounters would have to mask at every one of 20,000 steps; compiled, the loop keeps the shape of the
+scalar code it mirrors and runs at the speed of C on one core, and a campaign spreads its encounters over
+processes.
+
+Each kernel is a second implementation of its law, the model, the simulation loop and the metrics
+(:mod:`pncag_fdm.evaluation.metrics`). It mirrors them operation for operation, and
+``tests/studies/test_compiled.py`` and ``test_compiled_baseline.py`` fly a thousand random encounters per
+law both ways and demand the same summaries to 1e-9. What they do not cover (:func:`unsupported` says why
+for a scenario: the 3D law, tracked intruders, several intruders) flies on the scalar path.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import pncag2d
+from .common import LINE, LINE_AT, N_OUT, OUT, STRAIGHT, TABLE, TURNING, WC
+from .pncag2d import PARAMS
+
+__all__ = ["fly", "fly_laws", "unsupported"]
+
+
+def unsupported(scenario, avoidance: str, sensor: str | None) -> str | None:
+    """Why ``scenario`` cannot be flown by :func:`fly` (``None``: it can)."""
+    from ...scenarios.intruders import Intruder, TrajectoryIntruder
+
+    g = scenario.guidance
+    if avoidance not in ("none", "pncag", "mvp"):
+        return f"avoidance {avoidance!r}"
+    if avoidance == "pncag" and g.law != "2d":
+        return "the 3D law"
+    if (sensor or (scenario.sensors.source if scenario.sensors else "truth")) != "truth":
+        return "tracked intruders"
+    if len(scenario.intruders) != 1:
+        return "not one intruder"
+    if not isinstance(scenario.intruders[0], Intruder | TrajectoryIntruder):
+        return "an intruder of another kind"
+    if scenario.ownship.speed_mps <= 0.0:
+        return "a resting ownship"
+    if avoidance == "pncag" and scenario.ownship.gamma_rad != 0.0:
+        return "a climbing ownship"
+    return None
+
+
+def fly(scenario, avoidance: str, *, seed: int = 0, spawn_key: tuple[int, ...] = ()) -> dict:
+    """The summary row of ``scenario`` flown on the point-mass model with ``avoidance`` (see the module).
+
+    ``seed`` and ``spawn_key`` are recorded as :func:`pncag_fdm.sim.loop.run` records them (perfect
+    information draws no random number).
+    """
+    return fly_laws(scenario, (avoidance,), seed=seed, spawn_key=spawn_key)[0]
+
+
+def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = ()) -> list[dict]:
+    """:func:`fly` for each of ``laws`` on the same scenario (the intruder's track evaluated once)."""
+    from ...evaluation.metrics import flatten_summary
+    from ...scenarios.intruders import Intruder
+
+    for avoidance in laws:
+        why = unsupported(scenario, avoidance, "truth")
+        if why is not None:
+            raise ValueError(f"the compiled point-mass path does not fly {why}")
+    g = scenario.guidance
+    own = scenario.ownship
+    dt = float(scenario.dt_s)
+    per_update = max(1, round(1.0 / (scenario.rate_hz * dt)))
+    total = math.ceil(scenario.duration_s / dt - 1e-9)
+    steps = np.full(total + 1, dt)
+    steps[0] = 0.0
+    t = np.cumsum(steps)  # sequential sums: the model's t += dt, to the bit
+    intr = scenario.intruders[0]
+    if isinstance(intr, Intruder) and intr.turn_rate_rad_s == 0.0:
+        # straight: the kernel computes Intruder.track's p + t v itself, the same operations
+        line = np.array([STRAIGHT, *intr.position_m, *intr.velocity_mps, 0.0])
+        ip = iv = np.empty((0, 3))
+    else:
+        line = np.zeros(len(LINE))
+        line[LINE_AT.kind] = TABLE
+        if isinstance(intr, Intruder):  # turning
+            line[:] = (TURNING, *intr.position_m, intr.speed_mps, intr.psi_rad, intr.gamma_rad, intr.turn_rate_rad_s)
+        ip, iv = (np.ascontiguousarray(a) for a in intr.track(t))
+
+    def kernel(avoidance: str, probe: bool) -> dict:
+        values = {
+            "dt": dt, "total": float(total), "per_update": float(per_update),
+            "x": own.position_m[0], "y": own.position_m[1], "z": own.position_m[2],
+            "speed": own.speed_mps, "psi": own.psi_rad,
+            "wind_x": scenario.wind_mps[0], "wind_y": scenario.wind_mps[1], "wind_z": scenario.wind_mps[2],
+            "goal_x": own.goal_m[0], "goal_y": own.goal_m[1], "goal_z": own.goal_m[2],
+            "goal_radius": scenario.goal_radius_m, "equipped": 1.0 if avoidance == "pncag" else 0.0,
+            "navigation_constant": g.navigation_constant, "safety_radius": g.safety_radius_m,
+            "navigation_gain": g.navigation_gain, "tie_tolerance": g.tie_tolerance_rad, "lookahead": g.lookahead_s,
+            "max_accel": g.max_accel_mps2, "probe": 1.0 if probe else 0.0,
+            "protected_radius": g.protected_radius_m, "horizon": g.horizon_s,
+        }  # fmt: skip
+        params = np.array([values[name] for name in PARAMS], dtype=float)
+        out = pncag2d.kernel(params, t, ip, iv, line, WC)
+        return {name: float(out[i]) for i, name in enumerate(OUT)}
+
+    def baseline(avoidance: str) -> dict:
+        from .baseline import baseline_params
+        from .baseline import kernel as baseline_kernel
+
+        out = baseline_kernel(baseline_params(scenario, avoidance, dt, total, per_update), t, ip, iv, line, WC)
+        o = {name: float(out[i]) for i, name in enumerate(OUT)}
+        o["time_h"], o["time_v"] = float(out[N_OUT]), float(out[N_OUT + 1])
+        return o
+
+    # the 2D law's kernel flies the unequipped ownship of a 2D, level start (and asks there whether the law
+    # would avoid); the baseline kernel flies MVP and every other unequipped flight
+    level_2d = g.law == "2d" and own.gamma_rad == 0.0
+    flown: dict[str, dict] = {}
+    if "none" in laws:
+        # the unequipped flight also asks, at every update, whether the law would leave navigation there:
+        # if it never would, the equipped flight is this flight, to the bit (the same commands from the
+        # same states), and is not flown again
+        if level_2d:
+            flown["none"] = kernel("none", "pncag" in laws)
+            if "pncag" in laws and flown["none"]["triggered"] == 0.0:
+                flown["pncag"] = flown["none"]
+        else:
+            flown["none"] = baseline("none")
+    rows = []
+    for avoidance in laws:
+        if avoidance in flown:
+            o = flown[avoidance]
+        else:
+            o = baseline(avoidance) if avoidance == "mvp" else kernel(avoidance, False)
+        summary = _summary(scenario, avoidance, o)
+        summary.update(information="truth", seed=int(seed), spawn_key=[int(k) for k in spawn_key])
+        rows.append(flatten_summary(summary))
+    return rows
+
+
+def _opt(x: float) -> float | None:
+    return None if math.isnan(x) else x
+
+
+def _summary(scenario, avoidance: str, o: dict) -> dict:
+    """The nested summary of :func:`pncag_fdm.evaluation.metrics.summarize`, from the kernel's figures, built
+    by the same functions (:func:`~pncag_fdm.evaluation.metrics.intruder_entry`,
+    :func:`~pncag_fdm.evaluation.metrics.flight_entry`)."""
+    from ...evaluation.metrics import flight_entry, intruder_entry, loss_entry
+
+    t_cpa = o["t_cpa"]
+    well_clear = {}
+    for name in ("do365", "f3442"):  # the first time of a loss is NaN where there was none
+        well_clear.update(loss_entry(name, _opt(o[f"t_first_{name}"]), o[f"time_{name}"]))
+    per = intruder_entry(
+        scenario.intruders[0].name,
+        min_range_m=o["min_range"],
+        t_cpa_s=t_cpa,
+        min_horizontal_range_m=o["min_dh"],
+        hmd_m=o["hmd"],
+        vmd_m=o["vmd"],
+        min_normalized_separation=o["min_norm"],
+        t_min_normalized_separation_s=o["t_min_norm"],
+        time_as_threat_s=o["time_avoid"],
+        time_tracked_s=o["time_total"],
+        first_avoidance_time_s=_opt(o["t_first_avoid"]),
+        nmac=o["nmac"] > 0.0,
+        well_clear=well_clear,
+    )
+    end = "goal" if o["goal"] > 0.0 else "duration"
+    summary = flight_entry(
+        scenario,
+        model="point-mass",
+        end_reason=end,
+        flight_time_s=o["t_end"],
+        end_m=(o["x_end"], o["y_end"], o["z_end"]),
+        max_accel_cmd_mps2=o["max_a"],
+        max_accel_cmd_avoidance_mps2=o["max_a_avoid"],
+        mode_switches=int(o["switches"]),
+        time_in_avoidance_s=o["time_avoid"],
+        # the 2D law avoids in the horizontal plane only; the baseline kernel counts both
+        time_avoiding_horizontally_s=o.get("time_h", o["time_avoid"]),
+        time_avoiding_vertically_s=o.get("time_v", 0.0),
+        max_lateral_deviation_m=o["max_lat"],
+        max_vertical_deviation_m=o["max_vert"],
+        path_length_m=o["path"],
+        along_end_m=_opt(o["along_end"]),  # NaN without a course
+        v0_mps=o["v0"],
+        intruders=[per],
+        well_clear=well_clear,  # one intruder: the union of the losses is its own
+    )
+    summary["avoidance"] = avoidance
+    return summary

@@ -1,0 +1,564 @@
+"""Compiled point-mass flights of the baseline law (MVP) and of the unequipped ownship, in 2D and 3D.
+
+The second kernel of :mod:`pncag_fdm.studies.compiled`: one ownship, one intruder, perfect information,
+flown by :class:`pncag_fdm.guidance.mvp.MVP` (horizontal, vertical or both, with or without speed changes,
+back to the goal or to the route) or by :class:`pncag_fdm.guidance.unequipped.Unequipped` with the 3D
+law's vertical navigation. Where the 2D law's kernel needs only level turns, these laws climb, descend
+and change speed, so this kernel carries every integrator of :class:`pncag_fdm.dynamics.point_mass.PointMass`
+(the level arc, the vertical arc, RK4 with both components, RK4 with the along-track channel), each
+mirrored operation for operation, and scores each sample as :mod:`pncag_fdm.evaluation.metrics` does.
+``tests/studies/test_compiled_baseline.py`` flies random encounters both ways and demands the same rows
+to 1e-9 (a thousand per law in the slow run), with wind, a finite look-ahead and the route.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ...core.standards import NMAC_HORIZONTAL_M, NMAC_VERTICAL_M
+from .common import GUARD, LINE_AT, N_OUT, OUT_AT, STRAIGHT, TURNING, WC_AT, exact_minima, hypot, hypot3, slots
+
+__all__ = ["BASELINE_PARAMS", "baseline_params", "kernel"]
+
+_COS_FLOOR = 1e-9
+_TWO_PI = 2.0 * math.pi
+#: a predicted CPA closer than this fraction of R_p to the intruder's track is a tie (guidance.mvp)
+_TIE_FRACTION = 1e-9
+#: guidance.mvp.SPEED_RECOVERED_MPS
+_SPEED_RECOVERED_MPS = 0.05
+
+#: the kernel's parameters, by name (``law``: 0 unequipped, 1 MVP; ``directions``: 0 horizontal, 1 vertical,
+#: 2 both; ``resume``: 0 direct, 1 route)
+BASELINE_PARAMS = (
+    "dt", "total", "per_update", "x", "y", "z", "speed", "psi", "gamma", "wind_x", "wind_y", "wind_z", "goal_x",
+    "goal_y", "goal_z", "goal_radius", "law", "vertical_navigation", "navigation_gain", "max_accel", "safety_radius",
+    "radius", "half_height", "cylinder", "lookahead", "margin", "directions", "speed_change", "time_constant",
+    "max_speed_change_fraction", "resume", "route_lookahead", "norm_3d", "safety_half_height",
+)  # fmt: skip
+_B = slots(BASELINE_PARAMS)
+_DIRECTIONS = {"horizontal": 0.0, "vertical": 1.0, "both": 2.0}
+_RESUMES = {"direct": 0.0, "route": 1.0}
+#: the planes of guidance.types.Plane
+_NONE, _HORIZONTAL, _VERTICAL = 0, 1, 2
+
+
+def baseline_params(scenario, avoidance: str, dt: float, total: int, per_update: int) -> np.ndarray:
+    """The kernel's parameter vector for ``scenario`` flown with ``avoidance`` (``none`` or ``mvp``)."""
+    own, g, m = scenario.ownship, scenario.guidance, scenario.mvp
+    values = {
+        "dt": dt, "total": float(total), "per_update": float(per_update),
+        "x": own.position_m[0], "y": own.position_m[1], "z": own.position_m[2],
+        "speed": own.speed_mps, "psi": own.psi_rad, "gamma": own.gamma_rad,
+        "wind_x": scenario.wind_mps[0], "wind_y": scenario.wind_mps[1], "wind_z": scenario.wind_mps[2],
+        "goal_x": own.goal_m[0], "goal_y": own.goal_m[1], "goal_z": own.goal_m[2],
+        "goal_radius": scenario.goal_radius_m, "safety_radius": g.safety_radius_m,
+        "law": 1.0 if avoidance == "mvp" else 0.0,
+        # Unequipped flies the 3D law's vertical navigation with the 3D law; MVP when it may climb or descend
+        "vertical_navigation": float(m.vertical_navigation if avoidance == "mvp" else g.law == "3d"),
+        "navigation_gain": g.navigation_gain if avoidance == "none" else m.navigation_gain,
+        "max_accel": m.max_accel_mps2, "radius": m.safety_radius_m, "half_height": m.safety_half_height_m,
+        "cylinder": float(m.cylinder), "lookahead": m.lookahead_s, "margin": m.margin,
+        "directions": _DIRECTIONS[m.directions], "speed_change": float(m.speed), "time_constant": m.time_constant_s,
+        "max_speed_change_fraction": m.max_speed_change_fraction, "resume": _RESUMES[m.resume],
+        "route_lookahead": m.route_lookahead_s,
+        # metrics.normalized_separation: the cylinder's with the 3D law
+        "norm_3d": float(g.law == "3d"), "safety_half_height": g.safety_half_height_m,
+    }  # fmt: skip
+    return np.array([values[name] for name in BASELINE_PARAMS], dtype=float)
+
+
+@njit(cache=True, inline="always")
+def _remainder_2pi(a):
+    """``math.remainder(a, 2 pi)`` for ``|a| < 3 pi`` (a difference of two ``atan2``): ``a - n 2 pi`` with ``n``
+    the nearest integer to ``a / 2 pi``, ties to even, which is exact."""
+    if a > math.pi:
+        return a - _TWO_PI
+    if a < -math.pi:
+        return a + _TWO_PI
+    return a
+
+
+@njit(cache=True, inline="always")
+def _predict(dx, dy, dz, vx, vy, vz):
+    """guidance.mvp.predict: ``(ok, t_cpa, cx, cy, cz, range_h, closing)`` (ok False: no horizontal motion)."""
+    v2 = vx * vx + vy * vy
+    rh = hypot(dx, dy)
+    if v2 == 0.0:
+        return False, 0.0, 0.0, 0.0, 0.0, rh, False
+    t = -(dx * vx + dy * vy) / v2
+    return True, t, dx + vx * t, dy + vy * t, dz + vz * t, rh, dx * vx + dy * vy < 0.0
+
+
+@njit(cache=True, inline="always")
+def _vertical_target(t_cpa, cx, cy, dz, vx, vy, vz, radius, tau):
+    """guidance.mvp._vertical_target (with horizontal_entry_s): the time and the vertical separation then."""
+    dh = hypot(cx, cy)
+    t = t_cpa
+    if dh < radius:
+        t = t_cpa - math.sqrt(radius * radius - dh * dh) / hypot(vx, vy)
+    return max(t, tau), dz + vz * max(t, 0.0)
+
+
+@njit(cache=True, inline="always")
+def _cylinder_minimum(rel, j, t, radius, half_height):
+    """The least ``max(d_h / R_p, |d_z| / R_h)`` over samples ``0..j`` and its time (first of equals): the exact
+    figure on the samples whose squares come within a margin of the least squares."""
+    r2, h2 = radius * radius, half_height * half_height
+    least = np.inf
+    for jj in range(j + 1):
+        sx, sy, sz = rel[jj, 0], rel[jj, 1], rel[jj, 2]
+        q = max((sx * sx + sy * sy) / r2, sz * sz / h2)
+        if q < least:
+            least = q
+    best, when = np.inf, 0.0
+    for jj in range(j + 1):
+        sx, sy, sz = rel[jj, 0], rel[jj, 1], rel[jj, 2]
+        if max((sx * sx + sy * sy) / r2, sz * sz / h2) <= least * GUARD:
+            nr = max(hypot(sx, sy) / radius, abs(sz) / half_height)
+            if nr < best:
+                best, when = nr, t[jj]
+    return best, when
+
+
+@njit(cache=True, error_model="numpy")
+def kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar path
+    """The flight's figures, laid out as :data:`pncag_fdm.studies.compiled._OUT`, plus the times avoiding
+    horizontally and vertically (the two last slots)."""
+    turning = line[LINE_AT.kind] == TURNING
+    t_psi, t_w = line[LINE_AT.b], line[LINE_AT.turn_rate]
+    t_vh = line[LINE_AT.a] * math.cos(line[LINE_AT.c])
+    t_vz = line[LINE_AT.a] * math.sin(line[LINE_AT.c])
+    t_r = t_vh / t_w if turning else 0.0
+    if line[LINE_AT.kind] == STRAIGHT:
+        ip = np.empty((t.size, 3))
+        iv = np.empty((t.size, 3))
+        for jj in range(t.size):
+            for c in range(3):
+                ip[jj, c] = line[LINE_AT.x + c] + t[jj] * line[LINE_AT.a + c]
+                iv[jj, c] = line[LINE_AT.a + c]
+    h = params[_B.dt]
+    total = int(params[_B.total])
+    per_update = int(params[_B.per_update])
+    x, y, z = params[_B.x], params[_B.y], params[_B.z]
+    gx, gy, gz = params[_B.goal_x], params[_B.goal_y], params[_B.goal_z]
+    goal_r = params[_B.goal_radius]
+    goal_r2 = goal_r * goal_r
+    mvp = params[_B.law] > 0.0
+    vertical_nav = params[_B.vertical_navigation] > 0.0
+    gain, amax = params[_B.navigation_gain], params[_B.max_accel]
+    r_norm = params[_B.safety_radius]
+    radius, half_h, cylinder = params[_B.radius], params[_B.half_height], params[_B.cylinder] > 0.0
+    lookahead, margin, directions = params[_B.lookahead], params[_B.margin], params[_B.directions]
+    speed_change, tau = params[_B.speed_change] > 0.0, params[_B.time_constant]
+    frac_v = params[_B.max_speed_change_fraction]
+    route, route_ahead = params[_B.resume] > 0.0, params[_B.route_lookahead]
+    dmod1, zthr1, hmdstar1, taumod1 = wc[WC_AT.dmod1], wc[WC_AT.zthr1], wc[WC_AT.hmdstar1], wc[WC_AT.taumod1]
+    dmod2, zthr2 = wc[WC_AT.dmod2], wc[WC_AT.zthr2]
+    nmac_h, nmac_v = NMAC_HORIZONTAL_M, NMAC_VERTICAL_M
+    # PointMass.reset: the reference frame is the air mass
+    vtx, vty, vtz = params[_B.wind_x], params[_B.wind_y], params[_B.wind_z]
+    U, upsi, ugam = params[_B.speed], params[_B.psi], params[_B.gamma]
+    a_h = a_v = a_t = 0.0
+    # the course of the deviations
+    x0, y0, z0 = x, y, z
+    lx, ly = gx - x0, gy - y0
+    length = hypot(lx, ly)
+    # MVP's memory
+    nominal = np.nan
+    sx0 = sy0 = sz0 = 0.0
+    active = False
+    plane = _NONE
+    recovering = False
+    # figures
+    out = np.full(N_OUT + 2, np.nan)
+    min_q = min_s2 = np.inf
+    nmac = lost1 = lost2 = 0.0
+    t1 = t2 = np.nan
+    time1 = time2 = time_avoid = time_h = time_v = 0.0
+    first_avoid = np.nan
+    max_a = max_a_avoid = 0.0
+    switches = 0
+    max_lat = max_lat_num = max_vert = 0.0
+    path = time_total = 0.0
+    along = np.nan
+    goal = 0.0
+    rel = np.empty((t.size, 3))
+    # the state's velocity (PointMass.velocity) and the last sample's (the loop's goal gate reads the rows)
+    cg = math.cos(ugam)
+    vx = vtx + U * cg * math.cos(upsi)
+    vy = vty + U * cg * math.sin(upsi)
+    vz = vtz + U * math.sin(ugam)
+    rvx, rvy, rvz = vx, vy, vz
+    v0 = hypot(vx, vy)
+    j = 0
+    k = 0
+    prev_mode = -1
+    px, py, pz = x, y, z
+    while k < total:
+        # ---- the law's view of the intruder (Intruder.state_at, or the track) ----
+        if turning:
+            tj = t[j]
+            psi_t = t_psi + t_w * tj
+            lpx = line[LINE_AT.x] + t_r * (math.sin(psi_t) - math.sin(t_psi))
+            lpy = line[LINE_AT.y] - t_r * (math.cos(psi_t) - math.cos(t_psi))
+            lpz = line[LINE_AT.z] + t_vz * tj
+            ivx, ivy, ivz = t_vh * math.cos(psi_t), t_vh * math.sin(psi_t), t_vz
+        else:
+            lpx, lpy, lpz = ip[j, 0], ip[j, 1], ip[j, 2]
+            ivx, ivy, ivz = iv[j, 0], iv[j, 1], iv[j, 2]
+        mode = 0
+        plane_now = _NONE
+        a_h = a_v = a_t = 0.0
+        bounded = False
+        if mvp:
+            # ---- MVP.step, one intruder on perfect information ----
+            vh = hypot(vx, vy)
+            if math.isnan(nominal):
+                nominal = vh
+                sx0, sy0, sz0 = x, y, z
+            dx, dy, dz = x - lpx, y - lpy, z - lpz
+            dvx0, dvy0, dvz0 = vx - ivx, vy - ivy, vz - ivz
+            ok, tc, cx, cy, cz, rh, closing = _predict(dx, dy, dz, dvx0, dvy0, dvz0)
+            if active:  # MVP._is_past
+                inside = rh < radius and ((not cylinder) or abs(z - lpz) < half_h)
+                if (not ok) or (not closing and not inside):
+                    active = False
+            if not active and ok:  # MVP._in_conflict (intrusion_interval)
+                dh = hypot(cx, cy)
+                if dh < radius:
+                    half = math.sqrt(radius**2 - dh * dh) / hypot(dvx0, dvy0)
+                    lo, hi = tc - half, tc + half
+                    inside = True
+                    if cylinder:
+                        if dvz0 == 0.0:
+                            inside = abs(dz) < half_h
+                        else:
+                            ta, tb = (-half_h - dz) / dvz0, (half_h - dz) / dvz0
+                            lo, hi = max(lo, min(ta, tb)), min(hi, max(ta, tb))
+                    if inside and lo < hi and hi > 0.0 and lo <= lookahead:
+                        active = True
+                        # choose_plane
+                        if directions == 0.0:
+                            plane = _HORIZONTAL
+                        elif directions == 1.0:
+                            plane = _VERTICAL
+                        else:
+                            dv_h = (margin * radius - dh) / max(tc, tau)
+                            tt, dzt = _vertical_target(tc, cx, cy, dz, dvx0, dvy0, dvz0, radius, tau)
+                            dv_z = (margin * half_h - abs(dzt)) / tt
+                            plane = _VERTICAL if dv_z < dv_h else _HORIZONTAL
+            if active:
+                mode = 1
+                plane_now = plane
+                dvx = dvy = dvz = 0.0
+                if ok:  # velocity_change
+                    if plane == _VERTICAL:
+                        tt, dzt = _vertical_target(tc, cx, cy, dz, dvx0, dvy0, dvz0, radius, tau)
+                        s = 1.0 if dzt >= 0.0 else -1.0
+                        dvz = dvz + (margin * half_h - abs(dzt)) / tt * s
+                        dvx = dvx + 0.0
+                        dvy = dvy + 0.0
+                    else:
+                        tt = max(tc, tau)
+                        dh = hypot(cx, cy)
+                        if dh > _TIE_FRACTION * radius:
+                            nx, ny = cx / dh, cy / dh
+                        else:  # on the intruder's track: to the right of the relative motion
+                            vn0 = hypot(dvx0, dvy0)
+                            nx, ny = dvy0 / vn0, -dvx0 / vn0
+                        kk = (margin * radius - dh) / tt
+                        dvx = dvx + kk * nx
+                        dvy = dvy + kk * ny
+                        dvz = dvz + 0.0
+                hx, hy = vx + dvx, vy + dvy
+                changed = dvx != 0.0 or dvy != 0.0
+                if speed_change and changed:
+                    sh = min(max(hypot(hx, hy), nominal * (1.0 - frac_v)), nominal * (1.0 + frac_v))
+                    recovering = True
+                else:
+                    sh = vh
+                psi_err = 0.0
+                if (hx != 0.0 or hy != 0.0) and vh > 0.0:
+                    psi_err = _remainder_2pi(math.atan2(hy, hx) - math.atan2(vy, vx))
+                a_h = vh * psi_err / tau
+                vn = hypot(vh, vz)
+                gamma_err = math.atan2(vz + dvz, sh) - math.atan2(vz, vh)
+                a_v = vn * gamma_err / tau
+                if speed_change and changed:
+                    a_t = (hypot(sh, vz + dvz) - vn) / tau
+            bounded = True
+        if mode == 0:
+            # ---- navigation: MVP._navigate (direct or route) or Unequipped.step ----
+            tx, ty, tz = gx, gy, gz
+            if mvp and route:  # MVP._route_point
+                ex_, ey_, ez_ = gx - sx0, gy - sy0, gz - sz0
+                rl = math.sqrt(ex_ * ex_ + ey_ * ey_ + ez_ * ez_)
+                if rl != 0.0:
+                    ex_, ey_, ez_ = ex_ / rl, ey_ / rl, ez_ / rl
+                    s_on = (x - sx0) * ex_ + (y - sy0) * ey_ + (z - sz0) * ez_
+                    sp = math.sqrt(vx * vx + vy * vy + vz * vz)
+                    s_aim = max(s_on, 0.0) + route_ahead * sp
+                    if s_aim < rl:
+                        tx, ty, tz = sx0 + s_aim * ex_, sy0 + s_aim * ey_, sz0 + s_aim * ez_
+            rx, ry, rz = tx - x, ty - y, tz - z
+            rxy2 = rx * rx + ry * ry
+            if rxy2 != 0.0:  # navigation_accel
+                sigma_dot = (rx * -vy - ry * -vx) / rxy2
+                vxy = hypot(vx, vy)
+                a_h = gain * vxy * sigma_dot
+                if vertical_nav:
+                    rxy = math.sqrt(rxy2)
+                    rxy_dot = -(rx * vx + ry * vy) / rxy
+                    eps_dot = (rxy * -vz - rz * rxy_dot) / (rxy2 + rz * rz)
+                    a_v = gain * hypot(vxy, vz) * eps_dot
+            if mvp and recovering:
+                err = nominal - hypot(vx, vy)
+                if abs(err) <= _SPEED_RECOVERED_MPS:
+                    recovering = False
+                else:
+                    a_t = err / tau
+        if bounded:  # bounded_command
+            mag = hypot3(a_h, a_v, a_t)
+            if not mag <= amax:
+                kb = amax / mag
+                a_h, a_v, a_t = a_h * kb, a_v * kb, a_t * kb
+        # ---- the command's ENU vector (accel_enu, reference u = the ownship's velocity): a figure ----
+        uxy_f = hypot(vx, vy)
+        un_f = hypot(uxy_f, vz)
+        if uxy_f <= 1e-12 * un_f or uxy_f == 0.0:
+            ax, ay, az = a_h, a_v, 0.0
+        else:
+            ccx, ccy = vx / uxy_f, vy / uxy_f
+            sgf, cgf = vz / un_f, uxy_f / un_f
+            ax, ay, az = -a_h * ccy - a_v * sgf * ccx, a_h * ccx - a_v * sgf * ccy, a_v * cgf
+        if a_t != 0.0:
+            un3 = math.sqrt(vx * vx + vy * vy + vz * vz)
+            if un3 != 0.0:
+                ka = a_t / un3
+                ax, ay, az = ax + ka * vx, ay + ka * vy, az + ka * vz
+        a_mag = math.sqrt(ax * ax + ay * ay + az * az)
+        # ---- PointMass.set_command: u is the ownship's own velocity, re-expressed from the state ----
+        vtx, vty, vtz = vx - vx, vy - vy, vz - vz
+        uxy = hypot(vx, vy)
+        U = hypot(uxy, vz)
+        upsi = math.atan2(vy, vx)
+        ugam = math.atan2(vz, uxy)
+        n = min(per_update, total - k)
+        if j == 0:
+            prev_mode = mode
+        reach = goal_r + n * h * (abs(rvx) + abs(rvy) + abs(rvz)) * 2.0
+        near_goal = (x - gx) ** 2 + (y - gy) ** 2 + (z - gz) ** 2 <= reach * reach
+        # ---- PointMass.advance: which integrator ----
+        if a_t != 0.0:
+            kind = 3
+            kh = kv = 0.0
+        else:
+            if U <= 0.0:
+                kh = kv = 0.0
+            else:
+                kh, kv = a_h / U, a_v / U
+            kind = 0 if kv == 0.0 else (1 if kh == 0.0 else 2)
+        # level turn's constants
+        ucg = U * math.cos(ugam)
+        uz = U * math.sin(ugam)
+        dzl = h * (vtz + uz)
+        vzl = vtz + uz
+        kl = kh / max(math.cos(ugam), _COS_FLOOR)
+        straight = kind == 0 and abs(kl * h) < 1e-9
+        rl_turn = 0.0 if (straight or kind != 0) else ucg / kl
+        c0, s0 = math.cos(upsi), math.sin(upsi)
+        # vertical arc's constants
+        r_pull = U / kv if kind == 1 else 0.0
+        cg0, sg0 = math.cos(ugam), math.sin(ugam)
+        for it in range(n + (1 if j == 0 else 0)):
+            if j > 0 or it > 0:
+                if kind == 0:
+                    if straight:
+                        x += h * (vtx + ucg * c0)
+                        y += h * (vty + ucg * s0)
+                        z += dzl
+                        rvx, rvy, rvz = vtx + ucg * c0, vty + ucg * s0, vzl
+                    else:
+                        upsi += kl * h
+                        c1, s1 = math.cos(upsi), math.sin(upsi)
+                        x += h * vtx + rl_turn * (s1 - s0)
+                        y += h * vty - rl_turn * (c1 - c0)
+                        z += dzl
+                        c0, s0 = c1, s1
+                        rvx, rvy, rvz = vtx + ucg * c1, vty + ucg * s1, vzl
+                elif kind == 1:
+                    ugam += kv * h
+                    cg1, sg1 = math.cos(ugam), math.sin(ugam)
+                    d = r_pull * (sg1 - sg0)
+                    x += h * vtx + d * c0
+                    y += h * vty + d * s0
+                    z += h * vtz - r_pull * (cg1 - cg0)
+                    cg0, sg0 = cg1, sg1
+                    rvx, rvy, rvz = vtx + U * cg1 * c0, vty + U * cg1 * s0, vtz + U * sg1
+                elif kind == 2:  # RK4 of both components (PointMass.advance)
+                    h2 = 0.5 * h
+                    h6 = h / 6.0
+                    g2 = ugam + h2 * kv
+                    g4 = ugam + h * kv
+                    cg1, sg1 = math.cos(ugam), math.sin(ugam)
+                    cg2, sg2 = math.cos(g2), math.sin(g2)
+                    cg4, sg4 = math.cos(g4), math.sin(g4)
+                    k1 = kh / max(cg1, _COS_FLOOR)
+                    k2 = kh / max(cg2, _COS_FLOOR)
+                    k4 = kh / max(cg4, _COS_FLOOR)
+                    p2 = upsi + h2 * k1
+                    p3 = upsi + h2 * k2
+                    p4 = upsi + h * k2
+                    cc1, ss1 = math.cos(upsi), math.sin(upsi)
+                    cc2, ss2 = math.cos(p2), math.sin(p2)
+                    cc3, ss3 = math.cos(p3), math.sin(p3)
+                    cc4, ss4 = math.cos(p4), math.sin(p4)
+                    x += h * vtx + h6 * U * (cg1 * cc1 + 2.0 * cg2 * (cc2 + cc3) + cg4 * cc4)
+                    y += h * vty + h6 * U * (cg1 * ss1 + 2.0 * cg2 * (ss2 + ss3) + cg4 * ss4)
+                    z += h * vtz + h6 * U * (sg1 + 4.0 * sg2 + sg4)
+                    upsi += h6 * (k1 + 4.0 * k2 + k4)
+                    ugam = g4
+                    cgn = math.cos(ugam)
+                    rvx, rvy = vtx + U * cgn * math.cos(upsi), vty + U * cgn * math.sin(upsi)
+                    rvz = vtz + U * math.sin(ugam)
+                else:  # RK4 with the along-track channel (PointMass._advance_general)
+                    ua, pa, ga = U, upsi, ugam
+                    i1 = i2 = i3 = i4 = i5 = i6 = 0.0
+                    kx = ky = kz = ku = kp = kg = 0.0
+                    for stage in range(4):
+                        if stage == 0:
+                            uu, pp, gg = ua, pa, ga
+                        elif stage == 3:
+                            uu, pp, gg = ua + h * ku, pa + h * kp, ga + h * kg
+                        else:
+                            uu, pp, gg = ua + 0.5 * h * ku, pa + 0.5 * h * kp, ga + 0.5 * h * kg
+                        cgs = math.cos(gg)
+                        uu = max(uu, 1e-9)
+                        kx = vtx + uu * cgs * math.cos(pp)
+                        ky = vty + uu * cgs * math.sin(pp)
+                        kz = vtz + uu * math.sin(gg)
+                        ku = a_t
+                        kp = a_h / (uu * max(cgs, _COS_FLOOR))
+                        kg = a_v / uu
+                        wgt = 1.0 if (stage == 0 or stage == 3) else 2.0
+                        if stage == 0:
+                            i1, i2, i3, i4, i5, i6 = kx, ky, kz, ku, kp, kg
+                        else:
+                            i1, i2, i3 = i1 + wgt * kx, i2 + wgt * ky, i3 + wgt * kz
+                            i4, i5, i6 = i4 + wgt * ku, i5 + wgt * kp, i6 + wgt * kg
+                    x, y, z = x + h / 6.0 * i1, y + h / 6.0 * i2, z + h / 6.0 * i3
+                    U, upsi, ugam = max(U + h / 6.0 * i4, 0.0), upsi + h / 6.0 * i5, ugam + h / 6.0 * i6
+                    cgn = math.cos(ugam)
+                    rvx, rvy = vtx + U * cgn * math.cos(upsi), vty + U * cgn * math.sin(upsi)
+                    rvz = vtz + U * math.sin(ugam)
+                k += 1
+                j += 1
+                w = t[j] - t[j - 1]
+                path += math.sqrt((x - px) ** 2 + (y - py) ** 2 + (z - pz) ** 2)
+                px, py, pz = x, y, z
+                if mode != prev_mode:
+                    switches += 1
+                prev_mode = mode
+            else:
+                w = 0.0
+            # ---- the sample's figures (metrics.summarize) ----
+            time_total += w
+            if mode == 1:
+                time_avoid += w
+                if plane_now == _HORIZONTAL:
+                    time_h += w
+                elif plane_now == _VERTICAL:
+                    time_v += w
+                if np.isnan(first_avoid):
+                    first_avoid = t[j]
+                if a_mag > max_a_avoid:
+                    max_a_avoid = a_mag
+            if a_mag > max_a:
+                max_a = a_mag
+            sx = ip[j, 0] - x
+            sy = ip[j, 1] - y
+            sz = ip[j, 2] - z
+            s2 = sx * sx + sy * sy
+            rel[j, 0], rel[j, 1], rel[j, 2] = sx, sy, sz
+            if s2 < min_s2:
+                min_s2 = s2
+            q = s2 + sz * sz
+            if q < min_q:
+                min_q = q
+            if abs(sz) < nmac_v and s2 <= nmac_h * nmac_h * GUARD and hypot(sx, sy) < nmac_h:
+                nmac = 1.0
+            wvx = iv[j, 0] - rvx
+            wvy = iv[j, 1] - rvy
+            if abs(sz) <= zthr1:
+                lost = s2 <= dmod1 * dmod1
+                sv = sx * wvx + sy * wvy
+                if not lost and sv < 0.0 and dmod1 * dmod1 - s2 >= taumod1 * sv * GUARD:
+                    tau_m = (dmod1 * dmod1 - s2) / sv
+                    if tau_m >= 0.0 and tau_m <= taumod1:
+                        v2 = wvx * wvx + wvy * wvy
+                        tcp = -sv / v2 if v2 > 0.0 else 0.0
+                        hx_, hy_ = sx + wvx * tcp, sy + wvy * tcp
+                        lost = hx_ * hx_ + hy_ * hy_ <= hmdstar1 * hmdstar1 * GUARD and hypot(hx_, hy_) <= hmdstar1
+                if lost:
+                    if lost1 == 0.0:
+                        t1 = t[j]
+                    lost1 = 1.0
+                    time1 += w
+            if abs(sz) <= zthr2 and s2 <= dmod2 * dmod2:
+                if lost2 == 0.0:
+                    t2 = t[j]
+                lost2 = 1.0
+                time2 += w
+            ex, ey = x - x0, y - y0
+            if length > 0.0:
+                lat_num = abs(lx * ey - ly * ex)
+                if lat_num > max_lat_num:
+                    max_lat_num = lat_num
+                frac = min(max(((ex * lx + ey * ly) / length) / length, 0.0), 1.0)
+                vert = abs(z - (z0 + frac * (gz - z0)))
+            else:
+                lat = hypot(ex, ey)
+                if lat > max_lat:
+                    max_lat = lat
+                vert = abs(z - (z0 + 0.0 * (gz - z0)))
+            if vert > max_vert:
+                max_vert = vert
+            if j > 0 and near_goal:
+                ddx, ddy, ddz = x - gx, y - gy, z - gz
+                if ddx * ddx + ddy * ddy + ddz * ddz <= goal_r2:
+                    goal = 1.0
+                    break
+        if goal > 0.0:
+            break
+        if kind == 0 and straight:  # the heading turns by the whole block at its end
+            upsi += n * kl * h
+        # PointMass.velocity: the state the law sees next
+        cgn = math.cos(ugam)
+        vx = vtx + U * cgn * math.cos(upsi)
+        vy = vty + U * cgn * math.sin(upsi)
+        vz = vtz + U * math.sin(ugam)
+    min_dh, min_norm, t_min_norm, min_range, t_cpa, hmd, vmd = exact_minima(rel, j, t, min_s2, min_q, r_norm)
+    if params[_B.norm_3d] > 0.0:
+        min_norm, t_min_norm = _cylinder_minimum(rel, j, t, r_norm, params[_B.safety_half_height])
+    if length > 0.0:
+        max_lat = max_lat_num / length
+        along = ((x - x0) * lx + (y - y0) * ly) / length
+    out[OUT_AT.samples] = j + 1
+    out[OUT_AT.goal] = goal
+    out[OUT_AT.t_end] = t[j]
+    out[OUT_AT.x_end], out[OUT_AT.y_end], out[OUT_AT.z_end] = x, y, z
+    out[OUT_AT.min_range], out[OUT_AT.t_cpa], out[OUT_AT.hmd], out[OUT_AT.vmd] = min_range, t_cpa, hmd, vmd
+    out[OUT_AT.min_dh], out[OUT_AT.min_norm] = min_dh, min_norm
+    out[OUT_AT.t_min_norm], out[OUT_AT.nmac] = t_min_norm, nmac
+    out[OUT_AT.lowc_do365], out[OUT_AT.t_first_do365], out[OUT_AT.time_do365] = lost1, t1, time1
+    out[OUT_AT.lowc_f3442], out[OUT_AT.t_first_f3442], out[OUT_AT.time_f3442] = lost2, t2, time2
+    out[OUT_AT.time_avoid], out[OUT_AT.t_first_avoid] = time_avoid, first_avoid
+    out[OUT_AT.max_a], out[OUT_AT.max_a_avoid] = max_a, max_a_avoid
+    out[OUT_AT.switches], out[OUT_AT.max_lat] = switches, max_lat
+    out[OUT_AT.max_vert], out[OUT_AT.path] = max_vert, path
+    out[OUT_AT.time_total], out[OUT_AT.along_end], out[OUT_AT.v0], out[OUT_AT.triggered] = time_total, along, v0, 0.0
+    out[N_OUT], out[N_OUT + 1] = time_h, time_v
+    return out
