@@ -126,12 +126,16 @@ def test_what_the_compiled_path_does_not_fly_is_refused():
     sc = _encounters(1, seed=3)[0]
     import dataclasses
 
-    three_d = dataclasses.replace(sc, guidance=dataclasses.replace(sc.guidance, law="3d"))
-    assert compiled.unsupported(three_d, "pncag", "truth") == "the 3D law"
+    from pncag_fdm.scenarios.loader import load_scenario
+
+    two = load_scenario("two-intruders-2d")
+    assert compiled.unsupported(two, "pncag", "truth") == "not one intruder"
     assert compiled.unsupported(sc, "pncag", "radar") == "tracked intruders"
     assert compiled.unsupported(sc, "pncag", "truth") is None
-    with pytest.raises(ValueError, match="3D law"):
-        compiled.fly(three_d, "pncag")
+    climbing = dataclasses.replace(sc, ownship=dataclasses.replace(sc.ownship, gamma_rad=0.05))
+    assert compiled.unsupported(climbing, "pncag", "truth") == "a climbing ownship with the 2D law"
+    with pytest.raises(ValueError, match="one intruder"):
+        compiled.fly(two, "pncag")
 
 
 def test_the_hypot_of_the_compiled_path_is_pythons_to_the_bit():

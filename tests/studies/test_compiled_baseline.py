@@ -34,6 +34,35 @@ def _rows_of(scenarios, avoidance):
     return [compiled.fly(sc, avoidance) for sc in scenarios]
 
 
+WELL_CLEAR_3D = _with(THREE_D, guidance={"region": "do365", "region_margin": 0.2})
+
+
+@pytest.mark.parametrize("template", [THREE_D, WELL_CLEAR_3D], ids=["paper-region", "well-clear-region"])
+def test_the_3d_law_agrees_with_the_scalar_path(template):
+    scenarios = _encounters(15, seed=31, template=template)
+    assert _worst(scenarios, "pncag") <= 1e-9
+    rows = _rows_of(scenarios, "pncag")
+    assert any(r["time_avoiding_vertically_s"] > 0.0 for r in rows)
+    assert compiled.unsupported(scenarios[0], "pncag", "truth") is None
+
+
+def test_the_3d_law_in_wind_bounded_and_with_a_look_ahead_agrees():
+    template = _with(
+        WELL_CLEAR_3D, guidance={"max_accel_mps2": 3.0, "lookahead_s": 25.0}, environment={"wind_mps": [8.0, -5.0, 0.0]}
+    )
+    scenarios = _encounters(10, seed=32, template=template)
+    assert _worst(scenarios, "pncag") <= 1e-9
+    assert all(r["max_accel_cmd_mps2"] <= 3.0 + 1e-12 for r in _rows_of(scenarios, "pncag"))
+
+
+def test_the_3d_law_avoiding_horizontally_agrees():
+    """Intruders far off in height and a narrow operating band, so that Eq. (73) takes the horizontal plane."""
+    template = _with(WELL_CLEAR_3D, guidance={"altitude_min_m": 1400.0, "altitude_max_m": 1600.0})
+    scenarios = _encounters(10, seed=33, template=template)
+    assert _worst(scenarios, "pncag") <= 1e-9
+    assert any(r["time_avoiding_horizontally_s"] > 0.0 for r in _rows_of(scenarios, "pncag"))
+
+
 def test_mvp_in_2d_and_3d_and_the_3d_unequipped_flight_agree_with_the_scalar_path():
     flat = _encounters(15, seed=7)
     tall = _encounters(15, seed=8, template=THREE_D)
@@ -76,7 +105,8 @@ def test_vertical_only_resolutions_agree_with_the_scalar_path():
 
 
 def test_encounter_model_intruders_in_3d_agree_with_the_scalar_path():
-    """MIT LL intruders (Hermite tables) at the campaign defaults (the 3D law, its cylinder), MVP and unequipped."""
+    """MIT LL intruders (Hermite tables) at the campaign defaults (the 3D law, its well-clear region), with MVP
+    and unequipped."""
     import tempfile
     from pathlib import Path
 
@@ -92,8 +122,9 @@ def test_encounter_model_intruders_in_3d_agree_with_the_scalar_path():
         cfg = load_campaign(p)
         model = encounter_model(cfg)
         scenarios = [draw_encounter(cfg, i, model)[0] for i in range(6)]
-    assert all(sc.guidance.law == "3d" for sc in scenarios)
-    assert _worst(scenarios, "mvp") <= 1e-9 and _worst(scenarios, "none") <= 1e-9
+    assert all(sc.guidance.law == "3d" and sc.guidance.region == "do365" for sc in scenarios)
+    for avoidance in ("pncag", "mvp", "none"):
+        assert _worst(scenarios, avoidance) <= 1e-9, avoidance
 
 
 def test_shipped_scenarios_with_a_turning_intruder_or_a_climb_agree():
@@ -118,12 +149,14 @@ def test_shipped_scenarios_with_a_turning_intruder_or_a_climb_agree():
 @pytest.mark.parametrize(
     ("template", "avoidance"),
     [
+        (THREE_D, "pncag"),
+        (WELL_CLEAR_3D, "pncag"),
         (TEMPLATE, "mvp"),
         (THREE_D, "mvp"),
         (THREE_D, "none"),
         (_with(THREE_D, environment={"wind_mps": [9.0, 4.0, 0.0]}), "mvp"),
     ],
-    ids=["mvp-2d", "mvp-3d", "none-3d", "mvp-3d-wind"],
+    ids=["pncag-3d-paper", "pncag-3d-well-clear", "mvp-2d", "mvp-3d", "none-3d", "mvp-3d-wind"],
 )
 def test_a_thousand_random_encounters_agree_with_the_scalar_path_to_1e_9(template, avoidance):
     assert _worst(_encounters(1000, seed=2026, template=template), avoidance) <= 1e-9
@@ -135,7 +168,7 @@ def test_what_the_compiled_path_flies_and_refuses():
     assert compiled.unsupported(flat, "mvp", "truth") is None
     assert compiled.unsupported(tall, "mvp", "truth") is None
     assert compiled.unsupported(tall, "none", "truth") is None
-    assert compiled.unsupported(tall, "pncag", "truth") == "the 3D law"
+    assert compiled.unsupported(tall, "pncag", "truth") is None
     assert compiled.unsupported(tall, "mvp", "radar") == "tracked intruders"
     assert compiled.unsupported(flat, "other", "truth") == "avoidance 'other'"
 

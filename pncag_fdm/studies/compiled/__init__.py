@@ -8,7 +8,8 @@ trajectory kept. Two kernels:
 
 * :mod:`.pncag2d`: the 2D law (:class:`pncag_fdm.guidance.law.PNCAG`, 2D) and the unequipped ownship of a
   2D, level start, on the point mass's level turns;
-* :mod:`.baseline`: MVP (:class:`pncag_fdm.guidance.mvp.MVP`, 2D and 3D, each of its options) and the
+* :mod:`.baseline`: the 3D law (:class:`pncag_fdm.guidance.law.PNCAG` with ``law = "3d"``, its command
+  from :mod:`.pncag3d`), MVP (:class:`pncag_fdm.guidance.mvp.MVP`, 2D and 3D, each of its options) and the
   unequipped ownship with the 3D law's vertical navigation, on every integrator of
   :class:`pncag_fdm.dynamics.point_mass.PointMass`;
 
@@ -25,7 +26,7 @@ Each kernel is a second implementation of its law, the model, the simulation loo
 (:mod:`pncag_fdm.evaluation.metrics`). It mirrors them operation for operation, and
 ``tests/studies/test_compiled.py`` and ``test_compiled_baseline.py`` fly a thousand random encounters per
 law both ways and demand the same summaries to 1e-9. What they do not cover (:func:`unsupported` says why
-for a scenario: the 3D law, tracked intruders, several intruders) flies on the scalar path.
+for a scenario: tracked intruders, several intruders) flies on the scalar path.
 """
 
 from __future__ import annotations
@@ -48,8 +49,6 @@ def unsupported(scenario, avoidance: str, sensor: str | None) -> str | None:
     g = scenario.guidance
     if avoidance not in ("none", "pncag", "mvp"):
         return f"avoidance {avoidance!r}"
-    if avoidance == "pncag" and g.law != "2d":
-        return "the 3D law"
     if (sensor or (scenario.sensors.source if scenario.sensors else "truth")) != "truth":
         return "tracked intruders"
     if len(scenario.intruders) != 1:
@@ -58,8 +57,8 @@ def unsupported(scenario, avoidance: str, sensor: str | None) -> str | None:
         return "an intruder of another kind"
     if scenario.ownship.speed_mps <= 0.0:
         return "a resting ownship"
-    if avoidance == "pncag" and scenario.ownship.gamma_rad != 0.0:
-        return "a climbing ownship"
+    if avoidance == "pncag" and g.law == "2d" and scenario.ownship.gamma_rad != 0.0:
+        return "a climbing ownship with the 2D law"
     return None
 
 
@@ -146,7 +145,8 @@ def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = ()) 
         if avoidance in flown:
             o = flown[avoidance]
         else:
-            o = baseline(avoidance) if avoidance == "mvp" else kernel(avoidance, False)
+            three_d = avoidance == "pncag" and g.law == "3d"
+            o = baseline(avoidance) if (avoidance == "mvp" or three_d) else kernel(avoidance, False)
         summary = _summary(scenario, avoidance, o)
         summary.update(information="truth", seed=int(seed), spawn_key=[int(k) for k in spawn_key])
         rows.append(flatten_summary(summary))

@@ -20,6 +20,7 @@ from numba import njit
 
 from ...core.standards import NMAC_HORIZONTAL_M, NMAC_VERTICAL_M
 from .common import GUARD, LINE_AT, N_OUT, OUT_AT, STRAIGHT, TURNING, WC_AT, exact_minima, hypot, hypot3, slots
+from .pncag3d import command_3d, in_cylinder_conflict, time_to_cpa_3d
 
 __all__ = ["BASELINE_PARAMS", "baseline_params", "kernel"]
 
@@ -30,13 +31,15 @@ _TIE_FRACTION = 1e-9
 #: guidance.mvp.SPEED_RECOVERED_MPS
 _SPEED_RECOVERED_MPS = 0.05
 
-#: the kernel's parameters, by name (``law``: 0 unequipped, 1 MVP; ``directions``: 0 horizontal, 1 vertical,
-#: 2 both; ``resume``: 0 direct, 1 route)
+#: the kernel's parameters, by name (``law``: 0 unequipped, 1 MVP, 2 the 3D law; ``directions``: 0 horizontal,
+#: 1 vertical, 2 both; ``resume``: 0 direct, 1 route)
 BASELINE_PARAMS = (
     "dt", "total", "per_update", "x", "y", "z", "speed", "psi", "gamma", "wind_x", "wind_y", "wind_z", "goal_x",
     "goal_y", "goal_z", "goal_radius", "law", "vertical_navigation", "navigation_gain", "max_accel", "safety_radius",
     "radius", "half_height", "cylinder", "lookahead", "margin", "directions", "speed_change", "time_constant",
     "max_speed_change_fraction", "resume", "route_lookahead", "norm_3d", "safety_half_height",
+    "navigation_constant", "protected_radius", "protected_half_height", "horizon", "tie_tolerance", "latch_plane",
+    "hold_time", "blind_time", "altitude_min", "altitude_max", "conflict_lookahead",
 )  # fmt: skip
 _B = slots(BASELINE_PARAMS)
 _DIRECTIONS = {"horizontal": 0.0, "vertical": 1.0, "both": 2.0}
@@ -46,8 +49,10 @@ _NONE, _HORIZONTAL, _VERTICAL = 0, 1, 2
 
 
 def baseline_params(scenario, avoidance: str, dt: float, total: int, per_update: int) -> np.ndarray:
-    """The kernel's parameter vector for ``scenario`` flown with ``avoidance`` (``none`` or ``mvp``)."""
+    """The kernel's parameter vector for ``scenario`` flown with ``avoidance`` (``none``, ``mvp``, or
+    ``pncag`` with the 3D law)."""
     own, g, m = scenario.ownship, scenario.guidance, scenario.mvp
+    law = {"none": 0.0, "mvp": 1.0, "pncag": 2.0}[avoidance]
     values = {
         "dt": dt, "total": float(total), "per_update": float(per_update),
         "x": own.position_m[0], "y": own.position_m[1], "z": own.position_m[2],
@@ -55,17 +60,24 @@ def baseline_params(scenario, avoidance: str, dt: float, total: int, per_update:
         "wind_x": scenario.wind_mps[0], "wind_y": scenario.wind_mps[1], "wind_z": scenario.wind_mps[2],
         "goal_x": own.goal_m[0], "goal_y": own.goal_m[1], "goal_z": own.goal_m[2],
         "goal_radius": scenario.goal_radius_m, "safety_radius": g.safety_radius_m,
-        "law": 1.0 if avoidance == "mvp" else 0.0,
+        "law": law,
         # Unequipped flies the 3D law's vertical navigation with the 3D law; MVP when it may climb or descend
         "vertical_navigation": float(m.vertical_navigation if avoidance == "mvp" else g.law == "3d"),
-        "navigation_gain": g.navigation_gain if avoidance == "none" else m.navigation_gain,
-        "max_accel": m.max_accel_mps2, "radius": m.safety_radius_m, "half_height": m.safety_half_height_m,
+        "navigation_gain": m.navigation_gain if avoidance == "mvp" else g.navigation_gain,
+        "max_accel": m.max_accel_mps2 if avoidance == "mvp" else g.max_accel_mps2,
+        "radius": m.safety_radius_m, "half_height": m.safety_half_height_m,
         "cylinder": float(m.cylinder), "lookahead": m.lookahead_s, "margin": m.margin,
         "directions": _DIRECTIONS[m.directions], "speed_change": float(m.speed), "time_constant": m.time_constant_s,
         "max_speed_change_fraction": m.max_speed_change_fraction, "resume": _RESUMES[m.resume],
         "route_lookahead": m.route_lookahead_s,
         # metrics.normalized_separation: the cylinder's with the 3D law
         "norm_3d": float(g.law == "3d"), "safety_half_height": g.safety_half_height_m,
+        # the 3D law (PNCAG, its 3D parameters as PNCAG.__post_init__ builds them)
+        "navigation_constant": g.navigation_constant, "protected_radius": g.protected_radius_m,
+        "protected_half_height": g.protected_half_height_m, "horizon": g.horizon_s,
+        "tie_tolerance": g.tie_tolerance_rad, "latch_plane": float(g.latch_plane),
+        "hold_time": g.vertical_hold_time_s, "blind_time": g.blind_time_s, "altitude_min": g.altitude_min_m,
+        "altitude_max": g.altitude_max_m, "conflict_lookahead": g.lookahead_s,
     }  # fmt: skip
     return np.array([values[name] for name in BASELINE_PARAMS], dtype=float)
 
@@ -146,7 +158,16 @@ def kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar 
     gx, gy, gz = params[_B.goal_x], params[_B.goal_y], params[_B.goal_z]
     goal_r = params[_B.goal_radius]
     goal_r2 = goal_r * goal_r
-    mvp = params[_B.law] > 0.0
+    mvp = params[_B.law] == 1.0
+    pncag = params[_B.law] == 2.0
+    nav_n, rp, rh = params[_B.navigation_constant], params[_B.protected_radius], params[_B.protected_half_height]
+    horizon, tie, latch = params[_B.horizon], params[_B.tie_tolerance], params[_B.latch_plane] > 0.0
+    hold_time, blind_time = params[_B.hold_time], params[_B.blind_time]
+    alt_min, alt_max, conflict_lookahead = (
+        params[_B.altitude_min],
+        params[_B.altitude_max],
+        params[_B.conflict_lookahead],
+    )
     vertical_nav = params[_B.vertical_navigation] > 0.0
     gain, amax = params[_B.navigation_gain], params[_B.max_accel]
     r_norm = params[_B.safety_radius]
@@ -172,6 +193,10 @@ def kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar 
     active = False
     plane = _NONE
     recovering = False
+    # the 3D law's memory
+    threat = False
+    side = 0
+    vertical = 0
     # figures
     out = np.full(N_OUT + 2, np.nan)
     min_q = min_s2 = np.inf
@@ -213,7 +238,37 @@ def kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar 
         plane_now = _NONE
         a_h = a_v = a_t = 0.0
         bounded = False
-        if mvp:
+        rux, ruy, ruz = vx, vy, vz  # the command's reference velocity: the ownship's own, or v_rel
+        if pncag:
+            # ---- PNCAG._step, the 3D law, one intruder on perfect information ----
+            rx, ry, rz = lpx - x, lpy - y, lpz - z
+            wrx, wry, wrz = vx - ivx, vy - ivy, vz - ivz
+            rng = hypot(rx, ry)
+            if threat:  # pncag2d.geometry_2d, then PNCAG._is_past
+                if rng == 0.0:
+                    threat = False
+                elif -(rx * wrx + ry * wry) / rng >= 0.0 and rng >= rp:
+                    threat = False
+                if not threat:
+                    side, plane, vertical = 0, _NONE, 0
+            if not threat and rng != 0.0:  # PNCAG._in_conflict: the cylinder and the look-ahead
+                if in_cylinder_conflict(rx, ry, rz, wrx, wry, wrz, rp, rh):
+                    if time_to_cpa_3d(rx, ry, rz, wrx, wry, wrz) <= conflict_lookahead:
+                        tc3 = time_to_cpa_3d(rx, ry, rz, wrx, wry, wrz)
+                        if tc3 < np.inf:
+                            threat = True
+                            side, plane, vertical = 0, _NONE, 0
+            if threat:
+                mode = 1
+                kept = plane if latch and plane != _NONE else _NONE
+                a_h, a_v, plane, side, vertical = command_3d(
+                    x, y, z, vx, vy, vz, lpx, lpy, lpz, ivx, ivy, ivz, rp, rh, horizon, nav_n, tie, latch, kept,
+                    vertical, side, alt_min, alt_max, blind_time, hold_time,
+                )  # fmt: skip
+                plane_now = plane
+                rux, ruy, ruz = wrx, wry, wrz
+            bounded = True
+        elif mvp:
             # ---- MVP.step, one intruder on perfect information ----
             vh = hypot(vx, vy)
             if math.isnan(nominal):
@@ -291,7 +346,7 @@ def kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar 
                     a_t = (hypot(sh, vz + dvz) - vn) / tau
             bounded = True
         if mode == 0:
-            # ---- navigation: MVP._navigate (direct or route) or Unequipped.step ----
+            # ---- navigation: MVP._navigate (direct or route), PNCAG's or Unequipped.step ----
             tx, ty, tz = gx, gy, gz
             if mvp and route:  # MVP._route_point
                 ex_, ey_, ez_ = gx - sx0, gy - sy0, gz - sz0
@@ -326,26 +381,26 @@ def kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar 
                 kb = amax / mag
                 a_h, a_v, a_t = a_h * kb, a_v * kb, a_t * kb
         # ---- the command's ENU vector (accel_enu, reference u = the ownship's velocity): a figure ----
-        uxy_f = hypot(vx, vy)
-        un_f = hypot(uxy_f, vz)
+        uxy_f = hypot(rux, ruy)
+        un_f = hypot(uxy_f, ruz)
         if uxy_f <= 1e-12 * un_f or uxy_f == 0.0:
             ax, ay, az = a_h, a_v, 0.0
         else:
-            ccx, ccy = vx / uxy_f, vy / uxy_f
-            sgf, cgf = vz / un_f, uxy_f / un_f
+            ccx, ccy = rux / uxy_f, ruy / uxy_f
+            sgf, cgf = ruz / un_f, uxy_f / un_f
             ax, ay, az = -a_h * ccy - a_v * sgf * ccx, a_h * ccx - a_v * sgf * ccy, a_v * cgf
         if a_t != 0.0:
-            un3 = math.sqrt(vx * vx + vy * vy + vz * vz)
+            un3 = math.sqrt(rux * rux + ruy * ruy + ruz * ruz)
             if un3 != 0.0:
                 ka = a_t / un3
-                ax, ay, az = ax + ka * vx, ay + ka * vy, az + ka * vz
+                ax, ay, az = ax + ka * rux, ay + ka * ruy, az + ka * ruz
         a_mag = math.sqrt(ax * ax + ay * ay + az * az)
-        # ---- PointMass.set_command: u is the ownship's own velocity, re-expressed from the state ----
-        vtx, vty, vtz = vx - vx, vy - vy, vz - vz
-        uxy = hypot(vx, vy)
-        U = hypot(uxy, vz)
-        upsi = math.atan2(vy, vx)
-        ugam = math.atan2(vz, uxy)
+        # ---- PointMass.set_command: the reference frame moves at v - u ----
+        vtx, vty, vtz = vx - rux, vy - ruy, vz - ruz
+        uxy = hypot(rux, ruy)
+        U = hypot(uxy, ruz)
+        upsi = math.atan2(ruy, rux)
+        ugam = math.atan2(ruz, uxy)
         n = min(per_update, total - k)
         if j == 0:
             prev_mode = mode
