@@ -298,7 +298,7 @@ def test_three_laws_side_by_side_on_the_same_encounters(tmp_path):
         (i, a) for i in range(6) for a in ("none", "pncag", "mvp")
     )
     mvp = [r for r in rows if r["avoidance"] == "mvp"]
-    assert all(r["engine"] == "scalar" for r in mvp) and all(r["error"] == "" for r in mvp)
+    assert all(r["engine"] == "compiled" for r in mvp) and all(r["error"] == "" for r in mvp)
     assert sum(r["nmac"] for r in mvp) == 0 < sum(r["nmac"] for r in rows if r["avoidance"] == "none")
     for law in ("pncag", "mvp"):
         e = stats["avoidance"][law]

@@ -44,6 +44,20 @@ def _same(a: dict, b: dict) -> bool:
     return row_key([a]) == row_key([b])
 
 
+def _close(a: dict, b: dict) -> bool:
+    """The same row to 1e-9 relative in every float (the compiled path's rule against the scalar one)."""
+    if set(a) != set(b):
+        return False
+    for k, x in a.items():
+        y = b[k]
+        if isinstance(x, float) and isinstance(y, float):
+            if not (x == y or (math.isnan(x) and math.isnan(y)) or abs(x - y) <= 1e-9 * max(1.0, abs(x))):
+                return False
+        elif x != y:
+            return False
+    return True
+
+
 def _no_temporary_files(out):
     return [p for p in out.rglob("*") if p.name.startswith(".") and p.name.endswith(".tmp")] == []
 
@@ -59,9 +73,16 @@ def test_parts_mixing_every_kind_of_row_read_as_one_table(tmp_path):
     """
     from pncag_fdm.outputs.parts import write_part
 
-    cfg = _cfg(tmp_path, PARAMETRIC.replace('avoidance = ["none", "pncag"]', 'avoidance = ["none", "pncag", "mvp"]'))
+    three = PARAMETRIC.replace('avoidance = ["none", "pncag"]', 'avoidance = ["none", "pncag", "mvp"]')
+    cfg = _cfg(tmp_path, three)
     schema = cfg.schema
-    flown = fly_encounter(cfg, 0)
+    # every law flies compiled on truth: the equipped flight of the same encounter flown on the scalar path
+    scalar = {
+        r["avoidance"]: r
+        for r in fly_encounter(_cfg(tmp_path, three.replace("[campaign]", "[campaign]\ncompiled = false"), "s.toml"), 0)
+    }
+    flown = [scalar["pncag"] if r["avoidance"] == "pncag" else r for r in fly_encounter(cfg, 0)]
+    assert {r["engine"] for r in flown} == {"compiled", "scalar"}
     failed = fly_encounter(cfg, 1, hook=RaiseShare(1.0))
     assert all(r["error"].startswith("InjectedFault: ") for r in failed)
     rejected = [{**r, "encounter": 2, "rejected": True, "error": "unstartable: test"} for r in failed]
@@ -308,7 +329,8 @@ def test_a_model_whose_state_turns_non_finite_is_a_failed_row(tmp_path, referenc
     assert stats["failed"] == len({r["encounter"] for r in bad})
     _, ref = reference
     good = [r for r in rows if not r["error"]]
-    assert good and all(_same(r, {**ref[(r["encounter"], r["avoidance"])], "engine": "scalar"}) for r in good)
+    # the reference flew compiled: the same rows to the compiled path's 1e-9
+    assert good and all(_close(r, {**ref[(r["encounter"], r["avoidance"])], "engine": "scalar"}) for r in good)
 
 
 def test_a_worker_killed_mid_chunk_has_its_chunk_flown_again_and_nothing_twice(tmp_path, reference):
