@@ -40,7 +40,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from typing import ClassVar
 
-from ..core.standards import DO365
+from ..core.standards import DO365, F3442
 from . import pncag2d, pncag3d
 from . import uncertainty as unc
 from .navigation import navigation_accel
@@ -56,8 +56,8 @@ from .types import (
 )
 
 LAWS = ("2d", "3d")
-#: the regions the law can protect: the paper's safety circle, or DO-365's well-clear volume
-REGIONS = ("paper", "do365")
+#: the regions the law can protect: the paper's safety circle, DO-365's well-clear volume, or F3442's
+REGIONS = ("paper", "do365", "f3442")
 
 
 @dataclass(frozen=True, slots=True)
@@ -106,10 +106,14 @@ class PNCAGParams:
         :attr:`protected_radius_m`, and the command drives the relative velocity to its edge by the
         modified-tau horizon :attr:`horizon_s` instead of at the circle; in 3D the cylinder is that of
         :attr:`protected_radius_m` and :attr:`protected_half_height_m`, swept :attr:`horizon_s` of
-        relative motion toward the ownship (:mod:`.pncag3d.command`, "The well-clear region").
+        relative motion toward the ownship (:mod:`.pncag3d.command`, "The well-clear region"); or
+        ``"f3442"``, ASTM F3442's well clear (a cylinder of DMOD 2000 ft and ZTHR 250 ft, with no time
+        test): the paper's region with the circle of ``(1 + margin) DMOD`` and the half height
+        ``(1 + margin) ZTHR``, reached at its edge (no horizon: a volume in space only, which the paper's
+        law protects as it is).
     region_margin:
-        ``do365``: the protected radius is ``(1 + margin) HMD*`` and the half height ``(1 + margin) ZTHR``,
-        a fraction.
+        ``do365``: the protected radius is ``(1 + margin) HMD*`` and the half height ``(1 + margin) ZTHR``;
+        ``f3442``: ``(1 + margin) DMOD`` and ``(1 + margin) ZTHR`` of F3442; a fraction.
     region_time_margin_s:
         ``do365``: the horizon is DO-365's modified tau threshold plus this, s.
     uncertainty:
@@ -138,16 +142,21 @@ class PNCAGParams:
 
     @property
     def protected_radius_m(self) -> float:
-        """The radius of the circle whose cone the law avoids, m: ``R_p``, or ``(1 + margin) HMD*``."""
+        """The radius of the circle whose cone the law avoids, m: ``R_p``, ``(1 + margin) HMD*`` (DO-365) or
+        ``(1 + margin) DMOD`` (F3442)."""
         if self.region == "do365":
             return (1.0 + self.region_margin) * DO365.hmd_star_m
+        if self.region == "f3442":
+            return (1.0 + self.region_margin) * F3442.dmod_m
         return self.safety_radius_m
 
     @property
     def protected_half_height_m(self) -> float:
-        """The half height of the 3D law's cylinder, m: ``R_h``, or ``(1 + margin) ZTHR``."""
+        """The half height of the 3D law's cylinder, m: ``R_h``, or ``(1 + margin) ZTHR`` (DO-365's or F3442's)."""
         if self.region == "do365":
             return (1.0 + self.region_margin) * DO365.zthr_m
+        if self.region == "f3442":
+            return (1.0 + self.region_margin) * F3442.zthr_m
         return self.safety_half_height_m
 
     @property

@@ -154,18 +154,20 @@ KEYS: tuple[Key, ...] = (
         "choice",
         "paper",
         "The region the law protects: `paper` (the safety circle or cylinder of `safety_radius_m` and "
-        "`safety_half_height_m`, as in the paper) or `do365` (DO-365's well clear, not in the paper: 2D, the cone "
+        "`safety_half_height_m`, as in the paper), `do365` (DO-365's well clear, not in the paper: 2D, the cone "
         "of a circle of `(1 + region_margin) HMD*`, its edge reached `TAUMOD + region_time_margin_s` before the "
         "tangent point; 3D, the cylinder of `(1 + region_margin) HMD*` and `(1 + region_margin) ZTHR` swept that "
-        "long toward the ownship).",
-        choices=("paper", "do365"),
+        "long toward the ownship) or `f3442` (ASTM F3442's well clear, a cylinder with no time test: the paper's "
+        "region of `(1 + region_margin)` times its DMOD of 2000 ft and ZTHR of 250 ft).",
+        choices=("paper", "do365", "f3442"),
     ),
     Key(
         "guidance",
         "region_margin",
         "float",
         0.1,
-        "`do365`: the protected radius's margin over HMD* (and in 3D the half height's over ZTHR), a fraction.",
+        "`do365`: the protected radius's margin over HMD* (and in 3D the half height's over ZTHR); `f3442`: over "
+        "F3442's DMOD and ZTHR; a fraction.",
         "nonnegative",
     ),
     Key(

@@ -1,4 +1,4 @@
-"""The PNCAG law's well-clear region (guidance.region = "do365"): its derivation and its boundary.
+"""The PNCAG law's well-clear regions (guidance.region = "do365", "f3442"): their derivation and boundaries.
 
 The derivation (:func:`pncag_fdm.guidance.pncag2d.well_clear_gain`): Eq. (1) times ``t_go / (t_go - T)``
 drives the angle ``eps`` of the relative velocity from the collision avoidance vector as
@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from pncag_fdm.core.errors import ScenarioError
-from pncag_fdm.core.standards import DO365
+from pncag_fdm.core.standards import DO365, F3442
 from pncag_fdm.evaluation.metrics import loss_of_well_clear, summarize
 from pncag_fdm.guidance import pncag2d
 from pncag_fdm.guidance.law import PNCAGParams
@@ -107,11 +107,11 @@ def test_the_regions_boundary_is_do365_horizontal_well_clear_on_random_states():
 
 def test_the_region_is_refused_where_it_is_not_built():
     with pytest.raises(ValueError, match="region must be one of"):
-        PNCAGParams(region="f3442")
+        PNCAGParams(region="daa")
     with pytest.raises(ValueError, match="region_margin"):
         PNCAGParams(region="do365", region_margin=-0.1)
     with pytest.raises(ScenarioError, match="guidance.region"):
-        _scenario("f3442", {"position_m": [16000.0, 0.0, 1500.0], "speed_mps": 100.0, "heading_deg": 270.0})
+        _scenario("daa", {"position_m": [16000.0, 0.0, 1500.0], "speed_mps": 100.0, "heading_deg": 270.0})
     assert PNCAGParams().protected_radius_m == PNCAGParams().safety_radius_m and PNCAGParams().horizon_s == 0.0
     p = PNCAGParams(region="do365", region_margin=0.2, region_time_margin_s=3.0)
     assert p.protected_radius_m == pytest.approx(1.2 * 4000.0 * 0.3048) and p.horizon_s == 38.0
@@ -185,3 +185,38 @@ def test_the_3d_swept_region_is_the_paper_law_without_a_horizon():
         assert lean_s[:4] == full_s[:4]
         differ += lean_s[:2] != lean[:2]
     assert differ > 50  # the horizon changes the command where it acts (92 of these 500)
+
+
+def test_the_f3442_region_is_the_paper_region_of_f3442s_cylinder():
+    """F3442's well clear is a cylinder (DMOD 2000 ft, ZTHR 250 ft) with no time test: the region is the paper's
+    circle or cylinder of (1 + m) DMOD and (1 + m) ZTHR, reached at its edge (no horizon). A flight with it is
+    the paper's region sized so, to the bit, in 2D and 3D."""
+    p = PNCAGParams(law="3d", region="f3442", region_margin=0.2)
+    assert p.protected_radius_m == 1.2 * 2000.0 * 0.3048 and p.protected_half_height_m == 1.2 * 250.0 * 0.3048
+    assert p.horizon_s == 0.0
+    intruder = {"position_m": [9000.0, 150.0, 1530.0], "speed_mps": 80.0, "heading_deg": 265.0}
+    for law in ("2d", "3d"):
+        extra = {"altitude_min_m": 0.0, "altitude_max_m": 10000.0} if law == "3d" else {}
+        sized = {"safety_radius_m": p.protected_radius_m, "safety_half_height_m": p.protected_half_height_m}
+        a = _scenario("f3442", intruder, law=law, region_margin=0.2, **extra)
+        b = _scenario("paper", intruder, law=law, **{**extra, **sized})
+        ra, rb = (run(sc, model="point-mass", avoidance="pncag") for sc in (a, b))
+        assert np.array_equal(ra.columns["own_x_m"], rb.columns["own_x_m"])
+        assert np.array_equal(ra.columns["own_z_m"], rb.columns["own_z_m"])
+        assert summarize(ra)["time_in_avoidance_s"] > 0.0
+
+
+def test_outside_the_f3442_region_f3442_well_clear_is_never_lost_on_random_states():
+    """The region's boundary against the metrics' own F3442 test: a relative state outside the cylinder of
+    (1 + m) DMOD and (1 + m) ZTHR (m = 0.1) is never a loss of F3442 well clear, whatever its velocity, and
+    every loss is inside it (a volume test: F3442 has no time component)."""
+    rng = np.random.default_rng(3442)
+    p = PNCAGParams(law="3d", region="f3442", region_margin=0.1)
+    n = 20000
+    sx, sy = rng.uniform(-2.0, 2.0, (2, n)) * F3442.dmod_m
+    dz = rng.uniform(-2.0, 2.0, n) * F3442.zthr_m
+    vx, vy = rng.uniform(-300.0, 300.0, (2, n))
+    lost = loss_of_well_clear(sx, sy, vx, vy, dz, F3442)
+    inside = (np.hypot(sx, sy) < p.protected_radius_m) & (np.abs(dz) < p.protected_half_height_m)
+    assert lost.sum() > 1000 and (~inside).sum() > 1000  # both kinds of state are drawn
+    assert not (lost & ~inside).any()

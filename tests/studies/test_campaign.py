@@ -369,23 +369,36 @@ def test_the_uncertainty_aware_law_on_radar_resolves_more_and_induces_fewer_loss
 
 @pytest.mark.slow
 def test_the_3d_well_clear_region_keeps_well_clear_where_the_paper_cylinder_loses_it(tmp_path):
-    """150 MIT LL encounters of docs/campaign/mitll-3d-wellclear.toml (seed 2026, perfect information), the 3D
-    law with the swept well-clear region and with the paper's region (the same 1341 m, 151 m cylinder, reached
-    at its front edge). Measured on these 150: the paper's region 1.28 (2 induced, 14 resolved), the swept one
-    0.010 (0 / 73); over the first 1,000, 0.78 and 0.13 (README, "Results: the well-clear region in 3D"). The
-    swept region must lose well clear in fewer encounters, induce no more, and keep its ratio under 0.2 (the
-    issue's target is 0.1; 150 encounters rest on about 20 effective flights, and the 500-encounter ratio is
-    0.12)."""
+    """docs/campaign/mitll-3d-wellclear.toml's 2,000 MIT LL encounters (seed 2026, perfect information, the
+    compiled path), the 3D law with the swept well-clear region (the campaign defaults, margin 0.2) and with
+    the paper's region (the 1341 m, 151 m cylinder, reached at its front edge). Measured: the paper's region
+    0.827 (17 induced, 244 resolved), the swept one 0.0503 (0 / 1,153) (README, "Results: the well-clear
+    region in 3D"). The swept region must lose well clear in fewer encounters, induce no more, and keep its
+    ratio under the issue's 0.1."""
     from pathlib import Path
 
     text = (Path(__file__).parents[2] / "docs" / "campaign" / "mitll-3d-wellclear.toml").read_text()
-    text = text.replace("encounters = 2000", "encounters = 150").replace(
-        'avoidance = ["none", "pncag", "mvp"]', 'avoidance = ["none", "pncag"]'
-    )
+    text = text.replace('avoidance = ["none", "pncag", "mvp"]', 'avoidance = ["none", "pncag"]')
     stats = {}
     for region in ("paper", "do365"):
         cfg = _config(tmp_path, text.replace("[guidance]\n", f'[guidance]\nregion = "{region}"\n'), f"{region}.toml")
-        stats[region] = run_campaign(cfg, tmp_path / region, progress=False)["avoidance"]["pncag"]
+        stats[region] = run_campaign(cfg, tmp_path / region, progress=False, figures=False)["avoidance"]["pncag"]
     paper, wc = stats["paper"], stats["do365"]
     assert wc["induced_lowc"] <= paper["induced_lowc"] and wc["resolved_lowc"] > paper["resolved_lowc"]
-    assert wc["lowc_ratio"] < paper["lowc_ratio"] and wc["lowc_ratio"] <= 0.2
+    assert wc["lowc_ratio"] < paper["lowc_ratio"] and wc["lowc_ratio"] <= 0.1
+
+
+@pytest.mark.slow
+def test_the_f3442_region_keeps_f3442_well_clear_better_than_mvp(tmp_path):
+    """The first 1,000 encounters of docs/campaign/mitll-3d-f3442.toml (the 3D law protecting F3442's well
+    clear, MVP in the same cylinder, seed 2026, compiled). Measured: PNCAG's F3442 LoWC ratio 0 (0 induced,
+    437 resolved), MVP's 0.078 (7 induced, 432 resolved); over 10,000, 0.0007 and 0.118 (README, "Results:
+    F3442's well clear"). PNCAG must keep the issue's 0.1, stay below MVP and induce no loss."""
+    from pathlib import Path
+
+    text = (Path(__file__).parents[2] / "docs" / "campaign" / "mitll-3d-f3442.toml").read_text()
+    cfg = _config(tmp_path, text.replace("encounters = 10000", "encounters = 1000"), "f.toml")
+    stats = run_campaign(cfg, tmp_path / "o", progress=False, figures=False)["avoidance"]
+    pncag, mvp = stats["pncag"], stats["mvp"]
+    assert pncag["lowc_f3442_ratio"] <= 0.1 and pncag["lowc_f3442_ratio"] < mvp["lowc_f3442_ratio"]
+    assert pncag["induced_lowc_f3442"] == 0 and pncag["resolved_lowc_f3442"] > 400

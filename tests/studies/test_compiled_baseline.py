@@ -46,6 +46,12 @@ def test_the_3d_law_agrees_with_the_scalar_path(template):
     assert compiled.unsupported(scenarios[0], "pncag", "truth") is None
 
 
+def test_the_f3442_region_agrees_with_the_scalar_path_in_2d_and_3d():
+    flat = _encounters(8, seed=34, template=_with(TEMPLATE, guidance={"region": "f3442", "region_margin": 0.2}))
+    tall = _encounters(8, seed=35, template=_with(THREE_D, guidance={"region": "f3442", "region_margin": 0.2}))
+    assert _worst(flat, "pncag") <= 1e-9 and _worst(tall, "pncag") <= 1e-9
+
+
 def test_the_3d_law_in_wind_bounded_and_with_a_look_ahead_agrees():
     template = _with(
         WELL_CLEAR_3D, guidance={"max_accel_mps2": 3.0, "lookahead_s": 25.0}, environment={"wind_mps": [8.0, -5.0, 0.0]}

@@ -76,14 +76,14 @@ def summarize_rows(rows: list[dict], *, bootstrap: int = 2000) -> dict:
             p = weighted_proportion(x, w)
             entry[f"p_{ev}"], entry[f"p_{ev}_ci95"] = p.p, list(p.ci95)
         if base is not None and law != "none":
-            for ev, label in (("nmac", "risk_ratio"), ("lowc_do365", "lowc_ratio")):
+            for ev, label in (("nmac", "risk_ratio"), ("lowc_do365", "lowc_ratio"), ("lowc_f3442", "lowc_f3442_ratio")):
                 a = np.array([bool(table[i][ev]) for i in good])
                 b = np.array([bool(base[i][ev]) for i in good])
                 r = ratio(a, b, w, rng=rng, bootstrap=bootstrap)
                 entry[label] = r.ratio
                 entry[f"{label}_ci95"] = None if r.ci95_analytic is None else list(r.ci95_analytic)
                 entry[f"{label}_ci95_bootstrap"] = None if r.ci95_bootstrap is None else list(r.ci95_bootstrap)
-                short = "nmac" if ev == "nmac" else "lowc"
+                short = {"nmac": "nmac", "lowc_do365": "lowc"}.get(ev, ev)
                 entry[f"induced_{short}"], entry[f"resolved_{short}"] = r.induced, r.resolved
                 entry.setdefault("warnings", []).extend(f"{label}: {m}" for m in r.warnings)
         entry["manoeuvre"] = {
