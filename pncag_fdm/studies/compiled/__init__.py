@@ -35,6 +35,7 @@ import math
 
 import numpy as np
 
+from . import baseline as baseline_kernel
 from . import pncag2d
 from .common import LINE, LINE_AT, N_OUT, OUT, STRAIGHT, TABLE, TURNING, WC
 from .pncag2d import PARAMS
@@ -118,10 +119,8 @@ def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = ()) 
         return {name: float(out[i]) for i, name in enumerate(OUT)}
 
     def baseline(avoidance: str) -> dict:
-        from .baseline import baseline_params
-        from .baseline import kernel as baseline_kernel
-
-        out = baseline_kernel(baseline_params(scenario, avoidance, dt, total, per_update), t, ip, iv, line, WC)
+        params = baseline_kernel.baseline_params(scenario, avoidance, dt, total, per_update)
+        out = baseline_kernel.kernel(params, t, ip, iv, line, WC)
         o = {name: float(out[i]) for i, name in enumerate(OUT)}
         o["time_h"], o["time_v"] = float(out[N_OUT]), float(out[N_OUT + 1])
         return o
@@ -144,9 +143,8 @@ def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = ()) 
     for avoidance in laws:
         if avoidance in flown:
             o = flown[avoidance]
-        else:
-            three_d = avoidance == "pncag" and g.law == "3d"
-            o = baseline(avoidance) if (avoidance == "mvp" or three_d) else kernel(avoidance, False)
+        else:  # the 2D law on a level start flies its own kernel (unsupported() refuses it climbing)
+            o = baseline(avoidance) if (avoidance == "mvp" or not level_2d) else kernel(avoidance, False)
         summary = _summary(scenario, avoidance, o)
         summary.update(information="truth", seed=int(seed), spawn_key=[int(k) for k in spawn_key])
         rows.append(flatten_summary(summary))

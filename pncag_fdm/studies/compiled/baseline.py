@@ -251,13 +251,12 @@ def kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar 
                     threat = False
                 if not threat:
                     side, plane, vertical = 0, _NONE, 0
-            if not threat and rng != 0.0:  # PNCAG._in_conflict: the cylinder and the look-ahead
-                if in_cylinder_conflict(rx, ry, rz, wrx, wry, wrz, rp, rh):
-                    if time_to_cpa_3d(rx, ry, rz, wrx, wry, wrz) <= conflict_lookahead:
-                        tc3 = time_to_cpa_3d(rx, ry, rz, wrx, wry, wrz)
-                        if tc3 < np.inf:
-                            threat = True
-                            side, plane, vertical = 0, _NONE, 0
+            # PNCAG._in_conflict (the cylinder and the look-ahead), then taken if its time to CPA is finite
+            if not threat and rng != 0.0 and in_cylinder_conflict(rx, ry, rz, wrx, wry, wrz, rp, rh):
+                tc3 = time_to_cpa_3d(rx, ry, rz, wrx, wry, wrz)
+                if tc3 <= conflict_lookahead and tc3 < np.inf:
+                    threat = True
+                    side, plane, vertical = 0, _NONE, 0
             if threat:
                 mode = 1
                 kept = plane if latch and plane != _NONE else _NONE

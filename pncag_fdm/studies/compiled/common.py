@@ -82,6 +82,35 @@ def from_bits(typingctx, n):
 
 
 @njit(cache=True, inline="always")
+def _vector_norm(x, y, z, mx):
+    """CPython's ``vector_norm`` of the finite, non-negative ``x, y, z`` whose largest is ``mx > 0``: a sum of
+    squares scaled by a power of two, with exact products and a differential correction (the products'
+    errors from a fused multiply-add, the scale from the exponent's bits)."""
+    e = ((float_bits(mx) >> 52) & 0x7FF) - 1022  # frexp's exponent of a normal number
+    if e < -1021:  # subnormal: outside any flight's numbers
+        return math.sqrt(x * x + y * y + z * z)
+    scale = from_bits((1023 - e) << 52) if e < 1023 else math.ldexp(1.0, -e)  # 2 ** -e
+    csum = 1.0
+    f1 = 0.0
+    f2 = 0.0
+    for v in (x * scale, y * scale, z * scale):
+        hi = v * v
+        s = csum + hi
+        f2 += (csum - s) + hi
+        csum = s
+        f1 += fma(v, v, -hi)
+    h = math.sqrt(csum - 1.0 + (f1 + f2))
+    hi = -h * h
+    lo = fma(-h, h, -hi)
+    s = csum + hi
+    f2 += (csum - s) + hi
+    csum = s
+    f1 += lo
+    h += (csum - 1.0 + (f1 + f2)) / (2.0 * h)
+    return h / scale
+
+
+@njit(cache=True, inline="always")
 def hypot(a, b):
     """``math.hypot`` to the bit: CPython's algorithm (a sum of squares scaled by a power of two, with exact
     products and a differential correction), since the platform's ``hypot``, which numba calls, rounds
@@ -98,28 +127,7 @@ def hypot(a, b):
         return mx
     if math.isnan(x) or math.isnan(y):
         return math.nan
-    e = ((float_bits(mx) >> 52) & 0x7FF) - 1022  # frexp's exponent of a normal number
-    if e < -1021:  # subnormal: outside any flight's numbers
-        return math.sqrt(x * x + y * y)
-    scale = from_bits((1023 - e) << 52) if e < 1023 else math.ldexp(1.0, -e)  # 2 ** -e
-    csum = 1.0
-    f1 = 0.0
-    f2 = 0.0
-    for v in (x * scale, y * scale):
-        hi = v * v
-        s = csum + hi
-        f2 += (csum - s) + hi
-        csum = s
-        f1 += fma(v, v, -hi)
-    h = math.sqrt(csum - 1.0 + (f1 + f2))
-    hi = -h * h
-    lo = fma(-h, h, -hi)
-    s = csum + hi
-    f2 += (csum - s) + hi
-    csum = s
-    f1 += lo
-    h += (csum - 1.0 + (f1 + f2)) / (2.0 * h)
-    return h / scale
+    return _vector_norm(x, y, 0.0, mx)  # a zero coordinate adds nothing, exactly
 
 
 @njit(cache=True, inline="always")
@@ -161,28 +169,7 @@ def hypot3(a, b, c):
         return math.nan
     if mx == 0.0:
         return 0.0
-    e = ((float_bits(mx) >> 52) & 0x7FF) - 1022
-    if e < -1021:  # subnormal: outside any flight's numbers
-        return math.sqrt(x * x + y * y + z * z)
-    scale = from_bits((1023 - e) << 52) if e < 1023 else math.ldexp(1.0, -e)
-    csum = 1.0
-    f1 = 0.0
-    f2 = 0.0
-    for v in (x * scale, y * scale, z * scale):
-        hi = v * v
-        s = csum + hi
-        f2 += (csum - s) + hi
-        csum = s
-        f1 += fma(v, v, -hi)
-    h = math.sqrt(csum - 1.0 + (f1 + f2))
-    hi = -h * h
-    lo = fma(-h, h, -hi)
-    s = csum + hi
-    f2 += (csum - s) + hi
-    csum = s
-    f1 += lo
-    h += (csum - 1.0 + (f1 + f2)) / (2.0 * h)
-    return h / scale
+    return _vector_norm(x, y, z, mx)
 
 
 @njit(cache=True, inline="always")
