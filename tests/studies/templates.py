@@ -35,7 +35,8 @@ own_altitude_m = 1500.0
 dt_s = {dt_s}
 """
 
-#: 12 parametric encounters, the 3D law on the point mass (the scalar path): the campaign tests' template
+#: 12 parametric encounters, the 3D law on the point mass (the compiled path on perfect information): the
+#: campaign tests' template
 PARAMETRIC = _TEMPLATE.format(
     name="small", encounters=12, seed=3, hmd_m=300.0, dt_s=0.025,
     guidance='law = "3d"\nsafety_radius_m = 1300.0\nsafety_half_height_m = 150.0\naltitude_min_m = 300.0\n'
