@@ -39,10 +39,11 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 from scipy.special import ellipe
 
 from ..core.units import FT
-from ..scenarios.intruders import TrajectoryIntruder
+from ..scenarios.tables import hermite_track, integrate_rates
 from .model import EncounterModel
 
 __all__ = ["HMD_EDGES_FT", "HMD_PROPOSAL", "VMD_EDGES_FT", "VMD_PROPOSAL", "ModelEncounter", "pair_encounter"]
@@ -92,10 +93,16 @@ class ModelEncounter:
 
 
 def piecewise_uniform(rng: np.random.Generator, edges, probabilities) -> tuple[float, float]:
-    """A draw from the piecewise-uniform proposal and its density there."""
+    """A draw from the piecewise-uniform proposal and its density there.
+
+    The bin is ``rng.choice(len(p), p=p)``'s, drawn as NumPy draws it (the normalised cumulative sum searched
+    for one ``random()``), without its checks of ``p``; then a uniform value in the bin.
+    """
     p = np.asarray(probabilities, dtype=float)
     p = p / p.sum()
-    k = int(rng.choice(len(p), p=p))
+    cdf = np.cumsum(p)
+    cdf /= cdf[-1]
+    k = int(np.searchsorted(cdf, rng.random(), side="right"))
     lo, hi = edges[k], edges[k + 1]
     return float(rng.uniform(lo, hi)), float(p[k] / (hi - lo))
 
@@ -113,6 +120,31 @@ def relative_heading(rng: np.random.Generator, own_speed: float, intruder_speed:
         rel = math.hypot(intruder_speed * math.sin(chi), intruder_speed * math.cos(chi) - own_speed)
         if rng.uniform(0.0, top) <= rel:
             return chi
+
+
+@njit(cache=True)
+def _placed(times, pos, vel, p_cpa, c, s, target):
+    """The track's table turned clockwise by the angle of cosine ``c`` and sine ``s`` about ``p_cpa``, which
+    goes to ``target``: its nodes as the table's cubic gives them (at a node's own time the node itself; at
+    the last time the last interval's cubic at its end)."""
+    n = times.shape[0]
+    end_p, end_v = hermite_track(times, pos, vel, times[n - 1 :])
+    out_p = np.empty((n, 3))
+    out_v = np.empty((n, 3))
+    for k in range(n):
+        if k < n - 1:
+            px, py, pz, vx, vy, vz = pos[k, 0], pos[k, 1], pos[k, 2], vel[k, 0], vel[k, 1], vel[k, 2]
+        else:
+            px, py, pz = end_p[0, 0], end_p[0, 1], end_p[0, 2]
+            vx, vy, vz = end_v[0, 0], end_v[0, 1], end_v[0, 2]
+        dx, dy, dz = px - p_cpa[0], py - p_cpa[1], pz - p_cpa[2]
+        out_p[k, 0] = (dx * c + dy * s) + target[0]
+        out_p[k, 1] = (-dx * s + dy * c) + target[1]
+        out_p[k, 2] = dz + target[2]
+        out_v[k, 0] = vx * c + vy * s
+        out_v[k, 1] = -vx * s + vy * c
+        out_v[k, 2] = vz
+    return out_p, out_v
 
 
 def vrel_norm(own_speed: float, intruder_speed: float) -> float:
@@ -150,20 +182,14 @@ def pair_encounter(
     n = int(math.ceil(duration_s))
     track = model.sample_track(rng, n, fixed)
     si = track.to_si()
-    raw = TrajectoryIntruder.from_rates(
-        "intruder",
-        (0.0, 0.0, 0.0),
-        si["speed_mps"],
-        math.pi / 2.0,
-        0.0,
-        np.arange(n + 1, dtype=float),
-        si["speed_rate_mps2"],
-        si["vertical_rate_mps"],
-        si["turn_rate_rad_s"],
-        substeps=10,
+    # the track's table from its rates (TrajectoryIntruder.from_rates's, heading north from the origin)
+    rates = (np.ascontiguousarray(si[k], dtype=float) for k in ("speed_rate_mps2", "vertical_rate_mps",
+                                                                   "turn_rate_rad_s"))  # fmt: skip
+    times, raw_p, raw_v = integrate_rates(
+        0.0, 0.0, 0.0, float(si["speed_mps"]), math.pi / 2.0, np.arange(n + 1, dtype=float), *rates, 10
     )
-    at_cpa = raw.state_at(t_cpa_s)
-    p_cpa, v_cpa = np.asarray(at_cpa.position_m), np.asarray(at_cpa.velocity_mps)
+    at_p, at_v = hermite_track(times, raw_p, raw_v, np.array([float(t_cpa_s)]))
+    p_cpa, v_cpa = at_p[0], at_v[0]
     s_int = float(np.hypot(v_cpa[0], v_cpa[1]))
     s_own = float(own_speed_mps)
     chi = relative_heading(rng, s_own, s_int)
@@ -184,13 +210,7 @@ def pair_encounter(
     norm = float(np.hypot(*rel_v))
     right = np.array([rel_v[1], -rel_v[0]]) / norm if norm > 0.0 else np.array([1.0, 0.0])
     target = own_cpa + np.array([hmd * right[0], hmd * right[1], vmd])
-    times = raw.times_s
-    pos, vel = raw.track(np.asarray(times))
-    d = pos - p_cpa
-    rx, ry = rot(d[:, 0], d[:, 1])
-    positions = np.column_stack([rx + target[0], ry + target[1], d[:, 2] + target[2]])
-    vx, vy = rot(vel[:, 0], vel[:, 1])
-    velocities = np.column_stack([vx, vy, vel[:, 2]])
+    positions, velocities = _placed(times, raw_p, raw_v, p_cpa, c, s, target)
     weight = vrel_norm(s_own, s_int) * w_h * w_v
     return ModelEncounter(
         times_s=np.asarray(times, dtype=float),

@@ -17,6 +17,7 @@ import numpy as np
 
 from ..core.frames import velocity_from_angles
 from ..core.state import AircraftState, Vec3
+from .tables import hermite_track, integrate_rates
 
 __all__ = ["Intruder", "IntruderMotion", "TrajectoryIntruder"]
 
@@ -128,6 +129,8 @@ class TrajectoryIntruder:
     positions_m: np.ndarray
     velocities_mps: np.ndarray | None = None
     cooperative: bool = True
+    #: ``None``: Hermite on the table's velocities (:func:`~.tables.hermite_track`); an array: Hermite on a
+    #: two-row table's secant velocity; a pair: SciPy's not-a-knot spline of the positions and its derivative
     _spline: object = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -147,19 +150,18 @@ class TrajectoryIntruder:
             raise ValueError("a trajectory's times and positions must be finite")
         if not np.all(np.diff(t) > 0.0):
             raise ValueError("a trajectory's times must increase strictly")
-        from scipy.interpolate import CubicHermiteSpline, CubicSpline
-
         if self.velocities_mps is not None:
-            v = np.asarray(self.velocities_mps, dtype=float)
+            v = self.velocities_mps
             if v.shape != p.shape or not np.all(np.isfinite(v)):
                 raise ValueError(f"velocities_mps must be finite with shape {p.shape}")
-            spline = CubicHermiteSpline(t, p, v, axis=0)
         elif len(t) == 2:
             v = np.tile((p[1] - p[0]) / (t[1] - t[0]), (2, 1))
-            spline = CubicHermiteSpline(t, p, v, axis=0)
+            object.__setattr__(self, "_spline", v)
         else:
+            from scipy.interpolate import CubicSpline
+
             spline = CubicSpline(t, p, axis=0, bc_type="not-a-knot")
-        object.__setattr__(self, "_spline", (spline, spline.derivative()))
+            object.__setattr__(self, "_spline", (spline, spline.derivative()))
 
     @classmethod
     def from_rates(
@@ -189,66 +191,11 @@ class TrajectoryIntruder:
         n = len(t)
         if t.ndim != 1 or n < 2:
             raise ValueError(f"from_rates needs at least two times (one interval of controls), got {t.size}")
-        rates = [np.broadcast_to(np.asarray(r, dtype=float), (n - 1,)) for r in
+        rates = [np.ascontiguousarray(np.broadcast_to(np.asarray(r, dtype=float), (n - 1,))) for r in
                  (speed_rate_mps2, vertical_rate_mps, turn_rate_rad_s)]  # fmt: skip
         x, y, z = (float(c) for c in position_m)
-        v, psi = float(speed_mps), float(psi_rad)
-        hdot = rates[1][0]
-        # every substep at once: the speed and heading are sequential sums (np.cumsum adds in order, as a
-        # loop would), the velocities and Simpson's increments elementwise, the positions sequential sums
-        m = (n - 1) * substeps
-        h = np.repeat(np.diff(t) / substeps, substeps)
-        a, hd, w = (np.repeat(r, substeps) for r in rates)
-        vs = np.cumsum(np.concatenate(([v], h * a)))
-        if vs.min() < 0.0:  # the speed would stop at zero: integrate step by step
-            return cls._from_rates_stepwise(name, (x, y, z), v, psi, t, rates, substeps, cooperative)
-        ps = np.cumsum(np.concatenate(([psi], h * w)))
-
-        def velocity(v, psi, hdot):
-            vh = np.sqrt(np.maximum(v * v - hdot * hdot, 0.0))
-            return vh * np.cos(psi), vh * np.sin(psi), hdot
-
-        v0 = velocity(vs[:-1], ps[:-1], hd)
-        vm = velocity(np.maximum(vs[:-1] + 0.5 * h * a, 0.0), ps[:-1] + 0.5 * h * w, hd)
-        v1 = velocity(vs[1:], ps[1:], hd)
-        pos = np.empty((m + 1, 3))
-        for c, start in enumerate((x, y, z)):
-            pos[:, c] = np.cumsum(np.concatenate(([start], h / 6.0 * (v0[c] + 4.0 * vm[c] + v1[c]))))
-        first = velocity(np.array([v]), np.array([psi]), hdot)
-        vel = np.column_stack([np.concatenate((first[c] if c < 2 else [hdot], v1[c])) for c in range(3)])
-        j = np.tile(np.arange(1, substeps + 1), n - 1)
-        times = np.concatenate(([t[0]], np.repeat(t[:-1], substeps) + j * h))
+        times, pos, vel = integrate_rates(x, y, z, float(speed_mps), float(psi_rad), t, *rates, int(substeps))
         return cls(name, times, pos, vel, cooperative)
-
-    @classmethod
-    def _from_rates_stepwise(cls, name, position_m, v, psi, t, rates, substeps, cooperative) -> TrajectoryIntruder:
-        """:meth:`from_rates` one substep at a time, for a speed that reaches zero (it stays there)."""
-        n = len(t)
-        x, y, z = position_m
-        hdot = rates[1][0]
-        times, pos, vel = [float(t[0])], [(x, y, z)], []
-
-        def velocity(v, psi, hdot):
-            vh = math.sqrt(max(v * v - hdot * hdot, 0.0))
-            return (vh * math.cos(psi), vh * math.sin(psi), hdot)
-
-        vel.append(velocity(v, psi, hdot))
-        for k in range(n - 1):
-            a, hdot, w = rates[0][k], rates[1][k], rates[2][k]
-            h = (t[k + 1] - t[k]) / substeps
-            for j in range(substeps):
-                # Simpson's rule on the velocity, whose speed and heading change linearly over the step
-                v0 = velocity(v, psi, hdot)
-                vm = velocity(max(v + 0.5 * h * a, 0.0), psi + 0.5 * h * w, hdot)
-                v, psi = max(v + h * a, 0.0), psi + h * w
-                v1 = velocity(v, psi, hdot)
-                x += h / 6.0 * (v0[0] + 4.0 * vm[0] + v1[0])
-                y += h / 6.0 * (v0[1] + 4.0 * vm[1] + v1[1])
-                z += h / 6.0 * (v0[2] + 4.0 * vm[2] + v1[2])
-                times.append(float(t[k] + (j + 1) * h))
-                pos.append((x, y, z))
-                vel.append(v1)
-        return cls(name, tuple(times), tuple(pos), tuple(vel), cooperative)
 
     @property
     def position_m(self) -> Vec3:
@@ -256,6 +203,9 @@ class TrajectoryIntruder:
 
     def track(self, t_s):
         t = np.asarray(t_s, dtype=float)
+        if not isinstance(self._spline, tuple):  # a Hermite table: its velocities, or a two-row table's
+            v = self.velocities_mps if self._spline is None else self._spline
+            return hermite_track(self.times_s, self.positions_m, v, np.ascontiguousarray(t.reshape(-1)))
         spline, deriv = self._spline
         inside = np.clip(t, self.times_s[0], self.times_s[-1])
         v = deriv(inside)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import tomllib
 from pathlib import Path
 
@@ -101,6 +102,13 @@ class CampaignConfig:
     compiled: bool = True  #: point-mass flights that :mod:`pncag_fdm.studies.compiled` covers fly compiled
     unstartable: str = "redraw"  #: what a draw that cannot start becomes: redrawn, or a rejected row
     max_draws: int = 10  #: draws of one encounter tried before it is rejected (1 unless redrawn)
+
+    @functools.cached_property
+    def model_scenario(self):
+        """An encounter-model campaign's shared scenario (:func:`.drawing.model_scenario`), checked once."""
+        from .drawing import model_scenario
+
+        return model_scenario(self)
 
     @property
     def schema(self):

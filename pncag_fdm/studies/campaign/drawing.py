@@ -22,6 +22,27 @@ def encounter_model(cfg: CampaignConfig):
     return EncounterModel.shipped()
 
 
+def model_scenario(cfg: CampaignConfig):
+    """The scenario every encounter of an encounter-model campaign shares, without its intruder.
+
+    The template with the ownship at the origin at ``own_altitude_m``, flying north at ``own_speed_mps``
+    toward a goal past the encounter, for ``duration_s``; checked once per campaign (held by ``cfg``), since
+    only the encounter's name and its drawn intruder differ from draw to draw (``cfg.model_scenario`` holds it
+    once it has been checked).
+    """
+    from ...scenarios.loader import from_mapping
+
+    keys = cfg.source_keys
+    alt, v = keys["own_altitude_m"], keys["own_speed_mps"]
+    mapping = {k: (dict(x) if isinstance(x, dict) else x) for k, x in cfg.template.items()}
+    mapping.update(name=cfg.name, source="pncag_fdm.encounters.pairing (drawn)")
+    mapping["ownship"] = {**mapping.get("ownship", {}), "position_m": [0.0, 0.0, alt], "speed_mps": v,
+                          "heading_deg": 0.0, "goal_m": [0.0, v * (keys["duration_s"] + 120.0), alt]}  # fmt: skip
+    mapping["simulation"] = {**mapping.get("simulation", {}), "duration_s": keys["duration_s"]}
+    mapping.pop("intruder", None)
+    return from_mapping(mapping, where=cfg.path)
+
+
 class Unstartable(Exception):
     """A draw that cannot start; ``drawn`` holds its drawn values."""
 
@@ -70,14 +91,7 @@ def draw_encounter(cfg: CampaignConfig, index: int, model, draw: int = 0):
         model, rng, own_speed_mps=keys["own_speed_mps"], own_altitude_m=keys["own_altitude_m"],
         t_cpa_s=keys["t_cpa_s"], duration_s=keys["duration_s"],
     )  # fmt: skip
-    alt, v = keys["own_altitude_m"], keys["own_speed_mps"]
-    mapping = {k: (dict(x) if isinstance(x, dict) else x) for k, x in cfg.template.items()}
-    mapping.update(name=f"{cfg.name}-{index}", source="pncag_fdm.encounters.pairing (drawn)")
-    mapping["ownship"] = {**mapping.get("ownship", {}), "position_m": [0.0, 0.0, alt], "speed_mps": v,
-                          "heading_deg": 0.0, "goal_m": [0.0, v * (keys["duration_s"] + 120.0), alt]}  # fmt: skip
-    mapping["simulation"] = {**mapping.get("simulation", {}), "duration_s": keys["duration_s"]}
-    mapping.pop("intruder", None)
-    sc = from_mapping(mapping, where=where)
+    sc = dataclasses.replace(cfg.model_scenario, name=f"{cfg.name}-{index}")
     intruder = TrajectoryIntruder("intruder", enc.times_s, enc.positions_m, enc.velocities_mps)
     drawn = {
         "weight": enc.weight,
