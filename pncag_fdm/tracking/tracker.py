@@ -54,6 +54,8 @@ from pncag_fdm.core.state import AircraftState, Vec3
 from pncag_fdm.sensors.adsb import AdsbReport
 from pncag_fdm.sensors.radar import RadarScan
 from pncag_fdm.tracking.config import TrackerConfig
+from pncag_fdm.tracking.kernels import cv_matrices, ekf_update, inverse
+from pncag_fdm.tracking.kernels import largest_sigma as compiled_largest_sigma
 from pncag_fdm.tracking.models import (
     AZ,
     converted_position,
@@ -229,8 +231,7 @@ class _RadarFilter:
         """``F(dt)`` and ``Q(dt)`` (read-only), kept for the last ``dt`` and scale (scans come at a fixed rate)."""
         if (dt, self.scale) != self._dt:
             self._dt = (dt, self.scale)
-            q = self.q * self.scale
-            self._fq = (cv_transition(self.dim, dt, self.nb), cv_process_noise(self.dim, dt, q, self.nb))
+            self._fq = cv_matrices(self.dim, self.nb, float(dt), self.q * self.scale)
         return self._fq
 
     def predict(self, dt: float) -> None:
@@ -290,15 +291,18 @@ class _RadarFilter:
         """Update with measurement ``z`` (noise ``r``); return the NIS ``y' S^-1 y``.
 
         The EKF update is filterpy's ``ExtendedKalmanFilter.update`` (Joseph form, residual with the
-        azimuth wrapped); its ``HJacobian`` and ``Hx`` hand back the Jacobian and predicted
-        measurement already computed at the prior state (by the gating, or here), which is the state
-        filterpy evaluates them at.
+        azimuth wrapped) as the compiled :func:`~.kernels.ekf_update`, which the compiled information source
+        calls too; the Jacobian and predicted measurement are those already computed at the prior state (by
+        the gating, or here). The filterpy object keeps ``x``, ``P``, ``y``, ``S``, ``SI`` and ``R`` as its
+        own update would leave them.
         """
         f = self.f
         if self.kind == "ekf":
             h, hj = self._linearise(own_p, own_v, rr)
-            f.R = r  # (R=None: filterpy then uses f.R without its scalar test)
-            f.update(z, _given, _given, args=(hj,), hx_args=(h,), residual=radar_residual)
+            r = np.ascontiguousarray(r)
+            f.R = r
+            f.y = radar_residual(z, h)
+            f.x, f.P, f.S, f.SI = ekf_update(f.x, f.P, f.y, hj, r)
         else:
             f.update(z, R=r, own_p=own_p, own_v=own_v, rr=rr)
         self._lin = None
@@ -313,9 +317,10 @@ class _RadarFilter:
 
 def _range_rate_usable(x, p, dim: int, own_p, sigma_rr: float) -> bool:
     """``sigma_p sigma_v / r <= 0.1 sigma_rr`` (see :meth:`_RadarFilter.range_rate_usable`)."""
-    sp = largest_sigma(p, 0, dim)
-    sv = largest_sigma(p, dim, dim)
-    r = float(np.linalg.norm(x[:dim] - own_p[:dim]))
+    sp = compiled_largest_sigma(p, 0, dim)
+    sv = compiled_largest_sigma(p, dim, dim)
+    d = x[:dim] - own_p[:dim]
+    r = math.sqrt(float(d @ d))
     return sp * sv <= 0.1 * sigma_rr * r
 
 
@@ -402,11 +407,6 @@ class _RadarIMM:
             self.mu = post / post.sum()
         self._combine()
         return nis
-
-
-def _given(x, value):
-    """A filterpy ``HJacobian`` / ``Hx`` returning a value computed beforehand at ``x``."""
-    return value
 
 
 @dataclass(slots=True)
@@ -569,8 +569,8 @@ class Tracker:
                 zhat, s = tr.filt.predicted(own_p, own_v, r_eff[:mi, :mi], use_rr[i])
                 y = zs[:, :mi] - zhat
                 y[:, AZ] = np.mod(y[:, AZ] + np.pi, 2 * np.pi) - np.pi
-                si = np.linalg.inv(s)
-                d2[i] = np.where(used, _BIG, np.einsum("ij,jk,ik->i", y, si, y))
+                si = inverse(s)
+                d2[i] = np.where(used, _BIG, [(row @ si) @ row for row in y])
                 gate = self._gate(mi)
                 gates[i] = gate
                 # negative log-likelihood (up to a constant common to all pairs): comparable between
@@ -625,7 +625,8 @@ class Tracker:
                 for b, (p1, j1) in enumerate(conv1):
                     spread = 4.0 * math.sqrt(np.trace(j0 @ rpos @ j0.T + j1 @ rpos @ j1.T))
                     allowed = cfg.max_speed_mps * tgap + spread
-                    c = float(np.sum((p1 - p0) ** 2)) / allowed**2
+                    dp = p1 - p0
+                    c = float(dp @ dp) / (allowed * allowed)
                     if c <= 1.0:
                         cost[a, b] = c
             rows, cols = linear_sum_assignment(cost)
@@ -728,10 +729,14 @@ class Tracker:
         if dt < -_EPS_T:
             raise ValueError(f"Tracker.estimates: time {t_s} is before track {tr.track_id}'s state ({tr.t})")
         if dt > 0.0:
-            f = cv_transition(dim, dt)
-            x = f @ x
             q = getattr(tr.filt, "q_effective", self.config.process_noise_psd_m2ps3)
-            p = f @ p @ f.T + cv_process_noise(dim, dt, q)
+            if tr.source == "radar":
+                f, qm = cv_matrices(dim, 0, float(dt), float(q))
+                p = np.ascontiguousarray(p)
+            else:
+                f, qm = cv_transition(dim, dt), cv_process_noise(dim, dt, q)
+            x = f @ x
+            p = f @ p @ f.T + qm
         return x, p
 
     def _estimate(self, tr: _Track, t_s: float) -> TrackEstimate:
@@ -782,7 +787,8 @@ class Tracker:
             if t_s - tr.last_update > cfg.delete_after_s:
                 return False
             _, p = self._predict_kin(tr, max(t_s, tr.t))
-            return largest_sigma(p, 0, dim) <= cfg.max_position_sigma_m
+            sigma = compiled_largest_sigma(p, 0, dim) if tr.source == "radar" else largest_sigma(p, 0, dim)
+            return sigma <= cfg.max_position_sigma_m
 
         self._radar = [tr for tr in self._radar if alive(tr)]
         self._adsb = {k: tr for k, tr in self._adsb.items() if alive(tr)}

@@ -1,0 +1,731 @@
+"""The radar information source of one intruder, compiled (numba): the radar, the tracker, the source.
+
+What :class:`pncag_fdm.sim.sources.TrackedSource` does for a radar and one intruder, as one compiled step
+on arrays, so that a compiled flight can ask it at every guidance update:
+
+* the **radar** (:class:`pncag_fdm.sensors.radar.Radar`): the scan schedule, the field of regard about the
+  ownship's velocity, the range, the detection draw and the noise, drawn from the run's ``radar`` stream
+  (numba draws ``random()`` and ``normal()`` from a NumPy generator as NumPy does);
+* the **tracker** (:class:`pncag_fdm.tracking.Tracker`) with its EKF (one constant-velocity filter, or the
+  IMM of two), bias states, gating, two-point initiation, M-of-N confirmation and deletion; the numerical
+  steps are the functions of :mod:`pncag_fdm.tracking.kernels` that the scalar tracker calls;
+* the **source** itself: the refresh every scan and every :attr:`~pncag_fdm.sim.sources.TrackedSource.
+  REFRESH_S`, the slots by track identity, the constant-velocity extrapolation of each estimate between
+  refreshes.
+
+The state lives in a few arrays (:class:`RadarSourceState`); :func:`source_step` advances it to a time
+and writes the estimates by slot. :class:`CompiledRadarSource` wraps it with the information-source
+interface, so a scalar run can fly it, and the tests compare it with :class:`TrackedSource` to the bit.
+
+Covered: radar alone, one intruder, no false alarms, the EKF (``filter = "ekf"``), ``motion_model`` ``cv``
+(without adaptive process noise) or ``imm``, every ``bias_handling``, with or without range rate, 2D and
+3D; :func:`supported` says what else is refused.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from ...tracking.kernels import cv_matrices, ekf_update, inverse, largest_sigma, wrap_pi
+from .common import hypot
+
+__all__ = ["CompiledRadarSource", "RadarSourceState", "source_step", "supported"]
+
+#: most radar tracks held at once, stubs waiting for their second point, slots a run can open
+MAX_TRACKS, MAX_STUBS, MAX_SLOTS = 8, 16, 256
+_BIG = 1e12
+_LOG_2PI = math.log(2.0 * math.pi)
+_EPS_T = 1e-9
+
+# the run's scalars (``cfg``), by index
+(C_DIM, C_RR, C_RATE, C_MAX_RANGE, C_FOV_AZ, C_FOV_EL, C_PD, C_MEASURE_RR, C_S0, C_S1, C_S2, C_S3, C_B0, C_B1,
+ C_B2, C_B3, C_BS0, C_BS1, C_BS2, C_BS3, C_Q, C_IMM, C_Q_RATIO, C_SWITCH, C_MU0, C_M, C_N, C_DELETE, C_MAX_SIGMA,
+ C_MAX_SPEED, C_GAP, C_BIAS, C_REFRESH, C_G1, C_G2, C_G3, C_G4) = range(37)  # fmt: skip
+N_CFG = 37
+#: bias handling codes
+BIAS_STATES, BIAS_INFLATE, BIAS_NONE = 0.0, 1.0, 2.0
+
+# per-track scalars (``info``), by index
+(T_ID, T_T, T_LAST, T_CONFIRMED, T_UP, T_HITS, T_LEN, T_UPDATES, T_STARTED, T_NIS, T_DOF) = range(11)
+N_INFO = 11
+
+# the run's counters (``run``), by index
+(R_T0, R_K, R_T_RADAR, R_T, R_NTR, R_NS, R_NEXT_ID, R_NEXT_SLOT, R_BASE_T, R_NBASE, R_TRACK_RR) = range(11)
+N_RUN = 11
+
+
+def supported(sensors, tracker, scenario) -> str | None:
+    """Why this source cannot fly a run's sensors and tracker, or ``None`` if it can."""
+    if sensors.source != "radar" or not sensors.radar.enabled:
+        return f"sensors.source = {sensors.source!r} (the compiled source is the radar's)"
+    if len(scenario.intruders) != 1:
+        return f"{len(scenario.intruders)} intruders (the compiled source tracks one)"
+    if sensors.radar.false_alarm_rate > 0.0:
+        return "false alarms (sensors.radar.false_alarm_rate > 0)"
+    if tracker.filter != "ekf":
+        return f"tracker.filter = {tracker.filter!r}"
+    if tracker.motion_model == "cv" and tracker.adaptive_process_noise:
+        return "tracker.adaptive_process_noise"
+    return None
+
+
+@dataclass
+class RadarSourceState:
+    """The arrays of one run's compiled radar source (see the module docstring)."""
+
+    cfg: np.ndarray
+    run: np.ndarray
+    info: np.ndarray  #: (MAX_TRACKS, N_INFO)
+    xs: np.ndarray  #: (MAX_TRACKS, models, n) each model's state
+    ps: np.ndarray  #: (MAX_TRACKS, models, n, n) each model's covariance
+    mx: np.ndarray  #: (MAX_TRACKS, n) the track's state (the mixture's, or the one model's)
+    mp: np.ndarray  #: (MAX_TRACKS, n, n)
+    mu: np.ndarray  #: (MAX_TRACKS, models)
+    stubs: np.ndarray  #: (MAX_STUBS, 7): t, the polar position (dim), the ownship position (3)
+    slot_of: np.ndarray  #: slot of each track identity, -1 for none yet
+    base: np.ndarray  #: (MAX_SLOTS, 45): slot, p (3), v (3), covariance (36), updates, age
+    bias_rows: np.ndarray  #: the channels with a bias state, in order
+
+    @classmethod
+    def of(cls, sensors, tracker, dimension: int, radar_rng: np.random.Generator) -> RadarSourceState:
+        """A run's state: the radar's per-run biases drawn from ``radar_rng`` as :class:`Radar` draws them."""
+        from scipy.stats import chi2
+
+        rc = sensors.radar
+        if rc.biases:
+            bias = tuple(float(b) for b in radar_rng.normal(0.0, 1.0, 4) * np.asarray(rc.bias_sigma))
+        else:
+            bias = (0.0, 0.0, 0.0, 0.0)
+        rr = tracker.use_range_rate and rc.measure_range_rate
+        chans = (0, 1, 2)[:dimension] + ((3,) if rr else ())
+        bsig = [rc.bias_sigma[c] for c in chans]
+        rows = [k for k in range(len(chans)) if bsig[k] > 0.0] if tracker.bias_handling == "states" else []
+        n = 2 * dimension + len(rows)
+        models = 2 if tracker.motion_model == "imm" else 1
+        cfg = np.zeros(N_CFG)
+        cfg[C_DIM], cfg[C_RR], cfg[C_RATE], cfg[C_MAX_RANGE] = dimension, rr, rc.update_rate_hz, rc.max_range_m
+        cfg[C_FOV_AZ], cfg[C_FOV_EL] = rc.field_of_regard_azimuth_rad, rc.field_of_regard_elevation_rad
+        cfg[C_PD], cfg[C_MEASURE_RR] = rc.detection_probability, rc.measure_range_rate
+        cfg[C_S0 : C_S3 + 1] = rc.noise_sigma
+        cfg[C_B0 : C_B3 + 1] = bias
+        cfg[C_BS0 : C_BS3 + 1] = rc.bias_sigma
+        cfg[C_Q], cfg[C_IMM], cfg[C_Q_RATIO] = tracker.process_noise_psd_m2ps3, models == 2, tracker.imm_q_ratio
+        cfg[C_SWITCH], cfg[C_MU0] = tracker.imm_switch_probability, tracker.imm_initial_probability
+        cfg[C_M], cfg[C_N], cfg[C_DELETE] = tracker.confirm_m, tracker.confirm_n, tracker.delete_after_s
+        cfg[C_MAX_SIGMA], cfg[C_MAX_SPEED] = tracker.max_position_sigma_m, tracker.max_speed_mps
+        cfg[C_GAP] = tracker.init_max_gap_s
+        cfg[C_BIAS] = {"states": BIAS_STATES, "inflate": BIAS_INFLATE, "none": BIAS_NONE}[tracker.bias_handling]
+        from ...sim.sources import TrackedSource
+
+        cfg[C_REFRESH] = TrackedSource.REFRESH_S
+        for m in range(1, 5):
+            cfg[C_G1 + m - 1] = float(chi2.ppf(tracker.gate_probability, m))
+        run = np.zeros(N_RUN)
+        run[R_T0], run[R_T_RADAR], run[R_T], run[R_BASE_T] = math.nan, -math.inf, -math.inf, -math.inf
+        run[R_NEXT_ID] = 1.0
+        return cls(
+            cfg, run, np.zeros((MAX_TRACKS, N_INFO)), np.zeros((MAX_TRACKS, models, n)),
+            np.zeros((MAX_TRACKS, models, n, n)), np.zeros((MAX_TRACKS, n)), np.zeros((MAX_TRACKS, n, n)),
+            np.zeros((MAX_TRACKS, models)), np.zeros((MAX_STUBS, 7)), np.full(4096, -1, np.int64),
+            np.zeros((MAX_SLOTS, 45)), np.array(rows, np.int64),
+        )  # fmt: skip
+
+
+# ---------------------------------------------------------------------------------------------- the models
+@njit(cache=True)
+def _h_and_jacobian(x, own_p, own_v, dim, rr, bias_rows):
+    """:func:`pncag_fdm.tracking.models.radar_h_and_jacobian`, the same operations."""
+    n = x.shape[0]
+    m = dim + (1 if rr else 0)
+    z = np.zeros(m)
+    hj = np.zeros((m, n))
+    dx, dy = x[0] - own_p[0], x[1] - own_p[1]
+    rh2 = dx * dx + dy * dy
+    rh = math.sqrt(rh2)
+    if dim == 3:
+        dz = x[2] - own_p[2]
+        r2 = rh2 + dz * dz
+        r = math.sqrt(r2)
+        z[0], z[1], z[2] = r, math.atan2(dy, dx), math.atan2(dz, rh)
+        c = dz / (r2 * rh)
+        hj[0, 0], hj[0, 1], hj[0, 2] = dx / r, dy / r, dz / r
+        hj[1, 0], hj[1, 1] = -dy / rh2, dx / rh2
+        hj[2, 0], hj[2, 1], hj[2, 2] = -dx * c, -dy * c, rh / r2
+        if rr:
+            wx, wy, wz = x[3] - own_v[0], x[4] - own_v[1], x[5] - own_v[2]
+            rdot = (dx * wx + dy * wy + dz * wz) / r
+            z[3] = rdot
+            k = rdot / r
+            hj[3, 0], hj[3, 1], hj[3, 2] = (wx - k * dx) / r, (wy - k * dy) / r, (wz - k * dz) / r
+            hj[3, 3], hj[3, 4], hj[3, 5] = dx / r, dy / r, dz / r
+    else:
+        z[0], z[1] = rh, math.atan2(dy, dx)
+        hj[0, 0], hj[0, 1] = dx / rh, dy / rh
+        hj[1, 0], hj[1, 1] = -dy / rh2, dx / rh2
+        if rr:
+            wx, wy = x[2] - own_v[0], x[3] - own_v[1]
+            rdot = (dx * wx + dy * wy) / rh
+            z[2] = rdot
+            k = rdot / rh
+            hj[2, 0], hj[2, 1], hj[2, 2], hj[2, 3] = (wx - k * dx) / rh, (wy - k * dy) / rh, dx / rh, dy / rh
+    for j in range(bias_rows.shape[0]):
+        row = bias_rows[j]
+        if row < m:
+            z[row] += x[2 * dim + j]
+            hj[row, 2 * dim + j] = 1.0
+    return z, hj
+
+
+@njit(cache=True)
+def _residual(z, h):
+    """:func:`pncag_fdm.tracking.models.radar_residual`: ``z - h``, the azimuth wrapped."""
+    y = z - h
+    y[1] = wrap_pi(y[1])
+    return y
+
+
+@njit(cache=True)
+def _mod_2pi_centred(a):
+    """``numpy.mod(a + pi, 2 pi) - pi``, NumPy's floored modulo."""
+    two_pi = 2.0 * math.pi
+    b = a + math.pi
+    mod = np.fmod(b, two_pi)
+    if mod != 0.0:
+        if mod < 0.0:
+            mod += two_pi
+    else:
+        mod = 0.0
+    return mod - math.pi
+
+
+@njit(cache=True)
+def _converted(zpos, own_p, dim):
+    """:func:`pncag_fdm.tracking.models.converted_position`: the polar position in ENU and its Jacobian."""
+    if dim == 3:
+        r, az, el = zpos[0], zpos[1], zpos[2]
+        ce = math.cos(el)
+        p = np.empty(3)
+        p[0] = own_p[0] + r * ce * math.cos(az)
+        p[1] = own_p[1] + r * ce * math.sin(az)
+        p[2] = own_p[2] + r * math.sin(el)
+        ca, sa, se = math.cos(az), math.sin(az), math.sin(el)
+        j = np.empty((3, 3))
+        j[0, 0], j[0, 1], j[0, 2] = ce * ca, -r * ce * sa, -r * se * ca
+        j[1, 0], j[1, 1], j[1, 2] = ce * sa, r * ce * ca, -r * se * sa
+        j[2, 0], j[2, 1], j[2, 2] = se, 0.0, r * ce
+        return p, j
+    r, az = zpos[0], zpos[1]
+    ca, sa = math.cos(az), math.sin(az)
+    p = np.empty(2)
+    p[0] = own_p[0] + r * ca
+    p[1] = own_p[1] + r * sa
+    j = np.empty((2, 2))
+    j[0, 0], j[0, 1], j[1, 0], j[1, 1] = ca, -r * sa, sa, r * ca
+    return p, j
+
+
+# ---------------------------------------------------------------------------------------------- a track
+@njit(cache=True)
+def _combine(xs, ps, mu, mx, mp, i):
+    """The IMM mixture's mean and covariance (the spread of the means included), symmetrised."""
+    n = mx.shape[1]
+    x = np.zeros(n) + mu[i, 0] * xs[i, 0]
+    x = x + mu[i, 1] * xs[i, 1]
+    p = np.zeros((n, n))
+    for j in range(2):
+        d = xs[i, j] - x
+        p = p + mu[i, j] * (ps[i, j] + np.outer(d, d))
+    mx[i] = x
+    mp[i] = 0.5 * (p + np.ascontiguousarray(p.T))
+
+
+@njit(cache=True)
+def _predict_model(xs, ps, i, j, dim, nb, dt, q):
+    f, qm = cv_matrices(dim, nb, dt, q)
+    xs[i, j] = f @ xs[i, j]
+    ps[i, j] = (f @ ps[i, j]) @ f.T + qm
+
+
+@njit(cache=True)
+def _predict_track(st_cfg, xs, ps, mx, mp, mu, i, dt, nb):
+    """The track's filter predicted by ``dt``: the EKF, or the IMM's mixing and its models' predictions."""
+    if dt == 0.0:
+        return
+    dim = int(st_cfg[C_DIM])
+    q = st_cfg[C_Q]
+    if st_cfg[C_IMM] == 0.0:
+        _predict_model(xs, ps, i, 0, dim, nb, dt, q * 1.0)
+        mx[i] = xs[i, 0]
+        mp[i] = ps[i, 0]
+        return
+    sw = st_cfg[C_SWITCH]
+    trans = np.empty((2, 2))
+    trans[0, 0], trans[0, 1], trans[1, 0], trans[1, 1] = 1.0 - sw, sw / 1.0, sw / 1.0, 1.0 - sw
+    c = trans.T @ mu[i]
+    n = mx.shape[1]
+    x_old = xs[i].copy()
+    p_old = ps[i].copy()
+    for j in range(2):
+        cj = c[j] if c[j] > 0.0 else 1.0
+        w0 = trans[0, j] * mu[i, 0] / cj
+        w1 = trans[1, j] * mu[i, 1] / cj
+        x0 = np.zeros(n) + w0 * x_old[0]
+        x0 = x0 + w1 * x_old[1]
+        d0 = x_old[0] - x0
+        d1 = x_old[1] - x0
+        p0 = np.zeros((n, n)) + w0 * (p_old[0] + np.outer(d0, d0))
+        p0 = p0 + w1 * (p_old[1] + np.outer(d1, d1))
+        xs[i, j] = x0
+        ps[i, j] = 0.5 * (p0 + np.ascontiguousarray(p0.T))
+        qj = q if j == 0 else q * st_cfg[C_Q_RATIO]
+        _predict_model(xs, ps, i, j, dim, nb, dt, qj * 1.0)
+    total = c[0] + c[1]
+    mu[i, 0] = c[0] / total
+    mu[i, 1] = c[1] / total
+    _combine(xs, ps, mu, mx, mp, i)
+
+
+@njit(cache=True)
+def _update_track(st_cfg, xs, ps, mx, mp, mu, i, z, r, own_p, own_v, rr, bias_rows):
+    """The track updated with the measurement ``z`` (noise ``r``); returns the NIS (the mixture's prior one)."""
+    dim = int(st_cfg[C_DIM])
+    if st_cfg[C_IMM] == 0.0:
+        h, hj = _h_and_jacobian(xs[i, 0], own_p, own_v, dim, rr, bias_rows)
+        y = _residual(z, h)
+        x, p, s, si = ekf_update(xs[i, 0], ps[i, 0], y, hj, r)
+        xs[i, 0], ps[i, 0], mx[i], mp[i] = x, p, x, p
+        return (si @ y) @ y
+    h, hj = _h_and_jacobian(mx[i], own_p, own_v, dim, rr, bias_rows)
+    s = (hj @ mp[i]) @ hj.T + r
+    y = _residual(z, h)
+    nis = y @ np.linalg.solve(s, y)
+    ll = np.empty(2)
+    for j in range(2):
+        hm, hjm = _h_and_jacobian(xs[i, j], own_p, own_v, dim, rr, bias_rows)
+        ym = _residual(z, hm)
+        x, p, sm, _ = ekf_update(xs[i, j], ps[i, j], ym, hjm, r)
+        xs[i, j], ps[i, j] = x, p
+        logdet = np.linalg.slogdet(2.0 * math.pi * sm)[1]
+        ll[j] = -0.5 * ((ym @ np.linalg.solve(sm, ym)) + logdet)
+    post = mu[i] * np.exp(ll - ll.max())
+    total = post[0] + post[1]
+    if total > 0.0 and np.isfinite(post[0]) and np.isfinite(post[1]):
+        mu[i, 0] = post[0] / total
+        mu[i, 1] = post[1] / total
+    _combine(xs, ps, mu, mx, mp, i)
+    return nis
+
+
+@njit(cache=True)
+def _range_rate_usable(mx, mp, i, dim, own_p, sigma_rr):
+    d = mx[i, :dim] - own_p[:dim]
+    r = math.sqrt(d @ d)
+    return largest_sigma(mp[i], 0, dim) * largest_sigma(mp[i], dim, dim) <= 0.1 * sigma_rr * r
+
+
+@njit(cache=True)
+def _predict_kin(st_cfg, mx, mp, mu, info, i, t):
+    """A track's kinematic mean and covariance predicted to ``t`` (the filter untouched)."""
+    dim = int(st_cfg[C_DIM])
+    k = 2 * dim
+    x = mx[i, :k].copy()
+    p = np.ascontiguousarray(mp[i, :k, :k])
+    dt = t - info[i, T_T]
+    if dt > 0.0:
+        if st_cfg[C_IMM] == 0.0:
+            q = st_cfg[C_Q] * 1.0
+        else:
+            qs = np.empty(2)
+            qs[0], qs[1] = st_cfg[C_Q], st_cfg[C_Q] * st_cfg[C_Q_RATIO]
+            q = np.dot(mu[i], qs)
+        f, qm = cv_matrices(dim, 0, dt, q)
+        x = f @ x
+        p = (f @ p) @ f.T + qm
+    return x, p
+
+
+# ---------------------------------------------------------------------------------------------- the tracker
+@njit(cache=True)
+def _remove_track(run, info, xs, ps, mx, mp, mu, i):
+    """Drop track ``i``, the later ones moving up (the list keeps its order)."""
+    ntr = int(run[R_NTR])
+    for k in range(i, ntr - 1):
+        info[k], xs[k], ps[k], mx[k], mp[k], mu[k] = info[k + 1], xs[k + 1], ps[k + 1], mx[k + 1], mp[k + 1], mu[k + 1]
+    run[R_NTR] = ntr - 1
+
+
+@njit(cache=True)
+def _new_track(cfg, run, info, xs, ps, mx, mp, mu, stub, t, z1, own_p1, sig, bsig, nchan, bias_rows):
+    """A track started from a stub and a detection: two-point initiation with the bias states' prior."""
+    dim = int(cfg[C_DIM])
+    big_t = t - stub[0]
+    zp0 = stub[1 : 1 + dim].copy()
+    own0 = stub[4:7].copy()
+    p0, jac0 = _converted(zp0, own0, dim)
+    p1, jac1 = _converted(z1[:dim].copy(), own_p1, dim)
+    nb = bias_rows.shape[0]
+    rpos = sig[:dim] * sig[:dim]
+    if cfg[C_BIAS] == BIAS_INFLATE:
+        rpos = rpos + bsig[:dim] * bsig[:dim]
+    sel = np.zeros((dim, nb))
+    for jj in range(nb):
+        if bias_rows[jj] < dim:
+            sel[bias_rows[jj], jj] = 1.0
+    n = 2 * dim + nb
+    a = np.zeros((n, nb + 2 * dim))
+    a[:dim, :nb] = jac1 @ sel
+    a[:dim, nb + dim :] = jac1
+    a[dim : 2 * dim, :nb] = ((jac1 - jac0) @ sel) / big_t
+    a[dim : 2 * dim, nb : nb + dim] = -jac0 / big_t
+    a[dim : 2 * dim, nb + dim :] = jac1 / big_t
+    for jj in range(nb):
+        a[2 * dim + jj, jj] = -1.0
+    diag = np.empty(nb + 2 * dim)
+    for jj in range(nb):
+        diag[jj] = bsig[bias_rows[jj]] * bsig[bias_rows[jj]]
+    diag[nb : nb + dim] = rpos
+    diag[nb + dim :] = rpos
+    p = (a @ np.diag(diag)) @ a.T
+    add = cfg[C_Q] * big_t / 3.0
+    for d in range(dim):
+        for e in range(dim):
+            p[dim + d, dim + e] += add * (1.0 if d == e else 0.0)
+    x = np.zeros(n)
+    x[:dim] = p1
+    x[dim : 2 * dim] = (p1 - p0) / big_t
+    k = int(run[R_NTR])
+    if k >= MAX_TRACKS:
+        raise ValueError("the compiled radar source holds at most MAX_TRACKS tracks")
+    if cfg[C_IMM] == 0.0:
+        xs[k, 0], ps[k, 0], mx[k], mp[k] = x, p, x, p
+    else:
+        for j in range(2):
+            xs[k, j], ps[k, j] = x, p
+        mu[k, 0], mu[k, 1] = 1.0 - cfg[C_MU0], cfg[C_MU0]
+        _combine(xs, ps, mu, mx, mp, k)
+    info[k, :] = 0.0
+    info[k, T_ID], info[k, T_T], info[k, T_LAST] = run[R_NEXT_ID], t, t
+    info[k, T_CONFIRMED] = 1.0 if cfg[C_M] <= 2 else 0.0
+    info[k, T_UP], info[k, T_HITS], info[k, T_LEN], info[k, T_UPDATES] = own_p1[2], 2.0, 2.0, 2.0
+    info[k, T_STARTED], info[k, T_NIS] = stub[0], math.nan
+    run[R_NEXT_ID] += 1.0
+    run[R_NTR] = k + 1
+
+
+@njit(cache=True)
+def _process_scan(cfg, run, info, xs, ps, mx, mp, mu, stubs, bias_rows, t, own_p, own_v, detected, zdet):
+    """:meth:`Tracker._process_scan` for a scan of at most one detection (``zdet``: range, azimuth,
+    elevation, range rate)."""
+    dim = int(cfg[C_DIM])
+    ntr = int(run[R_NTR])
+    run[R_T_RADAR] = t
+    rr = cfg[C_RR] != 0.0 and detected
+    if ntr > 0:
+        rr = run[R_TRACK_RR] != 0.0
+    nchan = dim + (1 if rr else 0)
+    chans = np.empty(nchan, np.int64)
+    for c in range(dim):
+        chans[c] = c
+    if rr:
+        chans[dim] = 3
+    sig = np.empty(nchan)
+    bsig = np.empty(nchan)
+    z = np.empty(nchan)
+    for c in range(nchan):
+        sig[c] = cfg[C_S0 + chans[c]]
+        bsig[c] = cfg[C_BS0 + chans[c]]
+        z[c] = zdet[chans[c]]
+    r_eff = np.diag(sig * sig)
+    if cfg[C_BIAS] == BIAS_INFLATE:
+        r_eff = r_eff + np.diag(bsig * bsig)
+    nb = bias_rows.shape[0]
+    for i in range(ntr):
+        _predict_track(cfg, xs, ps, mx, mp, mu, i, t - info[i, T_T], nb)
+        info[i, T_T] = t
+    used = not (detected and np.all(np.isfinite(z)))
+    assigned = -1
+    if ntr > 0 and detected:
+        best, best_cost = -1, np.inf
+        d2s = np.empty(ntr)
+        gates = np.empty(ntr)
+        use_rr = np.zeros(ntr, np.bool_)
+        for i in range(ntr):
+            use_rr[i] = rr and _range_rate_usable(mx, mp, i, dim, own_p, sig[nchan - 1])
+            mi = nchan if (use_rr[i] or not rr) else nchan - 1
+            r_i = np.ascontiguousarray(r_eff[:mi, :mi])
+            h, hj = _h_and_jacobian(mx[i], own_p, own_v, dim, use_rr[i], bias_rows)
+            s = (hj @ mp[i]) @ hj.T + r_i
+            y = z[:mi] - h
+            y[1] = _mod_2pi_centred(y[1])
+            si = inverse(s)
+            d2 = _BIG if used else (y @ si) @ y
+            gate = cfg[C_G1 + mi - 1]
+            d2s[i], gates[i] = d2, gate
+            cost = d2 + np.linalg.slogdet(s)[1] + mi * _LOG_2PI if d2 <= gate else _BIG
+            if cost < best_cost:
+                best, best_cost = i, cost
+        if best >= 0 and d2s[best] <= gates[best]:
+            i = best
+            mi = nchan if (use_rr[i] or not rr) else nchan - 1
+            r_i = np.ascontiguousarray(r_eff[:mi, :mi])
+            info[i, T_NIS] = _update_track(cfg, xs, ps, mx, mp, mu, i, z[:mi].copy(), r_i, own_p, own_v, use_rr[i],
+                                           bias_rows)  # fmt: skip
+            info[i, T_DOF] = mi
+            info[i, T_LAST] = t
+            info[i, T_UPDATES] += 1.0
+            info[i, T_UP] = own_p[2]
+            used = True
+            assigned = i
+    for i in range(ntr):
+        if info[i, T_CONFIRMED] == 0.0:
+            info[i, T_LEN] += 1.0
+            if i == assigned:
+                info[i, T_HITS] += 1.0
+    i = 0
+    while i < int(run[R_NTR]):  # M of N
+        if info[i, T_CONFIRMED] == 0.0:
+            if info[i, T_HITS] >= cfg[C_M]:
+                info[i, T_CONFIRMED] = 1.0
+            elif info[i, T_LEN] >= cfg[C_N]:
+                _remove_track(run, info, xs, ps, mx, mp, mu, i)
+                continue
+        i += 1
+    # initiation: the stubs still waiting, the detection no track took
+    ns = int(run[R_NS])
+    keep = 0
+    for a in range(ns):
+        if t - stubs[a, 0] <= cfg[C_GAP] + _EPS_T and t > stubs[a, 0]:
+            stubs[keep] = stubs[a]
+            keep += 1
+    run[R_NS] = ns = keep
+    if used:
+        return
+    rpos_v = sig[:dim] * sig[:dim]
+    if cfg[C_BIAS] != BIAS_NONE:
+        rpos_v = rpos_v + bsig[:dim] * bsig[:dim]
+    else:
+        rpos_v = rpos_v + 0.0
+    rpos = np.diag(rpos_v)
+    pair = -1
+    if ns > 0:
+        p1, j1 = _converted(z[:dim].copy(), own_p, dim)
+        best_cost = np.inf
+        for a in range(ns):
+            p0, j0 = _converted(stubs[a, 1 : 1 + dim].copy(), stubs[a, 4:7].copy(), dim)
+            tgap = t - stubs[a, 0]
+            tr = ((j0 @ rpos) @ j0.T) + ((j1 @ rpos) @ j1.T)
+            trace = 0.0
+            for d in range(dim):
+                trace += tr[d, d]
+            spread = 4.0 * math.sqrt(trace)
+            allowed = cfg[C_MAX_SPEED] * tgap + spread
+            dp = p1 - p0
+            c = (dp @ dp) / (allowed * allowed)
+            cost = c if c <= 1.0 else _BIG
+            if cost < best_cost:
+                pair, best_cost = a, cost
+        if best_cost > 1.0:
+            pair = -1
+    if pair >= 0:
+        if int(run[R_NTR]) == 0:
+            run[R_TRACK_RR] = 1.0 if rr else 0.0
+        _new_track(cfg, run, info, xs, ps, mx, mp, mu, stubs[pair].copy(), t, z, own_p, sig, bsig, nchan,
+                   bias_rows)  # fmt: skip
+        for a in range(pair, ns - 1):
+            stubs[a] = stubs[a + 1]
+        run[R_NS] = ns - 1
+    else:
+        if ns >= MAX_STUBS:
+            raise ValueError("the compiled radar source holds at most MAX_STUBS lone detections")
+        stubs[ns, :] = 0.0
+        stubs[ns, 0] = t
+        stubs[ns, 1 : 1 + dim] = z[:dim]
+        stubs[ns, 4:7] = own_p
+        run[R_NS] = ns + 1
+
+
+@njit(cache=True)
+def _delete(cfg, run, info, mx, mp, mu, xs, ps, t):
+    """Tracks not updated for ``delete_after_s``, or too uncertain, are dropped."""
+    dim = int(cfg[C_DIM])
+    i = 0
+    while i < int(run[R_NTR]):
+        alive = not (t - info[i, T_LAST] > cfg[C_DELETE])
+        if alive:
+            _, p = _predict_kin(cfg, mx, mp, mu, info, i, max(t, info[i, T_T]))
+            alive = largest_sigma(p, 0, dim) <= cfg[C_MAX_SIGMA]
+        if not alive:
+            _remove_track(run, info, xs, ps, mx, mp, mu, i)
+        else:
+            i += 1
+
+
+# ---------------------------------------------------------------------------------------------- the source
+@njit(cache=True)
+def _body_to_enu(heading, pitch, roll):
+    cp, sp = math.cos(heading), math.sin(heading)
+    ct, st = math.cos(pitch), math.sin(pitch)
+    cr, sr = math.cos(roll), math.sin(roll)
+    rz = np.array([[cp, -sp, 0.0], [sp, cp, 0.0], [0.0, 0.0, 1.0]])
+    ry = np.array([[ct, 0.0, -st], [0.0, 1.0, 0.0], [st, 0.0, ct]])
+    rx = np.array([[1.0, 0.0, 0.0], [0.0, cr, -sr], [0.0, sr, cr]])
+    return (rz @ ry) @ rx
+
+
+@njit(cache=True)
+def _scan(cfg, bias, rng, own_p, own_v, int_p, int_v, zdet):
+    """:meth:`Radar.scan`'s detection of the one intruder (``zdet`` filled); whether there is one."""
+    vx, vy, vz = own_v[0], own_v[1], own_v[2]
+    vh = hypot(vx, vy)
+    if vh == 0.0 and vz == 0.0:
+        heading, pitch = 0.0, 0.0
+    else:
+        heading = math.atan2(vy, vx) if vh > 0.0 else 0.0
+        pitch = math.atan2(vz, vh)
+    c_be = _body_to_enu(heading, pitch, 0.0)
+    d = int_p - own_p
+    dv = int_v - own_v
+    dx, dy, dz = d[0], d[1], d[2]
+    rh = hypot(dx, dy)
+    r = hypot(rh, dz)
+    az = math.atan2(dy, dx)
+    el = math.atan2(dz, rh)
+    rr = (dx * dv[0] + dy * dv[1] + dz * dv[2]) / r if r > 0 else 0.0
+    if not (0.0 < r <= cfg[C_MAX_RANGE]):
+        return False
+    db = c_be.T @ d
+    azb = math.atan2(db[1], db[0])
+    elb = math.atan2(db[2], hypot(db[0], db[1]))
+    if not (abs(azb) <= cfg[C_FOV_AZ] and abs(elb) <= cfg[C_FOV_EL]):
+        return False
+    if rng.random() >= cfg[C_PD]:
+        return False
+    n = rng.normal(0.0, 1.0, 4)
+    zdet[0] = r + bias[0] + cfg[C_S0] * n[0]
+    zdet[1] = wrap_pi(az + bias[1] + cfg[C_S1] * n[1])
+    zdet[2] = el + bias[2] + cfg[C_S2] * n[2]
+    zdet[3] = (rr + bias[3] + cfg[C_S3] * n[3]) if cfg[C_MEASURE_RR] != 0.0 else 0.0
+    return True
+
+
+@njit(cache=True)
+def source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_rows, rng, t, own_p, own_v, int_p,
+                int_v, seen):  # fmt: skip
+    """Advance the source to ``t`` (the radar's scan if one is due, the tracker, the refresh) and write the
+    estimates by slot into ``seen`` (one row per slot: present, p (3), v (3), covariance (36), updates, age);
+    returns the number of slots opened so far."""
+    dim = int(cfg[C_DIM])
+    rate = cfg[C_RATE]
+    measured = False
+    detected = False
+    zdet = np.zeros(4)
+    if math.isnan(run[R_T0]) or t >= run[R_T0] + run[R_K] / rate - 1e-9:  # Radar.due
+        if math.isnan(run[R_T0]):
+            run[R_T0] = t
+        while run[R_T0] + run[R_K] / rate <= t + 1e-9:
+            run[R_K] += 1.0
+        detected = _scan(cfg, cfg[C_B0 : C_B3 + 1], rng, own_p, own_v, int_p, int_v, zdet)
+        measured = True
+    if measured or t - run[R_BASE_T] >= cfg[C_REFRESH] - 1e-9:
+        if measured:
+            _process_scan(cfg, run, info, xs, ps, mx, mp, mu, stubs, bias_rows, t, own_p, own_v, detected, zdet)
+        _delete(cfg, run, info, mx, mp, mu, xs, ps, t)
+        run[R_T] = t
+        run[R_BASE_T] = t
+        nbase = 0
+        for i in range(int(run[R_NTR])):
+            if info[i, T_CONFIRMED] == 0.0:
+                continue
+            x, p = _predict_kin(cfg, mx, mp, mu, info, i, t)
+            p = 0.5 * (p + np.ascontiguousarray(p.T))
+            tid = int(info[i, T_ID])
+            if slot_of[tid] < 0:
+                slot_of[tid] = int(run[R_NEXT_SLOT])
+                run[R_NEXT_SLOT] += 1.0
+            row = base[nbase]
+            row[:] = 0.0
+            row[0] = slot_of[tid]
+            if dim == 3:
+                row[1:4] = x[:3]
+                row[4:7] = x[3:6]
+                row[7:43] = p.ravel()
+            else:
+                row[1], row[2], row[3] = x[0], x[1], info[i, T_UP]
+                row[4], row[5], row[6] = x[2], x[3], 0.0
+                index = (0, 1, -1, 2, 3, -1)
+                for a in range(6):
+                    for b in range(6):
+                        if index[a] >= 0 and index[b] >= 0:
+                            row[7 + 6 * a + b] = p[index[a], index[b]]
+            row[43] = info[i, T_UPDATES]
+            started = info[i, T_STARTED]
+            row[44] = t - started if math.isfinite(started) else 0.0
+            nbase += 1
+        run[R_NBASE] = nbase
+    dt = t - run[R_BASE_T]
+    nslot = int(run[R_NEXT_SLOT])
+    seen[:nslot, 0] = 0.0
+    for e in range(int(run[R_NBASE])):
+        row = base[e]
+        out = seen[int(row[0])]
+        out[0] = 1.0
+        for a in range(3):
+            out[1 + a] = row[1 + a] + row[4 + a] * dt
+            out[4 + a] = row[4 + a]
+        if dt > 0.0:
+            # constant_velocity_covariance: (F P) F' with F = [[I, dt I], [0, I]]
+            fp = np.empty((6, 6))
+            for a in range(6):
+                for b in range(6):
+                    fp[a, b] = row[7 + 6 * a + b] + dt * row[7 + 6 * (a + 3) + b] if a < 3 else row[7 + 6 * a + b]
+            for a in range(6):
+                for b in range(6):
+                    out[7 + 6 * a + b] = fp[a, b] + dt * fp[a, b + 3] if b < 3 else fp[a, b]
+        else:
+            out[7:43] = row[7:43]
+        out[43] = row[43]
+        out[44] = row[44] + dt
+    return nslot
+
+
+class CompiledRadarSource:
+    """:class:`~pncag_fdm.sim.sources.TrackedSource` for a radar and one intruder, on the compiled step.
+
+    Same interface and the same estimates, to the bit (the tests' check); :func:`supported` says which runs
+    it covers.
+    """
+
+    records_estimates = True
+
+    def __init__(self, scenario, sensors, tracker, seeds):
+        why = supported(sensors, tracker, scenario)
+        if why is not None:
+            raise ValueError(f"the compiled radar source does not fly {why}")
+        self.intruder = scenario.intruders[0]
+        self._rng = seeds.generator("radar")
+        dim = 3 if scenario.guidance.law == "3d" else 2
+        self.state = RadarSourceState.of(sensors, tracker, dim, self._rng)
+        self._seen = np.zeros((MAX_SLOTS, 45))
+
+    def __call__(self, t_s: float, own):
+        from ...guidance.types import ThreatEstimate
+
+        intr = self.intruder.state_at(t_s)
+        st = self.state
+        nslot = source_step(
+            st.cfg, st.run, st.info, st.xs, st.ps, st.mx, st.mp, st.mu, st.stubs, st.slot_of, st.base,
+            st.bias_rows, self._rng, float(t_s), np.array(own.position_m, float), np.array(own.velocity_mps, float),
+            np.array(intr.position_m, float), np.array(intr.velocity_mps, float), self._seen,
+        )  # fmt: skip
+        out = []
+        for row in self._seen[:nslot].tolist():
+            if row[0] == 0.0:
+                out.append(None)
+                continue
+            cov = tuple(tuple(row[7 + 6 * a : 13 + 6 * a]) for a in range(6))
+            out.append(ThreatEstimate(tuple(row[1:4]), tuple(row[4:7]), cov, int(row[43]), row[44]))
+        return out

@@ -1,0 +1,173 @@
+"""The compiled radar source against the scalar one (TrackedSource): the same estimates, to the bit."""
+
+import dataclasses
+import math
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+from filterpy.kalman import ExtendedKalmanFilter
+
+from pncag_fdm.core.frames import wrap_pi
+from pncag_fdm.core.randomness import RunSeeds
+from pncag_fdm.core.state import AircraftState
+from pncag_fdm.encounters import EncounterModel
+from pncag_fdm.encounters.pairing import pair_encounter
+from pncag_fdm.scenarios.intruders import TrajectoryIntruder
+from pncag_fdm.scenarios.loader import from_mapping, load_scenario
+from pncag_fdm.sensors import sensor_suite_from_mapping
+from pncag_fdm.sim.loop import run
+from pncag_fdm.sim.sources import information_source
+from pncag_fdm.studies.compiled.tracked import CompiledRadarSource, supported
+from pncag_fdm.tracking import models
+from pncag_fdm.tracking import kernels
+from pncag_fdm.tracking.config import tracker_config_from_mapping
+
+
+def _scenario(law: str, seed: int, tracker: dict | None = None):
+    """An MIT LL encounter (ownship 120 m/s at 3000 m, closest approach at 120 s) for the 2D or 3D law."""
+    rng = np.random.default_rng(seed)
+    enc = pair_encounter(EncounterModel.shipped(), rng, own_speed_mps=120.0, own_altitude_m=3000.0, t_cpa_s=120.0,
+                         duration_s=150.0)  # fmt: skip
+    mapping = tomllib.loads(Path(load_scenario("paper-2d-case1" if law == "2d" else "paper-3d-case1-fig16").path)
+                            .read_text())  # fmt: skip
+    mapping.pop("intruder", None)
+    mapping["guidance"]["safety_radius_m"] = 1341.0
+    if law == "3d":
+        mapping["guidance"].update(safety_half_height_m=151.0, altitude_min_m=0.0, altitude_max_m=15000.0)
+    mapping["ownship"] = {**mapping["ownship"], "position_m": [0.0, 0.0, 3000.0], "speed_mps": 120.0,
+                          "heading_deg": 0.0, "goal_m": [0.0, 40000.0, 3000.0]}  # fmt: skip
+    mapping["simulation"] = {**mapping["simulation"], "duration_s": 150.0}
+    mapping["sensors"] = {"source": "radar"}
+    mapping["tracker"] = tracker or {}
+    sc = from_mapping(mapping, where="<test>")
+    return dataclasses.replace(sc, intruders=(TrajectoryIntruder("i", enc.times_s, enc.positions_m, enc.velocities_mps),))
+
+
+def _same(a, b) -> bool:
+    if (a is None) != (b is None):
+        return False
+    return a is None or (a.position_m == b.position_m and a.velocity_mps == b.velocity_mps
+                         and a.covariance == b.covariance and a.updates == b.updates and a.age_s == b.age_s)  # fmt: skip
+
+
+def _open_loop(sc, seed: int) -> int:
+    """Both sources asked along the ownship's own straight flight at 20 Hz: the calls where the estimates
+    differ (0 when every estimate, covariance, update count and age is the same float)."""
+    ref = information_source(sc, "radar", RunSeeds(seed))
+    new = CompiledRadarSource(sc, sc.sensors, sc.tracker, RunSeeds(seed))
+    own0 = sc.ownship
+    bad = 0
+    for k in range(int(sc.duration_s * 20) + 1):
+        t = k * 0.05
+        own = AircraftState((0.0, own0.speed_mps * t, own0.position_m[2]), (0.0, own0.speed_mps, 0.0))
+        a, b = ref(t, own), new(t, own)
+        bad += not (len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True)))
+    return bad
+
+
+@pytest.mark.parametrize("law", ["2d", "3d"])
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_closed_loop_flights_are_the_same_rows(law, seed):
+    """The law flown on either source: every column of the run the same floats (the compiled source's
+    draws come from the same radar stream, its tracker is the scalar tracker's steps)."""
+    sc = _scenario(law, seed)
+    a = run(sc, model="point-mass", avoidance="pncag", sensor="radar", seed=seed)
+    b = run(sc, model="point-mass", avoidance="pncag",
+            intruder_source=CompiledRadarSource(sc, sc.sensors, sc.tracker, RunSeeds(seed)))  # fmt: skip
+    assert a.columns.keys() == b.columns.keys()
+    for name, col in a.columns.items():
+        assert np.array_equal(np.asarray(col), np.asarray(b.columns[name]), equal_nan=True), name
+    assert any(np.isfinite(v) for v in a.columns["int0_est_x_m"]), "the radar never tracked the intruder"
+
+
+@pytest.mark.parametrize(
+    "tracker",
+    [
+        {"motion_model": "cv"},
+        {"bias_handling": "inflate"},
+        {"bias_handling": "none", "use_range_rate": False, "confirm_m": 2},
+        {"motion_model": "cv", "bias_handling": "none", "delete_after_s": 4.0, "max_position_sigma_m": 400.0},
+    ],
+)
+@pytest.mark.parametrize("law", ["2d", "3d"])
+def test_tracker_options_give_the_same_estimates(law, tracker):
+    assert _open_loop(_scenario(law, 11, tracker), 5) == 0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("law", ["2d", "3d"])
+def test_many_encounters_give_the_same_estimates(law):
+    """120 MIT LL encounters per dimension (seed 0 onward), every call of the source compared."""
+    bad = [seed for seed in range(120) if _open_loop(_scenario(law, 1000 + seed), seed) != 0]
+    assert bad == []
+
+
+def test_what_the_compiled_source_refuses():
+    sc = _scenario("2d", 1)
+    tr = sc.tracker
+    assert supported(sc.sensors, tr, sc) is None
+    adsb = sensor_suite_from_mapping({"source": "adsb"}, where="<test>")
+    assert "sensors.source" in supported(adsb, tr, sc)
+    fa = sensor_suite_from_mapping({"source": "radar", "radar": {"false_alarm_rate": 0.5}}, where="<test>")
+    assert "false alarms" in supported(fa, tr, sc)
+    assert "ukf" in supported(sc.sensors, tracker_config_from_mapping({"filter": "ukf"}, where="<t>"), sc)
+    adaptive = tracker_config_from_mapping({"motion_model": "cv", "adaptive_process_noise": True}, where="<t>")
+    assert "adaptive" in supported(sc.sensors, adaptive, sc)
+    two = dataclasses.replace(sc, intruders=sc.intruders * 2)
+    assert "2 intruders" in supported(sc.sensors, tr, two)
+    with pytest.raises(ValueError, match="does not fly 2 intruders"):
+        CompiledRadarSource(two, sc.sensors, tr, RunSeeds(0))
+
+
+# ------------------------------------------------------------------------------------- the shared kernels
+def test_ekf_update_is_filterpys_update():
+    """The compiled Joseph-form update against filterpy's ``ExtendedKalmanFilter.update`` on random states.
+
+    filterpy inverts ``S`` with ``scipy.linalg.inv`` (which picks Cholesky or LU by the matrix's
+    structure), the kernel with ``numpy.linalg.inv``'s LU solve; both are backward stable, so the states
+    agree to a few ulps of ``cond(S)``: 1e-9 relative is many orders above that for these ``S``."""
+    rng = np.random.default_rng(0)
+    for _ in range(300):
+        n, m = int(rng.integers(4, 11)), int(rng.integers(2, 5))
+        a = rng.normal(size=(n, n))
+        p = a @ a.T + np.eye(n)
+        x, hj, y = rng.normal(size=n), rng.normal(size=(m, n)), rng.normal(size=m)
+        r = np.diag(rng.uniform(0.5, 4.0, m))
+        f = ExtendedKalmanFilter(dim_x=n, dim_z=m)
+        f.x, f.P, f.R = x.copy(), p.copy(), r
+        f.update(y, lambda _x: hj, lambda _x: np.zeros(m))
+        xk, pk, s, si = kernels.ekf_update(x, p, y, hj, r)
+        assert np.allclose(xk, f.x, rtol=1e-9, atol=1e-9) and np.allclose(pk, f.P, rtol=1e-9, atol=1e-9)
+        assert np.allclose(s, f.S, rtol=1e-12) and np.array_equal(si, np.linalg.inv(s))
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_cv_matrices_are_the_models(dim):
+    for nb in (0, 2):
+        for dt in (0.05, 1.0, 1.0000000000005116, 7.3):
+            f, q = kernels.cv_matrices(dim, nb, dt, 10.0)
+            assert np.array_equal(f, models.cv_transition(dim, dt, nb))
+            assert np.allclose(q, models.cv_process_noise(dim, dt, 10.0, nb), rtol=1e-15, atol=0.0)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_largest_sigma_is_the_models(dim):
+    """The closed form against ``models.largest_sigma`` and against ``eigvalsh``."""
+    rng = np.random.default_rng(dim)
+    for _ in range(2000):
+        a = rng.normal(size=(dim, dim)) * 10 ** rng.uniform(-2, 4)
+        p = a @ a.T
+        got = kernels.largest_sigma(p, 0, dim)
+        assert got == pytest.approx(models.largest_sigma(p, 0, dim), rel=1e-15)
+        assert got == pytest.approx(math.sqrt(np.linalg.eigvalsh(p)[-1]), rel=1e-6)
+
+
+def test_wrap_pi_is_the_frames_wrap_to_the_bit():
+    rng = np.random.default_rng(3)
+    values = np.concatenate([rng.normal(0.0, 1.0, 5000), rng.uniform(-1e4, 1e4, 5000),
+                             [math.pi, -math.pi, 3 * math.pi, -3 * math.pi, 0.0, 2 * math.pi]])  # fmt: skip
+    for v in values:
+        assert kernels.wrap_pi(float(v)) == wrap_pi(float(v))
+    assert kernels.wrap_pi(-math.pi) == math.pi
