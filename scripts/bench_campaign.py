@@ -9,15 +9,17 @@ ratio is of the rates. Drawing the encounters is not timed (it is the same for b
 compiled (or loaded from numba's cache) before timing. A case the compiled path does not fly (see
 :func:`pncag_fdm.studies.compiled.unsupported`) prints its scalar rate and why.
 
-    python scripts/bench_campaign.py [--encounters N] [--scalar M] [--jsbsim K] [--draws D] [--rounds R]
-                                     [--seed S] [--cases 2d-truth,mvp-truth,...]
+    python scripts/bench_campaign.py [--encounters N] [--scalar M] [--jsbsim K] [--draws D] [--source E]
+                                     [--rounds R] [--seed S] [--cases 2d-truth,mvp-truth,...]
 
 Prints, a line each, ``point-mass campaign encounters/s [2d truth]: X`` (and ``[3d truth]``, ``[mvp
 truth]``, ``[2d radar]``, ``[3d radar]``, ``[mvp radar]``) with the scalar path's rate, the ratio and its
 spread over the rounds; ``jsbsim campaign encounters/s per worker: Z``; and ``mit-ll draws/s: W``: a whole
 draw of an MIT LL campaign's encounter (the two tracks from the model, their pairing, the scenario), with
 the dynamic network compiled (:mod:`pncag_fdm.encounters.sampling`), beside the same draws with the Python
-loop it replaces (``EncounterModel.compiled = False``), the same encounters in rounds.
+loop it replaces (``EncounterModel.compiled = False``), the same encounters in rounds; and ``radar source
+per 200 s encounter``: the radar, tracker and source of one flight compiled (asked from a compiled loop)
+against the scalar ``TrackedSource``, the same calls.
 """
 
 from __future__ import annotations
@@ -130,6 +132,55 @@ def draws_per_s(n: int, rounds: int) -> None:
           f"spread [{min(ratios):.2f}, {max(ratios):.2f}])")  # fmt: skip
 
 
+def radar_source(n: int, rounds: int, seed: int) -> None:
+    """Print the cost of the radar information source over one 200 s encounter, compiled and scalar.
+
+    The unequipped ownship's flights of ``n`` encounters (the ``2d radar`` case's), the source asked at
+    every guidance update along each: in one compiled loop (:func:`~pncag_fdm.studies.compiled.tracked.
+    track_along`, as a compiled flight would ask it) and as :class:`TrackedSource` (the scalar path's), the
+    same estimates."""
+    from pncag_fdm.core.randomness import RunSeeds
+    from pncag_fdm.core.state import AircraftState
+    from pncag_fdm.sensors import sensor_suite_from_mapping
+    from pncag_fdm.sim.sources import information_source
+    from pncag_fdm.studies.compiled.tracked import CompiledRadarSource
+
+    suite = sensor_suite_from_mapping({"source": "radar"}, where="bench")
+    flights = []
+    for sc in encounters(n, seed):
+        res = run(sc, model="point-mass", avoidance="none")
+        c = res.columns
+        k = np.arange(0, len(c["t_s"]), sc.steps_per_update)
+        own_p = np.column_stack([np.asarray(c[f"own_{a}_m"])[k] for a in "xyz"])
+        own_v = np.column_stack([np.asarray(c[f"own_v{a}_mps"])[k] for a in "xyz"])
+        flights.append((sc, np.asarray(c["t_s"])[k], own_p, own_v))
+    CompiledRadarSource(flights[0][0], suite, flights[0][0].tracker, RunSeeds(0)).along(*flights[0][1:])  # compile
+
+    def compiled_ms() -> float:
+        t0 = time.perf_counter()
+        for i, (sc, t, own_p, own_v) in enumerate(flights):
+            CompiledRadarSource(sc, suite, sc.tracker, RunSeeds(i)).along(t, own_p, own_v)
+        return 1e3 * (time.perf_counter() - t0) / len(flights)
+
+    def scalar_ms() -> float:
+        t0 = time.perf_counter()
+        for i, (sc, t, own_p, own_v) in enumerate(flights):
+            src = information_source(sc, "radar", RunSeeds(i))
+            for k in range(len(t)):
+                src(float(t[k]), AircraftState(tuple(own_p[k]), tuple(own_v[k])))
+        return 1e3 * (time.perf_counter() - t0) / len(flights)
+
+    fast, slow = [], []
+    for _ in range(rounds):
+        fast.append(compiled_ms())
+        slow.append(scalar_ms())
+    ratios = [s_ / f for f, s_ in zip(fast, slow, strict=True)]
+    updates = len(flights[0][1])
+    print(f"radar source per 200 s encounter ({updates} guidance updates): compiled {statistics.median(fast):.2f} ms "
+          f"(rounds {', '.join(f'{v:.2f}' for v in fast)}); scalar {statistics.median(slow):.0f} ms; "
+          f"ratio {statistics.median(ratios):.0f} (spread [{min(ratios):.0f}, {max(ratios):.0f}])")  # fmt: skip
+
+
 #: the cases, by name: (the guidance table's changes, the law flown beside the unequipped ownship, the sensor)
 CASES = {
     "2d-truth": ({}, "pncag", "truth"),
@@ -195,6 +246,7 @@ def main() -> None:
     ap.add_argument("--scalar", type=int, default=3, help="encounters per round on the scalar path")
     ap.add_argument("--jsbsim", type=int, default=4, help="JSBSim campaign encounters (one worker)")
     ap.add_argument("--draws", type=int, default=300, help="MIT LL draws per round (0: none)")
+    ap.add_argument("--source", type=int, default=10, help="encounters of the radar source's line (0: none)")
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--cases", default=",".join(CASES), help=f"comma-separated, of {', '.join(CASES)}")
@@ -219,6 +271,8 @@ def main() -> None:
         print(f"jsbsim campaign encounters/s per worker: {2 * args.jsbsim / wall:.2f} ({args.jsbsim} encounters x 2)")
     if args.draws > 0:
         draws_per_s(args.draws, args.rounds)
+    if args.source > 0:
+        radar_source(args.source, args.rounds, args.seed)
 
 
 if __name__ == "__main__":

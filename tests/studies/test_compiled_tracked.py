@@ -20,8 +20,7 @@ from pncag_fdm.sensors import sensor_suite_from_mapping
 from pncag_fdm.sim.loop import run
 from pncag_fdm.sim.sources import information_source
 from pncag_fdm.studies.compiled.tracked import CompiledRadarSource, supported
-from pncag_fdm.tracking import models
-from pncag_fdm.tracking import kernels
+from pncag_fdm.tracking import kernels, models
 from pncag_fdm.tracking.config import tracker_config_from_mapping
 
 
@@ -42,14 +41,17 @@ def _scenario(law: str, seed: int, tracker: dict | None = None):
     mapping["sensors"] = {"source": "radar"}
     mapping["tracker"] = tracker or {}
     sc = from_mapping(mapping, where="<test>")
-    return dataclasses.replace(sc, intruders=(TrajectoryIntruder("i", enc.times_s, enc.positions_m, enc.velocities_mps),))
+    intruder = TrajectoryIntruder("i", enc.times_s, enc.positions_m, enc.velocities_mps)
+    return dataclasses.replace(sc, intruders=(intruder,))
 
 
 def _same(a, b) -> bool:
     if (a is None) != (b is None):
         return False
-    return a is None or (a.position_m == b.position_m and a.velocity_mps == b.velocity_mps
-                         and a.covariance == b.covariance and a.updates == b.updates and a.age_s == b.age_s)  # fmt: skip
+    if a is None:
+        return True
+    same_state = a.position_m == b.position_m and a.velocity_mps == b.velocity_mps
+    return same_state and a.covariance == b.covariance and a.updates == b.updates and a.age_s == b.age_s
 
 
 def _open_loop(sc, seed: int) -> int:
@@ -137,7 +139,7 @@ def test_ekf_update_is_filterpys_update():
         r = np.diag(rng.uniform(0.5, 4.0, m))
         f = ExtendedKalmanFilter(dim_x=n, dim_z=m)
         f.x, f.P, f.R = x.copy(), p.copy(), r
-        f.update(y, lambda _x: hj, lambda _x: np.zeros(m))
+        f.update(y, lambda _x, h=hj: h, lambda _x, m=m: np.zeros(m))
         xk, pk, s, si = kernels.ekf_update(x, p, y, hj, r)
         assert np.allclose(xk, f.x, rtol=1e-9, atol=1e-9) and np.allclose(pk, f.P, rtol=1e-9, atol=1e-9)
         assert np.allclose(s, f.S, rtol=1e-12) and np.array_equal(si, np.linalg.inv(s))
@@ -171,3 +173,24 @@ def test_wrap_pi_is_the_frames_wrap_to_the_bit():
     for v in values:
         assert kernels.wrap_pi(float(v)) == wrap_pi(float(v))
     assert kernels.wrap_pi(-math.pi) == math.pi
+
+
+def test_tracking_along_a_flight_is_the_source_asked_at_each_time():
+    """``along`` (one compiled loop) against the scalar source asked at the same times: the first slot's
+    estimate, to the bit."""
+    sc = _scenario("3d", 4)
+    t = np.arange(0, 3001) * 0.05
+    own_p = np.column_stack([np.zeros_like(t), 120.0 * t, np.full_like(t, 3000.0)])
+    own_v = np.tile([0.0, 120.0, 0.0], (len(t), 1))
+    rows = CompiledRadarSource(sc, sc.sensors, sc.tracker, RunSeeds(9)).along(t, own_p, own_v)
+    ref = information_source(sc, "radar", RunSeeds(9))
+    tracked = 0
+    for k in range(len(t)):
+        seen = [e for e in ref(float(t[k]), AircraftState(tuple(own_p[k]), tuple(own_v[k]))) if e is not None]
+        assert (rows[k, 0] != 0.0) == bool(seen)
+        if seen:
+            tracked += 1
+            e = seen[0]
+            assert tuple(rows[k, 1:4]) == e.position_m and tuple(rows[k, 4:7]) == e.velocity_mps
+            assert tuple(rows[k, 7:43]) == sum(e.covariance, ()) and rows[k, 44] == e.age_s
+    assert tracked > 1000

@@ -33,7 +33,7 @@ from numba import njit
 from ...tracking.kernels import cv_matrices, ekf_update, inverse, largest_sigma, wrap_pi
 from .common import hypot
 
-__all__ = ["CompiledRadarSource", "RadarSourceState", "source_step", "supported"]
+__all__ = ["CompiledRadarSource", "RadarSourceState", "source_step", "supported", "track_along"]
 
 #: most radar tracks held at once, stubs waiting for their second point, slots a run can open
 MAX_TRACKS, MAX_STUBS, MAX_SLOTS = 8, 16, 256
@@ -692,6 +692,24 @@ def source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_r
     return nslot
 
 
+@njit(cache=True)
+def track_along(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_rows, rng, t, own_p, own_v, int_p,
+                int_v):  # fmt: skip
+    """The source asked at each time of ``t`` with the ownship's and the intruder's states there (``(n, 3)``
+    arrays): per time, the estimate of the first slot that has one (a row of :func:`source_step`'s ``seen``,
+    all zeros where none has)."""
+    seen = np.zeros((MAX_SLOTS, 45))
+    out = np.zeros((t.shape[0], 45))
+    for k in range(t.shape[0]):
+        nslot = source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_rows, rng, t[k], own_p[k],
+                            own_v[k], int_p[k], int_v[k], seen)  # fmt: skip
+        for slot in range(nslot):
+            if seen[slot, 0] != 0.0:
+                out[k] = seen[slot]
+                break
+    return out
+
+
 class CompiledRadarSource:
     """:class:`~pncag_fdm.sim.sources.TrackedSource` for a radar and one intruder, on the compiled step.
 
@@ -710,6 +728,17 @@ class CompiledRadarSource:
         dim = 3 if scenario.guidance.law == "3d" else 2
         self.state = RadarSourceState.of(sensors, tracker, dim, self._rng)
         self._seen = np.zeros((MAX_SLOTS, 45))
+
+    def along(self, t_s, own_p, own_v) -> np.ndarray:
+        """:func:`track_along` over the times ``t_s`` with the ownship's states there (``(n, 3)`` arrays)."""
+        t = np.ascontiguousarray(t_s, dtype=float)
+        ip, iv = self.intruder.track(t)
+        st = self.state
+        return track_along(
+            st.cfg, st.run, st.info, st.xs, st.ps, st.mx, st.mp, st.mu, st.stubs, st.slot_of, st.base, st.bias_rows,
+            self._rng, t, np.ascontiguousarray(own_p, dtype=float), np.ascontiguousarray(own_v, dtype=float),
+            np.ascontiguousarray(ip), np.ascontiguousarray(iv),
+        )  # fmt: skip
 
     def __call__(self, t_s: float, own):
         from ...guidance.types import ThreatEstimate
