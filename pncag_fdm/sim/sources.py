@@ -140,11 +140,18 @@ def information_source(scenario, sensor: str | None = None, seed: int | RunSeeds
     ``sensor`` overrides the scenario's ``sensors.source``; a scenario without a ``[sensors]``
     table flies on perfect information unless ``sensor`` asks otherwise.
     """
+    seeds = seed if isinstance(seed, RunSeeds) else RunSeeds(seed)
+    suite = sensor_suite(scenario, sensor)
+    return None if suite is None else TrackedSource(scenario, suite, scenario.tracker, seeds)
+
+
+def sensor_suite(scenario, sensor: str | None = None):
+    """The sensors a run flies: the scenario's ``[sensors]`` (its defaults without one) with ``sensor``
+    overriding its source; ``None`` for perfect information."""
     from ..sensors import sensor_suite_from_mapping
 
     if sensor is not None and sensor not in SENSOR_CHOICES:
         raise ValueError(f"sensor must be one of {SENSOR_CHOICES}, got {sensor!r}")
-    seeds = seed if isinstance(seed, RunSeeds) else RunSeeds(seed)
     suite = scenario.sensors
     if suite is None:
         if sensor in (None, "truth"):
@@ -154,9 +161,7 @@ def information_source(scenario, sensor: str | None = None, seed: int | RunSeeds
         from dataclasses import replace
 
         suite = replace(suite, source=sensor)
-    if suite.source == "truth":
-        return None
-    return TrackedSource(scenario, suite, scenario.tracker, seeds)
+    return None if suite.source == "truth" else suite
 
 
 def track_errors_at(result, i: int, k: int) -> tuple[float | None, float | None]:

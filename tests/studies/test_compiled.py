@@ -130,7 +130,12 @@ def test_what_the_compiled_path_does_not_fly_is_refused():
 
     two = load_scenario("two-intruders-2d")
     assert compiled.unsupported(two, "pncag", "truth") == "not one intruder"
-    assert compiled.unsupported(sc, "pncag", "radar") == "tracked intruders"
+    assert compiled.unsupported(sc, "pncag", "radar").startswith("tracked intruders with an avoidance law")
+    assert compiled.unsupported(sc, "mvp", "adsb").startswith("tracked intruders with an avoidance law")
+    assert compiled.unsupported(sc, "none", "radar") is None  # the unequipped flight with its radar source
+    assert compiled.unsupported(sc, "none", "adsb") == (
+        "tracked intruders: sensors.source = 'adsb' (the compiled source is the radar's)"
+    )
     assert compiled.unsupported(sc, "pncag", "truth") is None
     climbing = dataclasses.replace(sc, ownship=dataclasses.replace(sc.ownship, gamma_rad=0.05))
     assert compiled.unsupported(climbing, "pncag", "truth") == "a climbing ownship with the 2D law"

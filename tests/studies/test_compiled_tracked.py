@@ -194,3 +194,51 @@ def test_tracking_along_a_flight_is_the_source_asked_at_each_time():
             assert tuple(rows[k, 1:4]) == e.position_m and tuple(rows[k, 4:7]) == e.velocity_mps
             assert tuple(rows[k, 7:43]) == sum(e.covariance, ()) and rows[k, 44] == e.age_s
     assert tracked > 1000
+
+
+# ------------------------------------------------------------------ the unequipped flight on radar, compiled
+def _rows_agree(a: dict, b: dict) -> list:
+    """The keys where two summary rows differ: floats beyond 1e-9 relative (the compiled path's standard: its
+    sums of sample weights are sequential where NumPy's are pairwise), anything else at all."""
+    out = []
+    for key in sorted(set(a) | set(b)):
+        x, y = a.get(key, "missing"), b.get(key, "missing")
+        if isinstance(x, float) and isinstance(y, float):
+            if not (x == y or (math.isnan(x) and math.isnan(y)) or abs(x - y) <= 1e-9 * max(1.0, abs(x))):
+                out.append((key, x, y))
+        elif x != y:
+            out.append((key, x, y))
+    return out
+
+
+def _unequipped_both_ways(sc, seed: int, key: tuple) -> list:
+    from pncag_fdm.evaluation.metrics import summary_row
+    from pncag_fdm.studies import compiled
+
+    a = summary_row(run(sc, model="point-mass", avoidance="none", sensor="radar", seed=seed, spawn_key=key))
+    b = compiled.fly(sc, "none", seed=seed, spawn_key=key, sensor="radar")
+    return _rows_agree(a, b)
+
+
+@pytest.mark.parametrize("law", ["2d", "3d"])
+@pytest.mark.parametrize("seed", [21, 22, 23])
+def test_the_unequipped_flight_on_radar_is_the_scalar_row(law, seed):
+    """The baseline kernel's unequipped flight with the compiled radar source: the scalar row, the alerting
+    figures included (tracks, first track, time tracked, the track's errors at the closest approach)."""
+    sc = _scenario(law, seed)
+    assert _unequipped_both_ways(sc, 3, (seed,)) == []
+
+
+@pytest.mark.parametrize("name", ["paper-2d-case1", "paper-3d-case1-fig16", "paper-2d-case3"])
+def test_the_unequipped_flight_on_radar_flies_the_shipped_intruders(name):
+    """Straight and turning intruders of the shipped cases, on their own radar defaults."""
+    sc = load_scenario(name)
+    assert _unequipped_both_ways(sc, 5, ()) == []
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("law", ["2d", "3d"])
+def test_many_unequipped_flights_on_radar_are_the_scalar_rows(law):
+    """150 MIT LL encounters per dimension (seed 2000 onward): the same rows both ways."""
+    bad = [seed for seed in range(150) if _unequipped_both_ways(_scenario(law, 2000 + seed), seed, (seed, 1))]
+    assert bad == []

@@ -88,7 +88,8 @@ def _fly_laws(cfg, index, sc, drawn, k, aircraft, trajectories, every_s, hook) -
     if fast and hook is None:
         try:
             laws = [a for a in cfg.avoidance if a in fast]
-            compiled = dict(zip(laws, fly_laws(sc, laws, seed=cfg.seed, spawn_key=key), strict=True))
+            flown = fly_laws(sc, laws, seed=cfg.seed, spawn_key=key, sensor=cfg.sensor)
+            compiled = dict(zip(laws, flown, strict=True))
         except Exception:  # flown one by one below, each with its own error
             compiled = {}
     rows, trim = [], None
@@ -98,7 +99,10 @@ def _fly_laws(cfg, index, sc, drawn, k, aircraft, trajectories, every_s, hook) -
             if hook is not None:
                 hook(index, a)
             if a in fast:
-                summary = compiled[a] if a in compiled else fly_laws(sc, [a], seed=cfg.seed, spawn_key=key)[0]
+                if a in compiled:
+                    summary = compiled[a]
+                else:
+                    summary = fly_laws(sc, [a], seed=cfg.seed, spawn_key=key, sensor=cfg.sensor)[0]
             else:
                 result = run(
                     sc, model=cfg.model, avoidance=a, sensor=cfg.sensor, seed=cfg.seed, spawn_key=key,

@@ -46,12 +46,20 @@ __all__ = ["fly", "fly_laws", "unsupported"]
 def unsupported(scenario, avoidance: str, sensor: str | None) -> str | None:
     """Why ``scenario`` cannot be flown by :func:`fly` (``None``: it can)."""
     from ...scenarios.intruders import Intruder, TrajectoryIntruder
+    from ...sim.sources import sensor_suite
 
     g = scenario.guidance
     if avoidance not in ("none", "pncag", "mvp"):
         return f"avoidance {avoidance!r}"
-    if (sensor or (scenario.sensors.source if scenario.sensors else "truth")) != "truth":
-        return "tracked intruders"
+    suite = sensor_suite(scenario, sensor)
+    if suite is not None:
+        if avoidance != "none":
+            return "tracked intruders with an avoidance law (on tracks the unequipped flight alone flies compiled)"
+        from .tracked import supported
+
+        why = supported(suite, scenario.tracker, scenario)
+        if why is not None:
+            return f"tracked intruders: {why}"
     if len(scenario.intruders) != 1:
         return "not one intruder"
     if not isinstance(scenario.intruders[0], Intruder | TrajectoryIntruder):
@@ -63,24 +71,28 @@ def unsupported(scenario, avoidance: str, sensor: str | None) -> str | None:
     return None
 
 
-def fly(scenario, avoidance: str, *, seed: int = 0, spawn_key: tuple[int, ...] = ()) -> dict:
+def fly(scenario, avoidance: str, *, seed: int = 0, spawn_key: tuple[int, ...] = (), sensor: str = "truth") -> dict:
     """The summary row of ``scenario`` flown on the point-mass model with ``avoidance`` (see the module).
 
-    ``seed`` and ``spawn_key`` are recorded as :func:`pncag_fdm.sim.loop.run` records them (perfect
-    information draws no random number).
+    ``sensor`` is the information (``"truth"``, or ``None`` for the scenario's own ``[sensors]``); on tracks
+    only the unequipped flight is compiled (:func:`unsupported`). ``seed`` and ``spawn_key`` are the run's, as
+    :func:`pncag_fdm.sim.loop.run` takes them (the radar draws from their stream; perfect information draws
+    no random number).
     """
-    return fly_laws(scenario, (avoidance,), seed=seed, spawn_key=spawn_key)[0]
+    return fly_laws(scenario, (avoidance,), seed=seed, spawn_key=spawn_key, sensor=sensor)[0]
 
 
-def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = ()) -> list[dict]:
+def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = (), sensor: str = "truth") -> list[dict]:
     """:func:`fly` for each of ``laws`` on the same scenario (the intruder's track evaluated once)."""
     from ...evaluation.metrics import flatten_summary
     from ...scenarios.intruders import Intruder
+    from ...sim.sources import sensor_suite
 
     for avoidance in laws:
-        why = unsupported(scenario, avoidance, "truth")
+        why = unsupported(scenario, avoidance, sensor)
         if why is not None:
             raise ValueError(f"the compiled point-mass path does not fly {why}")
+    suite = sensor_suite(scenario, sensor)
     g = scenario.guidance
     own = scenario.ownship
     dt = float(scenario.dt_s)
@@ -120,15 +132,20 @@ def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = ()) 
 
     def baseline(avoidance: str) -> dict:
         params = baseline_kernel.baseline_params(scenario, avoidance, dt, total, per_update)
-        out = baseline_kernel.kernel(params, t, ip, iv, line, WC)
+        record = np.full((total // per_update + 2, 8), np.nan) if suite is not None else np.empty((0, 8))
+        out = baseline_kernel.kernel(params, t, ip, iv, line, WC, record)
         o = {name: float(out[i]) for i, name in enumerate(OUT)}
         o["time_h"], o["time_v"] = float(out[N_OUT]), float(out[N_OUT + 1])
+        if suite is not None:
+            o["tracked"] = _tracked_figures(scenario, suite, seed, spawn_key, t, o, record)
         return o
 
     # the 2D law's kernel flies the unequipped ownship of a 2D, level start (and asks there whether the law
     # would avoid); the baseline kernel flies MVP and every other unequipped flight
     level_2d = g.law == "2d" and own.gamma_rad == 0.0
     flown: dict[str, dict] = {}
+    if suite is not None:  # on tracks: the unequipped flight alone, with its radar source (unsupported())
+        level_2d = False
     if "none" in laws:
         # the unequipped flight also asks, at every update, whether the law would leave navigation there:
         # if it never would, the equipped flight is this flight, to the bit (the same commands from the
@@ -146,9 +163,50 @@ def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = ()) 
         else:  # the 2D law on a level start flies its own kernel (unsupported() refuses it climbing)
             o = baseline(avoidance) if (avoidance == "mvp" or not level_2d) else kernel(avoidance, False)
         summary = _summary(scenario, avoidance, o)
-        summary.update(information="truth", seed=int(seed), spawn_key=[int(k) for k in spawn_key])
+        summary.update(information="truth" if suite is None else suite.source, seed=int(seed),
+                       spawn_key=[int(k) for k in spawn_key])  # fmt: skip
         rows.append(flatten_summary(summary))
     return rows
+
+
+def _tracked_figures(scenario, suite, seed, spawn_key, t, o: dict, record: np.ndarray) -> dict:
+    """The alerting figures of a flight on tracks (:func:`pncag_fdm.evaluation.metrics.intruder_figures`'):
+    the radar source asked at every guidance update the kernel recorded, the evaluation's association there,
+    each update's slot held over its samples, and the track's errors at the closest approach."""
+    from ...core.randomness import RunSeeds
+    from .tracked import CompiledRadarSource
+
+    rec = record[np.isfinite(record[:, 0])]
+    src = CompiledRadarSource(scenario, suite, scenario.tracker, RunSeeds(seed, tuple(spawn_key)))
+    horizontal = scenario.guidance.law == "2d"
+    slots, est = src.associate(rec[:, 0], rec[:, 2:5], rec[:, 5:8], horizontal)
+    ts = t[: int(o["samples"])]
+    starts = rec[:, 1].astype(np.int64)
+    # sample 0 and the samples after each update's own, up to the next update's, hold that update's view
+    held = np.maximum(np.searchsorted(starts, np.arange(ts.size), side="left") - 1, 0)
+    slot = slots[held]
+    tracked = slot >= 0
+    w = np.zeros_like(ts)
+    w[1:] = np.diff(ts)
+    k = int(np.argmax(ts == o["t_cpa"]))
+    errors: tuple[float | None, float | None] = (None, None)
+    u = held[k]
+    if slots[u] >= 0:
+        truth_p, truth_v = scenario.intruders[0].track(ts[k : k + 1])
+        e = est[u].copy()
+        e[:3] += e[3:] * (ts[k] - rec[u, 0])
+        ep = [float(e[q] - truth_p[0, q]) for q in range(3)]
+        ev = [float(e[3 + q] - truth_v[0, q]) for q in range(3)]
+        if all(math.isfinite(v) for v in ep + ev):
+            if horizontal:
+                ep[2] = ev[2] = 0.0
+            errors = (math.sqrt(sum(x * x for x in ep)), math.sqrt(sum(x * x for x in ev)))
+    return {
+        "tracks": sorted({int(v) for v in slot[tracked]}),
+        "first_track_time_s": float(ts[np.argmax(tracked)]) if tracked.any() else None,
+        "time_tracked_s": float(w[tracked].sum()),
+        "track_errors": errors,
+    }
 
 
 def _opt(x: float) -> float | None:
@@ -175,8 +233,8 @@ def _summary(scenario, avoidance: str, o: dict) -> dict:
         min_normalized_separation=o["min_norm"],
         t_min_normalized_separation_s=o["t_min_norm"],
         time_as_threat_s=o["time_avoid"],
-        time_tracked_s=o["time_total"],
         first_avoidance_time_s=_opt(o["t_first_avoid"]),
+        **{"time_tracked_s": o["time_total"], **o.get("tracked", {})},  # on tracks: the time it had one
         nmac=o["nmac"] > 0.0,
         well_clear=well_clear,
     )

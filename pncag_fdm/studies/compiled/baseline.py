@@ -136,9 +136,12 @@ def _cylinder_minimum(rel, j, t, radius, half_height):
 
 
 @njit(cache=True, error_model="numpy")
-def kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar path
+def kernel(params, t, ip, iv, line, wc, record):  # compiled; tested against the scalar path
     """The flight's figures, laid out as :data:`pncag_fdm.studies.compiled._OUT`, plus the times avoiding
-    horizontally and vertically (the two last slots)."""
+    horizontally and vertically (the two last slots).
+
+    ``record``: empty, or one row per guidance update to fill with the state the law saw there (the time,
+    the sample's index, the position and the velocity); rows of updates not flown stay as they were."""
     turning = line[LINE_AT.kind] == TURNING
     t_psi, t_w = line[LINE_AT.b], line[LINE_AT.turn_rate]
     t_vh = line[LINE_AT.a] * math.cos(line[LINE_AT.c])
@@ -222,7 +225,12 @@ def kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar 
     k = 0
     prev_mode = -1
     px, py, pz = x, y, z
+    update = 0
     while k < total:
+        if update < record.shape[0]:
+            row = record[update]
+            row[0], row[1], row[2], row[3], row[4], row[5], row[6], row[7] = t[j], j, x, y, z, vx, vy, vz
+        update += 1
         # ---- the law's view of the intruder (Intruder.state_at, or the track) ----
         if turning:
             tj = t[j]
