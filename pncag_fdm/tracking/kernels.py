@@ -9,6 +9,7 @@ computes).
 * :func:`ekf_update`: the EKF's Joseph-form update (filterpy's ``ExtendedKalmanFilter.update`` with the
   residual given): ``K = P H' S^-1``, ``x + K y``, ``(I - K H) P (I - K H)' + K R K'``.
 * :func:`cv_matrices`: the constant-velocity transition and process noise with bias states.
+* :func:`radar_h_and_jacobian`: the radar's predicted measurement and its Jacobian.
 * :func:`largest_sigma`: the square root of a 2x2 or 3x3 symmetric block's largest eigenvalue.
 * :func:`wrap_pi`: an angle wrapped to (-pi, pi] exactly.
 """
@@ -20,7 +21,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["cv_matrices", "ekf_update", "inverse", "largest_sigma", "wrap_pi"]
+__all__ = ["cv_matrices", "ekf_update", "inverse", "largest_sigma", "radar_h_and_jacobian", "wrap_pi"]
 
 TWO_PI = 2.0 * math.pi
 
@@ -107,3 +108,49 @@ def wrap_pi(a):
 def _odd_quotient(a, r):
     """Whether ``(a - r) / 2 pi``, the integer quotient of ``fmod``, is odd."""
     return np.fmod(abs((a - r) / TWO_PI), 2.0) == 1.0
+
+
+@njit(cache=True)
+def radar_h_and_jacobian(x, own_p, own_v, dim, rr, bias_rows):
+    """The radar's predicted measurement ``h(x)`` and its Jacobian (see :mod:`.models`): the channels range,
+    azimuth[, elevation][, range rate], each bias state added to its channel's row (a range-rate bias row is
+    absent when the range rate is not used)."""
+    n = x.shape[0]
+    m = dim + (1 if rr else 0)
+    z = np.zeros(m)
+    hj = np.zeros((m, n))
+    dx, dy = x[0] - own_p[0], x[1] - own_p[1]
+    rh2 = dx * dx + dy * dy
+    rh = math.sqrt(rh2)
+    if dim == 3:
+        dz = x[2] - own_p[2]
+        r2 = rh2 + dz * dz
+        r = math.sqrt(r2)
+        z[0], z[1], z[2] = r, math.atan2(dy, dx), math.atan2(dz, rh)
+        c = dz / (r2 * rh)
+        hj[0, 0], hj[0, 1], hj[0, 2] = dx / r, dy / r, dz / r
+        hj[1, 0], hj[1, 1] = -dy / rh2, dx / rh2
+        hj[2, 0], hj[2, 1], hj[2, 2] = -dx * c, -dy * c, rh / r2
+        if rr:
+            wx, wy, wz = x[3] - own_v[0], x[4] - own_v[1], x[5] - own_v[2]
+            rdot = (dx * wx + dy * wy + dz * wz) / r
+            z[3] = rdot
+            k = rdot / r
+            hj[3, 0], hj[3, 1], hj[3, 2] = (wx - k * dx) / r, (wy - k * dy) / r, (wz - k * dz) / r
+            hj[3, 3], hj[3, 4], hj[3, 5] = dx / r, dy / r, dz / r
+    else:
+        z[0], z[1] = rh, math.atan2(dy, dx)
+        hj[0, 0], hj[0, 1] = dx / rh, dy / rh
+        hj[1, 0], hj[1, 1] = -dy / rh2, dx / rh2
+        if rr:
+            wx, wy = x[2] - own_v[0], x[3] - own_v[1]
+            rdot = (dx * wx + dy * wy) / rh
+            z[2] = rdot
+            k = rdot / rh
+            hj[2, 0], hj[2, 1], hj[2, 2], hj[2, 3] = (wx - k * dx) / rh, (wy - k * dy) / rh, dx / rh, dy / rh
+    for j in range(bias_rows.shape[0]):
+        row = bias_rows[j]
+        if row < m:
+            z[row] += x[2 * dim + j]
+            hj[row, 2 * dim + j] = 1.0
+    return z, hj

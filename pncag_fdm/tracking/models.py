@@ -31,6 +31,7 @@ from functools import lru_cache
 import numpy as np
 
 from pncag_fdm.sensors.geometry import polar_to_enu_jacobian
+from pncag_fdm.tracking.kernels import radar_h_and_jacobian as _compiled_h_and_jacobian
 
 __all__ = [
     "largest_sigma",
@@ -146,57 +147,13 @@ def radar_jacobian(x, own_p, own_v, dim: int, rr: bool, bias_rows=()) -> np.ndar
 def radar_h_and_jacobian(x, own_p, own_v, dim: int, rr: bool, bias_rows=()) -> tuple[np.ndarray, np.ndarray]:
     """:func:`radar_h` and :func:`radar_jacobian` at one state, computed together (the EKF's hot path).
 
-    Same values as the two functions (the shared terms are computed once, in Python floats, and
-    each array is built from one flat list).
+    The compiled :func:`pncag_fdm.tracking.kernels.radar_h_and_jacobian`, which the compiled information
+    source calls too: the same values as the two functions.
     """
-    x, own_p, own_v = _floats(x), _floats(own_p), _floats(own_v)
-    nb = len(bias_rows)
-    dx, dy = x[0] - own_p[0], x[1] - own_p[1]
-    rh2 = dx * dx + dy * dy
-    rh = math.sqrt(rh2)
-    if dim == 3:
-        dz = x[2] - own_p[2]
-        r2 = rh2 + dz * dz
-        r = math.sqrt(r2)
-        z = [r, math.atan2(dy, dx), math.atan2(dz, rh)]
-        c = dz / (r2 * rh)
-        rows = [
-            [dx / r, dy / r, dz / r, 0.0, 0.0, 0.0],
-            [-dy / rh2, dx / rh2, 0.0, 0.0, 0.0, 0.0],
-            [-dx * c, -dy * c, rh / r2, 0.0, 0.0, 0.0],
-        ]
-        if rr:
-            wx, wy, wz = x[3] - own_v[0], x[4] - own_v[1], x[5] - own_v[2]
-            rdot = (dx * wx + dy * wy + dz * wz) / r
-            z.append(rdot)
-            k = rdot / r
-            rows.append([(wx - k * dx) / r, (wy - k * dy) / r, (wz - k * dz) / r, dx / r, dy / r, dz / r])
-    else:
-        z = [rh, math.atan2(dy, dx)]
-        rows = [[dx / rh, dy / rh, 0.0, 0.0], [-dy / rh2, dx / rh2, 0.0, 0.0]]
-        if rr:
-            wx, wy = x[2] - own_v[0], x[3] - own_v[1]
-            rdot = (dx * wx + dy * wy) / rh
-            z.append(rdot)
-            k = rdot / rh
-            rows.append([(wx - k * dx) / rh, (wy - k * dy) / rh, dx / rh, dy / rh])
-    m = len(z)
-    n = 2 * dim + nb
-    if not nb:
-        flat = []
-        for row in rows:
-            flat += row
-        return np.array(z), np.array(flat).reshape(m, n)
-    zb = [0.0] * nb
-    flat = []
-    for row in rows:
-        flat += row
-        flat += zb
-    for j, row in enumerate(bias_rows):
-        if row < m:  # a range-rate bias row is absent when the range rate is not used
-            z[row] += x[2 * dim + j]
-            flat[row * n + 2 * dim + j] = 1.0
-    return np.array(z), np.array(flat).reshape(m, n)
+    return _compiled_h_and_jacobian(
+        np.asarray(x, dtype=float), np.asarray(own_p, dtype=float), np.asarray(own_v, dtype=float), int(dim),
+        bool(rr), np.asarray(bias_rows, dtype=np.int64).reshape(-1),
+    )  # fmt: skip
 
 
 def radar_residual(a, b) -> np.ndarray:

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from ...tracking.kernels import cv_matrices, ekf_update, inverse, largest_sigma, wrap_pi
+from ...tracking.kernels import cv_matrices, ekf_update, inverse, largest_sigma, radar_h_and_jacobian, wrap_pi
 from .common import hypot
 
 __all__ = ["CompiledRadarSource", "RadarSourceState", "source_step", "supported", "track_along", "associate_along"]
@@ -136,50 +136,6 @@ class RadarSourceState:
 
 
 # ---------------------------------------------------------------------------------------------- the models
-@njit(cache=True)
-def _h_and_jacobian(x, own_p, own_v, dim, rr, bias_rows):
-    """:func:`pncag_fdm.tracking.models.radar_h_and_jacobian`, the same operations."""
-    n = x.shape[0]
-    m = dim + (1 if rr else 0)
-    z = np.zeros(m)
-    hj = np.zeros((m, n))
-    dx, dy = x[0] - own_p[0], x[1] - own_p[1]
-    rh2 = dx * dx + dy * dy
-    rh = math.sqrt(rh2)
-    if dim == 3:
-        dz = x[2] - own_p[2]
-        r2 = rh2 + dz * dz
-        r = math.sqrt(r2)
-        z[0], z[1], z[2] = r, math.atan2(dy, dx), math.atan2(dz, rh)
-        c = dz / (r2 * rh)
-        hj[0, 0], hj[0, 1], hj[0, 2] = dx / r, dy / r, dz / r
-        hj[1, 0], hj[1, 1] = -dy / rh2, dx / rh2
-        hj[2, 0], hj[2, 1], hj[2, 2] = -dx * c, -dy * c, rh / r2
-        if rr:
-            wx, wy, wz = x[3] - own_v[0], x[4] - own_v[1], x[5] - own_v[2]
-            rdot = (dx * wx + dy * wy + dz * wz) / r
-            z[3] = rdot
-            k = rdot / r
-            hj[3, 0], hj[3, 1], hj[3, 2] = (wx - k * dx) / r, (wy - k * dy) / r, (wz - k * dz) / r
-            hj[3, 3], hj[3, 4], hj[3, 5] = dx / r, dy / r, dz / r
-    else:
-        z[0], z[1] = rh, math.atan2(dy, dx)
-        hj[0, 0], hj[0, 1] = dx / rh, dy / rh
-        hj[1, 0], hj[1, 1] = -dy / rh2, dx / rh2
-        if rr:
-            wx, wy = x[2] - own_v[0], x[3] - own_v[1]
-            rdot = (dx * wx + dy * wy) / rh
-            z[2] = rdot
-            k = rdot / rh
-            hj[2, 0], hj[2, 1], hj[2, 2], hj[2, 3] = (wx - k * dx) / rh, (wy - k * dy) / rh, dx / rh, dy / rh
-    for j in range(bias_rows.shape[0]):
-        row = bias_rows[j]
-        if row < m:
-            z[row] += x[2 * dim + j]
-            hj[row, 2 * dim + j] = 1.0
-    return z, hj
-
-
 @njit(cache=True)
 def _residual(z, h):
     """:func:`pncag_fdm.tracking.models.radar_residual`: ``z - h``, the azimuth wrapped."""
@@ -294,18 +250,18 @@ def _update_track(st_cfg, xs, ps, mx, mp, mu, i, z, r, own_p, own_v, rr, bias_ro
     """The track updated with the measurement ``z`` (noise ``r``); returns the NIS (the mixture's prior one)."""
     dim = int(st_cfg[C_DIM])
     if st_cfg[C_IMM] == 0.0:
-        h, hj = _h_and_jacobian(xs[i, 0], own_p, own_v, dim, rr, bias_rows)
+        h, hj = radar_h_and_jacobian(xs[i, 0], own_p, own_v, dim, rr, bias_rows)
         y = _residual(z, h)
         x, p, s, si = ekf_update(xs[i, 0], ps[i, 0], y, hj, r)
         xs[i, 0], ps[i, 0], mx[i], mp[i] = x, p, x, p
         return (si @ y) @ y
-    h, hj = _h_and_jacobian(mx[i], own_p, own_v, dim, rr, bias_rows)
+    h, hj = radar_h_and_jacobian(mx[i], own_p, own_v, dim, rr, bias_rows)
     s = (hj @ mp[i]) @ hj.T + r
     y = _residual(z, h)
     nis = y @ np.linalg.solve(s, y)
     ll = np.empty(2)
     for j in range(2):
-        hm, hjm = _h_and_jacobian(xs[i, j], own_p, own_v, dim, rr, bias_rows)
+        hm, hjm = radar_h_and_jacobian(xs[i, j], own_p, own_v, dim, rr, bias_rows)
         ym = _residual(z, hm)
         x, p, sm, _ = ekf_update(xs[i, j], ps[i, j], ym, hjm, r)
         xs[i, j], ps[i, j] = x, p
@@ -457,7 +413,7 @@ def _process_scan(cfg, run, info, xs, ps, mx, mp, mu, stubs, bias_rows, t, own_p
             use_rr[i] = rr and _range_rate_usable(mx, mp, i, dim, own_p, sig[nchan - 1])
             mi = nchan if (use_rr[i] or not rr) else nchan - 1
             r_i = np.ascontiguousarray(r_eff[:mi, :mi])
-            h, hj = _h_and_jacobian(mx[i], own_p, own_v, dim, use_rr[i], bias_rows)
+            h, hj = radar_h_and_jacobian(mx[i], own_p, own_v, dim, use_rr[i], bias_rows)
             s = (hj @ mp[i]) @ hj.T + r_i
             y = z[:mi] - h
             y[1] = _mod_2pi_centred(y[1])
@@ -729,36 +685,33 @@ class CompiledRadarSource:
         self.state = RadarSourceState.of(sensors, tracker, dim, self._rng)
         self._seen = np.zeros((MAX_SLOTS, 45))
 
-    def along(self, t_s, own_p, own_v) -> np.ndarray:
-        """:func:`track_along` over the times ``t_s`` with the ownship's states there (``(n, 3)`` arrays)."""
+    def _arrays(self) -> tuple:
+        """The state's arrays and the radar's generator, as the compiled functions take them."""
+        st = self.state
+        return (st.cfg, st.run, st.info, st.xs, st.ps, st.mx, st.mp, st.mu, st.stubs, st.slot_of, st.base,
+                st.bias_rows, self._rng)  # fmt: skip
+
+    def _flight(self, t_s, own_p, own_v) -> tuple:
+        """The times, the ownship's states there and the intruder's, as contiguous arrays."""
         t = np.ascontiguousarray(t_s, dtype=float)
         ip, iv = self.intruder.track(t)
-        st = self.state
-        return track_along(
-            st.cfg, st.run, st.info, st.xs, st.ps, st.mx, st.mp, st.mu, st.stubs, st.slot_of, st.base, st.bias_rows,
-            self._rng, t, np.ascontiguousarray(own_p, dtype=float), np.ascontiguousarray(own_v, dtype=float),
-            np.ascontiguousarray(ip), np.ascontiguousarray(iv),
-        )  # fmt: skip
+        own_p, own_v = (np.ascontiguousarray(a, dtype=float) for a in (own_p, own_v))
+        return t, own_p, own_v, np.ascontiguousarray(ip), np.ascontiguousarray(iv)
+
+    def along(self, t_s, own_p, own_v) -> np.ndarray:
+        """:func:`track_along` over the times ``t_s`` with the ownship's states there (``(n, 3)`` arrays)."""
+        return track_along(*self._arrays(), *self._flight(t_s, own_p, own_v))
 
     def associate(self, t_s, own_p, own_v, horizontal: bool) -> tuple[np.ndarray, np.ndarray]:
         """:func:`associate_along` over the times ``t_s`` with the ownship's states there."""
-        t = np.ascontiguousarray(t_s, dtype=float)
-        ip, iv = self.intruder.track(t)
-        st = self.state
-        return associate_along(
-            st.cfg, st.run, st.info, st.xs, st.ps, st.mx, st.mp, st.mu, st.stubs, st.slot_of, st.base, st.bias_rows,
-            self._rng, t, np.ascontiguousarray(own_p, dtype=float), np.ascontiguousarray(own_v, dtype=float),
-            np.ascontiguousarray(ip), np.ascontiguousarray(iv), horizontal,
-        )  # fmt: skip
+        return associate_along(*self._arrays(), *self._flight(t_s, own_p, own_v), horizontal)
 
     def __call__(self, t_s: float, own):
         from ...guidance.types import ThreatEstimate
 
         intr = self.intruder.state_at(t_s)
-        st = self.state
         nslot = source_step(
-            st.cfg, st.run, st.info, st.xs, st.ps, st.mx, st.mp, st.mu, st.stubs, st.slot_of, st.base,
-            st.bias_rows, self._rng, float(t_s), np.array(own.position_m, float), np.array(own.velocity_mps, float),
+            *self._arrays(), float(t_s), np.array(own.position_m, float), np.array(own.velocity_mps, float),
             np.array(intr.position_m, float), np.array(intr.velocity_mps, float), self._seen,
         )  # fmt: skip
         out = []
