@@ -3,7 +3,8 @@
 The setting: dt 0.01 s, guidance at 20 Hz, 200 s encounters (parametric: straight intruders, t_cpa 140 s
 and 60 s after it). Each case flies its law and the unequipped ownship on the same encounters, each flight
 counted as one encounter flown: ``2d`` the 2D law, ``3d`` the 3D law (its cylinder of 1341 m and 151 m),
-``mvp`` MVP in 2D (heading and speed), each on ``truth`` and on the default ``radar``. Both paths fly the
+``mvp`` MVP in 2D (heading and speed), each on ``truth`` and on the default ``radar``; ``none radar`` the
+unequipped flight alone on radar (the kernel with the compiled radar source). Both paths fly the
 same encounters in this process, interleaved in rounds so that the machine's drift affects both alike; the
 ratio is of the rates. Drawing the encounters is not timed (it is the same for both paths); each kernel is
 compiled (or loaded from numba's cache) before timing. A case the compiled path does not fly (see
@@ -12,14 +13,14 @@ compiled (or loaded from numba's cache) before timing. A case the compiled path 
     python scripts/bench_campaign.py [--encounters N] [--scalar M] [--jsbsim K] [--draws D] [--source E]
                                      [--rounds R] [--seed S] [--cases 2d-truth,mvp-truth,...]
 
-Prints, a line each, ``point-mass campaign encounters/s [2d truth]: X`` (and ``[3d truth]``, ``[mvp
-truth]``, ``[2d radar]``, ``[3d radar]``, ``[mvp radar]``) with the scalar path's rate, the ratio and its
-spread over the rounds; ``jsbsim campaign encounters/s per worker: Z``; and ``mit-ll draws/s: W``: a whole
-draw of an MIT LL campaign's encounter (the two tracks from the model, their pairing, the scenario), with
-the dynamic network compiled (:mod:`pncag_fdm.encounters.sampling`), beside the same draws with the Python
-loop it replaces (``EncounterModel.compiled = False``), the same encounters in rounds; and ``radar source
-per 200 s encounter``: the radar, tracker and source of one flight compiled (asked from a compiled loop)
-against the scalar ``TrackedSource``, the same calls.
+Prints, a line each, ``point-mass campaign encounters/s [2d truth]: X`` (and ``[3d truth]``, ``[mvp truth]``,
+``[2d radar]``, ``[3d radar]``, ``[mvp radar]``, ``[none radar]``) with the scalar path's rate, the ratio and
+its spread over the rounds; ``jsbsim campaign encounters/s per worker: Z``; and ``mit-ll draws/s: W``: a whole
+draw of an MIT LL campaign's encounter (the two tracks from the model, their pairing, the scenario), with the
+dynamic network compiled (:mod:`pncag_fdm.encounters.sampling`), beside the same draws with the Python loop it
+replaces (``EncounterModel.compiled = False``), the same encounters in rounds; and ``radar source per 200 s
+encounter``: the radar, tracker and source of one flight compiled (asked from a compiled loop) against the
+scalar ``TrackedSource``, the same calls.
 """
 
 from __future__ import annotations
@@ -191,6 +192,7 @@ CASES = {
     "3d-radar": ({"law": "3d", "safety_half_height_m": 151.0, "altitude_min_m": 0.0, "altitude_max_m": 15000.0},
                  "pncag", "radar"),
     "mvp-radar": ({}, "mvp", "radar"),
+    "none-radar": ({}, None, "radar"),  # the unequipped ownship alone, with its radar source
 }  # fmt: skip
 
 
@@ -211,24 +213,24 @@ def encounters(count: int, seed: int, guidance: dict | None = None):
 def bench_case(name: str, n_fast: int, n_slow: int, rounds: int, seed: int) -> None:
     """Print one case's line: the compiled rate (if it flies compiled), the scalar one and their ratio."""
     guidance, law, sensor = CASES[name]
-    laws = ("none", law)
+    laws = ("none",) if law is None else ("none", law)
     scs = encounters(max(n_fast, n_slow * rounds), seed, guidance)
     why = next((w for a in laws if (w := compiled.unsupported(scs[0], a, sensor)) is not None), None)
     if why is None:
-        compiled.fly_laws(scs[0], laws)  # compile, or load the cache
+        compiled.fly_laws(scs[0], laws, sensor=sensor)  # compile, or load the cache
     fast, slow = [], []
     for r in range(rounds):
         if why is None:
             t0 = time.perf_counter()
             for sc in scs[:n_fast]:
                 for a in laws:  # each law on its own, as a campaign with only that law would
-                    compiled.fly(sc, a)
-            fast.append(2 * n_fast / (time.perf_counter() - t0))
+                    compiled.fly(sc, a, sensor=sensor)
+            fast.append(len(laws) * n_fast / (time.perf_counter() - t0))
         t0 = time.perf_counter()
         for sc in scs[r * n_slow : (r + 1) * n_slow]:
             for a in laws:
                 summary_row(run(sc, model="point-mass", avoidance=a, sensor=sensor, seed=seed))
-        slow.append(2 * n_slow / (time.perf_counter() - t0))
+        slow.append(len(laws) * n_slow / (time.perf_counter() - t0))
     label = f"point-mass campaign encounters/s [{name.replace('-', ' ')}]"
     y = statistics.median(slow)
     scalar = f"scalar {y:.2f} (rounds {', '.join(f'{v:.2f}' for v in slow)})"
