@@ -315,7 +315,7 @@ def _remove_track(run, info, xs, ps, mx, mp, mu, i):
 
 
 @njit(cache=True)
-def _new_track(cfg, run, info, xs, ps, mx, mp, mu, stub, t, z1, own_p1, sig, bsig, nchan, bias_rows):
+def _new_track(cfg, run, info, xs, ps, mx, mp, mu, stub, t, z1, own_p1, sig, bsig, bias_rows):
     """A track started from a stub and a detection: two-point initiation with the bias states' prior."""
     dim = int(cfg[C_DIM])
     big_t = t - stub[0]
@@ -489,8 +489,7 @@ def _process_scan(cfg, run, info, xs, ps, mx, mp, mu, stubs, bias_rows, t, own_p
     if pair >= 0:
         if int(run[R_NTR]) == 0:
             run[R_TRACK_RR] = 1.0 if rr else 0.0
-        _new_track(cfg, run, info, xs, ps, mx, mp, mu, stubs[pair].copy(), t, z, own_p, sig, bsig, nchan,
-                   bias_rows)  # fmt: skip
+        _new_track(cfg, run, info, xs, ps, mx, mp, mu, stubs[pair].copy(), t, z, own_p, sig, bsig, bias_rows)
         for a in range(pair, ns - 1):
             stubs[a] = stubs[a + 1]
         run[R_NS] = ns - 1
@@ -599,6 +598,8 @@ def source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_r
             x, p = _predict_kin(cfg, mx, mp, mu, info, i, t)
             p = 0.5 * (p + np.ascontiguousarray(p.T))
             tid = int(info[i, T_ID])
+            if tid >= slot_of.shape[0] or run[R_NEXT_SLOT] >= base.shape[0]:
+                raise ValueError("the compiled radar source ran out of track identities or slots")
             if slot_of[tid] < 0:
                 slot_of[tid] = int(run[R_NEXT_SLOT])
                 run[R_NEXT_SLOT] += 1.0
