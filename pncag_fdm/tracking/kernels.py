@@ -93,21 +93,15 @@ def largest_sigma(p, start, dim):
 def wrap_pi(a):
     """``a`` wrapped to (-pi, pi]: ``math.remainder(a, 2 pi)`` (exact), with -pi taken to pi.
 
-    The IEEE remainder from ``fmod`` (exact) and one exact subtraction of ``2 pi`` (Sterbenz: the two are
-    within a factor of two), the tie at half a turn going to the even quotient as ``remainder`` takes it.
+    ``fmod`` is exact, and so is one subtraction of ``2 pi`` from a remainder past half a turn (Sterbenz: the
+    two are within a factor of two); at exactly half a turn either quotient gives pi once -pi is taken to pi.
     """
-    r = np.fmod(a, TWO_PI)
-    half = 0.5 * TWO_PI
-    ar = abs(r)
-    if ar > half or (ar == half and _odd_quotient(a, r)):
-        r = r - TWO_PI if r > 0.0 else r + TWO_PI
-    return math.pi if r <= -math.pi else r
-
-
-@njit(cache=True)
-def _odd_quotient(a, r):
-    """Whether ``(a - r) / 2 pi``, the integer quotient of ``fmod``, is odd."""
-    return np.fmod(abs((a - r) / TWO_PI), 2.0) == 1.0
+    w = np.fmod(a, TWO_PI)
+    if w > math.pi:
+        w -= TWO_PI
+    elif w < -math.pi:
+        w += TWO_PI
+    return math.pi if w <= -math.pi else w
 
 
 @njit(cache=True)

@@ -14,9 +14,9 @@ from numba.core import cgutils, types
 from numba.extending import intrinsic
 
 from ...core.standards import DO365, F3442
+from ...tracking.kernels import wrap_pi
 
 GUARD = 1.0 + 1e-9
-_TWO_PI = 2.0 * math.pi
 
 #: the kernels' output vector, by name (the kernels write ``OUT_AT.<name>``,
 #: :func:`~pncag_fdm.studies.compiled.fly_laws` reads the names)
@@ -172,12 +172,5 @@ def hypot3(a, b, c):
     return _vector_norm(x, y, z, mx)
 
 
-@njit(cache=True, inline="always")
-def wrap(a):
-    """``wrap_pi`` of a number: IEEE remainder by 2 pi (exact), then (-pi, pi]."""
-    w = np.fmod(a, _TWO_PI)
-    if w > math.pi:
-        w -= _TWO_PI
-    elif w < -math.pi:
-        w += _TWO_PI
-    return math.pi if w <= -math.pi else w
+#: ``wrap_pi`` of a number (the tracker's compiled one, :func:`pncag_fdm.tracking.kernels.wrap_pi`)
+wrap = wrap_pi
