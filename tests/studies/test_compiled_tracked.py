@@ -24,8 +24,10 @@ from pncag_fdm.tracking import kernels, models
 from pncag_fdm.tracking.config import tracker_config_from_mapping
 
 
-def _scenario(law: str, seed: int, tracker: dict | None = None):
-    """An MIT LL encounter (ownship 120 m/s at 3000 m, closest approach at 120 s) for the 2D or 3D law."""
+def _scenario(law: str, seed: int, tracker: dict | None = None, guidance: dict | None = None,
+              uncertainty: dict | None = None, radar: dict | None = None):  # fmt: skip
+    """An MIT LL encounter (ownship 120 m/s at 3000 m, closest approach at 120 s) for the 2D or 3D law, with
+    the tables given merged in."""
     rng = np.random.default_rng(seed)
     enc = pair_encounter(EncounterModel.shipped(), rng, own_speed_mps=120.0, own_altitude_m=3000.0, t_cpa_s=120.0,
                          duration_s=150.0)  # fmt: skip
@@ -38,8 +40,10 @@ def _scenario(law: str, seed: int, tracker: dict | None = None):
     mapping["ownship"] = {**mapping["ownship"], "position_m": [0.0, 0.0, 3000.0], "speed_mps": 120.0,
                           "heading_deg": 0.0, "goal_m": [0.0, 40000.0, 3000.0]}  # fmt: skip
     mapping["simulation"] = {**mapping["simulation"], "duration_s": 150.0}
-    mapping["sensors"] = {"source": "radar"}
+    mapping["sensors"] = {"source": "radar", "radar": radar or {}}
     mapping["tracker"] = tracker or {}
+    mapping["guidance"].update(guidance or {})
+    mapping["uncertainty"] = uncertainty or {}
     sc = from_mapping(mapping, where="<test>")
     intruder = TrajectoryIntruder("i", enc.times_s, enc.positions_m, enc.velocities_mps)
     return dataclasses.replace(sc, intruders=(intruder,))
@@ -242,4 +246,76 @@ def test_the_unequipped_flight_on_radar_flies_the_shipped_intruders(name):
 def test_many_unequipped_flights_on_radar_are_the_scalar_rows(law):
     """120 MIT LL encounters per dimension (seed 2000 onward): the same rows both ways."""
     bad = [seed for seed in range(120) if _unequipped_both_ways(_scenario(law, 2000 + seed), seed, (seed, 1))]
+    assert bad == []
+
+
+# --------------------------------------------------------------------------- the 2D law on radar, compiled
+def _equipped_both_ways(sc, seed: int, key: tuple) -> list:
+    from pncag_fdm.evaluation.metrics import summary_row
+    from pncag_fdm.studies import compiled
+
+    a = summary_row(run(sc, model="point-mass", avoidance="pncag", sensor="radar", seed=seed, spawn_key=key))
+    b = compiled.fly(sc, "pncag", seed=seed, spawn_key=key, sensor="radar")
+    return _rows_agree(a, b)
+
+
+#: the campaign defaults' law: the well-clear region with its margin, a bounded command, 20 Hz
+CAMPAIGN_2D = {"region": "do365", "region_margin": 0.2, "max_accel_mps2": 20.0, "rate_hz": 20.0}
+
+
+@pytest.mark.parametrize("guidance", [{}, CAMPAIGN_2D], ids=["paper-region", "well-clear-region"])
+@pytest.mark.parametrize("seed", [31, 32, 33])
+def test_the_2d_law_on_radar_is_the_scalar_row(guidance, seed):
+    """The 2D kernel on the compiled radar source with the uncertainty-aware law (aware.step_2d): the scalar
+    row, the alerting figures included."""
+    sc = _scenario("2d", seed, guidance=guidance)
+    assert _equipped_both_ways(sc, seed, (seed, 2)) == []
+
+
+@pytest.mark.parametrize(
+    "uncertainty, radar",
+    [
+        ({"mode": "off"}, {}),  # the paper's law on tracks: no gate, no growth, the paper's side rule
+        ({"one_sided": False, "release_s": 0.0}, {}),
+        ({"persistence_s": 0.0, "maturity_updates": 0, "max_inflation_m": 200.0}, {}),
+        ({"urgent_time_s": 200.0, "inflation_horizon_s": 5.0}, {}),
+        # a radar that misses half its scans: tracks lost and started again, the threat coasted
+        ({}, {"detection_probability": 0.5}),
+        ({"mode": "off"}, {"detection_probability": 0.4, "max_range_m": 6000.0}),
+    ],
+    ids=["off", "two-sided", "no-gates", "urgent", "coasting", "off-coasting"],
+)
+def test_each_option_of_the_law_on_tracks_is_the_scalar_row(uncertainty, radar):
+    bad = []
+    for seed in (41, 42, 43):
+        sc = _scenario("2d", seed, guidance=CAMPAIGN_2D, uncertainty=uncertainty, radar=radar)
+        bad += _equipped_both_ways(sc, seed, (seed,))
+    assert bad == []
+
+
+def test_the_coasting_cases_coast_a_threat():
+    """The radar that misses half its scans reaches the law's coast: in one of those flights the law avoids
+    at an update where the intruder has no track (its threat's last estimate carried forward)."""
+    from pncag_fdm.guidance.types import Mode
+
+    def coasts(seed: int) -> bool:
+        sc = _scenario("2d", seed, guidance=CAMPAIGN_2D, radar={"detection_probability": 0.5})
+        c = run(sc, model="point-mass", avoidance="pncag", sensor="radar", seed=seed, spawn_key=(seed,)).columns
+        return bool(np.any((c["mode"] == Mode.AVOIDANCE) & (c["int0_track"] < 0)))
+
+    assert any(coasts(seed) for seed in (41, 42, 43))
+
+
+@pytest.mark.parametrize("name", ["paper-2d-case1", "paper-2d-case3"])
+def test_the_2d_law_on_radar_flies_the_shipped_intruders(name):
+    """A straight and a turning intruder of the shipped cases, on their own radar defaults."""
+    assert _equipped_both_ways(load_scenario(name), 5, ()) == []
+
+
+@pytest.mark.slow
+def test_many_flights_of_the_2d_law_on_radar_are_the_scalar_rows():
+    """150 MIT LL encounters with the campaign's law (seed 3000 onward) and 50 with the paper's region: the
+    same rows both ways."""
+    bad = [s for s in range(150) if _equipped_both_ways(_scenario("2d", 3000 + s, guidance=CAMPAIGN_2D), s, (s,))]
+    bad += [s for s in range(50) if _equipped_both_ways(_scenario("2d", 3500 + s), s, (s, 7))]
     assert bad == []

@@ -35,10 +35,12 @@ import math
 
 import numpy as np
 
+from ...core.randomness import RunSeeds
+from . import aware, pncag2d
 from . import baseline as baseline_kernel
-from . import pncag2d
 from .common import LINE, LINE_AT, N_OUT, OUT, STRAIGHT, TABLE, TURNING, WC
 from .pncag2d import PARAMS
+from .tracked import MAX_SLOTS, CompiledRadarSource, empty_arrays
 
 __all__ = ["fly", "fly_laws", "unsupported"]
 
@@ -53,8 +55,9 @@ def unsupported(scenario, avoidance: str, sensor: str | None) -> str | None:
         return f"avoidance {avoidance!r}"
     suite = sensor_suite(scenario, sensor)
     if suite is not None:
-        if avoidance != "none":
-            return "tracked intruders with an avoidance law (on tracks the unequipped flight alone flies compiled)"
+        if avoidance == "mvp" or (avoidance == "pncag" and g.law != "2d"):
+            return (f"tracked intruders with {'MVP' if avoidance == 'mvp' else 'the 3D law'} (on tracks the 2D law "
+                    "and the unequipped flight fly compiled)")  # fmt: skip
         from .tracked import supported
 
         why = supported(suite, scenario.tracker, scenario)
@@ -114,6 +117,7 @@ def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = (), 
         ip, iv = (np.ascontiguousarray(a) for a in intr.track(t))
 
     def kernel(avoidance: str, probe: bool) -> dict:
+        on_tracks = suite is not None and avoidance == "pncag"
         values = {
             "dt": dt, "total": float(total), "per_update": float(per_update),
             "x": own.position_m[0], "y": own.position_m[1], "z": own.position_m[2],
@@ -127,8 +131,22 @@ def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = (), 
             "protected_radius": g.protected_radius_m, "horizon": g.horizon_s,
         }  # fmt: skip
         params = np.array([values[name] for name in PARAMS], dtype=float)
-        out = pncag2d.kernel(params, t, ip, iv, line, WC)
-        return {name: float(out[i]) for i, name in enumerate(OUT)}
+        if on_tracks:  # the law on the radar source's tracks, the association recorded at each update
+            src = CompiledRadarSource(scenario, suite, scenario.tracker, RunSeeds(seed, tuple(spawn_key)))
+            arrays = src.arrays()
+            rec = np.full((total // per_update + 2, 9), np.nan)
+            mem = aware.memory(MAX_SLOTS)
+        else:
+            # perfect information: the source's arrays are the kernel's types, never read; no number is drawn
+            arrays, rec, mem = empty_arrays() + (np.random.default_rng(0),), np.empty((0, 9)), np.empty(0)
+        up = aware.uncertainty_params(g)
+        out = pncag2d.kernel(params, t, ip, iv, line, WC, up, mem, arrays[:-1], arrays[-1], rec)
+        o = {name: float(out[i]) for i, name in enumerate(OUT)}
+        if on_tracks:
+            rec = rec[np.isfinite(rec[:, 0])]
+            o["tracked"] = _tracked_figures(scenario, t, o, rec[:, 0], rec[:, 1].astype(np.int64),
+                                            rec[:, 2].astype(np.int64), rec[:, 3:9])  # fmt: skip
+        return o
 
     def baseline(avoidance: str) -> dict:
         params = baseline_kernel.baseline_params(scenario, avoidance, dt, total, per_update)
@@ -137,20 +155,25 @@ def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = (), 
         o = {name: float(out[i]) for i, name in enumerate(OUT)}
         o["time_h"], o["time_v"] = float(out[N_OUT]), float(out[N_OUT + 1])
         if suite is not None:
-            o["tracked"] = _tracked_figures(scenario, suite, seed, spawn_key, t, o, record)
+            rec = record[np.isfinite(record[:, 0])]
+            src = CompiledRadarSource(scenario, suite, scenario.tracker, RunSeeds(seed, tuple(spawn_key)))
+            slots, est = src.associate(rec[:, 0], rec[:, 2:5], rec[:, 5:8], scenario.guidance.law == "2d")
+            o["tracked"] = _tracked_figures(scenario, t, o, rec[:, 0], rec[:, 1].astype(np.int64), slots, est)
         return o
 
     # the 2D law's kernel flies the unequipped ownship of a 2D, level start (and asks there whether the law
     # would avoid); the baseline kernel flies MVP and every other unequipped flight
     level_2d = g.law == "2d" and own.gamma_rad == 0.0
     flown: dict[str, dict] = {}
-    if suite is not None:  # on tracks: the unequipped flight alone, with its radar source (unsupported())
-        level_2d = False
+    if suite is not None:  # on tracks the unequipped flight flies the baseline kernel, which records its states
+        level_2d_none = False
+    else:
+        level_2d_none = level_2d
     if "none" in laws:
         # the unequipped flight also asks, at every update, whether the law would leave navigation there:
         # if it never would, the equipped flight is this flight, to the bit (the same commands from the
         # same states), and is not flown again
-        if level_2d:
+        if level_2d_none:
             flown["none"] = kernel("none", "pncag" in laws)
             if "pncag" in laws and flown["none"]["triggered"] == 0.0:
                 flown["pncag"] = flown["none"]
@@ -169,19 +192,13 @@ def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = (), 
     return rows
 
 
-def _tracked_figures(scenario, suite, seed, spawn_key, t, o: dict, record: np.ndarray) -> dict:
+def _tracked_figures(scenario, t, o: dict, rec_t, starts, slots, est) -> dict:
     """The alerting figures of a flight on tracks (:func:`pncag_fdm.evaluation.metrics.intruder_figures`'):
-    the radar source asked at every guidance update the kernel recorded, the evaluation's association there,
-    each update's slot held over its samples, and the track's errors at the closest approach."""
-    from ...core.randomness import RunSeeds
-    from .tracked import CompiledRadarSource
-
-    rec = record[np.isfinite(record[:, 0])]
-    src = CompiledRadarSource(scenario, suite, scenario.tracker, RunSeeds(seed, tuple(spawn_key)))
+    from the evaluation's association at each guidance update (its time ``rec_t``, its sample ``starts``, the
+    associated slot, -1 for none, and that slot's estimate), each update's slot held over its samples, and the
+    track's errors at the closest approach."""
     horizontal = scenario.guidance.law == "2d"
-    slots, est = src.associate(rec[:, 0], rec[:, 2:5], rec[:, 5:8], horizontal)
     ts = t[: int(o["samples"])]
-    starts = rec[:, 1].astype(np.int64)
     # sample 0 and the samples after each update's own, up to the next update's, hold that update's view
     held = np.maximum(np.searchsorted(starts, np.arange(ts.size), side="left") - 1, 0)
     slot = slots[held]
@@ -194,7 +211,7 @@ def _tracked_figures(scenario, suite, seed, spawn_key, t, o: dict, record: np.nd
     if slots[u] >= 0:
         truth_p, truth_v = scenario.intruders[0].track(ts[k : k + 1])
         e = est[u].copy()
-        e[:3] += e[3:] * (ts[k] - rec[u, 0])
+        e[:3] += e[3:] * (ts[k] - rec_t[u])
         ep = [float(e[q] - truth_p[0, q]) for q in range(3)]
         ev = [float(e[3 + q] - truth_v[0, q]) for q in range(3)]
         if all(math.isfinite(v) for v in ep + ev):

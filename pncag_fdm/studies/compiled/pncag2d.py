@@ -1,6 +1,9 @@
-"""The 2D law's kernel: :class:`pncag_fdm.guidance.law.PNCAG` (2D, one intruder, perfect information) and the
-unequipped ownship on the point mass's level turns, flown and scored in one loop (see
-:mod:`pncag_fdm.studies.compiled`)."""
+"""The 2D law's kernel: :class:`pncag_fdm.guidance.law.PNCAG` (2D, one intruder) and the unequipped ownship
+on the point mass's level turns, flown and scored in one loop (see :mod:`pncag_fdm.studies.compiled`).
+
+On perfect information the law is written into the loop; on tracks the loop asks the compiled radar
+source (:func:`.tracked.source_step`) at each guidance update and flies :func:`.aware.step_2d` on its
+estimates, recording the evaluation's association of the tracks with the intruder."""
 
 from __future__ import annotations
 
@@ -11,7 +14,9 @@ from numba import njit
 
 from ...core.standards import NMAC_HORIZONTAL_M, NMAC_VERTICAL_M
 from ...guidance.pncag2d import HORIZON_FLOOR
+from .aware import step_2d
 from .common import GUARD, LINE_AT, N_OUT, OUT_AT, STRAIGHT, TURNING, WC_AT, exact_minima, hypot, slots, wrap
+from .tracked import MAX_SLOTS, source_step
 
 _COS_FLOOR = 1e-9
 _MISS_MARGIN = 1.0 + 1e-6
@@ -27,7 +32,10 @@ _P = slots(PARAMS)
 
 
 @njit(cache=True, error_model="numpy")
-def kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar path
+def kernel(params, t, ip, iv, line, wc, up, mem, src, radar_rng, rec):  # compiled; tested against the scalar path
+    # on tracks (``rec`` has a row per guidance update: t, sample, the associated slot, its estimate's p and
+    # v): ``up`` the law's parameters on tracks (aware.UPARAMS), ``mem`` its memory, ``src`` the radar
+    # source's arrays (tracked.RadarSourceState) and ``radar_rng`` its generator
     # a turning intruder: the law sees Intruder.state_at (math), the figures Intruder.track (numpy), as on
     # the scalar path
     turning = line[LINE_AT.kind] == TURNING
@@ -108,6 +116,11 @@ def kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar 
     k = 0  # steps flown
     prev_mode = -1
     px, py, pz = x, y, z
+    on_tracks = rec.shape[0] > 0
+    seen = np.zeros((MAX_SLOTS if on_tracks else 0, 45))
+    coast = np.zeros(45)
+    own_p, own_v, int_p, int_v = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+    n_up = 0
     while k < total:
         # ---- the law (PNCAG._step, 2D, one intruder on perfect information) ----
         # each figure is computed only where the scalar law uses it, by the same operations
@@ -123,7 +136,33 @@ def kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar 
         mode = 0
         a_h = 0.0
         ux, uy, uz = vx, vy, vz
-        if equipped or probe:
+        limit = amax
+        if on_tracks:  # the radar source at this update (sim.loop.simulate), then PNCAG.step on its slots
+            if turning:
+                int_p[0], int_p[1], int_p[2] = lpx, lpy, line[LINE_AT.z] + t_vz * t[j]
+                int_v[0], int_v[1], int_v[2] = ivx, ivy, ivz
+            else:
+                for c in range(3):
+                    int_p[c], int_v[c] = ip[j, c], iv[j, c]
+            own_p[0], own_p[1], own_p[2] = x, y, z
+            own_v[0], own_v[1], own_v[2] = vx, vy, vz
+            nslot = source_step(src[0], src[1], src[2], src[3], src[4], src[5], src[6], src[7], src[8], src[9],
+                                src[10], src[11], radar_rng, t[j], own_p, own_v, int_p, int_v, seen)  # fmt: skip
+            # the evaluation's association (sim.loop.associate_tracks, one intruder, horizontally)
+            best_d2 = np.inf
+            rec[n_up, 0], rec[n_up, 1], rec[n_up, 2] = t[j], j, -1.0
+            for slot in range(nslot):
+                if seen[slot, 0] != 0.0:
+                    dx, dy = seen[slot, 1] - int_p[0], seen[slot, 2] - int_p[1]
+                    d2 = dx * dx + dy * dy + 0.0
+                    if d2 < best_d2:
+                        best_d2 = d2
+                        rec[n_up, 2] = slot
+                        rec[n_up, 3:9] = seen[slot, 1:7]
+            n_up += 1
+            mode, a_h, ux, uy, uz, limit = step_2d(up, mem, seen, nslot, coast, t[j], x, y, vx, vy, vz, nav_n, rp, tie,
+                                                   lookahead, horizon, amax)  # fmt: skip
+        elif equipped or probe:
             rx = lpx - x
             ry = lpy - y
             vrx = vx - ivx
@@ -211,8 +250,8 @@ def kernel(params, t, ip, iv, line, wc):  # compiled; tested against the scalar 
                 sigma_dot = (grx * -vy - gry * -vx) / rxy2
                 a_h = gain * uxy * sigma_dot
         mag = abs(a_h)
-        if mag > amax:
-            a_h = a_h * (amax / mag)
+        if mag > limit:
+            a_h = a_h * (limit / mag)
         # ---- the magnitude of the command's ENU vector (normal_accel_enu): |a_h| times a unit vector's norm,
         # |a_h| to rounding (a figure, not fed back)
         a_mag = abs(a_h)

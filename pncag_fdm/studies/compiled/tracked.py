@@ -135,6 +135,14 @@ class RadarSourceState:
         )  # fmt: skip
 
 
+def empty_arrays() -> tuple:
+    """Arrays of :class:`RadarSourceState`'s types and shapes' ranks, empty (a kernel on perfect information
+    takes them and never reads them)."""
+    z = np.zeros
+    return (z(0), z(0), z((0, 0)), z((0, 0, 0)), z((0, 0, 0, 0)), z((0, 0)), z((0, 0, 0)), z((0, 0)), z((0, 0)),
+            np.zeros(0, np.int64), z((0, 0)), np.zeros(0, np.int64))  # fmt: skip
+
+
 # ---------------------------------------------------------------------------------------------- the models
 @njit(cache=True)
 def _residual(z, h):
@@ -686,7 +694,7 @@ class CompiledRadarSource:
         self.state = RadarSourceState.of(sensors, tracker, dim, self._rng)
         self._seen = np.zeros((MAX_SLOTS, 45))
 
-    def _arrays(self) -> tuple:
+    def arrays(self) -> tuple:
         """The state's arrays and the radar's generator, as the compiled functions take them."""
         st = self.state
         return (st.cfg, st.run, st.info, st.xs, st.ps, st.mx, st.mp, st.mu, st.stubs, st.slot_of, st.base,
@@ -701,18 +709,18 @@ class CompiledRadarSource:
 
     def along(self, t_s, own_p, own_v) -> np.ndarray:
         """:func:`track_along` over the times ``t_s`` with the ownship's states there (``(n, 3)`` arrays)."""
-        return track_along(*self._arrays(), *self._flight(t_s, own_p, own_v))
+        return track_along(*self.arrays(), *self._flight(t_s, own_p, own_v))
 
     def associate(self, t_s, own_p, own_v, horizontal: bool) -> tuple[np.ndarray, np.ndarray]:
         """:func:`associate_along` over the times ``t_s`` with the ownship's states there."""
-        return associate_along(*self._arrays(), *self._flight(t_s, own_p, own_v), horizontal)
+        return associate_along(*self.arrays(), *self._flight(t_s, own_p, own_v), horizontal)
 
     def __call__(self, t_s: float, own):
         from ...guidance.types import ThreatEstimate
 
         intr = self.intruder.state_at(t_s)
         nslot = source_step(
-            *self._arrays(), float(t_s), np.array(own.position_m, float), np.array(own.velocity_mps, float),
+            *self.arrays(), float(t_s), np.array(own.position_m, float), np.array(own.velocity_mps, float),
             np.array(intr.position_m, float), np.array(intr.velocity_mps, float), self._seen,
         )  # fmt: skip
         out = []
