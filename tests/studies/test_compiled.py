@@ -130,8 +130,12 @@ def test_what_the_compiled_path_does_not_fly_is_refused():
 
     two = load_scenario("two-intruders-2d")
     assert compiled.unsupported(two, "pncag", "truth") == "not one intruder"
-    assert compiled.unsupported(sc, "pncag", "radar").startswith("tracked intruders with an avoidance law")
-    assert compiled.unsupported(sc, "mvp", "adsb").startswith("tracked intruders with an avoidance law")
+    assert compiled.unsupported(sc, "pncag", "radar") is None  # the 2D law on its radar source
+    assert compiled.unsupported(sc, "mvp", "radar").startswith("tracked intruders with MVP")
+    assert compiled.unsupported(sc, "mvp", "adsb").startswith("tracked intruders with MVP")
+    assert compiled.unsupported(sc, "pncag", "adsb") == (
+        "tracked intruders: sensors.source = 'adsb' (the compiled source is the radar's)"
+    )
     assert compiled.unsupported(sc, "none", "radar") is None  # the unequipped flight with its radar source
     assert compiled.unsupported(sc, "none", "adsb") == (
         "tracked intruders: sensors.source = 'adsb' (the compiled source is the radar's)"
@@ -194,8 +198,13 @@ def test_every_named_slot_of_the_kernel_is_used_and_no_unnamed_one():
     for prefix, names in (("_P", pncag2d.PARAMS), ("OUT_AT", common.OUT), ("WC_AT", common.WELL_CLEAR)):
         assert set(re.findall(rf"\b{prefix}\.(\w+)", source)) == set(names), prefix
     # a straight line's position and velocity are read as vectors from their first slot (_L.x + c, _L.a + c);
-    # a turn starts at an altitude its track carries
-    assert set(re.findall(r"\bLINE_AT\.(\w+)", source)) == set(common.LINE) - {"z"}
+    # a turn's altitude is read for the radar's view of it
+    assert set(re.findall(r"\bLINE_AT\.(\w+)", source)) == set(common.LINE)
     assert not re.search(r"\b(params|out|wc|line)\[\d", source)
     written = set(re.findall(r"\b(?:out\[OUT_AT\.(\w+)\])", source))
     assert written == set(common.OUT)
+    # the law's parameters on tracks, read by name in its step
+    from pncag_fdm.studies.compiled import aware
+
+    assert set(re.findall(r"\b_U\.(\w+)", inspect.getsource(aware))) == set(aware.UPARAMS)
+    assert not re.search(r"\bup\[\d", inspect.getsource(aware))

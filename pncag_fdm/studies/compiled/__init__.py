@@ -137,8 +137,8 @@ def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = (), 
             rec = np.full((total // per_update + 2, 9), np.nan)
             mem = aware.memory(MAX_SLOTS)
         else:
-            # perfect information: the source's arrays are the kernel's types, never read; no number is drawn
-            arrays, rec, mem = empty_arrays() + (np.random.default_rng(0),), np.empty((0, 9)), np.empty(0)
+            # perfect information: no generator, and the source's arrays are never read
+            arrays, rec, mem = empty_arrays() + (None,), np.empty((0, 9)), np.empty(0)
         up = aware.uncertainty_params(g)
         out = pncag2d.kernel(params, t, ip, iv, line, WC, up, mem, arrays[:-1], arrays[-1], rec)
         o = {name: float(out[i]) for i, name in enumerate(OUT)}

@@ -33,9 +33,9 @@ _P = slots(PARAMS)
 
 @njit(cache=True, error_model="numpy")
 def kernel(params, t, ip, iv, line, wc, up, mem, src, radar_rng, rec):  # compiled; tested against the scalar path
-    # on tracks (``rec`` has a row per guidance update: t, sample, the associated slot, its estimate's p and
-    # v): ``up`` the law's parameters on tracks (aware.UPARAMS), ``mem`` its memory, ``src`` the radar
-    # source's arrays (tracked.RadarSourceState) and ``radar_rng`` its generator
+    # on tracks: ``radar_rng`` the radar source's generator (None: perfect information), ``src`` its arrays
+    # (tracked.RadarSourceState), ``up`` the law's parameters on tracks (aware.UPARAMS), ``mem`` its memory,
+    # ``rec`` a row per guidance update: t, sample, the associated slot, its estimate's p and v
     # a turning intruder: the law sees Intruder.state_at (math), the figures Intruder.track (numpy), as on
     # the scalar path
     turning = line[LINE_AT.kind] == TURNING
@@ -116,8 +116,9 @@ def kernel(params, t, ip, iv, line, wc, up, mem, src, radar_rng, rec):  # compil
     k = 0  # steps flown
     prev_mode = -1
     px, py, pz = x, y, z
-    on_tracks = rec.shape[0] > 0
-    seen = np.zeros((MAX_SLOTS if on_tracks else 0, 45))
+    seen = np.zeros((0, 45))
+    if radar_rng is not None:  # on perfect information (None) numba compiles the kernel without this branch
+        seen = np.zeros((MAX_SLOTS, 45))
     coast = np.zeros(45)
     own_p, own_v, int_p, int_v = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
     n_up = 0
@@ -137,7 +138,7 @@ def kernel(params, t, ip, iv, line, wc, up, mem, src, radar_rng, rec):  # compil
         a_h = 0.0
         ux, uy, uz = vx, vy, vz
         limit = amax
-        if on_tracks:  # the radar source at this update (sim.loop.simulate), then PNCAG.step on its slots
+        if radar_rng is not None:  # the radar source at this update (sim.loop.simulate), then PNCAG.step on its slots
             if turning:
                 int_p[0], int_p[1], int_p[2] = lpx, lpy, line[LINE_AT.z] + t_vz * t[j]
                 int_v[0], int_v[1], int_v[2] = ivx, ivy, ivz
