@@ -20,14 +20,14 @@ from numba import njit
 
 from ...core.standards import NMAC_HORIZONTAL_M, NMAC_VERTICAL_M
 from .common import GUARD, LINE_AT, N_OUT, OUT_AT, STRAIGHT, TURNING, WC_AT, exact_minima, hypot, hypot3, slots
+from .mvp import choose_plane, in_conflict, velocity_change
+from .mvp import command as mvp_command
+from .mvp import predict as _predict
 from .pncag3d import command_3d, in_cylinder_conflict, time_to_cpa_3d
 
 __all__ = ["BASELINE_PARAMS", "baseline_params", "kernel"]
 
 _COS_FLOOR = 1e-9
-_TWO_PI = 2.0 * math.pi
-#: a predicted CPA closer than this fraction of R_p to the intruder's track is a tie (guidance.mvp)
-_TIE_FRACTION = 1e-9
 #: guidance.mvp.SPEED_RECOVERED_MPS
 _SPEED_RECOVERED_MPS = 0.05
 
@@ -80,38 +80,6 @@ def baseline_params(scenario, avoidance: str, dt: float, total: int, per_update:
         "altitude_max": g.altitude_max_m, "conflict_lookahead": g.lookahead_s,
     }  # fmt: skip
     return np.array([values[name] for name in BASELINE_PARAMS], dtype=float)
-
-
-@njit(cache=True, inline="always")
-def _remainder_2pi(a):
-    """``math.remainder(a, 2 pi)`` for ``|a| < 3 pi`` (a difference of two ``atan2``): ``a - n 2 pi`` with ``n``
-    the nearest integer to ``a / 2 pi``, ties to even, which is exact."""
-    if a > math.pi:
-        return a - _TWO_PI
-    if a < -math.pi:
-        return a + _TWO_PI
-    return a
-
-
-@njit(cache=True, inline="always")
-def _predict(dx, dy, dz, vx, vy, vz):
-    """guidance.mvp.predict: ``(ok, t_cpa, cx, cy, cz, range_h, closing)`` (ok False: no horizontal motion)."""
-    v2 = vx * vx + vy * vy
-    rh = hypot(dx, dy)
-    if v2 == 0.0:
-        return False, 0.0, 0.0, 0.0, 0.0, rh, False
-    t = -(dx * vx + dy * vy) / v2
-    return True, t, dx + vx * t, dy + vy * t, dz + vz * t, rh, dx * vx + dy * vy < 0.0
-
-
-@njit(cache=True, inline="always")
-def _vertical_target(t_cpa, cx, cy, dz, vx, vy, vz, radius, tau):
-    """guidance.mvp._vertical_target (with horizontal_entry_s): the time and the vertical separation then."""
-    dh = hypot(cx, cy)
-    t = t_cpa
-    if dh < radius:
-        t = t_cpa - math.sqrt(radius * radius - dh * dh) / hypot(vx, vy)
-    return max(t, tau), dz + vz * max(t, 0.0)
 
 
 @njit(cache=True, inline="always")
@@ -288,69 +256,19 @@ def kernel(params, t, ip, iv, line, wc, record):  # compiled; tested against the
                 inside = rh < radius and ((not cylinder) or abs(z - lpz) < half_h)
                 if (not ok) or (not closing and not inside):
                     active = False
-            if not active and ok:  # MVP._in_conflict (intrusion_interval)
-                dh = hypot(cx, cy)
-                if dh < radius:
-                    half = math.sqrt(radius**2 - dh * dh) / hypot(dvx0, dvy0)
-                    lo, hi = tc - half, tc + half
-                    inside = True
-                    if cylinder:
-                        if dvz0 == 0.0:
-                            inside = abs(dz) < half_h
-                        else:
-                            ta, tb = (-half_h - dz) / dvz0, (half_h - dz) / dvz0
-                            lo, hi = max(lo, min(ta, tb)), min(hi, max(ta, tb))
-                    if inside and lo < hi and hi > 0.0 and lo <= lookahead:
-                        active = True
-                        # choose_plane
-                        if directions == 0.0:
-                            plane = _HORIZONTAL
-                        elif directions == 1.0:
-                            plane = _VERTICAL
-                        else:
-                            dv_h = (margin * radius - dh) / max(tc, tau)
-                            tt, dzt = _vertical_target(tc, cx, cy, dz, dvx0, dvy0, dvz0, radius, tau)
-                            dv_z = (margin * half_h - abs(dzt)) / tt
-                            plane = _VERTICAL if dv_z < dv_h else _HORIZONTAL
+            if not active and ok and in_conflict(tc, cx, cy, dz, dvx0, dvy0, dvz0, radius, half_h, cylinder, lookahead):
+                active = True
+                plane = choose_plane(tc, cx, cy, dz, dvx0, dvy0, dvz0, radius, half_h, margin, tau, directions)
             if active:
                 mode = 1
                 plane_now = plane
                 dvx = dvy = dvz = 0.0
-                if ok:  # velocity_change
-                    if plane == _VERTICAL:
-                        tt, dzt = _vertical_target(tc, cx, cy, dz, dvx0, dvy0, dvz0, radius, tau)
-                        s = 1.0 if dzt >= 0.0 else -1.0
-                        dvz = dvz + (margin * half_h - abs(dzt)) / tt * s
-                        dvx = dvx + 0.0
-                        dvy = dvy + 0.0
-                    else:
-                        tt = max(tc, tau)
-                        dh = hypot(cx, cy)
-                        if dh > _TIE_FRACTION * radius:
-                            nx, ny = cx / dh, cy / dh
-                        else:  # on the intruder's track: to the right of the relative motion
-                            vn0 = hypot(dvx0, dvy0)
-                            nx, ny = dvy0 / vn0, -dvx0 / vn0
-                        kk = (margin * radius - dh) / tt
-                        dvx = dvx + kk * nx
-                        dvy = dvy + kk * ny
-                        dvz = dvz + 0.0
-                hx, hy = vx + dvx, vy + dvy
-                changed = dvx != 0.0 or dvy != 0.0
-                if speed_change and changed:
-                    sh = min(max(hypot(hx, hy), nominal * (1.0 - frac_v)), nominal * (1.0 + frac_v))
-                    recovering = True
-                else:
-                    sh = vh
-                psi_err = 0.0
-                if (hx != 0.0 or hy != 0.0) and vh > 0.0:
-                    psi_err = _remainder_2pi(math.atan2(hy, hx) - math.atan2(vy, vx))
-                a_h = vh * psi_err / tau
-                vn = hypot(vh, vz)
-                gamma_err = math.atan2(vz + dvz, sh) - math.atan2(vz, vh)
-                a_v = vn * gamma_err / tau
-                if speed_change and changed:
-                    a_t = (hypot(sh, vz + dvz) - vn) / tau
+                if ok:  # velocity_change, added to the sum
+                    ddx, ddy, ddz = velocity_change(plane, tc, cx, cy, dz, dvx0, dvy0, dvz0, radius, half_h, margin,
+                                                    tau)  # fmt: skip
+                    dvx, dvy, dvz = dvx + ddx, dvy + ddy, dvz + ddz
+                a_h, a_v, a_t, recovering = mvp_command(vx, vy, vz, dvx, dvy, dvz, nominal, speed_change, frac_v,
+                                                        tau, recovering)  # fmt: skip
             bounded = True
         if mode == 0:
             # ---- navigation: MVP._navigate (direct or route), PNCAG's or Unequipped.step ----
