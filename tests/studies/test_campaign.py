@@ -256,7 +256,9 @@ def test_jsbsim_rows_do_not_depend_on_the_number_of_workers(tmp_path):
 
 
 def test_one_encounter_of_a_campaign_folder_flies_again_alone(tmp_path, capsys):
-    """`pncag run DIR --encounter I` flies the row's flight: the same figures (the scalar path, to the bit)."""
+    """`pncag run DIR --encounter I` flies the row's flight again on the scalar path: the same figures (the
+    campaign's row is the compiled path's, whose sums of sample weights are sequential where NumPy's are
+    pairwise: 1e-9 relative, the compiled path's standard; the distances to the bit)."""
     from pncag_fdm.cli import main
 
     text = PARAMETRIC.replace("encounters = 12", "encounters = 4").replace('model = "point-mass"', "")
@@ -270,7 +272,8 @@ def test_one_encounter_of_a_campaign_folder_flies_again_alone(tmp_path, capsys):
     assert summary["spawn_key"] == [2] and summary["information"] == "radar" and summary["model"] == "point-mass"
     for k in ("min_range_m", "hmd_m", "vmd_m", "time_in_avoidance_s", "int0_time_to_cpa_at_first_avoidance_s"):
         v = summary[k] if k in summary else summary["intruders"][0][k.removeprefix("int0_")]
-        assert v == row[k], k
+        assert v == row[k] if k.endswith("_m") else v == pytest.approx(row[k], rel=1e-9, abs=1e-9), k
+    assert row["engine"] == "compiled"
     assert main(["run", str(tmp_path / "o"), "--encounter", "9"]) == 2
     assert "--encounter 9: expected 0 to 3" in capsys.readouterr().err
 

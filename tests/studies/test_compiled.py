@@ -131,8 +131,10 @@ def test_what_the_compiled_path_does_not_fly_is_refused():
     two = load_scenario("two-intruders-2d")
     assert compiled.unsupported(two, "pncag", "truth") == "not one intruder"
     assert compiled.unsupported(sc, "pncag", "radar") is None  # the 2D law on its radar source
-    assert compiled.unsupported(sc, "mvp", "radar").startswith("tracked intruders with MVP")
-    assert compiled.unsupported(sc, "mvp", "adsb").startswith("tracked intruders with MVP")
+    assert compiled.unsupported(sc, "mvp", "radar") is None
+    assert compiled.unsupported(sc, "mvp", "adsb") == (
+        "tracked intruders: sensors.source = 'adsb' (the compiled source is the radar's)"
+    )
     assert compiled.unsupported(sc, "pncag", "adsb") == (
         "tracked intruders: sensors.source = 'adsb' (the compiled source is the radar's)"
     )

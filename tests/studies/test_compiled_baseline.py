@@ -175,8 +175,8 @@ def test_what_the_compiled_path_flies_and_refuses():
     assert compiled.unsupported(tall, "mvp", "truth") is None
     assert compiled.unsupported(tall, "none", "truth") is None
     assert compiled.unsupported(tall, "pncag", "truth") is None
-    assert compiled.unsupported(tall, "mvp", "radar").startswith("tracked intruders with MVP")
-    assert compiled.unsupported(tall, "pncag", "radar").startswith("tracked intruders with the 3D law")
+    assert compiled.unsupported(tall, "mvp", "radar") is None
+    assert compiled.unsupported(tall, "pncag", "radar") is None
     assert compiled.unsupported(tall, "none", "radar") is None
     assert compiled.unsupported(flat, "other", "truth") == "avoidance 'other'"
 

@@ -249,13 +249,13 @@ def test_many_unequipped_flights_on_radar_are_the_scalar_rows(law):
     assert bad == []
 
 
-# --------------------------------------------------------------------------- the 2D law on radar, compiled
-def _equipped_both_ways(sc, seed: int, key: tuple) -> list:
+# ------------------------------------------------------------------------ the laws on radar, compiled
+def _equipped_both_ways(sc, seed: int, key: tuple, law: str = "pncag") -> list:
     from pncag_fdm.evaluation.metrics import summary_row
     from pncag_fdm.studies import compiled
 
-    a = summary_row(run(sc, model="point-mass", avoidance="pncag", sensor="radar", seed=seed, spawn_key=key))
-    b = compiled.fly(sc, "pncag", seed=seed, spawn_key=key, sensor="radar")
+    a = summary_row(run(sc, model="point-mass", avoidance=law, sensor="radar", seed=seed, spawn_key=key))
+    b = compiled.fly(sc, law, seed=seed, spawn_key=key, sensor="radar")
     return _rows_agree(a, b)
 
 
@@ -306,16 +306,62 @@ def test_the_coasting_cases_coast_a_threat():
     assert any(coasts(seed) for seed in (41, 42, 43))
 
 
-@pytest.mark.parametrize("name", ["paper-2d-case1", "paper-2d-case3"])
-def test_the_2d_law_on_radar_flies_the_shipped_intruders(name):
-    """A straight and a turning intruder of the shipped cases, on their own radar defaults."""
-    assert _equipped_both_ways(load_scenario(name), 5, ()) == []
+#: the 3D campaign defaults' law: the well-clear region, 20 Hz
+CAMPAIGN_3D = {"region": "do365", "region_margin": 0.2, "rate_hz": 20.0}
+
+
+@pytest.mark.parametrize(
+    "law, guidance, avoidance",
+    [("3d", {}, "pncag"), ("3d", CAMPAIGN_3D, "pncag"), ("2d", CAMPAIGN_2D, "mvp"), ("3d", CAMPAIGN_3D, "mvp")],
+    ids=["3d-paper-region", "3d-well-clear-region", "mvp-2d", "mvp-3d"],
+)
+def test_the_3d_law_and_mvp_on_radar_are_the_scalar_rows(law, guidance, avoidance):
+    """The baseline kernel on the compiled radar source: the 3D law (aware.step_pncag on the latched
+    cylinder) and MVP (aware.step_mvp, its zones grown by the track's error) against the scalar rows."""
+    bad = []
+    for seed in (51, 52, 53):
+        bad += _equipped_both_ways(_scenario(law, seed, guidance=guidance), seed, (seed, 3), avoidance)
+    assert bad == []
+
+
+@pytest.mark.parametrize(
+    "law, avoidance, uncertainty, radar, mvp",
+    [
+        ("3d", "pncag", {"mode": "off"}, {"detection_probability": 0.5}, {}),
+        ("3d", "pncag", {"persistence_s": 0.0, "release_s": 0.0}, {}, {}),
+        ("2d", "mvp", {"mode": "off"}, {"detection_probability": 0.5}, {}),
+        ("3d", "mvp", {}, {"detection_probability": 0.5}, {"directions": "both", "resume": "route"}),
+        ("2d", "mvp", {"max_inflation_m": 300.0}, {}, {"speed": False, "lookahead_s": 90.0}),
+    ],
+    ids=["3d-off-coasting", "3d-no-gates", "mvp-off-coasting", "mvp-both-coasting", "mvp-heading-only"],
+)
+def test_each_option_of_the_baseline_laws_on_tracks_is_the_scalar_row(law, avoidance, uncertainty, radar, mvp):
+    bad = []
+    for seed in (61, 62):
+        sc = _scenario(law, seed, guidance=CAMPAIGN_3D if law == "3d" else CAMPAIGN_2D, uncertainty=uncertainty,
+                       radar=radar)  # fmt: skip
+        if mvp:
+            sc = dataclasses.replace(sc, mvp=dataclasses.replace(sc.mvp, **mvp))
+        bad += _equipped_both_ways(sc, seed, (seed,), avoidance)
+    assert bad == []
+
+
+@pytest.mark.parametrize("name", ["paper-2d-case1", "paper-2d-case3", "paper-3d-case1-fig16"])
+@pytest.mark.parametrize("avoidance", ["pncag", "mvp"])
+def test_the_laws_on_radar_fly_the_shipped_intruders(name, avoidance):
+    """Straight and turning intruders of the shipped cases, on their own radar defaults."""
+    assert _equipped_both_ways(load_scenario(name), 5, (), avoidance) == []
 
 
 @pytest.mark.slow
-def test_many_flights_of_the_2d_law_on_radar_are_the_scalar_rows():
-    """150 MIT LL encounters with the campaign's law (seed 3000 onward) and 50 with the paper's region: the
-    same rows both ways."""
-    bad = [s for s in range(150) if _equipped_both_ways(_scenario("2d", 3000 + s, guidance=CAMPAIGN_2D), s, (s,))]
-    bad += [s for s in range(50) if _equipped_both_ways(_scenario("2d", 3500 + s), s, (s, 7))]
+@pytest.mark.parametrize(
+    "law, avoidance, guidance", [("2d", "pncag", CAMPAIGN_2D), ("2d", "pncag", {}), ("3d", "pncag", CAMPAIGN_3D),
+                                 ("2d", "mvp", CAMPAIGN_2D), ("3d", "mvp", CAMPAIGN_3D)],
+    ids=["2d-well-clear", "2d-paper", "3d-well-clear", "mvp-2d", "mvp-3d"],
+)  # fmt: skip
+def test_many_flights_of_the_laws_on_radar_are_the_scalar_rows(law, avoidance, guidance):
+    """60 MIT LL encounters per law (seed 3000 onward): the same rows both ways (outside the suite the
+    campaigns of the README were compared in full)."""
+    bad = [s for s in range(60)
+           if _equipped_both_ways(_scenario(law, 3000 + s, guidance=guidance), s, (s,), avoidance)]  # fmt: skip
     assert bad == []

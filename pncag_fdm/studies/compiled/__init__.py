@@ -55,9 +55,6 @@ def unsupported(scenario, avoidance: str, sensor: str | None) -> str | None:
         return f"avoidance {avoidance!r}"
     suite = sensor_suite(scenario, sensor)
     if suite is not None:
-        if avoidance == "mvp" or (avoidance == "pncag" and g.law != "2d"):
-            return (f"tracked intruders with {'MVP' if avoidance == 'mvp' else 'the 3D law'} (on tracks the 2D law "
-                    "and the unequipped flight fly compiled)")  # fmt: skip
         from .tracked import supported
 
         why = supported(suite, scenario.tracker, scenario)
@@ -116,8 +113,25 @@ def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = (), 
             line[:] = (TURNING, *intr.position_m, intr.speed_mps, intr.psi_rad, intr.gamma_rad, intr.turn_rate_rad_s)
         ip, iv = (np.ascontiguousarray(a) for a in intr.track(t))
 
+    def source(law: str) -> tuple:
+        """The kernels' arguments of the information and the law's memory: on tracks the radar source's arrays
+        and generator, the law's memory and the record of the association; on perfect information no
+        generator, empty arrays (never read)."""
+        if suite is None:
+            return empty_arrays(), None, np.empty(0), np.empty((0, 9))
+        src = CompiledRadarSource(scenario, suite, scenario.tracker, RunSeeds(seed, tuple(spawn_key)))
+        arrays = src.arrays()
+        mem = aware.mvp_memory() if law == "mvp" else aware.memory(MAX_SLOTS)
+        return arrays[:-1], arrays[-1], mem, np.full((total // per_update + 2, 9), np.nan)
+
+    def finish(o: dict, rec: np.ndarray) -> dict:
+        if suite is not None:
+            rec = rec[np.isfinite(rec[:, 0])]
+            o["tracked"] = _tracked_figures(scenario, t, o, rec[:, 0], rec[:, 1].astype(np.int64),
+                                            rec[:, 2].astype(np.int64), rec[:, 3:9])  # fmt: skip
+        return o
+
     def kernel(avoidance: str, probe: bool) -> dict:
-        on_tracks = suite is not None and avoidance == "pncag"
         values = {
             "dt": dt, "total": float(total), "per_update": float(per_update),
             "x": own.position_m[0], "y": own.position_m[1], "z": own.position_m[2],
@@ -131,35 +145,24 @@ def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = (), 
             "protected_radius": g.protected_radius_m, "horizon": g.horizon_s,
         }  # fmt: skip
         params = np.array([values[name] for name in PARAMS], dtype=float)
-        if on_tracks:  # the law on the radar source's tracks, the association recorded at each update
-            src = CompiledRadarSource(scenario, suite, scenario.tracker, RunSeeds(seed, tuple(spawn_key)))
-            arrays = src.arrays()
-            rec = np.full((total // per_update + 2, 9), np.nan)
-            mem = aware.memory(MAX_SLOTS)
-        else:
-            # perfect information: no generator, and the source's arrays are never read
-            arrays, rec, mem = empty_arrays() + (None,), np.empty((0, 9)), np.empty(0)
-        up = aware.uncertainty_params(g)
-        out = pncag2d.kernel(params, t, ip, iv, line, WC, up, mem, arrays[:-1], arrays[-1], rec)
-        o = {name: float(out[i]) for i, name in enumerate(OUT)}
-        if on_tracks:
-            rec = rec[np.isfinite(rec[:, 0])]
-            o["tracked"] = _tracked_figures(scenario, t, o, rec[:, 0], rec[:, 1].astype(np.int64),
-                                            rec[:, 2].astype(np.int64), rec[:, 3:9])  # fmt: skip
-        return o
+        arrays, rng, mem, rec = source(avoidance)
+        up = aware.uncertainty_params(g.uncertainty, g.threat_coast_s, g.preempt_ratio)
+        out = pncag2d.kernel(params, t, ip, iv, line, WC, up, aware.law_params(g), mem, arrays, rng, rec)
+        return finish({name: float(out[i]) for i, name in enumerate(OUT)}, rec)
 
     def baseline(avoidance: str) -> dict:
         params = baseline_kernel.baseline_params(scenario, avoidance, dt, total, per_update)
-        record = np.full((total // per_update + 2, 8), np.nan) if suite is not None else np.empty((0, 8))
-        out = baseline_kernel.kernel(params, t, ip, iv, line, WC, record)
+        arrays, rng, mem, rec = source(avoidance)
+        m = scenario.mvp
+        if avoidance == "mvp":
+            up = aware.uncertainty_params(m.uncertainty, m.threat_coast_s)
+        else:
+            up = aware.uncertainty_params(g.uncertainty, g.threat_coast_s, g.preempt_ratio)
+        out = baseline_kernel.kernel(params, t, ip, iv, line, WC, up, aware.law_params(g), aware.mvp_params(m), mem,
+                                     arrays, rng, rec)  # fmt: skip
         o = {name: float(out[i]) for i, name in enumerate(OUT)}
         o["time_h"], o["time_v"] = float(out[N_OUT]), float(out[N_OUT + 1])
-        if suite is not None:
-            rec = record[np.isfinite(record[:, 0])]
-            src = CompiledRadarSource(scenario, suite, scenario.tracker, RunSeeds(seed, tuple(spawn_key)))
-            slots, est = src.associate(rec[:, 0], rec[:, 2:5], rec[:, 5:8], scenario.guidance.law == "2d")
-            o["tracked"] = _tracked_figures(scenario, t, o, rec[:, 0], rec[:, 1].astype(np.int64), slots, est)
-        return o
+        return finish(o, rec)
 
     # the 2D law's kernel flies the unequipped ownship of a 2D, level start (and asks there whether the law
     # would avoid); the baseline kernel flies MVP and every other unequipped flight

@@ -1,13 +1,16 @@
-"""The 2D law on tracks, compiled: :meth:`pncag_fdm.guidance.law.PNCAG.step` (2D) over the slots of a tracked
-information source, with :mod:`pncag_fdm.guidance.uncertainty`'s treatment of a track.
+"""The laws on tracks, compiled: :meth:`pncag_fdm.guidance.law.PNCAG.step` (2D and 3D) and
+:meth:`pncag_fdm.guidance.mvp.MVP.step` over the slots of a tracked information source, with
+:mod:`pncag_fdm.guidance.uncertainty`'s treatment of a track.
 
-What the 2D kernel (:mod:`.pncag2d`) calls at each guidance update of a flight on tracks, with the estimates
-the compiled radar source (:mod:`.tracked`) wrote by slot: the threat's coasting, the release with
-hysteresis, the latched region that only shrinks, the pending conflicts and their persistence, maturity and
-track-quality gates, the threat ranking and its pre-emption, the side from the signed miss, Eq. (1) with the
-well-clear gain or the escape inside the circle, the one-sided rule and the bound of an avoidance on a
-track. Each function mirrors the scalar one it names, operation for operation on floats (the tests fly
-both and demand the same rows).
+What the kernels (:mod:`.pncag2d`, :mod:`.baseline`) call at each guidance update of a flight on tracks, with
+the estimates the compiled radar source (:mod:`.tracked`) wrote by slot. PNCAG: the threat's coasting, the
+release with hysteresis, the latched region that only shrinks, the pending conflicts and their persistence,
+maturity and track-quality gates, the threat ranking and its pre-emption; in 2D the side from the signed
+miss, Eq. (1) with the well-clear gain or the escape inside the circle and the one-sided rule; in 3D the
+latched cylinder flown by :func:`.pncag3d.command_3d`; the bound of an avoidance on a track. MVP: its
+active conflicts, each coasted on its last estimate, its zone grown by the track's error and latched, past
+or kept, the new ones with their planes, the summed change (:mod:`.mvp`). Each function mirrors the scalar
+one it names, operation for operation on floats (the tests fly both and demand the same rows).
 
 A slot's estimate is a row of :func:`.tracked.source_step`'s ``seen``: present, position (3), velocity (3),
 covariance (36, row-major, ``[x, y, z, vx, vy, vz]``), updates, age.
@@ -22,40 +25,92 @@ from numba import njit
 
 from ...guidance.pncag2d import HORIZON_FLOOR
 from ...guidance.uncertainty import UncertaintyParams
+from . import mvp as mv
 from .common import hypot, slots, wrap
+from .pncag3d import command_3d, in_cylinder_conflict, time_to_cpa_3d
 
 #: the law's parameters on tracks, by name (the 2D kernel's ``PARAMS`` carries the rest)
 UPARAMS = (
     "aware", "position_z_score", "velocity_z_score_min", "velocity_z_score_max", "velocity_z_distance_m",
-    "inflation_horizon_s", "max_inflation_m", "persistence_s", "maturity_updates", "urgent_time_s", "release_s",
-    "one_sided", "max_accel_mps2", "threat_coast_s", "preempt_ratio",
+    "vertical_position_z_score", "vertical_velocity_z_score", "inflation_horizon_s", "max_inflation_m",
+    "persistence_s", "maturity_updates", "urgent_time_s", "release_s", "one_sided", "max_accel_mps2",
+    "threat_coast_s", "preempt_ratio",
 )  # fmt: skip
 _U = slots(UPARAMS)
+#: PNCAG's parameters for :func:`step_pncag`, by name (``dim3``: the 3D law)
+LAW_PARAMS = (
+    "dim3", "protected_radius", "protected_half_height", "max_accel", "navigation_constant", "horizon",
+    "tie_tolerance", "lookahead", "latch_plane", "altitude_min", "altitude_max", "blind_time", "hold_time",
+)  # fmt: skip
+_L = slots(LAW_PARAMS)
+#: MVP's parameters for :func:`step_mvp`, by name (``directions``: 0 horizontal, 1 vertical, 2 both)
+MVP_PARAMS = (
+    "radius", "half_height", "cylinder", "margin", "time_constant", "lookahead", "directions", "speed_change",
+    "max_speed_change_fraction",
+)  # fmt: skip
+_V = slots(MVP_PARAMS)
 
-#: the law's memory between updates (:class:`~pncag_fdm.guidance.law.GuidanceMemory`), by slot: the threat
-#: (-1: none), its side, the latched radius (NaN: the params'), the time it has been past since (NaN: not
-#: past), whether and when it was last seen and its estimate then (45), then the time each slot's pending
-#: conflict began (NaN: none)
-M_THREAT, M_SIDE, M_RADIUS, M_PAST, M_HAS_LAST, M_LAST_T, M_LAST = range(7)
+#: PNCAG's memory between updates (:class:`~pncag_fdm.guidance.law.GuidanceMemory`), by slot: the threat (-1:
+#: none), its side, the latched radius and half height (NaN: the params'), the time it has been past since
+#: (NaN: not past), the plane and the vertical direction (3D), whether and when it was last seen and its
+#: estimate then (45), then the time each slot's pending conflict began (NaN: none)
+M_THREAT, M_SIDE, M_RADIUS, M_HALF, M_PAST, M_PLANE, M_VERTICAL, M_HAS_LAST, M_LAST_T, M_LAST = range(10)
 M_PENDING = M_LAST + 45
 ROW = 45
+#: MVP's memory (:class:`~pncag_fdm.guidance.mvp.MVPMemory`' active conflicts; its nominal speed, start and
+#: speed recovery are the kernel's): the number of active conflicts, then per conflict, in order, its slot,
+#: plane, the time it was last seen, its zone's growth (radius, half height) and its estimate then
+V_N, V_CONFLICTS = 0, 1
+V_SLOT, V_PLANE, V_LAST_T, V_GROWN_R, V_GROWN_H, V_LAST = range(6)
+V_WIDTH = V_LAST + 45
+#: most active MVP conflicts at once
+MAX_CONFLICTS = 16
 
 
-def uncertainty_params(g) -> np.ndarray:
-    """The vector :data:`UPARAMS` of a scenario's guidance parameters."""
-    u: UncertaintyParams = g.uncertainty
+def uncertainty_params(u: UncertaintyParams, threat_coast_s: float, preempt_ratio: float = 1.0) -> np.ndarray:
+    """The vector :data:`UPARAMS` of a law's ``[uncertainty]``, its coasting time and its pre-emption ratio."""
     values = {
         "aware": 1.0 if u.aware else 0.0, "one_sided": 1.0 if u.one_sided else 0.0,
-        "maturity_updates": float(u.maturity_updates), "threat_coast_s": g.threat_coast_s,
-        "preempt_ratio": g.preempt_ratio,
+        "maturity_updates": float(u.maturity_updates), "threat_coast_s": threat_coast_s,
+        "preempt_ratio": preempt_ratio,
     }  # fmt: skip
     return np.array([values[n] if n in values else float(getattr(u, n)) for n in UPARAMS])
 
 
+def law_params(g) -> np.ndarray:
+    """The vector :data:`LAW_PARAMS` of a scenario's ``[guidance]`` (:class:`~pncag_fdm.guidance.law.PNCAGParams`)."""
+    values = {
+        "dim3": float(g.law == "3d"), "protected_radius": g.protected_radius_m,
+        "protected_half_height": g.protected_half_height_m, "max_accel": g.max_accel_mps2,
+        "navigation_constant": g.navigation_constant, "horizon": g.horizon_s, "tie_tolerance": g.tie_tolerance_rad,
+        "lookahead": g.lookahead_s, "latch_plane": float(g.latch_plane), "altitude_min": g.altitude_min_m,
+        "altitude_max": g.altitude_max_m, "blind_time": g.blind_time_s, "hold_time": g.vertical_hold_time_s,
+    }  # fmt: skip
+    return np.array([values[n] for n in LAW_PARAMS])
+
+
+def mvp_params(m) -> np.ndarray:
+    """The vector :data:`MVP_PARAMS` of a scenario's ``[mvp]`` (:class:`~pncag_fdm.guidance.mvp.MVPParams`)."""
+    values = {
+        "radius": m.safety_radius_m, "half_height": m.safety_half_height_m, "cylinder": float(m.cylinder),
+        "margin": m.margin, "time_constant": m.time_constant_s, "lookahead": m.lookahead_s,
+        "directions": {"horizontal": 0.0, "vertical": 1.0, "both": 2.0}[m.directions],
+        "speed_change": float(m.speed), "max_speed_change_fraction": m.max_speed_change_fraction,
+    }  # fmt: skip
+    return np.array([values[n] for n in MVP_PARAMS])
+
+
 def memory(max_slots: int) -> np.ndarray:
-    """The memory at the start of an encounter (``GuidanceMemory()``)."""
+    """PNCAG's memory at the start of an encounter (``GuidanceMemory()``)."""
     mem = np.full(M_PENDING + max_slots, np.nan)
-    mem[M_THREAT], mem[M_SIDE], mem[M_HAS_LAST] = -1.0, 0.0, 0.0
+    mem[M_THREAT], mem[M_SIDE], mem[M_PLANE], mem[M_VERTICAL], mem[M_HAS_LAST] = -1.0, 0.0, 0.0, 0.0, 0.0
+    return mem
+
+
+def mvp_memory() -> np.ndarray:
+    """MVP's active conflicts at the start of an encounter (none)."""
+    mem = np.full(V_CONFLICTS + MAX_CONFLICTS * V_WIDTH, np.nan)
+    mem[V_N] = 0.0
     return mem
 
 
@@ -111,6 +166,15 @@ def radius_growth_m(up, e, rx, ry, ux, uy):
 
 
 @njit(cache=True)
+def half_height_inflation_m(up, e, rx, ry, ux, uy):
+    """:func:`~pncag_fdm.guidance.uncertainty.half_height_inflation_m` of a tracked estimate."""
+    t = lever_arm_s(up, rx, ry, ux, uy)
+    grow = (up[_U.vertical_position_z_score] * math.sqrt(pymax(e[7 + 14], 0.0))
+            + up[_U.vertical_velocity_z_score] * math.sqrt(pymax(e[7 + 35], 0.0)) * t)  # fmt: skip
+    return pymin(grow, up[_U.max_inflation_m] / 3.0)
+
+
+@njit(cache=True)
 def gates_pass(up, updates, conflict_for_s, t_cpa_s, growth_m):
     """:func:`~pncag_fdm.guidance.uncertainty.gates_pass`."""
     if t_cpa_s <= up[_U.urgent_time_s]:
@@ -146,10 +210,9 @@ def time_to_cpa_2d(rx, ry, ux, uy):
 
 
 @njit(cache=True)
-def coasted(mem, t, out):
-    """:func:`~pncag_fdm.guidance.types.coasted` of the last-seen estimate in ``mem``, written into ``out``."""
-    last = mem[M_LAST : M_LAST + ROW]
-    dt = t - mem[M_LAST_T]
+def coasted(last, last_t, t, out):
+    """:func:`~pncag_fdm.guidance.types.coasted` of the estimate row ``last`` seen at ``last_t``, into ``out``."""
+    dt = t - last_t
     out[0] = 1.0
     for a in range(3):
         out[1 + a] = last[1 + a] + last[4 + a] * dt
@@ -166,21 +229,36 @@ def coasted(mem, t, out):
 
 
 @njit(cache=True)
-def _region(up, rp, aware, e, rx, ry, ux, uy):
-    """``PNCAG._region`` (2D): the radius of ``e`` (NaN untracked) and its uncapped growth."""
+def _region(up, rp, rh, aware, dim3, e, x, y, vx, vy):
+    """``PNCAG._region``: the radius and half height of ``e`` (NaN untracked; the half height NaN in 2D) and
+    the radius's uncapped growth."""
     if not aware:
-        return np.nan, 0.0
+        return np.nan, np.nan, 0.0
+    rx, ry, ux, uy = e[1] - x, e[2] - y, vx - e[4], vy - e[5]
     growth = radius_growth_m(up, e, rx, ry, ux, uy)
-    return rp + pymin(growth, up[_U.max_inflation_m]), growth
+    radius = rp + pymin(growth, up[_U.max_inflation_m])
+    if not dim3:
+        return radius, np.nan, growth
+    return radius, rh + half_height_inflation_m(up, e, rx, ry, ux, uy), growth
 
 
 @njit(cache=True)
-def step_2d(up, mem, seen, nslot, coast, t, x, y, vx, vy, vz, nav_n, rp, tie, lookahead, horizon, amax):
-    """:meth:`~pncag_fdm.guidance.law.PNCAG.step` (2D) at time ``t`` on the estimates ``seen[:nslot]`` (rows,
-    ``seen[i, 0] == 0``: no track in slot ``i``), the ownship at ``(x, y)`` with velocity ``v``; ``mem`` is
-    updated in place, ``coast`` is scratch for a coasted threat's estimate. Returns the mode (0 navigation,
-    1 avoidance), the avoidance's ``a_h`` (navigation's is the kernel's), the reference velocity of an
-    avoidance and the bound on the command."""
+def _time_to_cpa(dim3, e, x, y, z, vx, vy, vz):
+    """``time_to_cpa_s(own, e, vertical=dim3)``."""
+    if dim3:
+        return time_to_cpa_3d(e[1] - x, e[2] - y, e[3] - z, vx - e[4], vy - e[5], vz - e[6])
+    return time_to_cpa_2d(e[1] - x, e[2] - y, vx - e[4], vy - e[5])
+
+
+@njit(cache=True)
+def step_pncag(up, lp, mem, seen, nslot, coast, t, x, y, z, vx, vy, vz):
+    """:meth:`~pncag_fdm.guidance.law.PNCAG.step` at time ``t`` on the estimates ``seen[:nslot]`` (rows;
+    ``seen[i, 0] == 0``: no track in slot ``i``) with the ownship's state; ``lp`` the law's parameters
+    (:data:`LAW_PARAMS`), ``mem`` its memory (updated in place), ``coast`` scratch for a coasted threat's
+    estimate. Returns the mode (0 navigation, 1 avoidance), the avoidance's ``a_h`` and ``a_v`` (navigation's
+    are the kernel's), the reference velocity of an avoidance, its plane and the bound on the command."""
+    dim3 = lp[_L.dim3] > 0.0
+    rp, rh, amax = lp[_L.protected_radius], lp[_L.protected_half_height], lp[_L.max_accel]
     aware = up[_U.aware] > 0.0
     threat0 = int(mem[M_THREAT])
     ci = -1  # the slot whose entry is the coasted threat's
@@ -190,13 +268,13 @@ def step_2d(up, mem, seen, nslot, coast, t, x, y, vx, vy, vz, nav_n, rp, tie, lo
             mem[M_LAST_T] = t
             mem[M_HAS_LAST] = 1.0
         elif mem[M_HAS_LAST] > 0.0 and t - mem[M_LAST_T] <= up[_U.threat_coast_s]:
-            coasted(mem, t, coast)
+            coasted(mem[M_LAST : M_LAST + ROW], mem[M_LAST_T], t, coast)
             ci = threat0
     n = nslot if nslot > ci + 1 else ci + 1
     # ---- PNCAG._step
     threat = threat0
-    side = int(mem[M_SIDE])
-    radius, past = mem[M_RADIUS], mem[M_PAST]
+    side, plane, vertical = int(mem[M_SIDE]), int(mem[M_PLANE]), int(mem[M_VERTICAL])
+    radius, half, past = mem[M_RADIUS], mem[M_HALF], mem[M_PAST]
     if threat >= 0:
         present = threat == ci or (threat < nslot and seen[threat, 0] != 0.0)
         e = coast if threat == ci else seen[threat]
@@ -218,11 +296,12 @@ def step_2d(up, mem, seen, nslot, coast, t, x, y, vx, vy, vz, nav_n, rp, tie, lo
             else:
                 past = np.nan
         if threat == -1:
-            side, radius, past = 0, np.nan, np.nan
+            side, plane, vertical, radius, half, past = 0, mv.NONE, 0, np.nan, np.nan, np.nan
         elif not math.isnan(radius):  # the latched region may shrink as the track improves, never grow
-            now, _ = _region(up, rp, aware, e, rx, ry, vx - e[4], vy - e[5])
-            radius = pymin(radius, now)
-    best, best_t, best_r = -1, np.inf, np.nan
+            now_r, now_h, _ = _region(up, rp, rh, aware, dim3, e, x, y, vx, vy)
+            radius = pymin(radius, now_r)
+            half = half if math.isnan(half) else pymin(half, now_h)
+    best, best_t, best_r, best_h = -1, np.inf, np.nan, np.nan
     for i in range(n):
         if i == threat:
             mem[M_PENDING + i] = np.nan
@@ -237,18 +316,21 @@ def step_2d(up, mem, seen, nslot, coast, t, x, y, vx, vy, vz, nav_n, rp, tie, lo
         if rng == 0.0:  # no line of sight: geometry_2d refuses it
             mem[M_PENDING + i] = np.nan
             continue
-        r_i, growth = _region(up, rp, aware, e, rx, ry, vrx, vry)
+        r_i, h_i, growth = _region(up, rp, rh, aware, dim3, e, x, y, vx, vy)
         r_c = rp if math.isnan(r_i) else r_i
-        # in_obstacle_cone and the look-ahead
-        rdot = -(rx * vrx + ry * vry) / rng
-        hit = False
-        if rdot < 0.0:
-            if rng <= r_c:
-                hit = True
-            else:
-                hit = abs(wrap(math.atan2(vry, vrx) - math.atan2(ry, rx))) < math.asin(r_c / rng)
-        tc = time_to_cpa_2d(rx, ry, vrx, vry)
-        if not (hit and tc <= lookahead):
+        if dim3:  # in_conflict_3d with the region's cylinder
+            h_c = rh if math.isnan(r_i) else h_i
+            hit = in_cylinder_conflict(rx, ry, e[3] - z, vrx, vry, vz - e[6], r_c, h_c)
+        else:  # in_obstacle_cone
+            rdot = -(rx * vrx + ry * vry) / rng
+            hit = False
+            if rdot < 0.0:
+                if rng <= r_c:
+                    hit = True
+                else:
+                    hit = abs(wrap(math.atan2(vry, vrx) - math.atan2(ry, rx))) < math.asin(r_c / rng)
+        tc = _time_to_cpa(dim3, e, x, y, z, vx, vy, vz)
+        if not (hit and tc <= lp[_L.lookahead]):
             mem[M_PENDING + i] = np.nan
             continue
         if aware:  # a tracked conflict: taken once confirmed
@@ -259,23 +341,36 @@ def step_2d(up, mem, seen, nslot, coast, t, x, y, vx, vy, vz, nav_n, rp, tie, lo
                 continue
         mem[M_PENDING + i] = np.nan
         if tc < best_t:
-            best, best_t, best_r = i, tc, r_i
+            best, best_t, best_r, best_h = i, tc, r_i, h_i
     for i in range(n, mem.shape[0] - M_PENDING):
         mem[M_PENDING + i] = np.nan
     if best >= 0:
         take = threat == -1
         if not take:
             e = coast if threat == ci else seen[threat]
-            take = best_t < up[_U.preempt_ratio] * time_to_cpa_2d(e[1] - x, e[2] - y, vx - e[4], vy - e[5])
+            take = best_t < up[_U.preempt_ratio] * _time_to_cpa(dim3, e, x, y, z, vx, vy, vz)
         if take:
-            threat, side, past, radius = best, 0, np.nan, best_r
+            threat, side, plane, vertical, past, radius, half = best, 0, mv.NONE, 0, np.nan, best_r, best_h
     if threat == -1:  # navigation: GuidanceMemory(pending=...)
-        mem[M_THREAT], mem[M_SIDE], mem[M_RADIUS], mem[M_PAST], mem[M_HAS_LAST] = -1.0, 0.0, np.nan, np.nan, 0.0
-        return 0, 0.0, vx, vy, vz, amax
+        mem[M_THREAT], mem[M_SIDE], mem[M_PLANE], mem[M_VERTICAL] = -1.0, 0.0, 0.0, 0.0
+        mem[M_RADIUS], mem[M_HALF], mem[M_PAST], mem[M_HAS_LAST] = np.nan, np.nan, np.nan, 0.0
+        return 0, 0.0, 0.0, vx, vy, vz, mv.NONE, amax
     e = coast if threat == ci else seen[threat]
     ux, uy, uz = vx - e[4], vy - e[5], vz - e[6]
-    a_h = 0.0
-    if math.isnan(past):  # past, held for the release: no avoidance command (straight flight)
+    a_h = a_v = 0.0
+    out_plane = plane if dim3 else mv.HORIZONTAL  # past, held for the release: the command's plane
+    if math.isnan(past) and dim3:  # avoidance_command_3d_lean on the latched cylinder
+        r = rp if math.isnan(radius) else radius
+        hh = rh if math.isnan(radius) else half
+        kept = plane if lp[_L.latch_plane] > 0.0 and plane != mv.NONE else mv.NONE
+        a_h, a_v, plane, side, vertical = command_3d(
+            x, y, z, vx, vy, vz, e[1], e[2], e[3], e[4], e[5], e[6], r, hh, lp[_L.horizon],
+            lp[_L.navigation_constant], lp[_L.tie_tolerance], lp[_L.latch_plane] > 0.0, kept, vertical, side,
+            lp[_L.altitude_min], lp[_L.altitude_max], lp[_L.blind_time], lp[_L.hold_time],
+        )  # fmt: skip
+        out_plane = plane
+    elif math.isnan(past):  # 2D: pncag2d.avoidance_accel on the latched circle
+        nav_n, horizon = lp[_L.navigation_constant], lp[_L.horizon]
         rx, ry = e[1] - x, e[2] - y
         vrx, vry = ux, uy
         rng = hypot(rx, ry)
@@ -288,11 +383,11 @@ def step_2d(up, mem, seen, nslot, coast, t, x, y, vx, vy, vz, nav_n, rp, tie, lo
         if side == 0:
             if aware:
                 side = side_from_miss(up, e, rx, ry, vrx, vry, rb, rng)
-            elif abs(rb) <= tie:  # choose_side
+            elif abs(rb) <= lp[_L.tie_tolerance]:  # choose_side
                 side = -1
             else:
                 side = 1 if rb > 0.0 else -1
-        if rng > r:  # avoidance_accel: Eq. (1), the well-clear gain
+        if rng > r:  # Eq. (1), the well-clear gain
             lx_u, ly_u = rx / rng, ry / rng
             los = (lx_u * -vry - ly_u * -vrx) / rng
             tan_lam = r / math.sqrt(rng * rng - r * r)
@@ -307,16 +402,116 @@ def step_2d(up, mem, seen, nslot, coast, t, x, y, vx, vy, vz, nav_n, rp, tie, lo
                 err = side * math.pi
             a_h = nav_n * vrel * vrel * err / r
         if aware and up[_U.one_sided] > 0.0 and rng > r and side * a_h < 0.0:  # never back toward the intruder
-            half = 0.5 * math.pi if rng <= r else math.asin(r / rng)
-            if side * rb >= half:
+            if side * rb >= math.asin(r / rng):
                 a_h = 0.0
+        plane = mv.HORIZONTAL
     # the memory; a new threat is seen now (PNCAG.step), a kept one keeps its last estimate
     if not (threat == threat0 and mem[M_HAS_LAST] > 0.0):
         mem[M_LAST : M_LAST + ROW] = e
         mem[M_LAST_T] = t
         mem[M_HAS_LAST] = 1.0
-    mem[M_THREAT], mem[M_SIDE], mem[M_RADIUS], mem[M_PAST] = threat, side, radius, past
+    mem[M_THREAT], mem[M_SIDE], mem[M_PLANE], mem[M_VERTICAL] = threat, side, plane, vertical
+    mem[M_RADIUS], mem[M_HALF], mem[M_PAST] = radius, half, past
     limit = amax
     if aware:
         limit = pymin(limit, up[_U.max_accel_mps2])
-    return 1, a_h, ux, uy, uz, limit
+    return 1, a_h, a_v, ux, uy, uz, out_plane, limit
+
+
+@njit(cache=True)
+def _mvp_growth(up, aware, cylinder, e, x, y, vx, vy):
+    """``MVP._growth``: what the radius and the half height grow by for ``e`` (0 untracked)."""
+    if not aware:
+        return 0.0, 0.0
+    rx, ry, ux, uy = e[1] - x, e[2] - y, vx - e[4], vy - e[5]
+    vertical = half_height_inflation_m(up, e, rx, ry, ux, uy) if cylinder else 0.0
+    return pymin(radius_growth_m(up, e, rx, ry, ux, uy), up[_U.max_inflation_m]), vertical
+
+
+@njit(cache=True)
+def step_mvp(up, mp, mem, seen, nslot, coast, t, x, y, z, vx, vy, vz, nominal, recovering):
+    """:meth:`~pncag_fdm.guidance.mvp.MVP.step` at time ``t`` on the estimates ``seen[:nslot]``; ``mp`` MVP's
+    parameters (:data:`MVP_PARAMS`), ``mem`` its active conflicts (updated in place), ``nominal`` and
+    ``recovering`` the kernel's. Returns the mode, the avoidance's ``a_h``, ``a_v`` and ``a_along``, the most
+    urgent conflict's plane and the speed recovery."""
+    aware = up[_U.aware] > 0.0
+    radius, half_h, cylinder = mp[_V.radius], mp[_V.half_height], mp[_V.cylinder] > 0.0
+    margin, tau = mp[_V.margin], mp[_V.time_constant]
+    count = int(mem[V_N])
+    kept = 0
+    # the active conflicts, in order, each with its entry now: fresh, coasted on its last estimate, or released
+    for c in range(count):
+        row = mem[V_CONFLICTS + c * V_WIDTH : V_CONFLICTS + (c + 1) * V_WIDTH]
+        slot = int(row[V_SLOT])
+        if slot < nslot and seen[slot, 0] != 0.0:
+            row[V_LAST : V_LAST + ROW] = seen[slot]
+            row[V_LAST_T] = t
+            e = seen[slot]
+        elif t - row[V_LAST_T] <= up[_U.threat_coast_s]:
+            coasted(row[V_LAST : V_LAST + ROW], row[V_LAST_T], t, coast)
+            e = coast
+        else:
+            continue
+        if not (row[V_GROWN_R] == 0.0 and row[V_GROWN_H] == 0.0):  # the latched growth may shrink, never grow
+            g_r, g_h = _mvp_growth(up, aware, cylinder, e, x, y, vx, vy)
+            row[V_GROWN_R], row[V_GROWN_H] = pymin(row[V_GROWN_R], g_r), pymin(row[V_GROWN_H], g_h)
+        r_c, h_c = radius + row[V_GROWN_R], half_h + row[V_GROWN_H]
+        ok, tc, cx, cy, cz, rng_h, closing = mv.predict(x - e[1], y - e[2], z - e[3], vx - e[4], vy - e[5], vz - e[6])
+        past = True  # MVP._is_past
+        if ok:
+            inside = rng_h < r_c and ((not cylinder) or abs(z - e[3]) < h_c)
+            past = not closing and not inside
+        if not past:
+            if kept != c:
+                mem[V_CONFLICTS + kept * V_WIDTH : V_CONFLICTS + (kept + 1) * V_WIDTH] = row
+            kept += 1
+    # new conflicts, in slot order
+    for i in range(nslot):
+        if seen[i, 0] == 0.0:
+            continue
+        known = False
+        for c in range(kept):
+            if int(mem[V_CONFLICTS + c * V_WIDTH + V_SLOT]) == i:
+                known = True
+        if known:
+            continue
+        e = seen[i]
+        ok, tc, cx, cy, cz, rng_h, closing = mv.predict(x - e[1], y - e[2], z - e[3], vx - e[4], vy - e[5], vz - e[6])
+        if not ok:
+            continue
+        g_r, g_h = _mvp_growth(up, aware, cylinder, e, x, y, vx, vy)
+        r_c, h_c = radius + g_r, half_h + g_h
+        dz, dvx0, dvy0, dvz0 = z - e[3], vx - e[4], vy - e[5], vz - e[6]
+        if mv.in_conflict(tc, cx, cy, dz, dvx0, dvy0, dvz0, r_c, h_c, cylinder, mp[_V.lookahead]):
+            if kept >= MAX_CONFLICTS:
+                raise ValueError("the compiled MVP ran out of room for its active conflicts")
+            row = mem[V_CONFLICTS + kept * V_WIDTH : V_CONFLICTS + (kept + 1) * V_WIDTH]
+            row[V_SLOT] = i
+            row[V_PLANE] = mv.choose_plane(tc, cx, cy, dz, dvx0, dvy0, dvz0, r_c, h_c, margin, tau,
+                                           mp[_V.directions])  # fmt: skip
+            row[V_LAST_T] = t
+            row[V_GROWN_R], row[V_GROWN_H] = g_r, g_h
+            row[V_LAST : V_LAST + ROW] = e
+            kept += 1
+    mem[V_N] = kept
+    if kept == 0:
+        return 0, 0.0, 0.0, 0.0, mv.NONE, recovering
+    dvx = dvy = dvz = 0.0
+    urgent_plane, urgent_t = int(mem[V_CONFLICTS + V_PLANE]), np.inf
+    for c in range(kept):
+        row = mem[V_CONFLICTS + c * V_WIDTH : V_CONFLICTS + (c + 1) * V_WIDTH]
+        e = row[V_LAST : V_LAST + ROW]
+        if row[V_LAST_T] != t:  # coasted: its entry now is its last estimate carried forward
+            coasted(e, row[V_LAST_T], t, coast)
+            e = coast
+        ok, tc, cx, cy, cz, rng_h, closing = mv.predict(x - e[1], y - e[2], z - e[3], vx - e[4], vy - e[5], vz - e[6])
+        if not ok:
+            continue
+        ddx, ddy, ddz = mv.velocity_change(int(row[V_PLANE]), tc, cx, cy, z - e[3], vx - e[4], vy - e[5], vz - e[6],
+                                           radius + row[V_GROWN_R], half_h + row[V_GROWN_H], margin, tau)  # fmt: skip
+        dvx, dvy, dvz = dvx + ddx, dvy + ddy, dvz + ddz
+        if tc < urgent_t:
+            urgent_plane, urgent_t = int(row[V_PLANE]), tc
+    a_h, a_v, a_t, recovering = mv.command(vx, vy, vz, dvx, dvy, dvz, nominal, mp[_V.speed_change] > 0.0,
+                                           mp[_V.max_speed_change_fraction], tau, recovering)  # fmt: skip
+    return 1, a_h, a_v, a_t, urgent_plane, recovering

@@ -19,11 +19,13 @@ import numpy as np
 from numba import njit
 
 from ...core.standards import NMAC_HORIZONTAL_M, NMAC_VERTICAL_M
+from .aware import LAW_PARAMS, step_mvp, step_pncag
 from .common import GUARD, LINE_AT, N_OUT, OUT_AT, STRAIGHT, TURNING, WC_AT, exact_minima, hypot, hypot3, slots
 from .mvp import choose_plane, in_conflict, velocity_change
 from .mvp import command as mvp_command
 from .mvp import predict as _predict
 from .pncag3d import command_3d, in_cylinder_conflict, time_to_cpa_3d
+from .tracked import MAX_SLOTS, source_step
 
 __all__ = ["BASELINE_PARAMS", "baseline_params", "kernel"]
 
@@ -42,6 +44,7 @@ BASELINE_PARAMS = (
     "hold_time", "blind_time", "altitude_min", "altitude_max", "conflict_lookahead",
 )  # fmt: skip
 _B = slots(BASELINE_PARAMS)
+_LA = slots(LAW_PARAMS)
 _DIRECTIONS = {"horizontal": 0.0, "vertical": 1.0, "both": 2.0}
 _RESUMES = {"direct": 0.0, "route": 1.0}
 #: the planes of guidance.types.Plane
@@ -104,12 +107,16 @@ def _cylinder_minimum(rel, j, t, radius, half_height):
 
 
 @njit(cache=True, error_model="numpy")
-def kernel(params, t, ip, iv, line, wc, record):  # compiled; tested against the scalar path
+def kernel(params, t, ip, iv, line, wc, up, lp, mp, mem, src, radar_rng, rec):  # compiled; tested: the scalar path
     """The flight's figures, laid out as :data:`pncag_fdm.studies.compiled._OUT`, plus the times avoiding
     horizontally and vertically (the two last slots).
 
-    ``record``: empty, or one row per guidance update to fill with the state the law saw there (the time,
-    the sample's index, the position and the velocity); rows of updates not flown stay as they were."""
+    On tracks ``radar_rng`` is the radar source's generator (``None``: perfect information, and numba
+    compiles the kernel without the tracked branch), ``src`` its arrays (:class:`.tracked.RadarSourceState`),
+    ``up``, ``lp`` and ``mp`` the laws' parameters on tracks (:data:`.aware.UPARAMS`, ``LAW_PARAMS``,
+    ``MVP_PARAMS``), ``mem`` the law's memory (:func:`.aware.memory` or :func:`.aware.mvp_memory`) and
+    ``rec`` one row per guidance update to fill with the evaluation's association there (the time, the
+    sample's index, the associated slot, -1 for none, and its estimate's position and velocity)."""
     turning = line[LINE_AT.kind] == TURNING
     t_psi, t_w = line[LINE_AT.b], line[LINE_AT.turn_rate]
     t_vh = line[LINE_AT.a] * math.cos(line[LINE_AT.c])
@@ -193,12 +200,14 @@ def kernel(params, t, ip, iv, line, wc, record):  # compiled; tested against the
     k = 0
     prev_mode = -1
     px, py, pz = x, y, z
+    seen = np.zeros((0, 45))
+    if radar_rng is not None:
+        seen = np.zeros((MAX_SLOTS, 45))
+    coast = np.zeros(45)
+    own_p, own_v, int_p, int_v = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+    horizontal = lp[_LA.dim3] == 0.0  # the association's distance: horizontal for the 2D law
     update = 0
     while k < total:
-        if update < record.shape[0]:
-            row = record[update]
-            row[0], row[1], row[2], row[3], row[4], row[5], row[6], row[7] = t[j], j, x, y, z, vx, vy, vz
-        update += 1
         # ---- the law's view of the intruder (Intruder.state_at, or the track) ----
         if turning:
             tj = t[j]
@@ -215,7 +224,38 @@ def kernel(params, t, ip, iv, line, wc, record):  # compiled; tested against the
         a_h = a_v = a_t = 0.0
         bounded = False
         rux, ruy, ruz = vx, vy, vz  # the command's reference velocity: the ownship's own, or v_rel
-        if pncag:
+        limit = amax
+        if radar_rng is not None:  # the radar source at this update (sim.loop.simulate), then the law on its slots
+            int_p[0], int_p[1], int_p[2] = lpx, lpy, lpz
+            int_v[0], int_v[1], int_v[2] = ivx, ivy, ivz
+            own_p[0], own_p[1], own_p[2] = x, y, z
+            own_v[0], own_v[1], own_v[2] = vx, vy, vz
+            nslot = source_step(src[0], src[1], src[2], src[3], src[4], src[5], src[6], src[7], src[8], src[9],
+                                src[10], src[11], radar_rng, t[j], own_p, own_v, int_p, int_v, seen)  # fmt: skip
+            # the evaluation's association (sim.loop.associate_tracks, one intruder)
+            best_d2 = np.inf
+            rec[update, 0], rec[update, 1], rec[update, 2] = t[j], j, -1.0
+            for slot in range(nslot):
+                if seen[slot, 0] != 0.0:
+                    ddx, ddy, ddz = seen[slot, 1] - lpx, seen[slot, 2] - lpy, seen[slot, 3] - lpz
+                    d2 = ddx * ddx + ddy * ddy + (0.0 if horizontal else ddz * ddz)
+                    if d2 < best_d2:
+                        best_d2 = d2
+                        rec[update, 2] = slot
+                        rec[update, 3:9] = seen[slot, 1:7]
+            update += 1
+            if pncag:
+                mode, a_h, a_v, rux, ruy, ruz, plane_now, limit = step_pncag(up, lp, mem, seen, nslot, coast, t[j], x,
+                                                                             y, z, vx, vy, vz)  # fmt: skip
+                bounded = True
+            elif mvp:
+                if math.isnan(nominal):
+                    nominal = hypot(vx, vy)
+                    sx0, sy0, sz0 = x, y, z
+                mode, a_h, a_v, a_t, plane_now, recovering = step_mvp(up, mp, mem, seen, nslot, coast, t[j], x, y, z,
+                                                                      vx, vy, vz, nominal, recovering)  # fmt: skip
+                bounded = True
+        elif pncag:
             # ---- PNCAG._step, the 3D law, one intruder on perfect information ----
             rx, ry, rz = lpx - x, lpy - y, lpz - z
             wrx, wry, wrz = vx - ivx, vy - ivy, vz - ivz
@@ -302,8 +342,8 @@ def kernel(params, t, ip, iv, line, wc, record):  # compiled; tested against the
                     a_t = err / tau
         if bounded:  # bounded_command
             mag = hypot3(a_h, a_v, a_t)
-            if not mag <= amax:
-                kb = amax / mag
+            if not mag <= limit:
+                kb = limit / mag
                 a_h, a_v, a_t = a_h * kb, a_v * kb, a_t * kb
         # ---- the command's ENU vector (accel_enu, reference u = the ownship's velocity): a figure ----
         uxy_f = hypot(rux, ruy)

@@ -2,7 +2,7 @@
 on the point mass's level turns, flown and scored in one loop (see :mod:`pncag_fdm.studies.compiled`).
 
 On perfect information the law is written into the loop; on tracks the loop asks the compiled radar
-source (:func:`.tracked.source_step`) at each guidance update and flies :func:`.aware.step_2d` on its
+source (:func:`.tracked.source_step`) at each guidance update and flies :func:`.aware.step_pncag` on its
 estimates, recording the evaluation's association of the tracks with the intruder."""
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from numba import njit
 
 from ...core.standards import NMAC_HORIZONTAL_M, NMAC_VERTICAL_M
 from ...guidance.pncag2d import HORIZON_FLOOR
-from .aware import step_2d
+from .aware import step_pncag
 from .common import GUARD, LINE_AT, N_OUT, OUT_AT, STRAIGHT, TURNING, WC_AT, exact_minima, hypot, slots, wrap
 from .tracked import MAX_SLOTS, source_step
 
@@ -32,10 +32,10 @@ _P = slots(PARAMS)
 
 
 @njit(cache=True, error_model="numpy")
-def kernel(params, t, ip, iv, line, wc, up, mem, src, radar_rng, rec):  # compiled; tested against the scalar path
+def kernel(params, t, ip, iv, line, wc, up, lp, mem, src, radar_rng, rec):  # compiled; tested against the scalar path
     # on tracks: ``radar_rng`` the radar source's generator (None: perfect information), ``src`` its arrays
-    # (tracked.RadarSourceState), ``up`` the law's parameters on tracks (aware.UPARAMS), ``mem`` its memory,
-    # ``rec`` a row per guidance update: t, sample, the associated slot, its estimate's p and v
+    # (tracked.RadarSourceState), ``up`` and ``lp`` the law's parameters on tracks (aware.UPARAMS, LAW_PARAMS),
+    # ``mem`` its memory, ``rec`` a row per guidance update: t, sample, the associated slot, its estimate's p, v
     # a turning intruder: the law sees Intruder.state_at (math), the figures Intruder.track (numpy), as on
     # the scalar path
     turning = line[LINE_AT.kind] == TURNING
@@ -161,8 +161,7 @@ def kernel(params, t, ip, iv, line, wc, up, mem, src, radar_rng, rec):  # compil
                         rec[n_up, 2] = slot
                         rec[n_up, 3:9] = seen[slot, 1:7]
             n_up += 1
-            mode, a_h, ux, uy, uz, limit = step_2d(up, mem, seen, nslot, coast, t[j], x, y, vx, vy, vz, nav_n, rp, tie,
-                                                   lookahead, horizon, amax)  # fmt: skip
+            mode, a_h, _, ux, uy, uz, _, limit = step_pncag(up, lp, mem, seen, nslot, coast, t[j], x, y, z, vx, vy, vz)
         elif equipped or probe:
             rx = lpx - x
             ry = lpy - y
