@@ -28,8 +28,8 @@ Switching rule (documented here because the paper has none beyond Table 1):
 * **Navigation.** With no threat the ownship homes on its goal (:mod:`.navigation`).
 * **Tracks.** An entry that is a :class:`~.types.ThreatEstimate` (a track with its covariance) is
   treated as :mod:`.uncertainty` says when ``params.uncertainty.mode`` is ``"aware"`` (the default):
-  its region grows with the track's error and is latched for the avoidance, it is taken only when
-  confirmed, released with hysteresis, and (2D) flown one-sided with a bounded command. The truth is
+  its region grows with the track's error and is latched for the avoidance, it counts only within the
+  tracks' look-ahead, it is taken only when confirmed, released with hysteresis, and (2D) flown one-sided with a bounded command. The truth is
   flown as the paper's law flies it.
 """
 
@@ -370,6 +370,8 @@ class PNCAG:
             if not self._in_conflict(own, intr, g, r_i, region[2]):
                 continue
             t = time_to_cpa_s(own, intr, p.law == "3d")
+            if unc.tracked(u, intr) and t > u.lookahead_s:  # a track's prediction that far ahead does not count
+                continue
             if unc.tracked(u, intr) and t_s is not None:  # a tracked conflict: taken once confirmed
                 since = began.get(i, t_s)
                 if not unc.gates_pass(u, intr, t_s - since, t, region[3]):

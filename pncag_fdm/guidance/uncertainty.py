@@ -16,6 +16,12 @@ is flown exactly as without this module, so a truth run does not move.
   (the one-sided command below then simply waits, it does not steer back), but it never grows again, since
   a region that breathes with the noise of each update is a target that moves, which PN chases. It is
   capped at ``max_inflation_m``. (MVP latches its grown zone the same way.)
+* **A look-ahead for tracks:** a tracked conflict counts only when its time to the closest approach is
+  within ``lookahead_s`` (60 s, MVP's look-ahead; DO-365B's corrective alert comes 50 to 75 s before the
+  loss of well clear, DAIDALUS's ``alerting_time`` and ``early_alerting_time``). A track's straight-line
+  prediction further ahead is a guess about an intruder that turns, climbs and changes speed (the MIT LL
+  intruders do): on radar, taking such conflicts turned the ownship for intruders that passed kilometres
+  away, and a one-sided avoidance then holds its offset heading until the intruder is past.
 * **Entry on a confirmed threat** (:func:`gates_pass`): a tracked intruder becomes the threat only once
   its track has used ``maturity_updates`` measurements, its conflict has held for ``persistence_s``
   (DAIDALUS's alerting counts *M of N* over its updates for the same purpose) and the region's growth is
@@ -78,6 +84,8 @@ class UncertaintyParams:
         A tracked conflict must hold this long before it is taken, s.
     maturity_updates:
         A tracked intruder is taken only once its track has used this many measurements.
+    lookahead_s:
+        A tracked conflict counts only when its time to the closest approach is within this, s.
     urgent_time_s:
         Below this time to the closest approach the persistence and maturity gates are waived, s.
     release_s:
@@ -100,6 +108,7 @@ class UncertaintyParams:
     max_inflation_m: float = 1000.0
     persistence_s: float = 2.0
     maturity_updates: int = 5
+    lookahead_s: float = 60.0
     urgent_time_s: float = 25.0
     release_s: float = 5.0
     one_sided: bool = True
@@ -114,6 +123,8 @@ class UncertaintyParams:
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0.0):
                 raise ValueError(f"{name} must be a non-negative finite number, got {v!r}")
+        if not self.lookahead_s > 0.0:
+            raise ValueError(f"lookahead_s must be positive, got {self.lookahead_s!r}")
         if self.velocity_z_score_max < self.velocity_z_score_min:
             raise ValueError("velocity_z_score_max must be at least velocity_z_score_min")
         if not (math.isfinite(self.velocity_z_distance_m) and self.velocity_z_distance_m > 0.0):

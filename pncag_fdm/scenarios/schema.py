@@ -332,6 +332,15 @@ KEYS: tuple[Key, ...] = (
     ),
     Key(
         "uncertainty",
+        "lookahead_s",
+        "float",
+        60.0,
+        "`aware`, PNCAG: a tracked conflict counts only when its time to closest approach is within this, s "
+        "(MVP's look-ahead is `mvp.lookahead_s`).",
+        "positive",
+    ),
+    Key(
+        "uncertainty",
         "urgent_time_s",
         "float",
         25.0,

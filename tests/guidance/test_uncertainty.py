@@ -111,6 +111,29 @@ def test_a_young_track_is_not_taken_unless_the_conflict_is_urgent():
     assert law.step(OWN, [truth], GuidanceMemory(), t_s=0.0)[0].mode == Mode.AVOIDANCE
 
 
+def test_a_tracked_conflict_beyond_the_look_ahead_does_not_count():
+    """Head-on at 20 km, closing at 250 m/s: 80 s to the closest approach, beyond the tracks' look-ahead (60
+    s). The aware law neither takes it nor starts its persistence however long it holds; 15 km ahead (60 s)
+    it counts, and is taken 2 s later. The paper's law on the same track, and the aware law on the truth,
+    take it at once; a look-ahead of 100 s takes it after its persistence."""
+    law = _law()
+    far = _track(0.0, 20000.0)
+    cmd, mem = law.step(OWN, [far], GuidanceMemory(), t_s=0.0)
+    assert cmd.mode == Mode.NAVIGATION and mem.pending == ()
+    cmd, mem = law.step(OWN, [far], mem, t_s=10.0)
+    assert cmd.mode == Mode.NAVIGATION and mem.pending == ()
+    at = _track(0.0, 15000.0)
+    cmd, mem = law.step(OWN, [at], mem, t_s=11.0)
+    assert cmd.mode == Mode.NAVIGATION and mem.pending == ((0, 11.0),)
+    assert law.step(OWN, [at], mem, t_s=13.0)[0].mode == Mode.AVOIDANCE
+    assert _law(OFF).step(OWN, [far], GuidanceMemory(), t_s=0.0)[0].mode == Mode.AVOIDANCE
+    truth = AircraftState(far.position_m, far.velocity_mps)
+    assert law.step(OWN, [truth], GuidanceMemory(), t_s=0.0)[0].mode == Mode.AVOIDANCE
+    wide = _law(dataclasses.replace(AWARE, lookahead_s=100.0))
+    _, m = wide.step(OWN, [far], GuidanceMemory(), t_s=0.0)
+    assert m.pending == ((0, 0.0),) and wide.step(OWN, [far], m, t_s=2.0)[0].mode == Mode.AVOIDANCE
+
+
 def test_a_tracked_threat_is_released_after_the_hysteresis_with_no_command_meanwhile():
     """Past (opening, outside the radius): the paper's law releases at once; the aware law holds the threat for
     release_s (5 s) flying straight (no avoidance command), releases it then, and a threat that closes again

@@ -33,7 +33,7 @@ from .pncag3d import command_3d, in_cylinder_conflict, time_to_cpa_3d
 UPARAMS = (
     "aware", "position_z_score", "velocity_z_score_min", "velocity_z_score_max", "velocity_z_distance_m",
     "vertical_position_z_score", "vertical_velocity_z_score", "inflation_horizon_s", "max_inflation_m",
-    "persistence_s", "maturity_updates", "urgent_time_s", "release_s", "one_sided", "max_accel_mps2",
+    "persistence_s", "maturity_updates", "lookahead_s", "urgent_time_s", "release_s", "one_sided", "max_accel_mps2",
     "threat_coast_s", "preempt_ratio",
 )  # fmt: skip
 _U = slots(UPARAMS)
@@ -330,8 +330,8 @@ def step_pncag(up, lp, mem, seen, nslot, coast, t, x, y, z, vx, vy, vz):
                 else:
                     hit = abs(wrap(math.atan2(vry, vrx) - math.atan2(ry, rx))) < math.asin(r_c / rng)
         tc = _time_to_cpa(dim3, e, x, y, z, vx, vy, vz)
-        if not (hit and tc <= lp[_L.lookahead]):
-            mem[M_PENDING + i] = np.nan
+        if not (hit and tc <= lp[_L.lookahead]) or (aware and tc > up[_U.lookahead_s]):
+            mem[M_PENDING + i] = np.nan  # no conflict, or (a track) beyond the tracks' look-ahead
             continue
         if aware:  # a tracked conflict: taken once confirmed
             since = mem[M_PENDING + i]
