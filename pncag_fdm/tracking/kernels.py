@@ -49,7 +49,9 @@ def ekf_update(x, p, y, hj, r):
 @njit(cache=True)
 def cv_matrices(dim, nb, dt, q):
     """``F(dt)`` and ``Q(dt)`` of the constant-velocity model with ``nb`` constant bias states (see
-    :func:`.models.cv_transition` and :func:`.models.cv_process_noise`, which these equal)."""
+    :func:`.models.cv_transition` and :func:`.models.cv_process_noise`, which these equal to rounding: the
+    powers of ``dt`` are ``math.pow``'s here, Python's ``**`` there, which differ by an ulp about once in a
+    thousand). The tracker's radar and ADS-B tracks both use these, as the compiled source does."""
     n = 2 * dim + nb
     f = np.eye(n)
     qm = np.zeros((n, n))

@@ -59,9 +59,7 @@ from pncag_fdm.tracking.kernels import largest_sigma as compiled_largest_sigma
 from pncag_fdm.tracking.models import (
     AZ,
     converted_position,
-    cv_process_noise,
     cv_transition,
-    largest_sigma,
     radar_channels,
     radar_h,
     radar_h_and_jacobian,
@@ -708,11 +706,13 @@ class Tracker:
             return  # out of sequence: older than the track
         kf = tr.filt
         dt = rep.t_s - tr.t
-        if dt > 0.0:
-            kf.F = cv_transition(dim, dt)
-            kf.Q = cv_process_noise(dim, dt, q)
-            kf.predict()
-        kf.update(z, R=r)
+        if dt > 0.0:  # filterpy's KalmanFilter.predict, with the compiled matrices the compiled source uses
+            f, qm = cv_matrices(dim, 0, float(dt), float(q))
+            kf.x = f @ kf.x
+            kf.P = f @ kf.P @ f.T + qm
+        # filterpy's KalmanFilter.update (H = I) in the Joseph form, the compiled update the radar's EKF uses
+        kf.y = z - kf.x
+        kf.x, kf.P, kf.S, kf.SI = ekf_update(kf.x, np.ascontiguousarray(kf.P), kf.y, np.eye(2 * dim), r)
         tr.t = tr.last_update = rep.t_s
         tr.updates += 1
         tr.up_m = float(rep.position_m[2])
@@ -730,11 +730,8 @@ class Tracker:
             raise ValueError(f"Tracker.estimates: time {t_s} is before track {tr.track_id}'s state ({tr.t})")
         if dt > 0.0:
             q = getattr(tr.filt, "q_effective", self.config.process_noise_psd_m2ps3)
-            if tr.source == "radar":
-                f, qm = cv_matrices(dim, 0, float(dt), float(q))
-                p = np.ascontiguousarray(p)
-            else:
-                f, qm = cv_transition(dim, dt), cv_process_noise(dim, dt, q)
+            f, qm = cv_matrices(dim, 0, float(dt), float(q))
+            p = np.ascontiguousarray(p)
             x = f @ x
             p = f @ p @ f.T + qm
         return x, p
@@ -787,7 +784,7 @@ class Tracker:
             if t_s - tr.last_update > cfg.delete_after_s:
                 return False
             _, p = self._predict_kin(tr, max(t_s, tr.t))
-            sigma = compiled_largest_sigma(p, 0, dim) if tr.source == "radar" else largest_sigma(p, 0, dim)
+            sigma = compiled_largest_sigma(p, 0, dim)
             return sigma <= cfg.max_position_sigma_m
 
         self._radar = [tr for tr in self._radar if alive(tr)]

@@ -132,15 +132,10 @@ def test_what_the_compiled_path_does_not_fly_is_refused():
     assert compiled.unsupported(two, "pncag", "truth") == "not one intruder"
     assert compiled.unsupported(sc, "pncag", "radar") is None  # the 2D law on its radar source
     assert compiled.unsupported(sc, "mvp", "radar") is None
-    assert compiled.unsupported(sc, "mvp", "adsb") == (
-        "tracked intruders: sensors.source = 'adsb' (the compiled source is the radar's)"
-    )
-    assert compiled.unsupported(sc, "pncag", "adsb") == (
-        "tracked intruders: sensors.source = 'adsb' (the compiled source is the radar's)"
-    )
-    assert compiled.unsupported(sc, "none", "radar") is None  # the unequipped flight with its radar source
-    assert compiled.unsupported(sc, "none", "adsb") == (
-        "tracked intruders: sensors.source = 'adsb' (the compiled source is the radar's)"
+    assert compiled.unsupported(sc, "mvp", "adsb") is None  # the ADS-B receiver and its tracks
+    assert compiled.unsupported(sc, "none", "adsb") is None
+    assert compiled.unsupported(sc, "pncag", "radar+adsb") == (
+        "tracked intruders: sensors.source = 'radar+adsb' (the compiled source is the radar's or the ADS-B receiver's)"
     )
     assert compiled.unsupported(sc, "pncag", "truth") is None
     climbing = dataclasses.replace(sc, ownship=dataclasses.replace(sc.ownship, gamma_rad=0.05))

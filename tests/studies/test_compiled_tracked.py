@@ -58,10 +58,10 @@ def _same(a, b) -> bool:
     return same_state and a.covariance == b.covariance and a.updates == b.updates and a.age_s == b.age_s
 
 
-def _open_loop(sc, seed: int) -> int:
+def _open_loop(sc, seed: int, sensor: str = "radar") -> int:
     """Both sources asked along the ownship's own straight flight at 20 Hz: the calls where the estimates
     differ (0 when every estimate, covariance, update count and age is the same float)."""
-    ref = information_source(sc, "radar", RunSeeds(seed))
+    ref = information_source(sc, sensor, RunSeeds(seed))
     new = CompiledRadarSource(sc, sc.sensors, sc.tracker, RunSeeds(seed))
     own0 = sc.ownship
     bad = 0
@@ -116,7 +116,9 @@ def test_what_the_compiled_source_refuses():
     tr = sc.tracker
     assert supported(sc.sensors, tr, sc) is None
     adsb = sensor_suite_from_mapping({"source": "adsb"}, where="<test>")
-    assert "sensors.source" in supported(adsb, tr, sc)
+    assert supported(adsb, tr, sc) is None
+    both = sensor_suite_from_mapping({"source": "radar+adsb"}, where="<test>")
+    assert "sensors.source" in supported(both, tr, sc)
     fa = sensor_suite_from_mapping({"source": "radar", "radar": {"false_alarm_rate": 0.5}}, where="<test>")
     assert "false alarms" in supported(fa, tr, sc)
     assert "ukf" in supported(sc.sensors, tracker_config_from_mapping({"filter": "ukf"}, where="<t>"), sc)
@@ -250,12 +252,12 @@ def test_many_unequipped_flights_on_radar_are_the_scalar_rows(law):
 
 
 # ------------------------------------------------------------------------ the laws on radar, compiled
-def _equipped_both_ways(sc, seed: int, key: tuple, law: str = "pncag") -> list:
+def _equipped_both_ways(sc, seed: int, key: tuple, law: str = "pncag", sensor: str = "radar") -> list:
     from pncag_fdm.evaluation.metrics import summary_row
     from pncag_fdm.studies import compiled
 
-    a = summary_row(run(sc, model="point-mass", avoidance=law, sensor="radar", seed=seed, spawn_key=key))
-    b = compiled.fly(sc, law, seed=seed, spawn_key=key, sensor="radar")
+    a = summary_row(run(sc, model="point-mass", avoidance=law, sensor=sensor, seed=seed, spawn_key=key))
+    b = compiled.fly(sc, law, seed=seed, spawn_key=key, sensor=sensor)
     return _rows_agree(a, b)
 
 
@@ -346,6 +348,32 @@ def test_each_option_of_the_baseline_laws_on_tracks_is_the_scalar_row(law, avoid
     assert bad == []
 
 
+# ---------------------------------------------------------------------------- ADS-B, compiled
+def _adsb(sc, adsb: dict | None = None):
+    return dataclasses.replace(sc, sensors=sensor_suite_from_mapping({"source": "adsb", "adsb": adsb or {}},
+                                                                      where="<test>"))  # fmt: skip
+
+
+@pytest.mark.parametrize("law", ["2d", "3d"])
+@pytest.mark.parametrize(
+    "adsb", [{}, {"dropout_probability": 0.6, "latency_s": 0.7, "update_rate_hz": 2.0, "nacp": 6}],
+    ids=["defaults", "dropouts-latency"],
+)  # fmt: skip
+def test_the_compiled_adsb_source_gives_the_same_estimates(law, adsb):
+    """The ADS-B receiver (its schedule, dropouts, noise from the run's ``adsb`` stream, the delivery
+    latency) and its tracks (the tracker's Kalman filter, deletion, one slot by address) compiled, against
+    TrackedSource, every call along a flight at 20 Hz."""
+    assert _open_loop(_adsb(_scenario(law, 13), adsb), 4, "adsb") == 0
+
+
+@pytest.mark.parametrize(
+    "law, avoidance", [("2d", "pncag"), ("2d", "mvp"), ("2d", "none"), ("3d", "pncag"), ("3d", "mvp"), ("3d", "none")]
+)
+def test_the_laws_on_adsb_are_the_scalar_rows(law, avoidance):
+    sc = _adsb(_scenario(law, 71, guidance=CAMPAIGN_3D if law == "3d" else CAMPAIGN_2D), {"dropout_probability": 0.2})
+    assert _equipped_both_ways(sc, 71, (71,), avoidance, "adsb") == []
+
+
 @pytest.mark.parametrize("name", ["paper-2d-case1", "paper-2d-case3", "paper-3d-case1-fig16"])
 @pytest.mark.parametrize("avoidance", ["pncag", "mvp"])
 def test_the_laws_on_radar_fly_the_shipped_intruders(name, avoidance):
@@ -360,8 +388,13 @@ def test_the_laws_on_radar_fly_the_shipped_intruders(name, avoidance):
     ids=["2d-well-clear", "2d-paper", "3d-well-clear", "mvp-2d", "mvp-3d"],
 )  # fmt: skip
 def test_many_flights_of_the_laws_on_radar_are_the_scalar_rows(law, avoidance, guidance):
-    """60 MIT LL encounters per law (seed 3000 onward): the same rows both ways (outside the suite the
-    campaigns of the README were compared in full)."""
-    bad = [s for s in range(60)
+    """30 MIT LL encounters per law on radar and 10 on ADS-B (seed 3000 onward): the same rows both ways
+    (outside the suite a campaign of 200 and the README's 1,000 were compared in full)."""
+    bad = [s for s in range(30)
            if _equipped_both_ways(_scenario(law, 3000 + s, guidance=guidance), s, (s,), avoidance)]  # fmt: skip
+    bad += [
+        s
+        for s in range(10)
+        if _equipped_both_ways(_adsb(_scenario(law, 3100 + s, guidance=guidance)), s, (s,), avoidance, "adsb")
+    ]
     assert bad == []

@@ -44,8 +44,14 @@ _EPS_T = 1e-9
 # the run's scalars (``cfg``), by index
 (C_DIM, C_RR, C_RATE, C_MAX_RANGE, C_FOV_AZ, C_FOV_EL, C_PD, C_MEASURE_RR, C_S0, C_S1, C_S2, C_S3, C_B0, C_B1,
  C_B2, C_B3, C_BS0, C_BS1, C_BS2, C_BS3, C_Q, C_IMM, C_Q_RATIO, C_SWITCH, C_MU0, C_M, C_N, C_DELETE, C_MAX_SIGMA,
- C_MAX_SPEED, C_GAP, C_BIAS, C_REFRESH, C_G1, C_G2, C_G3, C_G4) = range(37)  # fmt: skip
-N_CFG = 37
+ C_MAX_SPEED, C_GAP, C_BIAS, C_REFRESH, C_G1, C_G2, C_G3, C_G4,
+ # the source's sensor (RADAR or ADSB); the ADS-B receiver's rate, latency, dropout, sigmas and the intruder's
+ # cooperation
+ C_KIND, C_A_RATE, C_A_LATENCY, C_A_DROPOUT, C_A_PS0, C_A_PS1, C_A_PS2, C_A_VS0, C_A_VS1, C_A_VS2,
+ C_A_COOPERATIVE) = range(48)  # fmt: skip
+N_CFG = 48
+#: the source's sensor codes
+RADAR, ADSB = 0.0, 1.0
 #: bias handling codes
 BIAS_STATES, BIAS_INFLATE, BIAS_NONE = 0.0, 1.0, 2.0
 
@@ -60,10 +66,12 @@ N_RUN = 11
 
 def supported(sensors, tracker, scenario) -> str | None:
     """Why this source cannot fly a run's sensors and tracker, or ``None`` if it can."""
-    if sensors.source != "radar" or not sensors.radar.enabled:
-        return f"sensors.source = {sensors.source!r} (the compiled source is the radar's)"
     if len(scenario.intruders) != 1:
         return f"{len(scenario.intruders)} intruders (the compiled source tracks one)"
+    if sensors.source == "adsb" and sensors.adsb.enabled:
+        return None  # the ADS-B receiver and its tracks: every option
+    if sensors.source != "radar" or not sensors.radar.enabled:
+        return f"sensors.source = {sensors.source!r} (the compiled source is the radar's or the ADS-B receiver's)"
     if sensors.radar.false_alarm_rate > 0.0:
         return "false alarms (sensors.radar.false_alarm_rate > 0)"
     if tracker.filter != "ekf":
@@ -89,6 +97,30 @@ class RadarSourceState:
     slot_of: np.ndarray  #: slot of each track identity, -1 for none yet
     base: np.ndarray  #: (MAX_SLOTS, 45): slot, p (3), v (3), covariance (36), updates, age
     bias_rows: np.ndarray  #: the channels with a bias state, in order
+
+    @classmethod
+    def of_adsb(cls, sensors, tracker, dimension: int, cooperative: bool) -> RadarSourceState:
+        """A run's state for the ADS-B receiver (one track at most, slot 0; the report queue in ``stubs``)."""
+        from ...sim.sources import TrackedSource
+
+        ac = sensors.adsb
+        cfg = np.zeros(N_CFG)
+        cfg[C_KIND], cfg[C_DIM], cfg[C_Q] = ADSB, dimension, tracker.process_noise_psd_m2ps3
+        cfg[C_DELETE], cfg[C_MAX_SIGMA], cfg[C_REFRESH] = (tracker.delete_after_s, tracker.max_position_sigma_m,
+                                                          TrackedSource.REFRESH_S)  # fmt: skip
+        cfg[C_A_RATE], cfg[C_A_LATENCY], cfg[C_A_DROPOUT] = ac.update_rate_hz, ac.latency_s, ac.dropout_probability
+        cfg[C_A_PS0 : C_A_PS2 + 1] = ac.position_sigma_m
+        cfg[C_A_VS0 : C_A_VS2 + 1] = ac.velocity_sigma_mps
+        cfg[C_A_COOPERATIVE] = float(cooperative)
+        run = np.zeros(N_RUN)
+        run[R_T0], run[R_T_RADAR], run[R_T], run[R_BASE_T] = math.nan, -math.inf, -math.inf, -math.inf
+        run[R_NEXT_ID] = 1.0
+        n = 2 * dimension
+        return cls(
+            cfg, run, np.zeros((1, N_INFO)), np.zeros((1, 1, n)), np.zeros((1, 1, n, n)), np.zeros((1, n)),
+            np.zeros((1, n, n)), np.ones((1, 1)), np.zeros((MAX_STUBS, 8)), np.full(1, -1, np.int64),
+            np.zeros((MAX_SLOTS, 45)), np.zeros(0, np.int64),
+        )  # fmt: skip
 
     @classmethod
     def of(cls, sensors, tracker, dimension: int, radar_rng: np.random.Generator) -> RadarSourceState:
@@ -576,17 +608,92 @@ def _scan(cfg, bias, rng, own_p, own_v, int_p, int_v, zdet):
 
 
 @njit(cache=True)
+def _adsb_receive(cfg, run, queue, rng, t, int_p, int_v):
+    """:meth:`~pncag_fdm.sensors.adsb.AdsbReceiver.receive`: the report due at ``t`` queued (unless dropped),
+    and the number of the queue's first rows received by ``t`` (the caller takes them off)."""
+    rate = cfg[C_A_RATE]
+    if math.isnan(run[R_T0]):
+        run[R_T0] = t
+    if t >= run[R_T0] + run[R_K] / rate - 1e-9:
+        while run[R_T0] + run[R_K] / rate <= t + 1e-9:
+            run[R_K] += 1.0
+        if cfg[C_A_COOPERATIVE] != 0.0 and not rng.random() < cfg[C_A_DROPOUT]:
+            n = rng.normal(0.0, 1.0, 6)
+            ns = int(run[R_NS])
+            if ns >= queue.shape[0]:
+                raise ValueError("the compiled ADS-B source ran out of room for its delayed reports")
+            row = queue[ns]
+            row[0], row[1] = t, t + cfg[C_A_LATENCY]
+            for c in range(3):
+                row[2 + c] = int_p[c] + cfg[C_A_PS0 + c] * n[c]
+                row[5 + c] = int_v[c] + cfg[C_A_VS0 + c] * n[3 + c]
+            run[R_NS] = ns + 1
+    received = 0
+    for q in range(int(run[R_NS])):  # reports are queued in time order with one latency: a prefix is due
+        if queue[q, 1] <= t + 1e-9:
+            received += 1
+    return received
+
+
+@njit(cache=True)
+def _process_adsb(cfg, run, info, mx, mp, rep):
+    """``Tracker._process_adsb`` of one report (a queue row) for the one intruder's track (index 0)."""
+    dim = int(cfg[C_DIM])
+    k = 2 * dim
+    z = np.empty(k)
+    r = np.zeros((k, k))
+    for c in range(dim):
+        z[c], z[dim + c] = rep[2 + c], rep[5 + c]
+        r[c, c] = cfg[C_A_PS0 + c] * cfg[C_A_PS0 + c]
+        r[dim + c, dim + c] = cfg[C_A_VS0 + c] * cfg[C_A_VS0 + c]
+    if run[R_NTR] == 0.0:  # a new track (its slot is the intruder's: ADS-B tracks are known by address)
+        mx[0, :k] = z
+        mp[0, :k, :k] = r
+        info[0, :] = 0.0
+        info[0, T_ID], info[0, T_T], info[0, T_LAST], info[0, T_CONFIRMED] = 0.0, rep[0], rep[0], 1.0
+        info[0, T_UP], info[0, T_UPDATES], info[0, T_STARTED] = rep[4], 1.0, rep[0]
+        run[R_NTR] = 1.0
+        run[R_NEXT_ID] += 1.0
+        return
+    if rep[0] < info[0, T_T] - _EPS_T:
+        return  # out of sequence: older than the track
+    x = mx[0, :k].copy()
+    p = np.ascontiguousarray(mp[0, :k, :k])
+    dt = rep[0] - info[0, T_T]
+    if dt > 0.0:
+        f, qm = cv_matrices(dim, 0, dt, cfg[C_Q] * 1.0)
+        x = f @ x
+        p = (f @ p) @ f.T + qm
+    x, p, _, _ = ekf_update(x, np.ascontiguousarray(p), z - x, np.eye(k), r)
+    mx[0, :k] = x
+    mp[0, :k, :k] = p
+    info[0, T_T] = info[0, T_LAST] = rep[0]
+    info[0, T_UPDATES] += 1.0
+    info[0, T_UP] = rep[4]
+
+
+@njit(cache=True)
 def source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_rows, rng, t, own_p, own_v, int_p,
                 int_v, seen):  # fmt: skip
-    """Advance the source to ``t`` (the radar's scan if one is due, the tracker, the refresh) and write the
-    estimates by slot into ``seen`` (one row per slot: present, p (3), v (3), covariance (36), updates, age);
-    returns the number of slots opened so far."""
+    """Advance the source to ``t`` (the radar's scan if one is due, or the ADS-B reports received by then; the
+    tracker; the refresh) and write the estimates by slot into ``seen`` (one row per slot: present, p (3),
+    v (3), covariance (36), updates, age); returns the number of slots opened so far."""
     dim = int(cfg[C_DIM])
     rate = cfg[C_RATE]
     measured = False
     detected = False
     zdet = np.zeros(4)
-    if math.isnan(run[R_T0]) or t >= run[R_T0] + run[R_K] / rate - 1e-9:  # Radar.due
+    if cfg[C_KIND] == ADSB:
+        received = _adsb_receive(cfg, run, stubs, rng, t, int_p, int_v)
+        measured = received > 0
+        if measured or t - run[R_BASE_T] >= cfg[C_REFRESH] - 1e-9:
+            for q in range(received):
+                _process_adsb(cfg, run, info, mx, mp, stubs[q])
+            ns = int(run[R_NS])
+            for q in range(received, ns):
+                stubs[q - received] = stubs[q]
+            run[R_NS] = ns - received
+    elif math.isnan(run[R_T0]) or t >= run[R_T0] + run[R_K] / rate - 1e-9:  # Radar.due
         if math.isnan(run[R_T0]):
             run[R_T0] = t
         while run[R_T0] + run[R_K] / rate <= t + 1e-9:
@@ -594,7 +701,7 @@ def source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_r
         detected = _scan(cfg, cfg[C_B0 : C_B3 + 1], rng, own_p, own_v, int_p, int_v, zdet)
         measured = True
     if measured or t - run[R_BASE_T] >= cfg[C_REFRESH] - 1e-9:
-        if measured:
+        if measured and cfg[C_KIND] == RADAR:
             _process_scan(cfg, run, info, xs, ps, mx, mp, mu, stubs, bias_rows, t, own_p, own_v, detected, zdet)
         _delete(cfg, run, info, mx, mp, mu, xs, ps, t)
         run[R_T] = t
@@ -689,9 +796,13 @@ class CompiledRadarSource:
         if why is not None:
             raise ValueError(f"the compiled radar source does not fly {why}")
         self.intruder = scenario.intruders[0]
-        self._rng = seeds.generator("radar")
         dim = 3 if scenario.guidance.law == "3d" else 2
-        self.state = RadarSourceState.of(sensors, tracker, dim, self._rng)
+        if sensors.source == "adsb":
+            self._rng = seeds.generator("adsb")
+            self.state = RadarSourceState.of_adsb(sensors, tracker, dim, self.intruder.cooperative)
+        else:
+            self._rng = seeds.generator("radar")
+            self.state = RadarSourceState.of(sensors, tracker, dim, self._rng)
         self._seen = np.zeros((MAX_SLOTS, 45))
 
     def arrays(self) -> tuple:
