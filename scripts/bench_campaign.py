@@ -4,7 +4,8 @@ The setting: dt 0.01 s, guidance at 20 Hz, 200 s encounters (parametric: straigh
 and 60 s after it). Each case flies its law and the unequipped ownship on the same encounters, each flight
 counted as one encounter flown: ``2d`` the 2D law, ``3d`` the 3D law (its cylinder of 1341 m and 151 m),
 ``mvp`` MVP in 2D (heading and speed), each on ``truth`` and on the default ``radar``; ``none radar`` the
-unequipped flight alone on radar (the kernel with the compiled radar source). Both paths fly the
+unequipped flight alone on radar (the kernel with the compiled radar source); ``2d adsb`` and ``3d adsb``
+the laws on the default ADS-B receiver's tracks. Both paths fly the
 same encounters in this process, interleaved in rounds so that the machine's drift affects both alike; the
 ratio is of the rates. Drawing the encounters is not timed (it is the same for both paths); each kernel is
 compiled (or loaded from numba's cache) before timing. A case the compiled path does not fly (see
@@ -14,12 +15,12 @@ compiled (or loaded from numba's cache) before timing. A case the compiled path 
                                      [--rounds R] [--seed S] [--cases 2d-truth,mvp-truth,...]
 
 Prints, a line each, ``point-mass campaign encounters/s [2d truth]: X`` (and ``[3d truth]``, ``[mvp truth]``,
-``[2d radar]``, ``[3d radar]``, ``[mvp radar]``, ``[none radar]``) with the scalar path's rate, the ratio and
-its spread over the rounds; ``jsbsim campaign encounters/s per worker: Z``; and ``mit-ll draws/s: W``: a whole
-draw of an MIT LL campaign's encounter (the two tracks from the model, their pairing, the scenario), with the
-dynamic network compiled (:mod:`pncag_fdm.encounters.sampling`), beside the same draws with the Python loop it
-replaces (``EncounterModel.compiled = False``), the same encounters in rounds; and ``radar source per 200 s
-encounter``: the radar, tracker and source of one flight compiled (asked from a compiled loop) against the
+``[2d radar]``, ``[3d radar]``, ``[mvp radar]``, ``[none radar]``, ``[2d adsb]``, ``[3d adsb]``) with the scalar
+path's rate, the ratio and its spread over the rounds; ``jsbsim campaign encounters/s per worker: Z``; and
+``mit-ll draws/s: W``: a whole draw of an MIT LL campaign's encounter (the two tracks from the model, their pairing,
+the scenario), with the dynamic network compiled (:mod:`pncag_fdm.encounters.sampling`), beside the same draws with
+the Python loop it replaces (``EncounterModel.compiled = False``), the same encounters in rounds; and ``radar source
+per 200 s encounter``: the radar, tracker and source of one flight compiled (asked from a compiled loop) against the
 scalar ``TrackedSource``, the same calls.
 """
 
@@ -193,6 +194,9 @@ CASES = {
                  "pncag", "radar"),
     "mvp-radar": ({}, "mvp", "radar"),
     "none-radar": ({}, None, "radar"),  # the unequipped ownship alone, with its radar source
+    "2d-adsb": ({}, "pncag", "adsb"),
+    "3d-adsb": ({"law": "3d", "safety_half_height_m": 151.0, "altitude_min_m": 0.0, "altitude_max_m": 15000.0},
+                "pncag", "adsb"),
 }  # fmt: skip
 
 
