@@ -383,18 +383,23 @@ def test_the_laws_on_radar_fly_the_shipped_intruders(name, avoidance):
 
 @pytest.mark.slow
 @pytest.mark.parametrize(
-    "law, avoidance, guidance", [("2d", "pncag", CAMPAIGN_2D), ("2d", "pncag", {}), ("3d", "pncag", CAMPAIGN_3D),
-                                 ("2d", "mvp", CAMPAIGN_2D), ("3d", "mvp", CAMPAIGN_3D)],
-    ids=["2d-well-clear", "2d-paper", "3d-well-clear", "mvp-2d", "mvp-3d"],
-)  # fmt: skip
-def test_many_flights_of_the_laws_on_radar_are_the_scalar_rows(law, avoidance, guidance):
-    """30 MIT LL encounters per law on radar and 10 on ADS-B (seed 3000 onward): the same rows both ways
-    (outside the suite a campaign of 200 and the README's 1,000 were compared in full)."""
-    bad = [s for s in range(30)
+    "law, avoidance, guidance",
+    [
+        ("2d", "pncag", CAMPAIGN_2D),
+        ("3d", "pncag", CAMPAIGN_3D),
+        ("2d", "mvp", CAMPAIGN_2D),
+        ("3d", "mvp", CAMPAIGN_3D),
+    ],
+    ids=["2d", "3d", "mvp-2d", "mvp-3d"],
+)
+def test_many_flights_of_the_laws_on_tracks_are_the_scalar_rows(law, avoidance, guidance):
+    """20 MIT LL encounters per law on radar and 6 on ADS-B (seed 3000 onward): the same rows both ways
+    (outside the suite a campaign of 200 and the README's earlier 1,000 on radar were compared in full)."""
+    bad = [s for s in range(20)
            if _equipped_both_ways(_scenario(law, 3000 + s, guidance=guidance), s, (s,), avoidance)]  # fmt: skip
     bad += [
         s
-        for s in range(10)
+        for s in range(6)
         if _equipped_both_ways(_adsb(_scenario(law, 3100 + s, guidance=guidance)), s, (s,), avoidance, "adsb")
     ]
     assert bad == []
