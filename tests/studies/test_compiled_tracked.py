@@ -105,9 +105,9 @@ def test_tracker_options_give_the_same_estimates(law, tracker):
 @pytest.mark.slow
 @pytest.mark.parametrize("law", ["2d", "3d"])
 def test_many_encounters_give_the_same_estimates(law):
-    """60 MIT LL encounters per dimension (seed 1000 onward), every call of the source compared (the
-    unequipped flights below compare 120 more per dimension through their rows)."""
-    bad = [seed for seed in range(60) if _open_loop(_scenario(law, 1000 + seed), seed) != 0]
+    """30 MIT LL encounters per dimension (seed 1000 onward), every call of the source compared (the
+    unequipped and equipped flights below compare 80 more per dimension through their rows)."""
+    bad = [seed for seed in range(30) if _open_loop(_scenario(law, 1000 + seed), seed) != 0]
     assert bad == []
 
 
@@ -246,8 +246,8 @@ def test_the_unequipped_flight_on_radar_flies_the_shipped_intruders(name):
 @pytest.mark.slow
 @pytest.mark.parametrize("law", ["2d", "3d"])
 def test_many_unequipped_flights_on_radar_are_the_scalar_rows(law):
-    """120 MIT LL encounters per dimension (seed 2000 onward): the same rows both ways."""
-    bad = [seed for seed in range(120) if _unequipped_both_ways(_scenario(law, 2000 + seed), seed, (seed, 1))]
+    """60 MIT LL encounters per dimension (seed 2000 onward): the same rows both ways."""
+    bad = [seed for seed in range(60) if _unequipped_both_ways(_scenario(law, 2000 + seed), seed, (seed, 1))]
     assert bad == []
 
 

@@ -28,6 +28,7 @@ from ...guidance.uncertainty import UncertaintyParams
 from . import mvp as mv
 from .common import hypot, slots, wrap
 from .pncag3d import command_3d, in_cylinder_conflict, time_to_cpa_3d
+from .tracked import carry_covariance
 
 #: the law's parameters on tracks, by name (the 2D kernel's ``PARAMS`` carries the rest)
 UPARAMS = (
@@ -217,13 +218,7 @@ def coasted(last, last_t, t, out):
     for a in range(3):
         out[1 + a] = last[1 + a] + last[4 + a] * dt
         out[4 + a] = last[4 + a]
-    fp = np.empty((6, 6))  # constant_velocity_covariance: (F P) F'
-    for a in range(6):
-        for b in range(6):
-            fp[a, b] = last[7 + 6 * a + b] + dt * last[7 + 6 * (a + 3) + b] if a < 3 else last[7 + 6 * a + b]
-    for a in range(6):
-        for b in range(6):
-            out[7 + 6 * a + b] = fp[a, b] + dt * fp[a, b + 3] if b < 3 else fp[a, b]
+    carry_covariance(last, dt, out)
     out[43] = last[43]
     out[44] = last[44] + dt
 

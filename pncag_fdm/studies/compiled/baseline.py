@@ -25,7 +25,7 @@ from .mvp import choose_plane, in_conflict, velocity_change
 from .mvp import command as mvp_command
 from .mvp import predict as _predict
 from .pncag3d import command_3d, in_cylinder_conflict, time_to_cpa_3d
-from .tracked import MAX_SLOTS, source_step
+from .tracked import MAX_SLOTS, ask_and_associate
 
 __all__ = ["BASELINE_PARAMS", "baseline_params", "kernel"]
 
@@ -230,19 +230,8 @@ def kernel(params, t, ip, iv, line, wc, up, lp, mp, mem, src, radar_rng, rec):  
             int_v[0], int_v[1], int_v[2] = ivx, ivy, ivz
             own_p[0], own_p[1], own_p[2] = x, y, z
             own_v[0], own_v[1], own_v[2] = vx, vy, vz
-            nslot = source_step(src[0], src[1], src[2], src[3], src[4], src[5], src[6], src[7], src[8], src[9],
-                                src[10], src[11], radar_rng, t[j], own_p, own_v, int_p, int_v, seen)  # fmt: skip
-            # the evaluation's association (sim.loop.associate_tracks, one intruder)
-            best_d2 = np.inf
-            rec[update, 0], rec[update, 1], rec[update, 2] = t[j], j, -1.0
-            for slot in range(nslot):
-                if seen[slot, 0] != 0.0:
-                    ddx, ddy, ddz = seen[slot, 1] - lpx, seen[slot, 2] - lpy, seen[slot, 3] - lpz
-                    d2 = ddx * ddx + ddy * ddy + (0.0 if horizontal else ddz * ddz)
-                    if d2 < best_d2:
-                        best_d2 = d2
-                        rec[update, 2] = slot
-                        rec[update, 3:9] = seen[slot, 1:7]
+            rec[update, 1] = j
+            nslot = ask_and_associate(src, radar_rng, t[j], own_p, own_v, int_p, int_v, seen, rec[update], horizontal)
             update += 1
             if pncag:
                 mode, a_h, a_v, rux, ruy, ruz, plane_now, limit = step_pncag(up, lp, mem, seen, nslot, coast, t[j], x,

@@ -16,7 +16,7 @@ from ...core.standards import NMAC_HORIZONTAL_M, NMAC_VERTICAL_M
 from ...guidance.pncag2d import HORIZON_FLOOR
 from .aware import step_pncag
 from .common import GUARD, LINE_AT, N_OUT, OUT_AT, STRAIGHT, TURNING, WC_AT, exact_minima, hypot, slots, wrap
-from .tracked import MAX_SLOTS, source_step
+from .tracked import MAX_SLOTS, ask_and_associate
 
 _COS_FLOOR = 1e-9
 _MISS_MARGIN = 1.0 + 1e-6
@@ -147,19 +147,8 @@ def kernel(params, t, ip, iv, line, wc, up, lp, mem, src, radar_rng, rec):  # co
                     int_p[c], int_v[c] = ip[j, c], iv[j, c]
             own_p[0], own_p[1], own_p[2] = x, y, z
             own_v[0], own_v[1], own_v[2] = vx, vy, vz
-            nslot = source_step(src[0], src[1], src[2], src[3], src[4], src[5], src[6], src[7], src[8], src[9],
-                                src[10], src[11], radar_rng, t[j], own_p, own_v, int_p, int_v, seen)  # fmt: skip
-            # the evaluation's association (sim.loop.associate_tracks, one intruder, horizontally)
-            best_d2 = np.inf
-            rec[n_up, 0], rec[n_up, 1], rec[n_up, 2] = t[j], j, -1.0
-            for slot in range(nslot):
-                if seen[slot, 0] != 0.0:
-                    dx, dy = seen[slot, 1] - int_p[0], seen[slot, 2] - int_p[1]
-                    d2 = dx * dx + dy * dy + 0.0
-                    if d2 < best_d2:
-                        best_d2 = d2
-                        rec[n_up, 2] = slot
-                        rec[n_up, 3:9] = seen[slot, 1:7]
+            rec[n_up, 1] = j  # the evaluation's association, horizontally (the 2D law's view)
+            nslot = ask_and_associate(src, radar_rng, t[j], own_p, own_v, int_p, int_v, seen, rec[n_up], True)
             n_up += 1
             mode, a_h, _, ux, uy, uz, _, limit = step_pncag(up, lp, mem, seen, nslot, coast, t[j], x, y, z, vx, vy, vz)
         elif equipped or probe:

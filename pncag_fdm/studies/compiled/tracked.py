@@ -749,18 +749,46 @@ def source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_r
             out[1 + a] = row[1 + a] + row[4 + a] * dt
             out[4 + a] = row[4 + a]
         if dt > 0.0:
-            # constant_velocity_covariance: (F P) F' with F = [[I, dt I], [0, I]]
-            fp = np.empty((6, 6))
-            for a in range(6):
-                for b in range(6):
-                    fp[a, b] = row[7 + 6 * a + b] + dt * row[7 + 6 * (a + 3) + b] if a < 3 else row[7 + 6 * a + b]
-            for a in range(6):
-                for b in range(6):
-                    out[7 + 6 * a + b] = fp[a, b] + dt * fp[a, b + 3] if b < 3 else fp[a, b]
+            carry_covariance(row, dt, out)
         else:
             out[7:43] = row[7:43]
         out[43] = row[43]
         out[44] = row[44] + dt
+    return nslot
+
+
+@njit(cache=True)
+def carry_covariance(row, dt, out):
+    """:func:`~pncag_fdm.guidance.types.constant_velocity_covariance` of an estimate row's covariance (its
+    entries 7 to 42) into ``out``'s: ``(F P) F'`` with ``F = [[I, dt I], [0, I]]``."""
+    fp = np.empty((6, 6))
+    for a in range(6):
+        for b in range(6):
+            fp[a, b] = row[7 + 6 * a + b] + dt * row[7 + 6 * (a + 3) + b] if a < 3 else row[7 + 6 * a + b]
+    for a in range(6):
+        for b in range(6):
+            out[7 + 6 * a + b] = fp[a, b] + dt * fp[a, b + 3] if b < 3 else fp[a, b]
+
+
+@njit(cache=True)
+def ask_and_associate(src, rng, t, own_p, own_v, int_p, int_v, seen, rec_row, horizontal):
+    """A kernel's guidance update on tracks: :func:`source_step` at ``t`` (the source's arrays ``src``), and
+    the evaluation's association there (:func:`pncag_fdm.sim.loop.associate_tracks` with one intruder: of the
+    slots with an estimate, the nearest to the intruder, horizontally for the 2D law) written into
+    ``rec_row``: the associated slot (-1: none) and its estimate's position and velocity, after the time
+    (``rec_row[1]``, the sample, is the caller's). Returns the number of slots."""
+    nslot = source_step(src[0], src[1], src[2], src[3], src[4], src[5], src[6], src[7], src[8], src[9], src[10],
+                        src[11], rng, t, own_p, own_v, int_p, int_v, seen)  # fmt: skip
+    best_d2 = np.inf
+    rec_row[0], rec_row[2] = t, -1.0
+    for slot in range(nslot):
+        if seen[slot, 0] != 0.0:
+            dx, dy, dz = seen[slot, 1] - int_p[0], seen[slot, 2] - int_p[1], seen[slot, 3] - int_p[2]
+            d2 = dx * dx + dy * dy + (0.0 if horizontal else dz * dz)
+            if d2 < best_d2:
+                best_d2 = d2
+                rec_row[2] = slot
+                rec_row[3:9] = seen[slot, 1:7]
     return nslot
 
 
