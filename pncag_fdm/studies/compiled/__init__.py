@@ -168,10 +168,8 @@ def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = (), 
     # would avoid); the baseline kernel flies MVP and every other unequipped flight
     level_2d = g.law == "2d" and own.gamma_rad == 0.0
     flown: dict[str, dict] = {}
-    if suite is not None:  # on tracks the unequipped flight flies the baseline kernel, which records its states
-        level_2d_none = False
-    else:
-        level_2d_none = level_2d
+    # on tracks the 2D kernel flies the law on the source's slots, so the unequipped flight flies the baseline's
+    level_2d_none = level_2d and suite is None
     if "none" in laws:
         # the unequipped flight also asks, at every update, whether the law would leave navigation there:
         # if it never would, the equipped flight is this flight, to the bit (the same commands from the

@@ -199,18 +199,6 @@ def side_from_miss(up, e, rx, ry, ux, uy, relative_bearing_rad, range_m):
 
 # -------------------------------------------------------------------------------------- the law's step
 @njit(cache=True)
-def time_to_cpa_2d(rx, ry, ux, uy):
-    """:func:`~pncag_fdm.guidance.law.time_to_cpa_s`, horizontal (``r``: the intruder less the ownship,
-    ``u``: the ownship's velocity less the intruder's)."""
-    rz = uz = 0.0
-    u2 = ux * ux + uy * uy + uz * uz
-    closing = rx * ux + ry * uy + rz * uz
-    if u2 == 0.0 or closing <= 0.0:
-        return np.inf
-    return closing / u2
-
-
-@njit(cache=True)
 def coasted(last, last_t, t, out):
     """:func:`~pncag_fdm.guidance.types.coasted` of the estimate row ``last`` seen at ``last_t``, into ``out``."""
     dt = t - last_t
@@ -242,7 +230,7 @@ def _time_to_cpa(dim3, e, x, y, z, vx, vy, vz):
     """``time_to_cpa_s(own, e, vertical=dim3)``."""
     if dim3:
         return time_to_cpa_3d(e[1] - x, e[2] - y, e[3] - z, vx - e[4], vy - e[5], vz - e[6])
-    return time_to_cpa_2d(e[1] - x, e[2] - y, vx - e[4], vy - e[5])
+    return time_to_cpa_3d(e[1] - x, e[2] - y, 0.0, vx - e[4], vy - e[5], 0.0)  # horizontal: rz = uz = 0
 
 
 @njit(cache=True)

@@ -33,7 +33,7 @@ from numba import njit
 from ...tracking.kernels import cv_matrices, ekf_update, inverse, largest_sigma, radar_h_and_jacobian, wrap_pi
 from .common import hypot
 
-__all__ = ["CompiledRadarSource", "RadarSourceState", "source_step", "supported", "track_along", "associate_along"]
+__all__ = ["CompiledRadarSource", "RadarSourceState", "ask_and_associate", "source_step", "supported", "track_along"]
 
 #: most radar tracks held at once, stubs waiting for their second point, slots a run can open
 MAX_TRACKS, MAX_STUBS, MAX_SLOTS = 8, 16, 256
@@ -850,10 +850,6 @@ class CompiledRadarSource:
         """:func:`track_along` over the times ``t_s`` with the ownship's states there (``(n, 3)`` arrays)."""
         return track_along(*self.arrays(), *self._flight(t_s, own_p, own_v))
 
-    def associate(self, t_s, own_p, own_v, horizontal: bool) -> tuple[np.ndarray, np.ndarray]:
-        """:func:`associate_along` over the times ``t_s`` with the ownship's states there."""
-        return associate_along(*self.arrays(), *self._flight(t_s, own_p, own_v), horizontal)
-
     def __call__(self, t_s: float, own):
         from ...guidance.types import ThreatEstimate
 
@@ -870,30 +866,3 @@ class CompiledRadarSource:
             cov = tuple(tuple(row[7 + 6 * a : 13 + 6 * a]) for a in range(6))
             out.append(ThreatEstimate(tuple(row[1:4]), tuple(row[4:7]), cov, int(row[43]), row[44]))
         return out
-
-
-@njit(cache=True)
-def associate_along(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_rows, rng, t, own_p, own_v,
-                    int_p, int_v, horizontal):  # fmt: skip
-    """The source asked at each time of ``t`` (a flight's guidance updates), and the evaluation's
-    association there (:func:`pncag_fdm.sim.loop.associate_tracks` with one intruder: of the slots with an
-    estimate, the nearest to the intruder, horizontally for the 2D law): per update the slot (-1: none) and
-    its estimate's position and velocity."""
-    seen = np.zeros((MAX_SLOTS, 45))
-    n = t.shape[0]
-    slots = np.full(n, -1, np.int64)
-    est = np.full((n, 6), np.nan)
-    for k in range(n):
-        nslot = source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_rows, rng, t[k], own_p[k],
-                            own_v[k], int_p[k], int_v[k], seen)  # fmt: skip
-        best = np.inf
-        for slot in range(nslot):
-            if seen[slot, 0] == 0.0:
-                continue
-            dx, dy, dz = seen[slot, 1] - int_p[k, 0], seen[slot, 2] - int_p[k, 1], seen[slot, 3] - int_p[k, 2]
-            d2 = dx * dx + dy * dy + (0.0 if horizontal else dz * dz)
-            if d2 < best:
-                best = d2
-                slots[k] = slot
-                est[k] = seen[slot, 1:7]
-    return slots, est
