@@ -116,6 +116,15 @@ class PNCAGParams:
         ``f3442``: ``(1 + margin) DMOD`` and ``(1 + margin) ZTHR`` of F3442; a fraction.
     region_time_margin_s:
         ``do365``: the horizon is DO-365's modified tau threshold plus this, s.
+    one_sided:
+        2D: the one-sided command (:mod:`.uncertainty`) on an untracked threat (the truth, or a track with
+        ``uncertainty.mode = "off"``): while ``v_rel`` points outside the cone on the kept side, a command
+        that would turn it back toward the line of sight is not flown. ``None`` (the default): on in the
+        ``do365`` region, off in the paper's and ``f3442``'s (the paper's law on F3442's cylinder), whose
+        Eq. (1) drives ``v_rel`` to the cone's edge from either side. An intruder that turns away after the
+        threat was taken moves ``v_rel`` out of the cone; PN then pulls the ownship back in to the edge,
+        toward the intruder, which for an intruder that keeps manoeuvring induces the loss it was avoiding
+        (the MIT LL campaigns). A tracked threat follows ``uncertainty.one_sided``.
     uncertainty:
         How a tracked entry is treated (:class:`~.uncertainty.UncertaintyParams`).
     """
@@ -138,6 +147,7 @@ class PNCAGParams:
     region: str = "paper"
     region_margin: float = 0.1
     region_time_margin_s: float = 5.0
+    one_sided: bool | None = None
     uncertainty: unc.UncertaintyParams = unc.UncertaintyParams()
 
     @property
@@ -158,6 +168,11 @@ class PNCAGParams:
         if self.region == "f3442":
             return (1.0 + self.region_margin) * F3442.zthr_m
         return self.safety_half_height_m
+
+    @property
+    def one_sided_untracked(self) -> bool:
+        """Whether the one-sided command applies to an untracked threat (:attr:`one_sided` resolved)."""
+        return self.region == "do365" if self.one_sided is None else self.one_sided
 
     @property
     def horizon_s(self) -> float:
@@ -410,7 +425,8 @@ class PNCAG:
                 else:
                     side = pncag2d.choose_side(g, p.tie_tolerance_rad)
             a_h = pncag2d.avoidance_accel(g, p.navigation_constant, r, side, p.horizon_s)
-            if is_tracked and u.one_sided and g.range_m > r and side * a_h < 0.0:  # never back toward the intruder
+            one_sided = u.one_sided if is_tracked else p.one_sided_untracked
+            if one_sided and g.range_m > r and side * a_h < 0.0:  # never back toward the intruder
                 if side * g.relative_bearing_rad >= g.cone_half_angle(r):
                     a_h = 0.0
             cmd = GuidanceCommand(Mode.AVOIDANCE, threat, a_h, 0.0, u_rel, Plane.HORIZONTAL, side)

@@ -271,6 +271,7 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
         region=g["region"],
         region_margin=g["region_margin"],
         region_time_margin_s=g["region_time_margin_s"],
+        one_sided=g["one_sided"],
         uncertainty=_uncertainty(where, unc),
     )
     if m["margin"] < 1.0:

@@ -179,6 +179,16 @@ KEYS: tuple[Key, ...] = (
         "nonnegative",
     ),
     Key(
+        "guidance",
+        "one_sided",
+        "bool",
+        None,
+        '2D: the one-sided command on perfect information (and on tracks with `uncertainty.mode = "off"`): '
+        "while the relative velocity points outside the cone on the kept side, no command turns it back toward "
+        "the intruder (default: on in the `do365` region, off in the paper's and `f3442`'s; tracks follow "
+        "`uncertainty.one_sided`).",
+    ),
+    Key(
         "mvp",
         "lookahead_s",
         "float",

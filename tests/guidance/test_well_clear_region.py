@@ -220,3 +220,34 @@ def test_outside_the_f3442_region_f3442_well_clear_is_never_lost_on_random_state
     inside = (np.hypot(sx, sy) < p.protected_radius_m) & (np.abs(dz) < p.protected_half_height_m)
     assert lost.sum() > 1000 and (~inside).sum() > 1000  # both kinds of state are drawn
     assert not (lost & ~inside).any()
+
+
+def test_on_the_truth_the_well_clear_region_never_turns_the_relative_velocity_back_toward_the_intruder():
+    """guidance.one_sided (on by default in the do365 region): the threat taken on the right (the intruder 80 m
+    east of the ownship's path, 12.5 km ahead); the intruder then turns so that the relative velocity lies
+    0.3 rad right of the line of sight, outside the cone (lambda = asin(1463/10000) = 0.147 rad). Eq. (1)
+    turns it back toward the cone's edge, toward the intruder (a positive, counter-clockwise command for a
+    right-side avoidance): so does the law with one_sided = false and the paper's region; with the rule the
+    law commands nothing, in avoidance still."""
+    from pncag_fdm.guidance.law import PNCAG, GuidanceMemory
+    from pncag_fdm.guidance.types import Mode
+
+    goal = (0.0, 40000.0, 5000.0)
+    own0 = AircraftState((0.0, 0.0, 5000.0), (0.0, 150.0, 0.0))
+    intr = AircraftState((-80.0, 12500.0, 5000.0), (0.0, -100.0, 0.0))
+    laws = {name: PNCAG(PNCAGParams(region=region, region_margin=0.2, one_sided=flag), goal)
+            for name, region, flag in (("default", "do365", None), ("two-sided", "do365", False),
+                                       ("paper", "paper", None))}  # fmt: skip
+    assert laws["default"].params.one_sided_untracked and not laws["paper"].params.one_sided_untracked
+    vrel = 250.0
+    turned = AircraftState((0.0, 2500.0, 5000.0), (0.0, -100.0, 0.0))  # the intruder: 10 km north, LOS north
+    own = AircraftState((0.0, -7500.0, 5000.0), (vrel * math.sin(0.3), vrel * math.cos(0.3) - 100.0, 0.0))
+    cmds = {}
+    for name, law in laws.items():
+        _, mem = law.step(own0, [intr], GuidanceMemory(), t_s=0.0)
+        assert mem.mode == Mode.AVOIDANCE and mem.side == -1, name
+        g = pncag2d.geometry_2d(own, turned)
+        assert -g.relative_bearing_rad > g.cone_half_angle(law.params.protected_radius_m)
+        cmds[name], _ = law.step(own, [turned], mem, t_s=0.05)
+    assert cmds["two-sided"].a_h_mps2 > 0.0 and cmds["paper"].a_h_mps2 > 0.0
+    assert cmds["default"].mode == Mode.AVOIDANCE and cmds["default"].a_h_mps2 == 0.0

@@ -205,3 +205,45 @@ def test_every_named_slot_of_the_kernel_is_used_and_no_unnamed_one():
 
     assert set(re.findall(r"\b_U\.(\w+)", inspect.getsource(aware))) == set(aware.UPARAMS)
     assert not re.search(r"\bup\[\d", inspect.getsource(aware))
+
+
+def _mit_ll(seed: int, **guidance):
+    """An MIT LL encounter (ownship 120 m/s at 3000 m, closest approach at 120 s; its intruder turns, climbs
+    and changes speed) for the 2D law with the campaign's well-clear region, the tables given merged in."""
+    import dataclasses
+
+    from pncag_fdm.encounters import EncounterModel
+    from pncag_fdm.encounters.pairing import pair_encounter
+    from pncag_fdm.scenarios.intruders import TrajectoryIntruder
+
+    rng = np.random.default_rng(seed)
+    enc = pair_encounter(EncounterModel.shipped(), rng, own_speed_mps=120.0, own_altitude_m=3000.0, t_cpa_s=120.0,
+                         duration_s=150.0)  # fmt: skip
+    g = {"law": "2d", "safety_radius_m": 1341.0, "rate_hz": 20.0, "region": "do365", "region_margin": 0.2,
+         "max_accel_mps2": 20.0, **guidance}  # fmt: skip
+    sc = from_mapping(
+        {**TEMPLATE, "name": f"mitll-{seed}", "source": "test", "guidance": g,
+         "simulation": {"dt_s": 0.01, "duration_s": 150.0},
+         "ownship": {"position_m": [0.0, 0.0, 3000.0], "speed_mps": 120.0, "heading_deg": 0.0,
+                     "goal_m": [0.0, 40000.0, 3000.0]},
+         "intruder": [{"name": "i", "position_m": [0.0, 30000.0, 3000.0], "speed_mps": 100.0, "heading_deg": 180.0}]},
+        where="test",
+    )  # fmt: skip
+    return dataclasses.replace(
+        sc, intruders=(TrajectoryIntruder("i", enc.times_s, enc.positions_m, enc.velocities_mps),)
+    )
+
+
+def test_the_one_sided_rule_on_the_truth_agrees_with_the_scalar_path():
+    """guidance.one_sided on perfect information (on by default in the do365 region) flown both ways, on MIT LL
+    encounters whose intruders manoeuvre after the threat is taken (found by comparing the rule on and off:
+    it changes each of these rows; in 71 and 199 the two-sided law loses well clear and the one-sided keeps it)."""
+    seeds = (17, 60, 71, 199)
+    on = [_mit_ll(s) for s in seeds]
+    off = [_mit_ll(s, one_sided=False) for s in seeds]
+    assert _worst(on, "pncag") <= 1e-9 and _worst(off, "pncag") <= 1e-9
+    rows_on, rows_off = ([compiled.fly(sc, "pncag") for sc in scs] for scs in (on, off))
+    changed = [a["hmd_m"] != b["hmd_m"] for a, b in zip(rows_on, rows_off, strict=True)]
+    assert all(changed)
+    assert [r["lowc_do365"] for r in rows_on] == [True, False, False, False]
+    assert [r["lowc_do365"] for r in rows_off] == [True, False, True, True]

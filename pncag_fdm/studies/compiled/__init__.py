@@ -143,6 +143,7 @@ def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = (), 
             "navigation_gain": g.navigation_gain, "tie_tolerance": g.tie_tolerance_rad, "lookahead": g.lookahead_s,
             "max_accel": g.max_accel_mps2, "probe": 1.0 if probe else 0.0,
             "protected_radius": g.protected_radius_m, "horizon": g.horizon_s,
+            "one_sided": float(g.one_sided_untracked),
         }  # fmt: skip
         params = np.array([values[name] for name in PARAMS], dtype=float)
         arrays, rng, mem, rec = source(avoidance)

@@ -42,6 +42,7 @@ _U = slots(UPARAMS)
 LAW_PARAMS = (
     "dim3", "protected_radius", "protected_half_height", "max_accel", "navigation_constant", "horizon",
     "tie_tolerance", "lookahead", "latch_plane", "altitude_min", "altitude_max", "blind_time", "hold_time",
+    "one_sided",
 )  # fmt: skip
 _L = slots(LAW_PARAMS)
 #: MVP's parameters for :func:`step_mvp`, by name (``directions``: 0 horizontal, 1 vertical, 2 both)
@@ -86,6 +87,7 @@ def law_params(g) -> np.ndarray:
         "navigation_constant": g.navigation_constant, "horizon": g.horizon_s, "tie_tolerance": g.tie_tolerance_rad,
         "lookahead": g.lookahead_s, "latch_plane": float(g.latch_plane), "altitude_min": g.altitude_min_m,
         "altitude_max": g.altitude_max_m, "blind_time": g.blind_time_s, "hold_time": g.vertical_hold_time_s,
+        "one_sided": float(g.one_sided_untracked),
     }  # fmt: skip
     return np.array([values[n] for n in LAW_PARAMS])
 
@@ -384,7 +386,8 @@ def step_pncag(up, lp, mem, seen, nslot, coast, t, x, y, z, vx, vy, vz):
             if abs(abs(err) - math.pi) < 1e-9:
                 err = side * math.pi
             a_h = nav_n * vrel * vrel * err / r
-        if aware and up[_U.one_sided] > 0.0 and rng > r and side * a_h < 0.0:  # never back toward the intruder
+        one_sided = up[_U.one_sided] > 0.0 if aware else lp[_L.one_sided] > 0.0  # the track's rule, or the law's
+        if one_sided and rng > r and side * a_h < 0.0:  # never back toward the intruder
             if side * rb >= math.asin(r / rng):
                 a_h = 0.0
         plane = mv.HORIZONTAL

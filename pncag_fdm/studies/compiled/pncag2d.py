@@ -26,7 +26,7 @@ _MISS_MARGIN = 1.0 + 1e-6
 PARAMS = (
     "dt", "total", "per_update", "x", "y", "z", "speed", "psi", "wind_x", "wind_y", "wind_z", "goal_x", "goal_y",
     "goal_z", "goal_radius", "equipped", "navigation_constant", "safety_radius", "navigation_gain", "tie_tolerance",
-    "lookahead", "max_accel", "probe", "protected_radius", "horizon",
+    "lookahead", "max_accel", "probe", "protected_radius", "horizon", "one_sided",
 )  # fmt: skip
 _P = slots(PARAMS)
 
@@ -64,6 +64,7 @@ def kernel(params, t, ip, iv, line, wc, up, lp, mem, src, radar_rng, rec):  # co
     nav_n, rp, gain = params[_P.navigation_constant], params[_P.protected_radius], params[_P.navigation_gain]
     r_norm, horizon = params[_P.safety_radius], params[_P.horizon]
     tie, lookahead, amax = params[_P.tie_tolerance], params[_P.lookahead], params[_P.max_accel]
+    one_sided = params[_P.one_sided] > 0.0
     dmod1, zthr1, hmdstar1, taumod1 = wc[WC_AT.dmod1], wc[WC_AT.zthr1], wc[WC_AT.hmdstar1], wc[WC_AT.taumod1]
     dmod2, zthr2 = wc[WC_AT.dmod2], wc[WC_AT.zthr2]
     nmac_h, nmac_v = NMAC_HORIZONTAL_M, NMAC_VERTICAL_M
@@ -209,6 +210,9 @@ def kernel(params, t, ip, iv, line, wc, up, lp, mem, src, radar_rng, rec):  # co
                     if horizon > 0.0 and vrel != 0.0:  # pncag2d.well_clear_gain
                         t_go = math.sqrt(rng * rng - rp * rp) / vrel
                         a_h *= t_go / max(t_go - horizon, HORIZON_FLOOR * horizon)
+                    if one_sided and side * a_h < 0.0:  # never back toward the intruder (PNCAGParams.one_sided)
+                        if side * wrap(math.atan2(vry, vrx) - math.atan2(ry, rx)) >= math.asin(rp / rng):
+                            a_h = 0.0
                 else:
                     err = wrap(phi + math.pi - psi_rel)
                     if abs(abs(err) - math.pi) < 1e-9:
