@@ -29,6 +29,16 @@ Changes from several conflicts add up. Which of them is flown is a parameter (``
 ``both`` (per conflict the smaller of the two changes, the nearest way out of the cylinder,
 kept for the rest of that conflict).
 
+One-sided (``one_sided``, and on a tracked conflict with ``uncertainty.mode = "aware"``
+``uncertainty.one_sided``): a change is never negative, ``max(f R_p - |d_cpa,h|, 0)`` and
+``max(f R_h - |d_z(t_in)|, 0)``: a held conflict whose predicted miss is already beyond ``f R``
+keeps the present velocity (BlueSky's MVP holds it too, since a pair that is no longer in conflict
+adds no change) instead of being pulled back to the zone's edge. Two-sided, the change has the
+sign of the error, and a miss beyond the edge is pulled in to it: on radar tracks a vertical
+resolution flown to the wrong side by a track's vertical-rate error (the intruder predicted above
+while it is below) overshoots the intruder's altitude and is then pulled back through it, which
+on the MIT LL encounters induced NMACs.
+
 Ties: a predicted CPA on the intruder's track (``|d_cpa,h|`` below ``1e-9 R_p``) moves to the
 right of the relative motion (a head-on passes right, 14 CFR 91.113(e)); a CPA at the
 intruder's altitude moves up.
@@ -116,6 +126,10 @@ class MVPParams:
         An active conflict whose entry goes missing is kept this long on its last estimate, s.
     max_accel_mps2:
         Bound on the command's magnitude (``guidance.max_accel_mps2``), m/s^2.
+    one_sided:
+        No change that pulls a miss beyond ``f R`` back to the zone's edge (module docstring), on an
+        untracked conflict; ``False`` (the default) flies the change from either side. A tracked conflict
+        with ``uncertainty.mode = "aware"`` follows ``uncertainty.one_sided``.
     uncertainty:
         How a tracked entry is treated (the scenario's ``[uncertainty]``): with ``mode = "aware"`` a
         tracked conflict's zone is grown as PNCAG's is (:func:`.uncertainty.radius_inflation_m`, and the
@@ -138,6 +152,7 @@ class MVPParams:
     navigation_gain: float = 3.0
     threat_coast_s: float = 5.0
     max_accel_mps2: float = math.inf
+    one_sided: bool = False
     uncertainty: unc.UncertaintyParams = unc.UncertaintyParams()
 
     def __post_init__(self) -> None:
@@ -247,12 +262,16 @@ def intrusion_interval(pred: Prediction, p: MVPParams) -> tuple[float, float] | 
     return (lo, hi) if lo < hi else None
 
 
-def velocity_change(own: AircraftState, intruder: AircraftState, pred: Prediction, plane: Plane, p: MVPParams) -> Vec3:
-    """MVP's velocity change for one conflict in ``plane`` (module docstring), m/s (ENU)."""
+def velocity_change(
+    own: AircraftState, intruder: AircraftState, pred: Prediction, plane: Plane, p: MVPParams, one_sided: bool = False
+) -> Vec3:
+    """MVP's velocity change for one conflict in ``plane`` (module docstring), m/s (ENU); ``one_sided``: never
+    toward the intruder."""
+    floor = 0.0 if one_sided else -math.inf
     if plane == Plane.VERTICAL:
         t, dz = _vertical_target(pred, p)
         s = 1.0 if dz >= 0.0 else -1.0
-        return (0.0, 0.0, (p.margin * p.safety_half_height_m - abs(dz)) / t * s)
+        return (0.0, 0.0, max(p.margin * p.safety_half_height_m - abs(dz), floor) / t * s)
     t = max(pred.t_cpa_s, p.time_constant_s)
     cx, cy, _ = pred.d_cpa_m
     dh = math.hypot(cx, cy)
@@ -262,7 +281,7 @@ def velocity_change(own: AircraftState, intruder: AircraftState, pred: Predictio
         vx, vy, _ = pred.v_mps
         vn = math.hypot(vx, vy)
         nx, ny = vy / vn, -vx / vn
-    k = (p.margin * p.safety_radius_m - dh) / t
+    k = max(p.margin * p.safety_radius_m - dh, floor) / t
     return (k * nx, k * ny, 0.0)
 
 
@@ -389,7 +408,8 @@ class MVP:
             pred = predict(own, entry)
             if pred is None:
                 continue
-            d = velocity_change(own, entry, pred, c.plane, self._zone(c.grown_m))
+            one_sided = p.uncertainty.one_sided if unc.tracked(p.uncertainty, entry) else p.one_sided
+            d = velocity_change(own, entry, pred, c.plane, self._zone(c.grown_m), one_sided)
             dvx, dvy, dvz = dvx + d[0], dvy + d[1], dvz + d[2]
             if pred.t_cpa_s < urgent_t:
                 urgent, urgent_t = c, pred.t_cpa_s

@@ -92,7 +92,8 @@ class UncertaintyParams:
         A tracked threat is released after it has been past for this long, s.
     one_sided:
         2D: the one-sided command (module docstring); ``False`` lets PN turn ``v_rel`` back to the latched
-        cone's edge from outside, as the paper's law does.
+        cone's edge from outside, as the paper's law does. MVP's tracked conflicts too
+        (:attr:`~.mvp.MVPParams.one_sided`: no change that pulls a miss beyond the grown zone back to it).
     max_accel_mps2:
         Bound on the command of an avoidance of a tracked threat, m/s^2.
     """

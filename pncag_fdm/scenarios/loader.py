@@ -291,6 +291,7 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
         speed=m["speed"],
         time_constant_s=m["time_constant_s"],
         max_speed_change_fraction=m["max_speed_change_fraction"],
+        one_sided=m["one_sided"],
         resume=m["resume"],
         route_lookahead_s=m["route_lookahead_s"],
         navigation_gain=params.navigation_gain,

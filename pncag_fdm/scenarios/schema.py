@@ -206,6 +206,15 @@ KEYS: tuple[Key, ...] = (
     ),
     Key(
         "mvp",
+        "one_sided",
+        "bool",
+        False,
+        "MVP: no velocity change that pulls a predicted miss already beyond the zone's edge (`margin` times "
+        "the zone) back to it, on perfect information (`false`: the change from either side; a tracked "
+        'conflict with `uncertainty.mode = "aware"` follows `uncertainty.one_sided`).',
+    ),
+    Key(
+        "mvp",
         "directions",
         "choice",
         "auto",
@@ -370,8 +379,9 @@ KEYS: tuple[Key, ...] = (
         "one_sided",
         "bool",
         True,
-        "`aware`, 2D: no command that turns the relative velocity back toward the intruder from outside the "
-        "latched cone (`false`: PN pulls it back to the cone's edge, as the paper's law does).",
+        "`aware`: PNCAG (2D) flies no command that turns the relative velocity back toward the intruder from "
+        "outside the latched cone (`false`: PN pulls it back to the cone's edge, as the paper's law does); MVP "
+        "no change that pulls a miss beyond its grown zone's edge back to it (see `mvp.one_sided`).",
     ),
     Key(
         "uncertainty",

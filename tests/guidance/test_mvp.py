@@ -219,3 +219,47 @@ def test_a_head_on_flown_on_jsbsim_changes_heading_and_speed_and_keeps_clear():
     c = r.columns
     speed = np.sqrt(c["own_vx_mps"] ** 2 + c["own_vy_mps"] ** 2 + c["own_vz_mps"] ** 2)
     assert speed.max() > 101.0
+
+
+def test_one_sided_never_pulls_a_miss_beyond_the_zone_back_to_it():
+    """mvp.one_sided: a held conflict whose predicted miss is beyond f R. Head-on from 10 km (t_cpa 50 s) with
+    the CPA 1500 m to the side, beyond f R_p = 1050 m: two-sided, dv = (1050 - 1500) / 50 = -9 m/s along the
+    CPA's direction (toward the intruder's track); one-sided, zero. Vertically, 400 m above the intruder
+    (t_in = 50 - sqrt(1000^2 - 0) / 200 = 45 s, the CPA on the track): two-sided (157.5 - 400) / 45 =
+    -5.39 m/s (a descent toward it); one-sided, zero."""
+    p = MVPParams(safety_radius_m=1000.0, safety_half_height_m=150.0, cylinder=True, margin=1.05)
+    own = _own()
+    wide = AircraftState((10000.0, -1500.0, H), (-100.0, 0.0, 0.0))
+    pred = predict(own, wide)
+    assert velocity_change(own, wide, pred, Plane.HORIZONTAL, p) == pytest.approx((0.0, -9.0, 0.0), abs=1e-12)
+    assert velocity_change(own, wide, pred, Plane.HORIZONTAL, p, one_sided=True) == (0.0, 0.0, 0.0)
+    below = AircraftState((10000.0, 0.0, H - 400.0), (-100.0, 0.0, 0.0))
+    pred = predict(own, below)
+    dz = velocity_change(own, below, pred, Plane.VERTICAL, p)[2]
+    assert dz == pytest.approx((157.5 - 400.0) / 45.0, rel=1e-12)
+    assert velocity_change(own, below, pred, Plane.VERTICAL, p, one_sided=True) == (0.0, 0.0, 0.0)
+    # inside the edge both push out alike
+    near = AircraftState((10000.0, -500.0, H), (-100.0, 0.0, 0.0))
+    pred = predict(own, near)
+    assert velocity_change(own, near, pred, Plane.HORIZONTAL, p, one_sided=True) == velocity_change(
+        own, near, pred, Plane.HORIZONTAL, p
+    )
+    # the law: a conflict taken on a straight course (held active), then the intruder's CPA beyond f R_p: the
+    # two-sided law turns back toward it, the one-sided one keeps its heading
+    law2, law1 = MVP(p, GOAL), MVP(MVPParams(**{**_fields(p), "one_sided": True}), GOAL)
+    close = AircraftState((10000.0, -200.0, H), (-100.0, 0.0, 0.0))
+    for law in (law2, law1):
+        _, mem = law.step(own, [close], law.initial_memory(), 0.0)
+        assert [c.slot for c in mem.active] == [0]
+        cmd, mem = law.step(own, [wide], mem, 0.05)
+        assert cmd.mode == Mode.AVOIDANCE and [c.slot for c in mem.active] == [0]
+        if law is law1:
+            assert cmd.a_h_mps2 == 0.0 and cmd.a_v_mps2 == 0.0
+        else:
+            assert cmd.a_h_mps2 < 0.0  # toward the intruder's track, south of the ownship: a right turn
+
+
+def _fields(p):
+    import dataclasses
+
+    return {f.name: getattr(p, f.name) for f in dataclasses.fields(p)}

@@ -93,8 +93,9 @@ def test_mvp_in_2d_and_3d_and_the_3d_unequipped_flight_agree_with_the_scalar_pat
         {"mvp": {"lookahead_s": 20.0, "margin": 1.2}},
         {"mvp": {"time_constant_s": 8.0, "max_speed_change_fraction": 0.05}},
         {"guidance": {"max_accel_mps2": 2.0}},
+        {"mvp": {"one_sided": True}},
     ],
-    ids=["wind", "route", "heading-only", "short-lookahead", "slow-tau", "bounded"],
+    ids=["wind", "route", "heading-only", "short-lookahead", "slow-tau", "bounded", "one-sided"],
 )
 def test_each_option_of_mvp_agrees_with_the_scalar_path(tables):
     assert _worst(_encounters(6, seed=21, template=_with(TEMPLATE, **tables)), "mvp") <= 1e-9
@@ -102,6 +103,9 @@ def test_each_option_of_mvp_agrees_with_the_scalar_path(tables):
     assert _worst(tall, "mvp") <= 1e-9
     if "guidance" in tables:  # the bound holds on the compiled path too
         assert all(r["max_accel_cmd_avoidance_mps2"] <= 2.0 + 1e-12 for r in _rows_of(tall, "mvp"))
+    if "one_sided" in tables.get("mvp", {}):  # the rule is exercised: it changes some of these 3D flights
+        plain = _rows_of(_encounters(6, seed=22, template=THREE_D), "mvp")
+        assert any(a["vmd_m"] != b["vmd_m"] for a, b in zip(_rows_of(tall, "mvp"), plain, strict=True))
 
 
 def test_vertical_only_resolutions_agree_with_the_scalar_path():

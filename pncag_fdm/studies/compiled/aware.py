@@ -48,7 +48,7 @@ _L = slots(LAW_PARAMS)
 #: MVP's parameters for :func:`step_mvp`, by name (``directions``: 0 horizontal, 1 vertical, 2 both)
 MVP_PARAMS = (
     "radius", "half_height", "cylinder", "margin", "time_constant", "lookahead", "directions", "speed_change",
-    "max_speed_change_fraction",
+    "max_speed_change_fraction", "one_sided",
 )  # fmt: skip
 _V = slots(MVP_PARAMS)
 
@@ -99,6 +99,7 @@ def mvp_params(m) -> np.ndarray:
         "margin": m.margin, "time_constant": m.time_constant_s, "lookahead": m.lookahead_s,
         "directions": {"horizontal": 0.0, "vertical": 1.0, "both": 2.0}[m.directions],
         "speed_change": float(m.speed), "max_speed_change_fraction": m.max_speed_change_fraction,
+        "one_sided": float(m.one_sided),
     }  # fmt: skip
     return np.array([values[n] for n in MVP_PARAMS])
 
@@ -421,6 +422,7 @@ def step_mvp(up, mp, mem, seen, nslot, coast, t, x, y, z, vx, vy, vz, nominal, r
     ``recovering`` the kernel's. Returns the mode, the avoidance's ``a_h``, ``a_v`` and ``a_along``, the most
     urgent conflict's plane and the speed recovery."""
     aware = up[_U.aware] > 0.0
+    one_sided = up[_U.one_sided] > 0.0 if aware else mp[_V.one_sided] > 0.0  # the tracks' rule, or MVP's own
     radius, half_h, cylinder = mp[_V.radius], mp[_V.half_height], mp[_V.cylinder] > 0.0
     margin, tau = mp[_V.margin], mp[_V.time_constant]
     count = int(mem[V_N])
@@ -494,7 +496,8 @@ def step_mvp(up, mp, mem, seen, nslot, coast, t, x, y, z, vx, vy, vz, nominal, r
         if not ok:
             continue
         ddx, ddy, ddz = mv.velocity_change(int(row[V_PLANE]), tc, cx, cy, z - e[3], vx - e[4], vy - e[5], vz - e[6],
-                                           radius + row[V_GROWN_R], half_h + row[V_GROWN_H], margin, tau)  # fmt: skip
+                                           radius + row[V_GROWN_R], half_h + row[V_GROWN_H], margin, tau,
+                                           one_sided)  # fmt: skip
         dvx, dvy, dvz = dvx + ddx, dvy + ddy, dvz + ddz
         if tc < urgent_t:
             urgent_plane, urgent_t = int(row[V_PLANE]), tc

@@ -41,7 +41,7 @@ BASELINE_PARAMS = (
     "radius", "half_height", "cylinder", "lookahead", "margin", "directions", "speed_change", "time_constant",
     "max_speed_change_fraction", "resume", "route_lookahead", "norm_3d", "safety_half_height",
     "navigation_constant", "protected_radius", "protected_half_height", "horizon", "tie_tolerance", "latch_plane",
-    "hold_time", "blind_time", "altitude_min", "altitude_max", "conflict_lookahead",
+    "hold_time", "blind_time", "altitude_min", "altitude_max", "conflict_lookahead", "one_sided",
 )  # fmt: skip
 _B = slots(BASELINE_PARAMS)
 _LA = slots(LAW_PARAMS)
@@ -80,7 +80,7 @@ def baseline_params(scenario, avoidance: str, dt: float, total: int, per_update:
         "protected_half_height": g.protected_half_height_m, "horizon": g.horizon_s,
         "tie_tolerance": g.tie_tolerance_rad, "latch_plane": float(g.latch_plane),
         "hold_time": g.vertical_hold_time_s, "blind_time": g.blind_time_s, "altitude_min": g.altitude_min_m,
-        "altitude_max": g.altitude_max_m, "conflict_lookahead": g.lookahead_s,
+        "altitude_max": g.altitude_max_m, "conflict_lookahead": g.lookahead_s, "one_sided": float(m.one_sided),
     }  # fmt: skip
     return np.array([values[name] for name in BASELINE_PARAMS], dtype=float)
 
@@ -151,6 +151,7 @@ def kernel(params, t, ip, iv, line, wc, up, lp, mp, mem, src, radar_rng, rec):  
     r_norm = params[_B.safety_radius]
     radius, half_h, cylinder = params[_B.radius], params[_B.half_height], params[_B.cylinder] > 0.0
     lookahead, margin, directions = params[_B.lookahead], params[_B.margin], params[_B.directions]
+    one_sided = params[_B.one_sided] > 0.0
     speed_change, tau = params[_B.speed_change] > 0.0, params[_B.time_constant]
     frac_v = params[_B.max_speed_change_fraction]
     route, route_ahead = params[_B.resume] > 0.0, params[_B.route_lookahead]
@@ -294,7 +295,7 @@ def kernel(params, t, ip, iv, line, wc, up, lp, mp, mem, src, radar_rng, rec):  
                 dvx = dvy = dvz = 0.0
                 if ok:  # velocity_change, added to the sum
                     ddx, ddy, ddz = velocity_change(plane, tc, cx, cy, dz, dvx0, dvy0, dvz0, radius, half_h, margin,
-                                                    tau)  # fmt: skip
+                                                    tau, one_sided)  # fmt: skip
                     dvx, dvy, dvz = dvx + ddx, dvy + ddy, dvz + ddz
                 a_h, a_v, a_t, recovering = mvp_command(vx, vy, vz, dvx, dvy, dvz, nominal, speed_change, frac_v,
                                                         tau, recovering)  # fmt: skip

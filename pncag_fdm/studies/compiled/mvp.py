@@ -82,12 +82,13 @@ def choose_plane(tc, cx, cy, dz, vx, vy, vz, radius, half_h, margin, tau, direct
 
 
 @njit(cache=True, inline="always")
-def velocity_change(plane, tc, cx, cy, dz, vx, vy, vz, radius, half_h, margin, tau):
+def velocity_change(plane, tc, cx, cy, dz, vx, vy, vz, radius, half_h, margin, tau, one_sided):
     """guidance.mvp.velocity_change of one conflict: ``(dvx, dvy, dvz)``."""
+    floor = 0.0 if one_sided else -math.inf
     if plane == VERTICAL:
         tt, dzt = vertical_target(tc, cx, cy, dz, vx, vy, vz, radius, tau)
         s = 1.0 if dzt >= 0.0 else -1.0
-        return 0.0, 0.0, (margin * half_h - abs(dzt)) / tt * s
+        return 0.0, 0.0, max(margin * half_h - abs(dzt), floor) / tt * s
     tt = max(tc, tau)
     dh = hypot(cx, cy)
     if dh > _TIE_FRACTION * radius:
@@ -95,7 +96,7 @@ def velocity_change(plane, tc, cx, cy, dz, vx, vy, vz, radius, half_h, margin, t
     else:  # on the intruder's track: to the right of the relative motion
         vn0 = hypot(vx, vy)
         nx, ny = vy / vn0, -vx / vn0
-    kk = (margin * radius - dh) / tt
+    kk = max(margin * radius - dh, floor) / tt
     return kk * nx, kk * ny, 0.0
 
 
