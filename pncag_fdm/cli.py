@@ -182,6 +182,12 @@ def _parser() -> argparse.ArgumentParser:
         "--every", type=float, metavar="S", help="with --save-trajectories: one sample every S seconds (default: all)"
     )
     cp.add_argument("--figures", metavar="FIG_DIR", help="where to draw the figures (default: DIR/figures)")
+    cp.add_argument(
+        "--report",
+        action="store_true",
+        help="fly nothing: write the table, campaign.json and the figures of the encounters DIR holds so far "
+        "(a campaign under way or stopped)",
+    )
     sw = sub.add_parser(
         "sweep",
         help="one campaign per value of one key of a campaign file (resumable): sweep.json, sweep.csv, figures",
@@ -429,7 +435,19 @@ def _cmd_campaign(args) -> int:
     if args.every is not None and not args.save_trajectories:
         raise PncagError("--every: only with --save-trajectories")
     security = _security(args)
+    if args.report:
+        flying = [f"--{name}" for name in ("workers", "scheduler", "every") if getattr(args, name) is not None]
+        flying += ["--save-trajectories"] if args.save_trajectories else []
+        if flying:
+            raise PncagError(f"--report flies nothing: not with {', '.join(flying)}")
     cfg = load_campaign(args.config)
+    if args.report:
+        from .studies.campaign import campaign_table, report_campaign
+
+        stats = report_campaign(cfg, args.out, figures=args.figures)
+        print(f"campaign {cfg.name}: {stats['encounters']} of {cfg.encounters} encounters flown so far")
+        print(campaign_table(stats), end="")
+        return 0
     with _cluster_logging(args.scheduler):
         stats = run_campaign(
             cfg,

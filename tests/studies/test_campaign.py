@@ -405,3 +405,31 @@ def test_the_f3442_region_keeps_f3442_well_clear_better_than_mvp(tmp_path):
     pncag, mvp = stats["pncag"], stats["mvp"]
     assert pncag["lowc_f3442_ratio"] <= 0.1 and pncag["lowc_f3442_ratio"] < mvp["lowc_f3442_ratio"]
     assert pncag["induced_lowc_f3442"] == 0 and pncag["resolved_lowc_f3442"] > 400
+
+
+def test_a_campaign_under_way_is_reported_without_flying(tmp_path, capsys):
+    """pncag campaign --report: the table of the encounters a folder holds so far (here the first 6 of 12, as
+    if the run were stopped there), the same figures as the whole campaign's rows restricted to them; nothing
+    flown, and the one-line refusals."""
+    from pncag_fdm.cli import main
+    from pncag_fdm.studies.campaign import summarize_campaign
+
+    cfg = _config(tmp_path)
+    run_campaign(cfg, tmp_path / "whole", progress=False, chunk=6)
+    out = tmp_path / "part"
+    run_campaign(cfg, out, progress=False, chunk=6)
+    parts = sorted((out / "flights").glob("part-*.parquet"))
+    parts[1].unlink()  # encounters 6-11 not flown yet
+    before = sorted(p.name for p in (out / "flights").glob("*"))
+    assert main(["campaign", str(cfg.path), "--out", str(out), "--report"]) == 0
+    printed = capsys.readouterr().out
+    assert "campaign small: 6 of 12 encounters flown so far" in printed and "risk ratio" in printed
+    assert sorted(p.name for p in (out / "flights").glob("*")) == before  # nothing flown
+    stats = json.loads((out / "campaign.json").read_text())
+    assert stats == summarize_campaign(tmp_path / "whole", encounters=set(range(6)))
+    assert (out / "figures" / "hmd_vmd.png").exists()
+    assert main(["campaign", str(cfg.path), "--out", str(out), "--report", "--workers", "2"]) == 2
+    assert "--report flies nothing: not with --workers" in capsys.readouterr().err
+    assert main(["campaign", str(cfg.path), "--out", str(tmp_path / "none"), "--report"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "nothing flown to report" in err and not (tmp_path / "none").exists()

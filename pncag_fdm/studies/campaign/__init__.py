@@ -44,7 +44,7 @@ from .drawing import Unstartable, draw_census, draw_encounter, draw_spawn_key, e
 from .flying import Chunks, fly_encounter, worker_aircraft, write_chunk
 from .folder import SOURCE_FILE, campaign_encounter, open_folder, read_rows
 from .report import campaign_table
-from .run import run_campaign, write_campaign_figures
+from .run import report_campaign, run_campaign, write_campaign_figures
 from .statistics import EVENTS, MANOEUVRE_COLUMNS, summarize_campaign, summarize_rows
 
 __all__ = [
@@ -76,6 +76,7 @@ __all__ = [
     "load_campaign",
     "open_folder",
     "read_rows",
+    "report_campaign",
     "run_campaign",
     "summarize_campaign",
     "summarize_rows",

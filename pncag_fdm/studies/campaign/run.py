@@ -128,6 +128,31 @@ def _fly_campaign(cfg, out: Path, client, workers, progress, chunk, flyer: Chunk
     return stats
 
 
+def report_campaign(cfg: CampaignConfig, out: str | Path, *, figures: str | Path | bool | None = None) -> dict:
+    """The statistics, table and figures of the encounters ``out`` holds so far, flying nothing.
+
+    For a campaign under way (its parts are written whole, each with every law's rows of its encounters) or
+    stopped: ``campaign.json``, ``campaign.md`` and the figures are written as :func:`run_campaign` writes them
+    at its end, over the encounters flown; ``stats["encounters"]`` says how many of ``cfg.encounters``. The
+    folder must be this campaign's and hold at least one part.
+    """
+    from ...core.atomic import atomic_write_text
+
+    out = Path(out)
+    marker = out / "campaign.toml"
+    if not marker.exists():
+        raise PncagError(f"{out}: not a campaign folder (no campaign.toml): nothing flown to report")
+    open_folder(cfg, out, False)  # refuses another campaign's folder
+    if not any((out / "flights").glob("part-*.parquet")):
+        raise PncagError(f"{out}: no flight written yet: nothing to report")
+    stats = summarize_campaign(out)
+    atomic_write_text(out / "campaign.json", json.dumps(stats, indent=2) + "\n", what="campaign's statistics")
+    atomic_write_text(out / "campaign.md", campaign_table(stats), what="campaign's table")
+    if figures is not False:
+        write_campaign_figures(out, stats, out / "figures" if figures in (None, True) else Path(figures))
+    return stats
+
+
 def write_campaign_figures(out: str | Path, stats: dict | None = None, folder: str | Path | None = None) -> list:
     """The campaign's figures (:func:`pncag_fdm.outputs.plotting.plot_campaign`) in ``folder``
     (default ``out/figures``).
