@@ -90,7 +90,6 @@ def run_campaign(
 
 def _fly_campaign(cfg, out: Path, client, workers, progress, chunk, flyer: Chunks, figures, notice) -> dict:
     """:func:`run_campaign`, on ``client``'s cluster when it is not ``None``."""
-    from ...core.atomic import atomic_write_text
     from ...core.progress import Progress
     from ...outputs.parts import scan_parts
     from ..pool import fly_here, fly_pool
@@ -120,6 +119,13 @@ def _fly_campaign(cfg, out: Path, client, workers, progress, chunk, flyer: Chunk
         fly_here(flyer, starts, arrived)
     else:
         fly_pool(flyer, starts, arrived, workers=workers)
+    return _write_results(out, figures)
+
+
+def _write_results(out: Path, figures) -> dict:
+    """``campaign.json``, ``campaign.md`` and the figures of the rows ``out`` holds; their statistics."""
+    from ...core.atomic import atomic_write_text
+
     stats = summarize_campaign(out)
     atomic_write_text(out / "campaign.json", json.dumps(stats, indent=2) + "\n", what="campaign's statistics")
     atomic_write_text(out / "campaign.md", campaign_table(stats), what="campaign's table")
@@ -136,8 +142,6 @@ def report_campaign(cfg: CampaignConfig, out: str | Path, *, figures: str | Path
     at its end, over the encounters flown; ``stats["encounters"]`` says how many of ``cfg.encounters``. The
     folder must be this campaign's and hold at least one part.
     """
-    from ...core.atomic import atomic_write_text
-
     out = Path(out)
     marker = out / "campaign.toml"
     if not marker.exists():
@@ -145,12 +149,7 @@ def report_campaign(cfg: CampaignConfig, out: str | Path, *, figures: str | Path
     open_folder(cfg, out, False)  # refuses another campaign's folder
     if not any((out / "flights").glob("part-*.parquet")):
         raise PncagError(f"{out}: no flight written yet: nothing to report")
-    stats = summarize_campaign(out)
-    atomic_write_text(out / "campaign.json", json.dumps(stats, indent=2) + "\n", what="campaign's statistics")
-    atomic_write_text(out / "campaign.md", campaign_table(stats), what="campaign's table")
-    if figures is not False:
-        write_campaign_figures(out, stats, out / "figures" if figures in (None, True) else Path(figures))
-    return stats
+    return _write_results(out, figures)
 
 
 def write_campaign_figures(out: str | Path, stats: dict | None = None, folder: str | Path | None = None) -> list:
