@@ -156,3 +156,16 @@ def test_the_imm_tracks_of_manoeuvring_mit_ll_intruders_are_honest():
     found = dict(re.findall(r"^track NEES/n \[radar, default q (cv|imm), manoeuvring\]: (\d+\.\d+)", out, flags=re.M))
     assert set(found) == {"cv", "imm"}
     assert 0.8 <= float(found["imm"]) <= 1.2 and float(found["cv"]) > 1.3
+
+
+def test_compare_engines_flies_both_paths_and_finds_no_difference():
+    """Three encounters of the 2D radar campaign, each law on the compiled and the scalar path: no row differs
+    (the script's exit status is 1 when one does), and a JSBSim campaign file is refused in one line."""
+    out = _script("compare_engines.py", "docs/campaign/mitll-2d-wellclear-radar.toml", "--count", "3", "--seed", "3")
+    assert re.search(r"^  pncag: 3 flights \(3 compiled\), 0 differ, worst relative difference", out, flags=re.M)
+    assert re.search(r"^  mvp: 3 flights \(3 compiled\), 0 differ", out, flags=re.M)
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / "compare_engines.py"), "docs/campaign/mitll-2d-jsbsim.toml"],
+        capture_output=True, text=True, timeout=120, cwd=ROOT,
+    )  # fmt: skip
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "campaign.model" in proc.stderr
