@@ -158,14 +158,16 @@ def test_the_imm_tracks_of_manoeuvring_mit_ll_intruders_are_honest():
     assert 0.8 <= float(found["imm"]) <= 1.2 and float(found["cv"]) > 1.3
 
 
-def test_compare_engines_flies_both_paths_and_finds_no_difference():
+def test_compare_engines_flies_both_paths_and_finds_no_difference(capsys, monkeypatch):
     """Three encounters of the 2D radar campaign, each law on the compiled and the scalar path: no row differs
-    (the script's exit status is 1 when one does), and a JSBSim campaign file is refused in one line."""
-    out = _script("compare_engines.py", "docs/campaign/mitll-2d-wellclear-radar.toml", "--count", "3", "--seed", "3")
+    (the script's exit status is 1 when one does), and a JSBSim campaign file is refused in one line. Run in
+    this process (its main), so that the kernels compiled by the suite serve it."""
+    monkeypatch.chdir(ROOT)
+    main = runpy.run_path(str(ROOT / "scripts" / "compare_engines.py"), run_name="compare_engines")["main"]
+    assert main(["docs/campaign/mitll-2d-wellclear-radar.toml", "--count", "3", "--seed", "3"]) == 0
+    out = capsys.readouterr().out
     assert re.search(r"^  pncag: 3 flights \(3 compiled\), 0 differ, worst relative difference", out, flags=re.M)
     assert re.search(r"^  mvp: 3 flights \(3 compiled\), 0 differ", out, flags=re.M)
-    proc = subprocess.run(
-        [sys.executable, str(ROOT / "scripts" / "compare_engines.py"), "docs/campaign/mitll-2d-jsbsim.toml"],
-        capture_output=True, text=True, timeout=120, cwd=ROOT,
-    )  # fmt: skip
-    assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "campaign.model" in proc.stderr
+    assert main(["docs/campaign/mitll-2d-jsbsim.toml"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "campaign.model" in err
