@@ -30,7 +30,8 @@ Switching rule (documented here because the paper has none beyond Table 1):
   treated as :mod:`.uncertainty` says when ``params.uncertainty.mode`` is ``"aware"`` (the default):
   its region grows with the track's error and is latched for the avoidance, it counts only within the
   tracks' look-ahead, it is taken only when confirmed, released with hysteresis, and (2D) flown one-sided
-  with a bounded command. The truth is flown as the paper's law flies it.
+  with a bounded command. The truth is flown as the paper's law flies it, one-sided in the ``do365``
+  region (:attr:`PNCAGParams.one_sided`).
 """
 
 from __future__ import annotations
