@@ -435,15 +435,14 @@ def _cmd_campaign(args) -> int:
     if args.every is not None and not args.save_trajectories:
         raise PncagError("--every: only with --save-trajectories")
     security = _security(args)
-    if args.report:
-        flying = [f"--{name}" for name in ("workers", "scheduler", "every") if getattr(args, name) is not None]
-        flying += ["--save-trajectories"] if args.save_trajectories else []
-        if flying:
-            raise PncagError(f"--report flies nothing: not with {', '.join(flying)}")
     cfg = load_campaign(args.config)
     if args.report:
         from .studies.campaign import campaign_table, report_campaign
 
+        flying = [f"--{name}" for name in ("workers", "scheduler", "every") if getattr(args, name) is not None]
+        flying += ["--save-trajectories"] if args.save_trajectories else []
+        if flying:
+            raise PncagError(f"--report flies nothing: not with {', '.join(flying)}")
         stats = report_campaign(cfg, args.out, figures=args.figures)
         print(f"campaign {cfg.name}: {stats['encounters']} of {cfg.encounters} encounters flown so far")
         print(campaign_table(stats), end="")
