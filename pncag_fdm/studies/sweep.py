@@ -241,9 +241,9 @@ def plan_sweep(config: str | Path, key: str, values: str | list[str], out: str |
         except Exception as exc:  # noqa: BLE001 - a check that raised is a refusal of the value, said in one line
             raise PncagError(f"--values: {key} = {t!r} is refused: {type(exc).__name__}: {exc}") from None
         if out is not None:
-            marker = Path(out) / name / "campaign.toml"
-            if marker.is_file() and marker.read_text(encoding="utf-8") != cfg.text:
-                raise PncagError(f"{marker.parent}: the folder holds another campaign (its campaign.toml differs)")
+            from .campaign.folder import check_folder
+
+            check_folder(cfg, Path(out) / name)  # another campaign's folder refused before anything is flown
         checked.append(SweepValue(t, v, name, cfg))
     return SweepPlan(str(path), key, tuple(checked))
 

@@ -74,6 +74,30 @@ def test_a_folder_of_another_campaign_is_refused(tmp_path):
         run_campaign(other, tmp_path / "out", progress=False)
 
 
+def test_a_campaign_grows_when_only_its_count_does(tmp_path):
+    from pncag_fdm.core.errors import PncagError
+
+    small = _config(tmp_path, PARAMETRIC.replace("encounters = 12", "encounters = 6"), "small.toml")
+    run_campaign(small, tmp_path / "out", progress=False, chunk=5)
+    kept = {p: p.stat().st_mtime_ns for p in (tmp_path / "out" / "flights").glob("part-*.parquet")}
+    told = []
+    grown = _config(tmp_path, "# the same campaign, more encounters\n" + PARAMETRIC, "grown.toml")
+    stats = run_campaign(grown, tmp_path / "out", progress=False, chunk=5, notice=told.append)
+    assert told == [f"{tmp_path / 'out'}: the campaign grows from 6 to 12 encounters; its rows are kept"]
+    assert all(p.stat().st_mtime_ns == t for p, t in kept.items())  # encounters 0-5 not flown again
+    assert stats["encounters"] == 12 and (tmp_path / "out" / "campaign.toml").read_text() == grown.text
+    run_campaign(_config(tmp_path), tmp_path / "whole", progress=False)
+    assert row_key(read_rows(tmp_path / "out")) == row_key(read_rows(tmp_path / "whole"))
+    # it cannot shrink, and a count with another change is another campaign
+    with pytest.raises(PncagError, match=r"small.toml: key 'campaign.encounters': expected at least 12") as err:
+        run_campaign(small, tmp_path / "out", progress=False)
+    assert "\n" not in str(err.value)
+    other = _config(tmp_path, PARAMETRIC.replace("seed = 3", "seed = 4").replace("= 12", "= 20"), "other.toml")
+    with pytest.raises(PncagError, match="holds another campaign"):
+        run_campaign(other, tmp_path / "out", progress=False)
+    assert len(read_rows(tmp_path / "out")) == 24  # nothing lost or written by the refusals
+
+
 @pytest.mark.parametrize(
     ("old", "new", "match"),
     [

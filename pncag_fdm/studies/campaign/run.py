@@ -50,7 +50,8 @@ def run_campaign(
     ``every_s``), flying the scalar path. The figures go to ``out/figures`` (``figures``: another
     folder, or ``False`` for none).
 
-    Run again on the same folder, it flies only the encounters that have no rows; a part that cannot
+    Run again on the same folder, it flies only the encounters that have no rows (with a larger
+    ``campaign.encounters`` and nothing else changed, the campaign grows: :func:`.folder.open_folder`); a part that cannot
     be read whole (truncated, corrupted) is moved to ``out/quarantine/`` and its encounters flown again,
     each move told to ``notice(line)`` (default: standard error).
 
@@ -97,7 +98,9 @@ def _fly_campaign(cfg, out: Path, client, workers, progress, chunk, flyer: Chunk
     if chunk is None:
         raw = os.environ.get("PNCAG_CAMPAIGN_CHUNK", "")
         chunk = int(raw) if raw.isdigit() and int(raw) > 0 else CHUNK
-    open_folder(cfg, out, flyer.save_trajectories)
+    grown = open_folder(cfg, out, flyer.save_trajectories)
+    if grown is not None:
+        notice(grown)
     schema = cfg.schema
     done_encounters, moved = scan_parts(out, schema, cfg.avoidance, cfg.encounters)
     for old, new, why in moved:
@@ -146,7 +149,7 @@ def report_campaign(cfg: CampaignConfig, out: str | Path, *, figures: str | Path
     marker = out / "campaign.toml"
     if not marker.exists():
         raise PncagError(f"{out}: not a campaign folder (no campaign.toml): nothing flown to report")
-    open_folder(cfg, out, False)  # refuses another campaign's folder
+    open_folder(cfg, out, False, grow=False)  # refuses another campaign's folder, a grown one too
     if not any((out / "flights").glob("part-*.parquet")):
         raise PncagError(f"{out}: no flight written yet: nothing to report")
     return _write_results(out, figures)
