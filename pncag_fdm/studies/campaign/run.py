@@ -51,9 +51,9 @@ def run_campaign(
     folder, or ``False`` for none).
 
     Run again on the same folder, it flies only the encounters that have no rows (with a larger
-    ``campaign.encounters`` and nothing else changed, the campaign grows: :func:`.folder.open_folder`); a part that cannot
-    be read whole (truncated, corrupted) is moved to ``out/quarantine/`` and its encounters flown again,
-    each move told to ``notice(line)`` (default: standard error).
+    ``campaign.encounters`` and nothing else changed, the campaign grows: :func:`.folder.open_folder`); a
+    part that cannot be read whole (truncated, corrupted) is moved to ``out/quarantine/`` and its
+    encounters flown again, each move told to ``notice(line)`` (default: standard error).
 
     With ``scheduler`` (the address of a Dask scheduler, e.g. ``tcp://host:8786``; needs the ``cluster``
     extra) the cluster's workers fly the chunks instead and ``workers`` is not used: this process
