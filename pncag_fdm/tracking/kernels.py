@@ -2,12 +2,19 @@
 
 The scalar tracker (:mod:`.tracker`) calls these with its arrays, and the compiled information source
 (:mod:`pncag_fdm.studies.compiled.tracked`) calls the same functions from its kernel, so a track is the
-same floats whichever path computed it. Each step is written with NumPy's operations in NumPy's order
-(matrix products go to the same BLAS; an inverse is ``solve(S, I)``, which is what ``numpy.linalg.inv``
-computes).
+same floats whichever path computed it. The filter's steps are written as loops over the small matrices
+(a radar track has 4 to 10 states and 2 to 4 channels), using the constant-velocity transition's structure,
+with no BLAS call and no temporary beyond the results: a scan's update costs a few microseconds.
 
+* :func:`cv_predict`: the constant-velocity prediction with bias states, ``F x`` and ``F P F' + Q`` in
+  O(n^2) (what :func:`cv_matrices`' ``F`` and ``Q`` give, to rounding).
+* :func:`innovation_cov`: ``H P H' + R``.
 * :func:`ekf_update`: the EKF's Joseph-form update (filterpy's ``ExtendedKalmanFilter.update`` with the
-  residual given): ``K = P H' S^-1``, ``x + K y``, ``(I - K H) P (I - K H)' + K R K'``.
+  residual given, to rounding): ``K = P H' S^-1``, ``x + K y``, ``(I - K H) P (I - K H)' + K R K'``.
+* :func:`spd_inverse`, :func:`spd_logdet`, :func:`gaussian_loglik`, :func:`quadratic_form`: a symmetric
+  positive definite matrix's inverse and log-determinant, a Gaussian's log-likelihood and ``y' S^-1 y``, by
+  Cholesky.
+* :func:`imm_mix`, :func:`imm_combine`: the IMM's mixing and its mixture's moments.
 * :func:`cv_matrices`: the constant-velocity transition and process noise with bias states.
 * :func:`radar_h_and_jacobian`: the radar's predicted measurement and its Jacobian.
 * :func:`largest_sigma`: the square root of a 2x2 or 3x3 symmetric block's largest eigenvalue.
@@ -21,29 +28,274 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["cv_matrices", "ekf_update", "inverse", "largest_sigma", "radar_h_and_jacobian", "wrap_pi"]
+__all__ = [
+    "cv_matrices",
+    "cv_predict",
+    "ekf_update",
+    "gaussian_loglik",
+    "imm_combine",
+    "imm_mix",
+    "innovation_cov",
+    "largest_sigma",
+    "quadratic_form",
+    "radar_h_and_jacobian",
+    "spd_inverse",
+    "spd_logdet",
+    "wrap_pi",
+]
 
 TWO_PI = 2.0 * math.pi
 
 
 @njit(cache=True)
-def inverse(s):
-    """``numpy.linalg.inv(s)``, to the bit: LAPACK's solve of ``s X = I``."""
-    return np.linalg.solve(s, np.eye(s.shape[0]))
+def _cholesky(s):
+    """The lower Cholesky factor of the symmetric positive definite ``s`` (its lower triangle read)."""
+    m = s.shape[0]
+    lo = np.zeros((m, m))
+    for j in range(m):
+        d = s[j, j]
+        for k in range(j):
+            d -= lo[j, k] * lo[j, k]
+        d = math.sqrt(d) if d > 0.0 else math.nan  # not positive definite: NaN, as LAPACK's failure would be
+        lo[j, j] = d
+        for i in range(j + 1, m):
+            v = s[i, j]
+            for k in range(j):
+                v -= lo[i, k] * lo[j, k]
+            lo[i, j] = v / d
+    return lo
+
+
+@njit(cache=True)
+def spd_inverse(s):
+    """The inverse of the symmetric positive definite ``s`` (an innovation covariance), by Cholesky,
+    symmetric by construction."""
+    m = s.shape[0]
+    lo = _cholesky(s)
+    li = np.zeros((m, m))  # L^-1, lower triangular
+    for j in range(m):
+        li[j, j] = 1.0 / lo[j, j]
+        for i in range(j + 1, m):
+            v = 0.0
+            for k in range(j, i):
+                v -= lo[i, k] * li[k, j]
+            li[i, j] = v / lo[i, i]
+    out = np.empty((m, m))
+    for i in range(m):
+        for j in range(i + 1):
+            v = 0.0
+            for k in range(i, m):
+                v += li[k, i] * li[k, j]
+            out[i, j] = v
+            out[j, i] = v
+    return out
+
+
+@njit(cache=True)
+def _whitened_square(s, y):
+    """``(|L^-1 y|^2, log det s)`` with ``L`` the Cholesky factor of ``s``."""
+    m = y.shape[0]
+    lo = _cholesky(s)
+    w = np.empty(m)
+    total, logdet = 0.0, 0.0
+    for i in range(m):
+        v = y[i]
+        for k in range(i):
+            v -= lo[i, k] * w[k]
+        w[i] = v / lo[i, i]
+        total += w[i] * w[i]
+        logdet += 2.0 * math.log(lo[i, i])
+    return total, logdet
+
+
+@njit(cache=True)
+def spd_logdet(s):
+    """``log det s`` of the symmetric positive definite ``s``, by Cholesky."""
+    lo = _cholesky(s)
+    total = 0.0
+    for i in range(s.shape[0]):
+        total += 2.0 * math.log(lo[i, i])
+    return total
+
+
+@njit(cache=True)
+def quadratic_form(s, y):
+    """``y' S^-1 y`` for the symmetric positive definite ``s`` (the NIS of a residual ``y``)."""
+    return _whitened_square(s, y)[0]
+
+
+@njit(cache=True)
+def gaussian_loglik(s, y):
+    """The log-likelihood of the residual ``y`` under ``N(0, S)``: ``-(y' S^-1 y + log det(2 pi S)) / 2``."""
+    d2, logdet = _whitened_square(s, y)
+    return -0.5 * (d2 + logdet + y.shape[0] * math.log(2.0 * math.pi))
+
+
+@njit(cache=True)
+def innovation_cov(hj, p, r):
+    """``S = H P H' + R``, the predicted measurement's covariance (for gating and the IMM's NIS)."""
+    m, n = hj.shape[0], hj.shape[1]
+    ph = np.zeros((n, m))
+    for a in range(n):
+        for j in range(m):
+            v = 0.0
+            for b in range(n):
+                v += p[a, b] * hj[j, b]
+            ph[a, j] = v
+    s = np.empty((m, m))
+    for i in range(m):
+        for j in range(m):
+            v = 0.0
+            for b in range(n):
+                v += hj[i, b] * ph[b, j]
+            s[i, j] = v + r[i, j]
+    return s
 
 
 @njit(cache=True)
 def ekf_update(x, p, y, hj, r):
     """The EKF update of ``(x, P)`` with the residual ``y`` (measured minus predicted, wrapped), the Jacobian
-    ``H`` and the noise ``R``: returns ``(x, P, S, S^-1)`` (Joseph form)."""
-    pht = p @ np.ascontiguousarray(hj.T)
-    s = hj @ pht + r
-    si = inverse(s)
-    k = pht @ si
-    x_new = x + k @ y
-    i_kh = np.eye(x.shape[0]) - k @ hj
-    p_new = (i_kh @ p) @ np.ascontiguousarray(i_kh.T) + (k @ r) @ np.ascontiguousarray(k.T)
+    ``H`` and the noise ``R``: returns ``(x, P, S, S^-1)`` (Joseph form).
+
+    ``A = I - K H`` is not formed: ``A P = P - K (P H')'`` and ``A P A' = A P - ((A P) H') K'``, so the
+    update costs ``O(n^2 m)`` for ``n`` states and ``m`` channels.
+    """
+    n, m = x.shape[0], y.shape[0]
+    pht = np.zeros((n, m))
+    for a in range(n):
+        for j in range(m):
+            v = 0.0
+            for b in range(n):
+                v += p[a, b] * hj[j, b]
+            pht[a, j] = v
+    s = np.empty((m, m))
+    for i in range(m):
+        for j in range(m):
+            v = 0.0
+            for b in range(n):
+                v += hj[i, b] * pht[b, j]
+            s[i, j] = v + r[i, j]
+    si = spd_inverse(s)
+    k = np.zeros((n, m))
+    for a in range(n):
+        for j in range(m):
+            v = 0.0
+            for i in range(m):
+                v += pht[a, i] * si[i, j]
+            k[a, j] = v
+    x_new = np.empty(n)
+    for a in range(n):
+        v = 0.0
+        for j in range(m):
+            v += k[a, j] * y[j]
+        x_new[a] = x[a] + v
+    ap = np.empty((n, n))  # A P = P - K (P H')'
+    for a in range(n):
+        for b in range(n):
+            v = 0.0
+            for j in range(m):
+                v += k[a, j] * pht[b, j]
+            ap[a, b] = p[a, b] - v
+    aph = np.zeros((n, m))  # (A P) H'
+    for a in range(n):
+        for j in range(m):
+            v = 0.0
+            for b in range(n):
+                v += ap[a, b] * hj[j, b]
+            aph[a, j] = v
+    kr = np.zeros((n, m))
+    for a in range(n):
+        for j in range(m):
+            v = 0.0
+            for i in range(m):
+                v += k[a, i] * r[i, j]
+            kr[a, j] = v
+    p_new = np.empty((n, n))
+    for a in range(n):
+        for b in range(n):
+            v = 0.0
+            for j in range(m):
+                v += (kr[a, j] - aph[a, j]) * k[b, j]
+            p_new[a, b] = ap[a, b] + v
     return x_new, p_new, s, si
+
+
+@njit(cache=True)
+def cv_predict(x, p, dim, nb, dt, q):
+    """``(F x, F P F' + Q)`` of the constant-velocity model with ``nb`` bias states over ``dt`` (the ``F``
+    and ``Q`` of :func:`cv_matrices`), using ``F = [[I, dt I, 0], [0, I, 0], [0, 0, I]]``: O(n^2)."""
+    n = x.shape[0]
+    xn = x.copy()
+    for i in range(dim):
+        xn[i] = x[i] + dt * x[dim + i]
+    fp = p.copy()  # F P: the position rows gain dt times the velocity rows
+    for i in range(dim):
+        for b in range(n):
+            fp[i, b] = p[i, b] + dt * p[dim + i, b]
+    pn = fp.copy()  # (F P) F': the position columns gain dt times the velocity columns
+    for a in range(n):
+        for i in range(dim):
+            pn[a, i] = fp[a, i] + dt * fp[a, dim + i]
+    q3 = q * math.pow(dt, 3.0) / 3.0
+    q2 = q * math.pow(dt, 2.0) / 2.0
+    q1 = q * dt
+    for i in range(dim):
+        pn[i, i] += q3
+        pn[i, dim + i] += q2
+        pn[dim + i, i] += q2
+        pn[dim + i, dim + i] += q1
+    return xn, pn
+
+
+@njit(cache=True)
+def imm_mix(xs, ps, mu, trans):
+    """The IMM's mixing (Blom and Bar-Shalom): each model's starting estimate ``(x0j, P0j)`` from the models'
+    ``xs`` (k, n) and ``ps`` (k, n, n) with the weights ``mu_{i|j}`` of the probabilities ``mu`` through the
+    Markov matrix ``trans``, symmetrised; returns ``(x0s, p0s, c)`` with ``c`` the predicted probabilities
+    (not normalised)."""
+    k, n = xs.shape[0], xs.shape[1]
+    c = np.zeros(k)
+    for j in range(k):
+        for i in range(k):
+            c[j] += trans[i, j] * mu[i]
+    x0s = np.zeros((k, n))
+    p0s = np.zeros((k, n, n))
+    for j in range(k):
+        cj = c[j] if c[j] > 0.0 else 1.0
+        for i in range(k):
+            w = trans[i, j] * mu[i] / cj
+            for a in range(n):
+                x0s[j, a] += w * xs[i, a]
+        for i in range(k):
+            w = trans[i, j] * mu[i] / cj
+            for a in range(n):
+                da = xs[i, a] - x0s[j, a]
+                for b in range(a + 1):
+                    p0s[j, a, b] += w * (ps[i, a, b] + ps[i, b, a] + 2.0 * da * (xs[i, b] - x0s[j, b])) * 0.5
+        for a in range(n):
+            for b in range(a):
+                p0s[j, b, a] = p0s[j, a, b]
+    return x0s, p0s, c
+
+
+@njit(cache=True)
+def imm_combine(xs, ps, mu):
+    """The mixture's mean and covariance (the spread of the means included), symmetrised."""
+    k, n = xs.shape[0], xs.shape[1]
+    x = np.zeros(n)
+    for j in range(k):
+        for a in range(n):
+            x[a] += mu[j] * xs[j, a]
+    p = np.zeros((n, n))
+    for j in range(k):
+        for a in range(n):
+            da = xs[j, a] - x[a]
+            for b in range(a + 1):
+                p[a, b] += mu[j] * (ps[j, a, b] + ps[j, b, a] + 2.0 * da * (xs[j, b] - x[b])) * 0.5
+    for a in range(n):
+        for b in range(a):
+            p[b, a] = p[a, b]
+    return x, p
 
 
 @njit(cache=True)
@@ -51,7 +303,7 @@ def cv_matrices(dim, nb, dt, q):
     """``F(dt)`` and ``Q(dt)`` of the constant-velocity model with ``nb`` constant bias states (see
     :func:`.models.cv_transition` and :func:`.models.cv_process_noise`, which these equal to rounding: the
     powers of ``dt`` are ``math.pow``'s here, Python's ``**`` there, which differ by an ulp about once in a
-    thousand). The tracker's radar and ADS-B tracks both use these, as the compiled source does."""
+    thousand). The UKF's prediction uses these; the EKF's and the ADS-B tracks' use :func:`cv_predict`."""
     n = 2 * dim + nb
     f = np.eye(n)
     qm = np.zeros((n, n))

@@ -48,13 +48,24 @@ from dataclasses import dataclass, field
 import numpy as np
 from filterpy.kalman import ExtendedKalmanFilter, KalmanFilter, MerweScaledSigmaPoints, UnscentedKalmanFilter
 from scipy.optimize import linear_sum_assignment
-from scipy.stats import chi2
+from scipy.special import gammaincinv
 
 from pncag_fdm.core.state import AircraftState, Vec3
 from pncag_fdm.sensors.adsb import AdsbReport
 from pncag_fdm.sensors.radar import RadarScan
 from pncag_fdm.tracking.config import TrackerConfig
-from pncag_fdm.tracking.kernels import cv_matrices, ekf_update, inverse
+from pncag_fdm.tracking.kernels import (
+    cv_matrices,
+    cv_predict,
+    ekf_update,
+    gaussian_loglik,
+    imm_combine,
+    imm_mix,
+    innovation_cov,
+    quadratic_form,
+    spd_inverse,
+    spd_logdet,
+)
 from pncag_fdm.tracking.kernels import largest_sigma as compiled_largest_sigma
 from pncag_fdm.tracking.models import (
     AZ,
@@ -67,10 +78,18 @@ from pncag_fdm.tracking.models import (
     radar_residual,
 )
 
-__all__ = ["TrackEstimate", "Tracker"]
+__all__ = ["TrackEstimate", "Tracker", "gate_threshold"]
 
 _BIG = 1e12
 _LOG_2PI = math.log(2.0 * math.pi)
+
+
+def gate_threshold(probability: float, dof: int) -> float:
+    """The chi-square gate holding ``probability`` of a residual with ``dof`` channels: ``chi2.ppf``,
+    computed as SciPy's ``chi2`` computes it (``2 gammaincinv(dof / 2, p)``) without its per-call checks."""
+    return 2.0 * float(gammaincinv(dof / 2.0, probability))
+
+
 _EPS_T = 1e-9
 
 
@@ -243,9 +262,7 @@ class _RadarFilter:
         if self.kind == "ekf":
             if dt == 0.0:
                 return
-            fm, q = self._cv(dt)
-            f.x = x = fm.dot(f.x)
-            f.P = p = fm.dot(f.P).dot(fm.T) + q
+            f.x, f.P = x, p = cv_predict(f.x, f.P, self.dim, self.nb, float(dt), self.q * self.scale)
             # filterpy's predict stores copies; x and P are fresh arrays that filterpy's update
             # replaces rather than modifies, so the prior can share them
             f.x_prior, f.P_prior = x, p
@@ -283,7 +300,7 @@ class _RadarFilter:
     def predicted(self, own_p, own_v, r, rr):
         """Linearised predicted measurement and its covariance S (for gating)."""
         h, hj = self._linearise(own_p, own_v, rr)
-        return h, hj @ self.f.P @ hj.T + r
+        return h, innovation_cov(hj, self.f.P, np.ascontiguousarray(r))
 
     def update(self, z, r, own_p, own_v, rr) -> float:
         """Update with measurement ``z`` (noise ``r``); return the NIS ``y' S^-1 y``.
@@ -346,10 +363,9 @@ class _RadarIMM:
         self._combine()
 
     def _combine(self) -> None:
-        xs = [m.x for m in self.models]
-        x = sum(w * xi for w, xi in zip(self.mu, xs, strict=True))
-        p = sum(w * (m.P + np.outer(xi - x, xi - x)) for w, m, xi in zip(self.mu, self.models, xs, strict=True))
-        self._x, self._p = x, 0.5 * (p + p.T)
+        self._x, self._p = imm_combine(
+            np.array([m.x for m in self.models]), np.array([m.P for m in self.models]), self.mu
+        )
 
     @property
     def x(self) -> np.ndarray:
@@ -368,14 +384,12 @@ class _RadarIMM:
         """Mix, then predict each model by ``dt`` s with its own ``q``; ``mu`` becomes the predicted one."""
         if dt == 0.0:
             return
-        c = self.trans.T @ self.mu  # c_j = sum_i p_ij mu_i
-        w = self.trans * self.mu[:, None] / np.where(c > 0.0, c, 1.0)[None, :]  # w[i, j] = mu_{i|j}
-        xs = [m.x.copy() for m in self.models]
-        ps = [m.P.copy() for m in self.models]
+        # c_j = sum_i p_ij mu_i; each model starts from its mixed estimate (the weights mu_{i|j})
+        x0s, p0s, c = imm_mix(
+            np.array([m.x for m in self.models]), np.array([m.P for m in self.models]), self.mu, self.trans
+        )
         for j, m in enumerate(self.models):
-            x0 = sum(w[i, j] * xs[i] for i in range(len(xs)))
-            p0 = sum(w[i, j] * (ps[i] + np.outer(xs[i] - x0, xs[i] - x0)) for i in range(len(xs)))
-            m.f.x, m.f.P = x0, 0.5 * (p0 + p0.T)
+            m.f.x, m.f.P = x0s[j], p0s[j]
             m.predict(dt)
         self.mu = c / c.sum()
         self._combine()
@@ -386,19 +400,17 @@ class _RadarIMM:
     def predicted(self, own_p, own_v, r, rr):
         """The mixture's linearised predicted measurement and its covariance S (for gating)."""
         h, hj = radar_h_and_jacobian(self._x, own_p, own_v, self.dim, rr, self.bias_rows)
-        return h, hj @ self._p @ hj.T + r
+        return h, innovation_cov(hj, self._p, np.ascontiguousarray(r))
 
     def update(self, z, r, own_p, own_v, rr) -> float:
         """Update every model, re-weight ``mu`` by the likelihoods; return the mixture's prior NIS."""
         h, s = self.predicted(own_p, own_v, r, rr)
         y = radar_residual(z, h)
-        nis = float(y @ np.linalg.solve(s, y))
+        nis = float(quadratic_form(s, y))
         loglik = []
         for m in self.models:
             m.update(z, r, own_p, own_v, rr)
-            ym, sm = m.f.y, m.f.S
-            _, logdet = np.linalg.slogdet(2.0 * math.pi * sm)
-            loglik.append(-0.5 * (float(ym @ np.linalg.solve(sm, ym)) + logdet))
+            loglik.append(float(gaussian_loglik(np.asarray(m.f.S, float), np.asarray(m.f.y, float).reshape(-1))))
         ll = np.array(loglik)
         post = self.mu * np.exp(ll - ll.max())
         if post.sum() > 0.0 and np.isfinite(post).all():
@@ -527,7 +539,7 @@ class Tracker:
     def _gate(self, m: int) -> float:
         key = (self.config.gate_probability, m)
         if key not in self._gates:
-            self._gates[key] = float(chi2.ppf(self.config.gate_probability, m))
+            self._gates[key] = gate_threshold(self.config.gate_probability, m)
         return self._gates[key]
 
     def _process_scan(self, scan: RadarScan) -> None:
@@ -567,13 +579,13 @@ class Tracker:
                 zhat, s = tr.filt.predicted(own_p, own_v, r_eff[:mi, :mi], use_rr[i])
                 y = zs[:, :mi] - zhat
                 y[:, AZ] = np.mod(y[:, AZ] + np.pi, 2 * np.pi) - np.pi
-                si = inverse(s)
+                si = spd_inverse(s)
                 d2[i] = np.where(used, _BIG, [(row @ si) @ row for row in y])
                 gate = self._gate(mi)
                 gates[i] = gate
                 # negative log-likelihood (up to a constant common to all pairs): comparable between
                 # tracks that use the range rate and tracks that do not
-                cost[i] = np.where(d2[i] <= gate, d2[i] + np.linalg.slogdet(s)[1] + mi * _LOG_2PI, _BIG)
+                cost[i] = np.where(d2[i] <= gate, d2[i] + spd_logdet(s) + mi * _LOG_2PI, _BIG)
             rows, cols = linear_sum_assignment(cost)
             for i, j in zip(rows, cols, strict=True):
                 if not d2[i, j] <= gates[i]:  # outside the gate (a forced pair of the assignment)
@@ -707,9 +719,7 @@ class Tracker:
         kf = tr.filt
         dt = rep.t_s - tr.t
         if dt > 0.0:  # filterpy's KalmanFilter.predict, with the compiled matrices the compiled source uses
-            f, qm = cv_matrices(dim, 0, float(dt), float(q))
-            kf.x = f @ kf.x
-            kf.P = f @ kf.P @ f.T + qm
+            kf.x, kf.P = cv_predict(kf.x, kf.P, dim, 0, float(dt), float(q))
         # filterpy's KalmanFilter.update (H = I) in the Joseph form, the compiled update the radar's EKF uses
         kf.y = z - kf.x
         kf.x, kf.P, kf.S, kf.SI = ekf_update(kf.x, np.ascontiguousarray(kf.P), kf.y, np.eye(2 * dim), r)
@@ -730,10 +740,7 @@ class Tracker:
             raise ValueError(f"Tracker.estimates: time {t_s} is before track {tr.track_id}'s state ({tr.t})")
         if dt > 0.0:
             q = getattr(tr.filt, "q_effective", self.config.process_noise_psd_m2ps3)
-            f, qm = cv_matrices(dim, 0, float(dt), float(q))
-            p = np.ascontiguousarray(p)
-            x = f @ x
-            p = f @ p @ f.T + qm
+            x, p = cv_predict(x, np.ascontiguousarray(p), dim, 0, float(dt), float(q))
         return x, p
 
     def _estimate(self, tr: _Track, t_s: float) -> TrackEstimate:

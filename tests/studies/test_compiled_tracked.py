@@ -134,9 +134,9 @@ def test_what_the_compiled_source_refuses():
 def test_ekf_update_is_filterpys_update():
     """The compiled Joseph-form update against filterpy's ``ExtendedKalmanFilter.update`` on random states.
 
-    filterpy inverts ``S`` with ``scipy.linalg.inv`` (which picks Cholesky or LU by the matrix's
-    structure), the kernel with ``numpy.linalg.inv``'s LU solve; both are backward stable, so the states
-    agree to a few ulps of ``cond(S)``: 1e-9 relative is many orders above that for these ``S``."""
+    filterpy inverts ``S`` with ``scipy.linalg.inv`` and multiplies with BLAS, the kernel inverts by
+    Cholesky and forms ``(I - K H) P (I - K H)'`` without ``I - K H``; all are backward stable, so the states
+    agree to a few ulps of ``cond(S)`` and ``cond(P)``: 1e-9 relative is many orders above that for these."""
     rng = np.random.default_rng(0)
     for _ in range(300):
         n, m = int(rng.integers(4, 11)), int(rng.integers(2, 5))
@@ -149,7 +149,51 @@ def test_ekf_update_is_filterpys_update():
         f.update(y, lambda _x, h=hj: h, lambda _x, m=m: np.zeros(m))
         xk, pk, s, si = kernels.ekf_update(x, p, y, hj, r)
         assert np.allclose(xk, f.x, rtol=1e-9, atol=1e-9) and np.allclose(pk, f.P, rtol=1e-9, atol=1e-9)
-        assert np.allclose(s, f.S, rtol=1e-12) and np.array_equal(si, np.linalg.inv(s))
+        assert np.allclose(s, f.S, rtol=1e-12) and np.allclose(si, np.linalg.inv(s), rtol=1e-10, atol=1e-14)
+        assert np.array_equal(si, si.T)  # symmetric by construction
+
+
+def test_the_filter_kernels_are_their_formulas():
+    """cv_predict, imm_mix, imm_combine, gaussian_loglik and quadratic_form against their textbook forms
+    in NumPy (F P F' + Q with cv_matrices' F and Q; the IMM's mixing, Bar-Shalom, Li and Kirubarajan 2001,
+    section 11.6.6; scipy's Gaussian log-density) on random states: the same to rounding (1e-10 relative)."""
+    from scipy.stats import multivariate_normal
+
+    rng = np.random.default_rng(1)
+    for _ in range(200):
+        dim, nb = int(rng.integers(2, 4)), int(rng.integers(0, 5))
+        n, dt, q = 2 * dim + nb, float(rng.uniform(0.01, 8.0)), float(rng.uniform(0.1, 50.0))
+        a = rng.normal(size=(n, n))
+        p = a @ a.T + np.eye(n)
+        x = rng.normal(size=n) * 100.0
+        f, qm = kernels.cv_matrices(dim, nb, dt, q)
+        xk, pk = kernels.cv_predict(x, p, dim, nb, dt, q)
+        assert np.allclose(xk, f @ x, rtol=1e-12, atol=1e-9) and np.allclose(pk, f @ p @ f.T + qm, rtol=1e-10)
+        # the IMM of two models
+        xs = rng.normal(size=(2, n)) * 10.0
+        ps = np.array([p, p + np.diag(rng.uniform(0.0, 3.0, n))])
+        mu = rng.dirichlet([1.0, 1.0])
+        sw = float(rng.uniform(0.0, 0.2))
+        trans = np.array([[1.0 - sw, sw], [sw, 1.0 - sw]])
+        x0s, p0s, c = kernels.imm_mix(xs, ps, mu, trans)
+        assert np.allclose(c, trans.T @ mu, rtol=1e-14)
+        w = trans * mu[:, None] / c[None, :]
+        for j in range(2):
+            x0 = w[0, j] * xs[0] + w[1, j] * xs[1]
+            p0 = sum(w[i, j] * (ps[i] + np.outer(xs[i] - x0, xs[i] - x0)) for i in range(2))
+            assert np.allclose(x0s[j], x0, rtol=1e-12, atol=1e-12) and np.allclose(p0s[j], p0, rtol=1e-10)
+            assert np.array_equal(p0s[j], p0s[j].T)
+        xm, pm = kernels.imm_combine(xs, ps, mu)
+        xr = mu[0] * xs[0] + mu[1] * xs[1]
+        pr = sum(mu[j] * (ps[j] + np.outer(xs[j] - xr, xs[j] - xr)) for j in range(2))
+        assert np.allclose(xm, xr, rtol=1e-12, atol=1e-12) and np.allclose(pm, pr, rtol=1e-10)
+        # a residual's likelihood and NIS
+        m = int(rng.integers(2, 7))
+        b = rng.normal(size=(m, m))
+        s = b @ b.T + np.eye(m)
+        y = rng.normal(size=m)
+        assert kernels.gaussian_loglik(s, y) == pytest.approx(multivariate_normal(np.zeros(m), s).logpdf(y), rel=1e-10)
+        assert kernels.quadratic_form(s, y) == pytest.approx(float(y @ np.linalg.solve(s, y)), rel=1e-10)
 
 
 @pytest.mark.parametrize("dim", [2, 3])

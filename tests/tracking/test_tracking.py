@@ -397,3 +397,15 @@ def test_the_imm_follows_a_turn_that_its_quiet_model_alone_loses():
     assert cv.lost_runs == 20 and imm.lost_runs == 0
     assert 2.0 < imm.nees_mean < 8.0
     assert TrackerConfig().motion_model == "imm"
+
+
+def test_the_gate_is_scipys_chi_square_quantile():
+    """gate_threshold is chi2.ppf to the bit (the same function SciPy's chi2 calls), for the gate
+    probabilities a user sets and the 1 to 6 channels a radar or ADS-B track has."""
+    from scipy.stats import chi2
+
+    from pncag_fdm.tracking.tracker import gate_threshold
+
+    for p in (0.9, 0.95, 0.99, 0.9973, 0.999):
+        for m in range(1, 7):
+            assert gate_threshold(p, m) == float(chi2.ppf(p, m))

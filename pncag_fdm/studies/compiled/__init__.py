@@ -47,13 +47,18 @@ __all__ = ["fly", "fly_laws", "unsupported"]
 
 def unsupported(scenario, avoidance: str, sensor: str | None) -> str | None:
     """Why ``scenario`` cannot be flown by :func:`fly` (``None``: it can)."""
-    from ...scenarios.intruders import Intruder, TrajectoryIntruder
     from ...sim.sources import sensor_suite
+
+    return _unsupported(scenario, avoidance, sensor_suite(scenario, sensor))
+
+
+def _unsupported(scenario, avoidance: str, suite) -> str | None:
+    """:func:`unsupported` with the run's sensor suite (``None``: perfect information) already made."""
+    from ...scenarios.intruders import Intruder, TrajectoryIntruder
 
     g = scenario.guidance
     if avoidance not in ("none", "pncag", "mvp"):
         return f"avoidance {avoidance!r}"
-    suite = sensor_suite(scenario, sensor)
     if suite is not None:
         from .tracked import supported
 
@@ -88,11 +93,11 @@ def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = (), 
     from ...scenarios.intruders import Intruder
     from ...sim.sources import sensor_suite
 
+    suite = sensor_suite(scenario, sensor)
     for avoidance in laws:
-        why = unsupported(scenario, avoidance, sensor)
+        why = _unsupported(scenario, avoidance, suite)
         if why is not None:
             raise ValueError(f"the compiled point-mass path does not fly {why}")
-    suite = sensor_suite(scenario, sensor)
     g = scenario.guidance
     own = scenario.ownship
     dt = float(scenario.dt_s)
@@ -201,8 +206,10 @@ def _tracked_figures(scenario, t, o: dict, rec_t, starts, slots, est) -> dict:
     track's errors at the closest approach."""
     horizontal = scenario.guidance.law == "2d"
     ts = t[: int(o["samples"])]
-    # sample 0 and the samples after each update's own, up to the next update's, hold that update's view
-    held = np.maximum(np.searchsorted(starts, np.arange(ts.size), side="left") - 1, 0)
+    # sample 0 and the samples after each update's own, up to the next update's, hold that update's view:
+    # held[i] = (the updates whose sample is below i) - 1, at least 0
+    below = np.bincount(np.minimum(starts, ts.size) + 1, minlength=ts.size + 2)
+    held = np.maximum(np.cumsum(below)[: ts.size] - 1, 0)
     slot = slots[held]
     tracked = slot >= 0
     w = np.zeros_like(ts)
@@ -221,7 +228,7 @@ def _tracked_figures(scenario, t, o: dict, rec_t, starts, slots, est) -> dict:
                 ep[2] = ev[2] = 0.0
             errors = (math.sqrt(sum(x * x for x in ep)), math.sqrt(sum(x * x for x in ev)))
     return {
-        "tracks": sorted({int(v) for v in slot[tracked]}),
+        "tracks": [int(v) for v in np.unique(slots[held[np.flatnonzero(np.diff(held, prepend=-1))]]) if v >= 0],
         "first_track_time_s": float(ts[np.argmax(tracked)]) if tracked.any() else None,
         "time_tracked_s": float(w[tracked].sum()),
         "track_errors": errors,

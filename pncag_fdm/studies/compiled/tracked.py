@@ -30,7 +30,20 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from ...tracking.kernels import cv_matrices, ekf_update, inverse, largest_sigma, radar_h_and_jacobian, wrap_pi
+from ...tracking.kernels import (
+    cv_predict,
+    ekf_update,
+    gaussian_loglik,
+    imm_combine,
+    imm_mix,
+    innovation_cov,
+    largest_sigma,
+    quadratic_form,
+    radar_h_and_jacobian,
+    spd_inverse,
+    spd_logdet,
+    wrap_pi,
+)
 from .common import hypot
 
 __all__ = ["CompiledRadarSource", "RadarSourceState", "ask_and_associate", "source_step", "supported", "track_along"]
@@ -125,8 +138,6 @@ class RadarSourceState:
     @classmethod
     def of(cls, sensors, tracker, dimension: int, radar_rng: np.random.Generator) -> RadarSourceState:
         """A run's state: the radar's per-run biases drawn from ``radar_rng`` as :class:`Radar` draws them."""
-        from scipy.stats import chi2
-
         rc = sensors.radar
         if rc.biases:
             bias = tuple(float(b) for b in radar_rng.normal(0.0, 1.0, 4) * np.asarray(rc.bias_sigma))
@@ -152,10 +163,11 @@ class RadarSourceState:
         cfg[C_GAP] = tracker.init_max_gap_s
         cfg[C_BIAS] = {"states": BIAS_STATES, "inflate": BIAS_INFLATE, "none": BIAS_NONE}[tracker.bias_handling]
         from ...sim.sources import TrackedSource
+        from ...tracking.tracker import gate_threshold
 
         cfg[C_REFRESH] = TrackedSource.REFRESH_S
         for m in range(1, 5):
-            cfg[C_G1 + m - 1] = float(chi2.ppf(tracker.gate_probability, m))
+            cfg[C_G1 + m - 1] = gate_threshold(tracker.gate_probability, m)
         run = np.zeros(N_RUN)
         run[R_T0], run[R_T_RADAR], run[R_T], run[R_BASE_T] = math.nan, -math.inf, -math.inf, -math.inf
         run[R_NEXT_ID] = 1.0
@@ -228,22 +240,12 @@ def _converted(zpos, own_p, dim):
 @njit(cache=True)
 def _combine(xs, ps, mu, mx, mp, i):
     """The IMM mixture's mean and covariance (the spread of the means included), symmetrised."""
-    n = mx.shape[1]
-    x = np.zeros(n) + mu[i, 0] * xs[i, 0]
-    x = x + mu[i, 1] * xs[i, 1]
-    p = np.zeros((n, n))
-    for j in range(2):
-        d = xs[i, j] - x
-        p = p + mu[i, j] * (ps[i, j] + np.outer(d, d))
-    mx[i] = x
-    mp[i] = 0.5 * (p + np.ascontiguousarray(p.T))
+    mx[i], mp[i] = imm_combine(xs[i], ps[i], mu[i])
 
 
 @njit(cache=True)
 def _predict_model(xs, ps, i, j, dim, nb, dt, q):
-    f, qm = cv_matrices(dim, nb, dt, q)
-    xs[i, j] = f @ xs[i, j]
-    ps[i, j] = (f @ ps[i, j]) @ f.T + qm
+    xs[i, j], ps[i, j] = cv_predict(xs[i, j], ps[i, j], dim, nb, dt, q)
 
 
 @njit(cache=True)
@@ -261,22 +263,10 @@ def _predict_track(st_cfg, xs, ps, mx, mp, mu, i, dt, nb):
     sw = st_cfg[C_SWITCH]
     trans = np.empty((2, 2))
     trans[0, 0], trans[0, 1], trans[1, 0], trans[1, 1] = 1.0 - sw, sw / 1.0, sw / 1.0, 1.0 - sw
-    c = trans.T @ mu[i]
-    n = mx.shape[1]
-    x_old = xs[i].copy()
-    p_old = ps[i].copy()
+    x0s, p0s, c = imm_mix(xs[i], ps[i], mu[i], trans)
     for j in range(2):
-        cj = c[j] if c[j] > 0.0 else 1.0
-        w0 = trans[0, j] * mu[i, 0] / cj
-        w1 = trans[1, j] * mu[i, 1] / cj
-        x0 = np.zeros(n) + w0 * x_old[0]
-        x0 = x0 + w1 * x_old[1]
-        d0 = x_old[0] - x0
-        d1 = x_old[1] - x0
-        p0 = np.zeros((n, n)) + w0 * (p_old[0] + np.outer(d0, d0))
-        p0 = p0 + w1 * (p_old[1] + np.outer(d1, d1))
-        xs[i, j] = x0
-        ps[i, j] = 0.5 * (p0 + np.ascontiguousarray(p0.T))
+        xs[i, j] = x0s[j]
+        ps[i, j] = p0s[j]
         qj = q if j == 0 else q * st_cfg[C_Q_RATIO]
         _predict_model(xs, ps, i, j, dim, nb, dt, qj * 1.0)
     total = c[0] + c[1]
@@ -296,17 +286,16 @@ def _update_track(st_cfg, xs, ps, mx, mp, mu, i, z, r, own_p, own_v, rr, bias_ro
         xs[i, 0], ps[i, 0], mx[i], mp[i] = x, p, x, p
         return (si @ y) @ y
     h, hj = radar_h_and_jacobian(mx[i], own_p, own_v, dim, rr, bias_rows)
-    s = (hj @ mp[i]) @ hj.T + r
+    s = innovation_cov(hj, mp[i], r)
     y = _residual(z, h)
-    nis = y @ np.linalg.solve(s, y)
+    nis = quadratic_form(s, y)
     ll = np.empty(2)
     for j in range(2):
         hm, hjm = radar_h_and_jacobian(xs[i, j], own_p, own_v, dim, rr, bias_rows)
         ym = _residual(z, hm)
         x, p, sm, _ = ekf_update(xs[i, j], ps[i, j], ym, hjm, r)
         xs[i, j], ps[i, j] = x, p
-        logdet = np.linalg.slogdet(2.0 * math.pi * sm)[1]
-        ll[j] = -0.5 * ((ym @ np.linalg.solve(sm, ym)) + logdet)
+        ll[j] = gaussian_loglik(sm, ym)
     post = mu[i] * np.exp(ll - ll.max())
     total = post[0] + post[1]
     if total > 0.0 and np.isfinite(post[0]) and np.isfinite(post[1]):
@@ -338,9 +327,7 @@ def _predict_kin(st_cfg, mx, mp, mu, info, i, t):
             qs = np.empty(2)
             qs[0], qs[1] = st_cfg[C_Q], st_cfg[C_Q] * st_cfg[C_Q_RATIO]
             q = np.dot(mu[i], qs)
-        f, qm = cv_matrices(dim, 0, dt, q)
-        x = f @ x
-        p = (f @ p) @ f.T + qm
+        x, p = cv_predict(x, p, dim, 0, dt, q)
     return x, p
 
 
@@ -454,14 +441,14 @@ def _process_scan(cfg, run, info, xs, ps, mx, mp, mu, stubs, bias_rows, t, own_p
             mi = nchan if (use_rr[i] or not rr) else nchan - 1
             r_i = np.ascontiguousarray(r_eff[:mi, :mi])
             h, hj = radar_h_and_jacobian(mx[i], own_p, own_v, dim, use_rr[i], bias_rows)
-            s = (hj @ mp[i]) @ hj.T + r_i
+            s = innovation_cov(hj, mp[i], r_i)
             y = z[:mi] - h
             y[1] = _mod_2pi_centred(y[1])
-            si = inverse(s)
+            si = spd_inverse(s)
             d2 = _BIG if used else (y @ si) @ y
             gate = cfg[C_G1 + mi - 1]
             d2s[i], gates[i] = d2, gate
-            cost = d2 + np.linalg.slogdet(s)[1] + mi * _LOG_2PI if d2 <= gate else _BIG
+            cost = d2 + spd_logdet(s) + mi * _LOG_2PI if d2 <= gate else _BIG
             if cost < best_cost:
                 best, best_cost = i, cost
         if best >= 0 and d2s[best] <= gates[best]:
@@ -661,9 +648,7 @@ def _process_adsb(cfg, run, info, mx, mp, rep):
     p = np.ascontiguousarray(mp[0, :k, :k])
     dt = rep[0] - info[0, T_T]
     if dt > 0.0:
-        f, qm = cv_matrices(dim, 0, dt, cfg[C_Q] * 1.0)
-        x = f @ x
-        p = (f @ p) @ f.T + qm
+        x, p = cv_predict(x, p, dim, 0, dt, cfg[C_Q] * 1.0)
     x, p, _, _ = ekf_update(x, np.ascontiguousarray(p), z - x, np.eye(k), r)
     mx[0, :k] = x
     mp[0, :k, :k] = p
