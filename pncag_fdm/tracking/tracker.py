@@ -765,8 +765,8 @@ class Tracker:
         for i, er in enumerate(radar):
             for j, ea in enumerate(adsb):
                 dp = er.state_vector()[:dim] - ea.state_vector()[:dim]
-                s = er.covariance[:dim, :dim] + ea.covariance[:dim, :dim]
-                d2 = float(dp @ np.linalg.solve(s, dp))
+                s = np.ascontiguousarray(er.covariance[:dim, :dim] + ea.covariance[:dim, :dim])
+                d2 = float(quadratic_form(s, np.ascontiguousarray(dp)))
                 if d2 <= gate:
                     cost[i, j] = d2
         rows, cols = linear_sum_assignment(cost)

@@ -134,8 +134,13 @@ def test_what_the_compiled_path_does_not_fly_is_refused():
     assert compiled.unsupported(sc, "mvp", "radar") is None
     assert compiled.unsupported(sc, "mvp", "adsb") is None  # the ADS-B receiver and its tracks
     assert compiled.unsupported(sc, "none", "adsb") is None
-    assert compiled.unsupported(sc, "pncag", "radar+adsb") == (
-        "tracked intruders: sensors.source = 'radar+adsb' (the compiled source is the radar's or the ADS-B receiver's)"
+    assert compiled.unsupported(sc, "pncag", "radar+adsb") is None  # both, and the tracker's choice
+    from pncag_fdm.sensors import sensor_suite_from_mapping
+
+    alarms = dataclasses.replace(sc, sensors=sensor_suite_from_mapping(
+        {"source": "radar", "radar": {"false_alarm_rate": 0.5}}, where="<test>"))  # fmt: skip
+    assert compiled.unsupported(alarms, "pncag", None) == (
+        "tracked intruders: false alarms (sensors.radar.false_alarm_rate > 0)"
     )
     assert compiled.unsupported(sc, "pncag", "truth") is None
     climbing = dataclasses.replace(sc, ownship=dataclasses.replace(sc.ownship, gamma_rad=0.05))

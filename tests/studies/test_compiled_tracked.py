@@ -19,7 +19,7 @@ from pncag_fdm.scenarios.loader import from_mapping, load_scenario
 from pncag_fdm.sensors import sensor_suite_from_mapping
 from pncag_fdm.sim.loop import run
 from pncag_fdm.sim.sources import information_source
-from pncag_fdm.studies.compiled.tracked import CompiledRadarSource, supported
+from pncag_fdm.studies.compiled.tracked import CompiledRadarSource, sensors_on, supported
 from pncag_fdm.tracking import kernels, models
 from pncag_fdm.tracking.config import tracker_config_from_mapping
 
@@ -118,7 +118,11 @@ def test_what_the_compiled_source_refuses():
     adsb = sensor_suite_from_mapping({"source": "adsb"}, where="<test>")
     assert supported(adsb, tr, sc) is None
     both = sensor_suite_from_mapping({"source": "radar+adsb"}, where="<test>")
-    assert "sensors.source" in supported(both, tr, sc)
+    assert supported(both, tr, sc) is None
+    for off in ("radar", "adsb"):  # one of the two disabled: the other flies alone
+        one = sensor_suite_from_mapping({"source": "radar+adsb", off: {"enabled": False}}, where="<test>")
+        assert supported(one, tr, sc) is None
+        assert sensors_on(one) == (off == "adsb", off == "radar")
     fa = sensor_suite_from_mapping({"source": "radar", "radar": {"false_alarm_rate": 0.5}}, where="<test>")
     assert "false alarms" in supported(fa, tr, sc)
     assert "ukf" in supported(sc.sensors, tracker_config_from_mapping({"filter": "ukf"}, where="<t>"), sc)
@@ -418,6 +422,57 @@ def test_the_laws_on_adsb_are_the_scalar_rows(law, avoidance):
     assert _equipped_both_ways(sc, 71, (71,), avoidance, "adsb") == []
 
 
+# ------------------------------------------------------------------------ radar and ADS-B, compiled
+def _fused(sc, adsb: dict | None = None, cooperative: bool = True):
+    sc = dataclasses.replace(sc, sensors=sensor_suite_from_mapping({"source": "radar+adsb", "adsb": adsb or {}},
+                                                                    where="<test>"))  # fmt: skip
+    if not cooperative:
+        sc = dataclasses.replace(sc, intruders=(dataclasses.replace(sc.intruders[0], cooperative=False),))
+    return sc
+
+
+#: an ADS-B receiver that loses most reports: its track goes stale and the radar's is chosen
+_SPARSE_ADSB = {"dropout_probability": 0.9, "update_rate_hz": 0.5}
+
+
+@pytest.mark.parametrize("law", ["2d", "3d"])
+@pytest.mark.parametrize(
+    "adsb, tracker, cooperative, reported",
+    [
+        ({}, {}, True, {("adsb",)}),
+        (_SPARSE_ADSB, {}, True, {("adsb",), ("radar",)}),
+        ({}, {"gate_probability": 0.3}, True, {("adsb",), ("adsb", "radar")}),
+        ({}, {}, False, {("radar",)}),
+        ({"latency_s": 0.7}, {"motion_model": "cv", "bias_handling": "inflate"}, True, {("adsb",)}),
+    ],
+    ids=["defaults", "stale-adsb", "unassociated", "non-cooperative", "latency-cv"],
+)  # fmt: skip
+def test_the_compiled_radar_and_adsb_source_gives_the_same_estimates(law, adsb, tracker, cooperative, reported):
+    """Both sensors (each from its own stream), both kinds of track, the track-to-track choice (the ADS-B
+    track while fresh, the radar's when it is stale, both when the gate does not pair them): every call along
+    a flight at 20 Hz the same as TrackedSource's. ``reported``: sources of the tracks the scalar tracker
+    reports that the flight must show (so each case reaches the branch it is named for)."""
+    from pncag_fdm.sim.sources import information_source as source
+
+    sc = _fused(_scenario(law, 13, tracker=tracker), adsb, cooperative)
+    ref = source(sc, "radar+adsb", RunSeeds(4))
+    seen = set()
+    for k in range(int(sc.duration_s * 20) + 1):
+        t = k * 0.05
+        ref(t, AircraftState((0.0, 120.0 * t, 3000.0), (0.0, 120.0, 0.0)))
+        seen.add(tuple(sorted(set(e.source for e in ref.tracker.estimates(t)))))
+    assert reported <= seen
+    assert _open_loop(sc, 4, "radar+adsb") == 0
+
+
+@pytest.mark.parametrize(
+    "law, avoidance", [("2d", "pncag"), ("2d", "mvp"), ("3d", "pncag"), ("3d", "mvp"), ("3d", "none")]
+)
+def test_the_laws_on_radar_and_adsb_are_the_scalar_rows(law, avoidance):
+    sc = _fused(_scenario(law, 72, guidance=CAMPAIGN_3D if law == "3d" else CAMPAIGN_2D), _SPARSE_ADSB)
+    assert _equipped_both_ways(sc, 72, (72,), avoidance, "radar+adsb") == []
+
+
 @pytest.mark.parametrize("name", ["paper-2d-case1", "paper-2d-case3", "paper-3d-case1-fig16"])
 @pytest.mark.parametrize("avoidance", ["pncag", "mvp"])
 def test_the_laws_on_radar_fly_the_shipped_intruders(name, avoidance):
@@ -437,7 +492,7 @@ def test_the_laws_on_radar_fly_the_shipped_intruders(name, avoidance):
     ids=["2d", "3d", "mvp-2d", "mvp-3d"],
 )
 def test_many_flights_of_the_laws_on_tracks_are_the_scalar_rows(law, avoidance, guidance):
-    """20 MIT LL encounters per law on radar and 6 on ADS-B (seed 3000 onward): the same rows both ways
+    """20 MIT LL encounters per law on radar, 6 on ADS-B and 6 on both (seed 3000 onward): the same rows both ways
     (outside the suite a campaign of 200 and the README's earlier 1,000 on radar were compared in full)."""
     bad = [s for s in range(20)
            if _equipped_both_ways(_scenario(law, 3000 + s, guidance=guidance), s, (s,), avoidance)]  # fmt: skip
@@ -446,4 +501,7 @@ def test_many_flights_of_the_laws_on_tracks_are_the_scalar_rows(law, avoidance, 
         for s in range(6)
         if _equipped_both_ways(_adsb(_scenario(law, 3100 + s, guidance=guidance)), s, (s,), avoidance, "adsb")
     ]
+    for s in range(6):
+        sc = _fused(_scenario(law, 3200 + s, guidance=guidance), _SPARSE_ADSB if s % 2 else None)
+        bad += [s] if _equipped_both_ways(sc, s, (s,), avoidance, "radar+adsb") else []
     assert bad == []

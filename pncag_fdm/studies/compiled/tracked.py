@@ -46,7 +46,15 @@ from ...tracking.kernels import (
 )
 from .common import hypot
 
-__all__ = ["CompiledRadarSource", "RadarSourceState", "ask_and_associate", "source_step", "supported", "track_along"]
+__all__ = [
+    "CompiledRadarSource",
+    "RadarSourceState",
+    "ask_and_associate",
+    "sensors_on",
+    "source_step",
+    "supported",
+    "track_along",
+]
 
 #: most radar tracks held at once, stubs waiting for their second point, slots a run can open
 MAX_TRACKS, MAX_STUBS, MAX_SLOTS = 8, 16, 256
@@ -61,10 +69,13 @@ _EPS_T = 1e-9
  # the source's sensor (RADAR or ADSB); the ADS-B receiver's rate, latency, dropout, sigmas and the intruder's
  # cooperation
  C_KIND, C_A_RATE, C_A_LATENCY, C_A_DROPOUT, C_A_PS0, C_A_PS1, C_A_PS2, C_A_VS0, C_A_VS1, C_A_VS2,
- C_A_COOPERATIVE) = range(48)  # fmt: skip
-N_CFG = 48
-#: the source's sensor codes
-RADAR, ADSB = 0.0, 1.0
+ C_A_COOPERATIVE,
+ # the ADS-B track's row of ``info``/``mx``/``mp`` and its report queue's first row of ``stubs``; the tracker's
+ # adsb_fresh_s (the radar / ADS-B choice)
+ C_A_ROW, C_A_Q0, C_FRESH) = range(51)  # fmt: skip
+N_CFG = 51
+#: the source's sensors: the radar, the ADS-B receiver, both (the tracker chooses between their tracks)
+RADAR, ADSB, FUSED = 0.0, 1.0, 2.0
 #: bias handling codes
 BIAS_STATES, BIAS_INFLATE, BIAS_NONE = 0.0, 1.0, 2.0
 
@@ -72,19 +83,28 @@ BIAS_STATES, BIAS_INFLATE, BIAS_NONE = 0.0, 1.0, 2.0
 (T_ID, T_T, T_LAST, T_CONFIRMED, T_UP, T_HITS, T_LEN, T_UPDATES, T_STARTED, T_NIS, T_DOF) = range(11)
 N_INFO = 11
 
-# the run's counters (``run``), by index
-(R_T0, R_K, R_T_RADAR, R_T, R_NTR, R_NS, R_NEXT_ID, R_NEXT_SLOT, R_BASE_T, R_NBASE, R_TRACK_RR) = range(11)
-N_RUN = 11
+# the run's counters (``run``), by index: the radar's schedule (its first scan, scans so far), the tracks and
+# stubs held, the identities and slots given, the last refresh; the ADS-B receiver's schedule, its queued
+# reports, whether its track exists and the slot of its address
+(R_T0, R_K, R_T_RADAR, R_T, R_NTR, R_NS, R_NEXT_ID, R_NEXT_SLOT, R_BASE_T, R_NBASE, R_TRACK_RR,
+ R_A_T0, R_A_K, R_A_NQ, R_A_HAS, R_A_SLOT) = range(16)  # fmt: skip
+N_RUN = 16
+
+
+def sensors_on(sensors) -> tuple[bool, bool]:
+    """Whether the run's radar and its ADS-B receiver fly (its source names them and they are enabled)."""
+    radar = sensors.source in ("radar", "radar+adsb") and sensors.radar.enabled
+    adsb = sensors.source in ("adsb", "radar+adsb") and sensors.adsb.enabled
+    return radar, adsb
 
 
 def supported(sensors, tracker, scenario) -> str | None:
     """Why this source cannot fly a run's sensors and tracker, or ``None`` if it can."""
     if len(scenario.intruders) != 1:
         return f"{len(scenario.intruders)} intruders (the compiled source tracks one)"
-    if sensors.source == "adsb" and sensors.adsb.enabled:
-        return None  # the ADS-B receiver and its tracks: every option
-    if sensors.source != "radar" or not sensors.radar.enabled:
-        return f"sensors.source = {sensors.source!r} (the compiled source is the radar's or the ADS-B receiver's)"
+    radar, adsb = sensors_on(sensors)
+    if not radar:
+        return None if adsb else f"sensors.source = {sensors.source!r} with no sensor enabled"
     if sensors.radar.false_alarm_rate > 0.0:
         return "false alarms (sensors.radar.false_alarm_rate > 0)"
     if tracker.filter != "ekf":
@@ -106,38 +126,54 @@ class RadarSourceState:
     mx: np.ndarray  #: (MAX_TRACKS, n) the track's state (the mixture's, or the one model's)
     mp: np.ndarray  #: (MAX_TRACKS, n, n)
     mu: np.ndarray  #: (MAX_TRACKS, models)
-    stubs: np.ndarray  #: (MAX_STUBS, 7): t, the polar position (dim), the ownship position (3)
+    #: (rows, 8): the radar's lone detections (t, the polar position (dim), the ownship position (3)), and the
+    #: ADS-B receiver's queued reports (time of applicability, arrival, position (3), velocity (3)) after them
+    stubs: np.ndarray
     slot_of: np.ndarray  #: slot of each track identity, -1 for none yet
     base: np.ndarray  #: (MAX_SLOTS, 45): slot, p (3), v (3), covariance (36), updates, age
     bias_rows: np.ndarray  #: the channels with a bias state, in order
 
-    @classmethod
-    def of_adsb(cls, sensors, tracker, dimension: int, cooperative: bool) -> RadarSourceState:
-        """A run's state for the ADS-B receiver (one track at most, slot 0; the report queue in ``stubs``)."""
-        from ...sim.sources import TrackedSource
-
+    @staticmethod
+    def _adsb_cfg(cfg, sensors, tracker, cooperative: bool, row: int, queue0: int) -> None:
+        """The ADS-B receiver's entries of ``cfg``: its track in ``row``, its queue from ``stubs[queue0]``."""
         ac = sensors.adsb
-        cfg = np.zeros(N_CFG)
-        cfg[C_KIND], cfg[C_DIM], cfg[C_Q] = ADSB, dimension, tracker.process_noise_psd_m2ps3
-        cfg[C_DELETE], cfg[C_MAX_SIGMA], cfg[C_REFRESH] = (tracker.delete_after_s, tracker.max_position_sigma_m,
-                                                          TrackedSource.REFRESH_S)  # fmt: skip
         cfg[C_A_RATE], cfg[C_A_LATENCY], cfg[C_A_DROPOUT] = ac.update_rate_hz, ac.latency_s, ac.dropout_probability
         cfg[C_A_PS0 : C_A_PS2 + 1] = ac.position_sigma_m
         cfg[C_A_VS0 : C_A_VS2 + 1] = ac.velocity_sigma_mps
         cfg[C_A_COOPERATIVE] = float(cooperative)
+        cfg[C_A_ROW], cfg[C_A_Q0], cfg[C_FRESH] = row, queue0, tracker.adsb_fresh_s
+
+    @staticmethod
+    def _run() -> np.ndarray:
         run = np.zeros(N_RUN)
         run[R_T0], run[R_T_RADAR], run[R_T], run[R_BASE_T] = math.nan, -math.inf, -math.inf, -math.inf
+        run[R_A_T0], run[R_A_SLOT] = math.nan, -1.0
         run[R_NEXT_ID] = 1.0
+        return run
+
+    @classmethod
+    def of_adsb(cls, sensors, tracker, dimension: int, cooperative: bool) -> RadarSourceState:
+        """A run's state for the ADS-B receiver (its one track in row 0, the report queue in ``stubs``)."""
+        from ...sim.sources import TrackedSource
+
+        cfg = np.zeros(N_CFG)
+        cfg[C_KIND], cfg[C_DIM], cfg[C_Q] = ADSB, dimension, tracker.process_noise_psd_m2ps3
+        cfg[C_DELETE], cfg[C_MAX_SIGMA], cfg[C_REFRESH] = (tracker.delete_after_s, tracker.max_position_sigma_m,
+                                                          TrackedSource.REFRESH_S)  # fmt: skip
+        cls._adsb_cfg(cfg, sensors, tracker, cooperative, 0, 0)
         n = 2 * dimension
         return cls(
-            cfg, run, np.zeros((1, N_INFO)), np.zeros((1, 1, n)), np.zeros((1, 1, n, n)), np.zeros((1, n)),
+            cfg, cls._run(), np.zeros((1, N_INFO)), np.zeros((1, 1, n)), np.zeros((1, 1, n, n)), np.zeros((1, n)),
             np.zeros((1, n, n)), np.ones((1, 1)), np.zeros((MAX_STUBS, 8)), np.full(1, -1, np.int64),
             np.zeros((MAX_SLOTS, 45)), np.zeros(0, np.int64),
         )  # fmt: skip
 
     @classmethod
-    def of(cls, sensors, tracker, dimension: int, radar_rng: np.random.Generator) -> RadarSourceState:
-        """A run's state: the radar's per-run biases drawn from ``radar_rng`` as :class:`Radar` draws them."""
+    def of(cls, sensors, tracker, dimension: int, radar_rng: np.random.Generator,
+           cooperative: bool = True) -> RadarSourceState:  # fmt: skip
+        """A run's state: the radar's per-run biases drawn from ``radar_rng`` as :class:`Radar` draws them; with
+        ``sensors.source = "radar+adsb"`` the ADS-B receiver too (its track in the row after the radar's, its
+        queue after the radar's stubs; ``cooperative``: whether the intruder broadcasts)."""
         rc = sensors.radar
         if rc.biases:
             bias = tuple(float(b) for b in radar_rng.normal(0.0, 1.0, 4) * np.asarray(rc.bias_sigma))
@@ -168,13 +204,16 @@ class RadarSourceState:
         cfg[C_REFRESH] = TrackedSource.REFRESH_S
         for m in range(1, 5):
             cfg[C_G1 + m - 1] = gate_threshold(tracker.gate_probability, m)
-        run = np.zeros(N_RUN)
-        run[R_T0], run[R_T_RADAR], run[R_T], run[R_BASE_T] = math.nan, -math.inf, -math.inf, -math.inf
-        run[R_NEXT_ID] = 1.0
+        fused = sensors_on(sensors)[1]
+        rows_held, stub_rows = MAX_TRACKS, MAX_STUBS
+        if fused:
+            cfg[C_KIND] = FUSED
+            cls._adsb_cfg(cfg, sensors, tracker, cooperative, MAX_TRACKS, MAX_STUBS)
+            rows_held, stub_rows = MAX_TRACKS + 1, 2 * MAX_STUBS
         return cls(
-            cfg, run, np.zeros((MAX_TRACKS, N_INFO)), np.zeros((MAX_TRACKS, models, n)),
-            np.zeros((MAX_TRACKS, models, n, n)), np.zeros((MAX_TRACKS, n)), np.zeros((MAX_TRACKS, n, n)),
-            np.zeros((MAX_TRACKS, models)), np.zeros((MAX_STUBS, 7)), np.full(4096, -1, np.int64),
+            cfg, cls._run(), np.zeros((rows_held, N_INFO)), np.zeros((rows_held, models, n)),
+            np.zeros((rows_held, models, n, n)), np.zeros((rows_held, n)), np.zeros((rows_held, n, n)),
+            np.zeros((rows_held, models)), np.zeros((stub_rows, 8)), np.full(4096, -1, np.int64),
             np.zeros((MAX_SLOTS, 45)), np.array(rows, np.int64),
         )  # fmt: skip
 
@@ -595,37 +634,39 @@ def _scan(cfg, bias, rng, own_p, own_v, int_p, int_v, zdet):
 
 
 @njit(cache=True)
-def _adsb_receive(cfg, run, queue, rng, t, int_p, int_v):
+def _adsb_receive(cfg, run, stubs, rng, t, int_p, int_v):
     """:meth:`~pncag_fdm.sensors.adsb.AdsbReceiver.receive`: the report due at ``t`` queued (unless dropped),
     and the number of the queue's first rows received by ``t`` (the caller takes them off)."""
     rate = cfg[C_A_RATE]
-    if math.isnan(run[R_T0]):
-        run[R_T0] = t
-    if t >= run[R_T0] + run[R_K] / rate - 1e-9:
-        while run[R_T0] + run[R_K] / rate <= t + 1e-9:
-            run[R_K] += 1.0
+    q0 = int(cfg[C_A_Q0])
+    if math.isnan(run[R_A_T0]):
+        run[R_A_T0] = t
+    if t >= run[R_A_T0] + run[R_A_K] / rate - 1e-9:
+        while run[R_A_T0] + run[R_A_K] / rate <= t + 1e-9:
+            run[R_A_K] += 1.0
         if cfg[C_A_COOPERATIVE] != 0.0 and not rng.random() < cfg[C_A_DROPOUT]:
             n = rng.normal(0.0, 1.0, 6)
-            ns = int(run[R_NS])
-            if ns >= queue.shape[0]:
+            nq = int(run[R_A_NQ])
+            if q0 + nq >= stubs.shape[0] or nq >= MAX_STUBS:
                 raise ValueError("the compiled ADS-B source ran out of room for its delayed reports")
-            row = queue[ns]
+            row = stubs[q0 + nq]
             row[0], row[1] = t, t + cfg[C_A_LATENCY]
             for c in range(3):
                 row[2 + c] = int_p[c] + cfg[C_A_PS0 + c] * n[c]
                 row[5 + c] = int_v[c] + cfg[C_A_VS0 + c] * n[3 + c]
-            run[R_NS] = ns + 1
+            run[R_A_NQ] = nq + 1
     received = 0
-    for q in range(int(run[R_NS])):  # reports are queued in time order with one latency: a prefix is due
-        if queue[q, 1] <= t + 1e-9:
+    for q in range(int(run[R_A_NQ])):  # reports are queued in time order with one latency: a prefix is due
+        if stubs[q0 + q, 1] <= t + 1e-9:
             received += 1
     return received
 
 
 @njit(cache=True)
 def _process_adsb(cfg, run, info, mx, mp, rep):
-    """``Tracker._process_adsb`` of one report (a queue row) for the one intruder's track (index 0)."""
+    """``Tracker._process_adsb`` of one report (a queue row) for the one intruder's track (row ``C_A_ROW``)."""
     dim = int(cfg[C_DIM])
+    a = int(cfg[C_A_ROW])
     k = 2 * dim
     z = np.empty(k)
     r = np.zeros((k, k))
@@ -633,94 +674,179 @@ def _process_adsb(cfg, run, info, mx, mp, rep):
         z[c], z[dim + c] = rep[2 + c], rep[5 + c]
         r[c, c] = cfg[C_A_PS0 + c] * cfg[C_A_PS0 + c]
         r[dim + c, dim + c] = cfg[C_A_VS0 + c] * cfg[C_A_VS0 + c]
-    if run[R_NTR] == 0.0:  # a new track (its slot is the intruder's: ADS-B tracks are known by address)
-        mx[0, :k] = z
-        mp[0, :k, :k] = r
-        info[0, :] = 0.0
-        info[0, T_ID], info[0, T_T], info[0, T_LAST], info[0, T_CONFIRMED] = 0.0, rep[0], rep[0], 1.0
-        info[0, T_UP], info[0, T_UPDATES], info[0, T_STARTED] = rep[4], 1.0, rep[0]
-        run[R_NTR] = 1.0
+    if run[R_A_HAS] == 0.0:  # a new track, with the tracker's next identity (its slot is its address's)
+        mx[a, :k] = z
+        mp[a, :k, :k] = r
+        info[a, :] = 0.0
+        info[a, T_ID], info[a, T_T], info[a, T_LAST], info[a, T_CONFIRMED] = run[R_NEXT_ID], rep[0], rep[0], 1.0
+        info[a, T_UP], info[a, T_UPDATES], info[a, T_STARTED] = rep[4], 1.0, rep[0]
+        run[R_A_HAS] = 1.0
         run[R_NEXT_ID] += 1.0
         return
-    if rep[0] < info[0, T_T] - _EPS_T:
+    if rep[0] < info[a, T_T] - _EPS_T:
         return  # out of sequence: older than the track
-    x = mx[0, :k].copy()
-    p = np.ascontiguousarray(mp[0, :k, :k])
-    dt = rep[0] - info[0, T_T]
+    x = mx[a, :k].copy()
+    p = np.ascontiguousarray(mp[a, :k, :k])
+    dt = rep[0] - info[a, T_T]
     if dt > 0.0:
         x, p = cv_predict(x, p, dim, 0, dt, cfg[C_Q] * 1.0)
     x, p, _, _ = ekf_update(x, np.ascontiguousarray(p), z - x, np.eye(k), r)
-    mx[0, :k] = x
-    mp[0, :k, :k] = p
-    info[0, T_T] = info[0, T_LAST] = rep[0]
-    info[0, T_UPDATES] += 1.0
-    info[0, T_UP] = rep[4]
+    mx[a, :k] = x
+    mp[a, :k, :k] = p
+    info[a, T_T] = info[a, T_LAST] = rep[0]
+    info[a, T_UPDATES] += 1.0
+    info[a, T_UP] = rep[4]
 
 
 @njit(cache=True)
-def source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_rows, rng, t, own_p, own_v, int_p,
-                int_v, seen):  # fmt: skip
-    """Advance the source to ``t`` (the radar's scan if one is due, or the ADS-B reports received by then; the
-    tracker; the refresh) and write the estimates by slot into ``seen`` (one row per slot: present, p (3),
-    v (3), covariance (36), updates, age); returns the number of slots opened so far."""
+def _predict_adsb(cfg, mx, mp, info, t):
+    """The ADS-B track's mean and covariance predicted to ``t`` (its Kalman filter's process noise)."""
     dim = int(cfg[C_DIM])
+    a = int(cfg[C_A_ROW])
+    k = 2 * dim
+    x = mx[a, :k].copy()
+    p = np.ascontiguousarray(mp[a, :k, :k])
+    dt = t - info[a, T_T]
+    if dt > 0.0:
+        x, p = cv_predict(x, p, dim, 0, dt, cfg[C_Q] * 1.0)
+    return x, p
+
+
+@njit(cache=True)
+def _delete_adsb(cfg, run, info, mx, mp, t):
+    """The ADS-B track dropped when not updated for ``delete_after_s``, or too uncertain."""
+    if run[R_A_HAS] == 0.0:
+        return
+    a = int(cfg[C_A_ROW])
+    alive = not (t - info[a, T_LAST] > cfg[C_DELETE])
+    if alive:
+        _, p = _predict_adsb(cfg, mx, mp, info, max(t, info[a, T_T]))
+        alive = largest_sigma(p, 0, int(cfg[C_DIM])) <= cfg[C_MAX_SIGMA]
+    if not alive:
+        run[R_A_HAS] = 0.0
+
+
+@njit(cache=True)
+def _emit(base, nbase, slot, x, p, up, updates, started, t, dim):
+    """An estimate's row of ``base``: slot, position, velocity, the 6x6 covariance, updates, age."""
+    row = base[nbase]
+    row[:] = 0.0
+    row[0] = slot
+    if dim == 3:
+        row[1:4] = x[:3]
+        row[4:7] = x[3:6]
+        row[7:43] = p.ravel()
+    else:
+        row[1], row[2], row[3] = x[0], x[1], up
+        row[4], row[5], row[6] = x[2], x[3], 0.0
+        index = (0, 1, -1, 2, 3, -1)
+        for a in range(6):
+            for b in range(6):
+                if index[a] >= 0 and index[b] >= 0:
+                    row[7 + 6 * a + b] = p[index[a], index[b]]
+    row[43] = updates
+    row[44] = t - started if math.isfinite(started) else 0.0
+
+
+@njit(cache=True)
+def source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_rows, rngs, t, own_p, own_v, int_p,
+                int_v, seen):  # fmt: skip
+    """Advance the source to ``t`` (the radar's scan if one is due, the ADS-B reports received by then; the
+    tracker; the refresh) and write the estimates by slot into ``seen`` (one row per slot: present, p (3),
+    v (3), covariance (36), updates, age); returns the number of slots opened so far. ``rngs``: the radar's
+    generator and the ADS-B receiver's (each run draws from a stream of its own for each)."""
+    dim = int(cfg[C_DIM])
+    kind = cfg[C_KIND]
     rate = cfg[C_RATE]
-    measured = False
+    scanned = False
     detected = False
+    received = 0
     zdet = np.zeros(4)
-    if cfg[C_KIND] == ADSB:
-        received = _adsb_receive(cfg, run, stubs, rng, t, int_p, int_v)
-        measured = received > 0
-        if measured or t - run[R_BASE_T] >= cfg[C_REFRESH] - 1e-9:
-            for q in range(received):
-                _process_adsb(cfg, run, info, mx, mp, stubs[q])
-            ns = int(run[R_NS])
-            for q in range(received, ns):
-                stubs[q - received] = stubs[q]
-            run[R_NS] = ns - received
-    elif math.isnan(run[R_T0]) or t >= run[R_T0] + run[R_K] / rate - 1e-9:  # Radar.due
+    if kind != ADSB and (math.isnan(run[R_T0]) or t >= run[R_T0] + run[R_K] / rate - 1e-9):  # Radar.due
         if math.isnan(run[R_T0]):
             run[R_T0] = t
         while run[R_T0] + run[R_K] / rate <= t + 1e-9:
             run[R_K] += 1.0
-        detected = _scan(cfg, cfg[C_B0 : C_B3 + 1], rng, own_p, own_v, int_p, int_v, zdet)
-        measured = True
-    if measured or t - run[R_BASE_T] >= cfg[C_REFRESH] - 1e-9:
-        if measured and cfg[C_KIND] == RADAR:
+        detected = _scan(cfg, cfg[C_B0 : C_B3 + 1], rngs[0], own_p, own_v, int_p, int_v, zdet)
+        scanned = True
+    if kind != RADAR:
+        received = _adsb_receive(cfg, run, stubs, rngs[1], t, int_p, int_v)
+    if scanned or received > 0 or t - run[R_BASE_T] >= cfg[C_REFRESH] - 1e-9:
+        # Tracker.process: the measurements in time order, the scan (at t) after the reports applicable before t
+        q0 = int(cfg[C_A_Q0])
+        q = 0
+        while q < received and stubs[q0 + q, 0] < t:
+            _process_adsb(cfg, run, info, mx, mp, stubs[q0 + q])
+            q += 1
+        if scanned:
             _process_scan(cfg, run, info, xs, ps, mx, mp, mu, stubs, bias_rows, t, own_p, own_v, detected, zdet)
+        while q < received:
+            _process_adsb(cfg, run, info, mx, mp, stubs[q0 + q])
+            q += 1
+        nq = int(run[R_A_NQ])
+        for q in range(received, nq):
+            stubs[q0 + q - received] = stubs[q0 + q]
+        run[R_A_NQ] = nq - received
         _delete(cfg, run, info, mx, mp, mu, xs, ps, t)
+        _delete_adsb(cfg, run, info, mx, mp, t)
         run[R_T] = t
         run[R_BASE_T] = t
+        # Tracker.estimates: the confirmed tracks predicted to t, the radar / ADS-B choice, in identity order
+        k = 2 * dim
+        ntr = int(run[R_NTR])
+        xr = np.empty((ntr, k))
+        pr = np.empty((ntr, k, k))
+        keep = np.zeros(ntr, np.bool_)
+        nconf = 0
+        for i in range(ntr):
+            if info[i, T_CONFIRMED] != 0.0:
+                x, p = _predict_kin(cfg, mx, mp, mu, info, i, t)
+                xr[i] = x
+                pr[i] = 0.5 * (p + np.ascontiguousarray(p.T))
+                keep[i] = True
+                nconf += 1
+        has_a = run[R_A_HAS] != 0.0
+        a = int(cfg[C_A_ROW])
+        if has_a:
+            xa, pa = _predict_adsb(cfg, mx, mp, info, t)
+            pa = 0.5 * (pa + np.ascontiguousarray(pa.T))
+            if nconf > 0:  # Tracker._choose with one ADS-B track: the radar track of least cost in the gate
+                best, best_cost = -1, _BIG
+                for i in range(ntr):
+                    if keep[i]:
+                        dp = xr[i, :dim] - xa[:dim]
+                        sp = np.ascontiguousarray(pr[i, :dim, :dim] + pa[:dim, :dim])
+                        d2 = quadratic_form(sp, dp)
+                        if d2 <= cfg[C_G1 + dim - 1] and d2 < best_cost:
+                            best, best_cost = i, d2
+                if best >= 0:
+                    if t - info[a, T_LAST] <= cfg[C_FRESH]:
+                        keep[best] = False
+                    else:
+                        has_a = False
         nbase = 0
-        for i in range(int(run[R_NTR])):
-            if info[i, T_CONFIRMED] == 0.0:
+        a_done = not has_a
+        for i in range(ntr + 1):
+            if not a_done and (i == ntr or info[i, T_ID] > info[a, T_ID]):
+                if run[R_A_SLOT] < 0.0:
+                    if run[R_NEXT_SLOT] >= base.shape[0]:
+                        raise ValueError("the compiled radar source ran out of slots")
+                    run[R_A_SLOT] = run[R_NEXT_SLOT]
+                    run[R_NEXT_SLOT] += 1.0
+                _emit(base, nbase, run[R_A_SLOT], xa, pa, info[a, T_UP], info[a, T_UPDATES], info[a, T_STARTED], t,
+                      dim)  # fmt: skip
+                nbase += 1
+                a_done = True
+            if i == ntr or not keep[i]:
                 continue
-            x, p = _predict_kin(cfg, mx, mp, mu, info, i, t)
-            p = 0.5 * (p + np.ascontiguousarray(p.T))
             tid = int(info[i, T_ID])
             if tid >= slot_of.shape[0] or run[R_NEXT_SLOT] >= base.shape[0]:
                 raise ValueError("the compiled radar source ran out of track identities or slots")
             if slot_of[tid] < 0:
                 slot_of[tid] = int(run[R_NEXT_SLOT])
                 run[R_NEXT_SLOT] += 1.0
-            row = base[nbase]
-            row[:] = 0.0
-            row[0] = slot_of[tid]
-            if dim == 3:
-                row[1:4] = x[:3]
-                row[4:7] = x[3:6]
-                row[7:43] = p.ravel()
-            else:
-                row[1], row[2], row[3] = x[0], x[1], info[i, T_UP]
-                row[4], row[5], row[6] = x[2], x[3], 0.0
-                index = (0, 1, -1, 2, 3, -1)
-                for a in range(6):
-                    for b in range(6):
-                        if index[a] >= 0 and index[b] >= 0:
-                            row[7 + 6 * a + b] = p[index[a], index[b]]
-            row[43] = info[i, T_UPDATES]
-            started = info[i, T_STARTED]
-            row[44] = t - started if math.isfinite(started) else 0.0
+            _emit(base, nbase, slot_of[tid], xr[i], pr[i], info[i, T_UP], info[i, T_UPDATES], info[i, T_STARTED], t,
+                  dim)  # fmt: skip
             nbase += 1
         run[R_NBASE] = nbase
     dt = t - run[R_BASE_T]
@@ -730,9 +856,9 @@ def source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_r
         row = base[e]
         out = seen[int(row[0])]
         out[0] = 1.0
-        for a in range(3):
-            out[1 + a] = row[1 + a] + row[4 + a] * dt
-            out[4 + a] = row[4 + a]
+        for c in range(3):
+            out[1 + c] = row[1 + c] + row[4 + c] * dt
+            out[4 + c] = row[4 + c]
         if dt > 0.0:
             carry_covariance(row, dt, out)
         else:
@@ -756,14 +882,14 @@ def carry_covariance(row, dt, out):
 
 
 @njit(cache=True)
-def ask_and_associate(src, rng, t, own_p, own_v, int_p, int_v, seen, rec_row, horizontal):
+def ask_and_associate(src, rngs, t, own_p, own_v, int_p, int_v, seen, rec_row, horizontal):
     """A kernel's guidance update on tracks: :func:`source_step` at ``t`` (the source's arrays ``src``), and
     the evaluation's association there (:func:`pncag_fdm.sim.loop.associate_tracks` with one intruder: of the
     slots with an estimate, the nearest to the intruder, horizontally for the 2D law) written into
     ``rec_row``: the associated slot (-1: none) and its estimate's position and velocity, after the time
     (``rec_row[1]``, the sample, is the caller's). Returns the number of slots."""
     nslot = source_step(src[0], src[1], src[2], src[3], src[4], src[5], src[6], src[7], src[8], src[9], src[10],
-                        src[11], rng, t, own_p, own_v, int_p, int_v, seen)  # fmt: skip
+                        src[11], rngs, t, own_p, own_v, int_p, int_v, seen)  # fmt: skip
     best_d2 = np.inf
     rec_row[0], rec_row[2] = t, -1.0
     for slot in range(nslot):
@@ -778,7 +904,7 @@ def ask_and_associate(src, rng, t, own_p, own_v, int_p, int_v, seen, rec_row, ho
 
 
 @njit(cache=True)
-def track_along(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_rows, rng, t, own_p, own_v, int_p,
+def track_along(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_rows, rngs, t, own_p, own_v, int_p,
                 int_v):  # fmt: skip
     """The source asked at each time of ``t`` with the ownship's and the intruder's states there (``(n, 3)``
     arrays): per time, the estimate of the first slot that has one (a row of :func:`source_step`'s ``seen``,
@@ -786,7 +912,7 @@ def track_along(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_r
     seen = np.zeros((MAX_SLOTS, 45))
     out = np.zeros((t.shape[0], 45))
     for k in range(t.shape[0]):
-        nslot = source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_rows, rng, t[k], own_p[k],
+        nslot = source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_rows, rngs, t[k], own_p[k],
                             own_v[k], int_p[k], int_v[k], seen)  # fmt: skip
         for slot in range(nslot):
             if seen[slot, 0] != 0.0:
@@ -810,19 +936,21 @@ class CompiledRadarSource:
             raise ValueError(f"the compiled radar source does not fly {why}")
         self.intruder = scenario.intruders[0]
         dim = 3 if scenario.guidance.law == "3d" else 2
-        if sensors.source == "adsb":
-            self._rng = seeds.generator("adsb")
-            self.state = RadarSourceState.of_adsb(sensors, tracker, dim, self.intruder.cooperative)
+        radar_rng, adsb_rng = seeds.generator("radar"), seeds.generator("adsb")
+        cooperative = bool(self.intruder.cooperative)
+        if not sensors_on(sensors)[0]:
+            self.state = RadarSourceState.of_adsb(sensors, tracker, dim, cooperative)
         else:
-            self._rng = seeds.generator("radar")
-            self.state = RadarSourceState.of(sensors, tracker, dim, self._rng)
+            self.state = RadarSourceState.of(sensors, tracker, dim, radar_rng, cooperative)
+        self._rngs = (radar_rng, adsb_rng)
         self._seen = np.zeros((MAX_SLOTS, 45))
 
     def arrays(self) -> tuple:
-        """The state's arrays and the radar's generator, as the compiled functions take them."""
+        """The state's arrays and the generators (the radar's, the ADS-B receiver's), as the compiled functions
+        take them."""
         st = self.state
         return (st.cfg, st.run, st.info, st.xs, st.ps, st.mx, st.mp, st.mu, st.stubs, st.slot_of, st.base,
-                st.bias_rows, self._rng)  # fmt: skip
+                st.bias_rows, self._rngs)  # fmt: skip
 
     def _flight(self, t_s, own_p, own_v) -> tuple:
         """The times, the ownship's states there and the intruder's, as contiguous arrays."""
