@@ -107,15 +107,16 @@ def _cylinder_minimum(rel, j, t, radius, half_height):
 
 
 @njit(cache=True, error_model="numpy")
-def kernel(params, t, ip, iv, line, wc, up, lp, mp, mem, src, radar_rng, rec):  # compiled; tested: the scalar path
+def kernel(params, t, ip, iv, line, wc, up, lp, mp, mem, src, rngs, rec):  # compiled; tested: the scalar path
     """The flight's figures, laid out as :data:`pncag_fdm.studies.compiled._OUT`, plus the times avoiding
     horizontally and vertically (the two last slots).
 
-    On tracks ``radar_rng`` is the radar source's generator (``None``: perfect information, and numba
-    compiles the kernel without the tracked branch), ``src`` its arrays (:class:`.tracked.RadarSourceState`),
-    ``up``, ``lp`` and ``mp`` the laws' parameters on tracks (:data:`.aware.UPARAMS`, ``LAW_PARAMS``,
-    ``MVP_PARAMS``), ``mem`` the law's memory (:func:`.aware.memory` or :func:`.aware.mvp_memory`) and
-    ``rec`` one row per guidance update to fill with the evaluation's association there (the time, the
+    On tracks ``rngs`` are the source's generators, the radar's and the ADS-B receiver's (``None``: perfect
+    information, and numba compiles the kernel without the tracked branch), ``src`` its arrays
+    (:class:`.tracked.RadarSourceState`), ``up``, ``lp`` and ``mp`` the laws' parameters on tracks
+    (:data:`.aware.UPARAMS`, ``LAW_PARAMS``, ``MVP_PARAMS``), ``mem`` the law's memory (:func:`.aware.memory`
+    or :func:`.aware.mvp_memory`) and ``rec`` one row per guidance update to fill with the evaluation's
+    association there (the time, the
     sample's index, the associated slot, -1 for none, and its estimate's position and velocity)."""
     turning = line[LINE_AT.kind] == TURNING
     t_psi, t_w = line[LINE_AT.b], line[LINE_AT.turn_rate]
@@ -202,7 +203,7 @@ def kernel(params, t, ip, iv, line, wc, up, lp, mp, mem, src, radar_rng, rec):  
     prev_mode = -1
     px, py, pz = x, y, z
     seen = np.zeros((0, 45))
-    if radar_rng is not None:
+    if rngs is not None:
         seen = np.zeros((MAX_SLOTS, 45))
     coast = np.zeros(45)
     own_p, own_v, int_p, int_v = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
@@ -226,13 +227,13 @@ def kernel(params, t, ip, iv, line, wc, up, lp, mp, mem, src, radar_rng, rec):  
         bounded = False
         rux, ruy, ruz = vx, vy, vz  # the command's reference velocity: the ownship's own, or v_rel
         limit = amax
-        if radar_rng is not None:  # the radar source at this update (sim.loop.simulate), then the law on its slots
+        if rngs is not None:  # the radar source at this update (sim.loop.simulate), then the law on its slots
             int_p[0], int_p[1], int_p[2] = lpx, lpy, lpz
             int_v[0], int_v[1], int_v[2] = ivx, ivy, ivz
             own_p[0], own_p[1], own_p[2] = x, y, z
             own_v[0], own_v[1], own_v[2] = vx, vy, vz
             rec[update, 1] = j
-            nslot = ask_and_associate(src, radar_rng, t[j], own_p, own_v, int_p, int_v, seen, rec[update], horizontal)
+            nslot = ask_and_associate(src, rngs, t[j], own_p, own_v, int_p, int_v, seen, rec[update], horizontal)
             update += 1
             if pncag:
                 mode, a_h, a_v, rux, ruy, ruz, plane_now, limit = step_pncag(up, lp, mem, seen, nslot, coast, t[j], x,

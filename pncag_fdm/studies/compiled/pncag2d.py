@@ -32,8 +32,8 @@ _P = slots(PARAMS)
 
 
 @njit(cache=True, error_model="numpy")
-def kernel(params, t, ip, iv, line, wc, up, lp, mem, src, radar_rng, rec):  # compiled; tested against the scalar path
-    # on tracks: ``radar_rng`` the radar source's generator (None: perfect information), ``src`` its arrays
+def kernel(params, t, ip, iv, line, wc, up, lp, mem, src, rngs, rec):  # compiled; tested against the scalar path
+    # on tracks: ``rngs`` the source's generators (radar, ADS-B; None: perfect information), ``src`` its arrays
     # (tracked.RadarSourceState), ``up`` and ``lp`` the law's parameters on tracks (aware.UPARAMS, LAW_PARAMS),
     # ``mem`` its memory, ``rec`` a row per guidance update: t, sample, the associated slot, its estimate's p, v
     # a turning intruder: the law sees Intruder.state_at (math), the figures Intruder.track (numpy), as on
@@ -118,7 +118,7 @@ def kernel(params, t, ip, iv, line, wc, up, lp, mem, src, radar_rng, rec):  # co
     prev_mode = -1
     px, py, pz = x, y, z
     seen = np.zeros((0, 45))
-    if radar_rng is not None:  # on perfect information (None) numba compiles the kernel without this branch
+    if rngs is not None:  # on perfect information (None) numba compiles the kernel without this branch
         seen = np.zeros((MAX_SLOTS, 45))
     coast = np.zeros(45)
     own_p, own_v, int_p, int_v = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
@@ -139,7 +139,7 @@ def kernel(params, t, ip, iv, line, wc, up, lp, mem, src, radar_rng, rec):  # co
         a_h = 0.0
         ux, uy, uz = vx, vy, vz
         limit = amax
-        if radar_rng is not None:  # the radar source at this update (sim.loop.simulate), then PNCAG.step on its slots
+        if rngs is not None:  # the radar source at this update (sim.loop.simulate), then PNCAG.step on its slots
             if turning:
                 int_p[0], int_p[1], int_p[2] = lpx, lpy, line[LINE_AT.z] + t_vz * t[j]
                 int_v[0], int_v[1], int_v[2] = ivx, ivy, ivz
@@ -149,7 +149,7 @@ def kernel(params, t, ip, iv, line, wc, up, lp, mem, src, radar_rng, rec):  # co
             own_p[0], own_p[1], own_p[2] = x, y, z
             own_v[0], own_v[1], own_v[2] = vx, vy, vz
             rec[n_up, 1] = j  # the evaluation's association, horizontally (the 2D law's view)
-            nslot = ask_and_associate(src, radar_rng, t[j], own_p, own_v, int_p, int_v, seen, rec[n_up], True)
+            nslot = ask_and_associate(src, rngs, t[j], own_p, own_v, int_p, int_v, seen, rec[n_up], True)
             n_up += 1
             mode, a_h, _, ux, uy, uz, _, limit = step_pncag(up, lp, mem, seen, nslot, coast, t[j], x, y, z, vx, vy, vz)
         elif equipped or probe:

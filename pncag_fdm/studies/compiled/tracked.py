@@ -1,14 +1,18 @@
-"""The radar information source of one intruder, compiled (numba): the radar, the tracker, the source.
+"""The tracked information source of one intruder, compiled (numba): the sensors, the tracker, the source.
 
-What :class:`pncag_fdm.sim.sources.TrackedSource` does for a radar and one intruder, as one compiled step
-on arrays, so that a compiled flight can ask it at every guidance update:
+What :class:`pncag_fdm.sim.sources.TrackedSource` does for a radar, an ADS-B receiver or both and one
+intruder, as one compiled step on arrays, so that a compiled flight can ask it at every guidance update:
 
 * the **radar** (:class:`pncag_fdm.sensors.radar.Radar`): the scan schedule, the field of regard about the
   ownship's velocity, the range, the detection draw and the noise, drawn from the run's ``radar`` stream
   (numba draws ``random()`` and ``normal()`` from a NumPy generator as NumPy does);
+* the **ADS-B receiver** (:class:`pncag_fdm.sensors.adsb.AdsbReceiver`): its schedule, dropouts and noise
+  from the run's ``adsb`` stream, the delivery latency;
 * the **tracker** (:class:`pncag_fdm.tracking.Tracker`) with its EKF (one constant-velocity filter, or the
-  IMM of two), bias states, gating, two-point initiation, M-of-N confirmation and deletion; the numerical
-  steps are the functions of :mod:`pncag_fdm.tracking.kernels` that the scalar tracker calls;
+  IMM of two), bias states, gating, two-point initiation, M-of-N confirmation and deletion; the ADS-B track's
+  Kalman filter; with both sensors the measurements in time order and the choice between the intruder's
+  radar and ADS-B tracks (the ADS-B track while it is fresh); the numerical steps are the functions of
+  :mod:`pncag_fdm.tracking.kernels` that the scalar tracker calls;
 * the **source** itself: the refresh every scan and every :attr:`~pncag_fdm.sim.sources.TrackedSource.
   REFRESH_S`, the slots by track identity, the constant-velocity extrapolation of each estimate between
   refreshes.
@@ -17,9 +21,9 @@ The state lives in a few arrays (:class:`RadarSourceState`); :func:`source_step`
 and writes the estimates by slot. :class:`CompiledRadarSource` wraps it with the information-source
 interface, so a scalar run can fly it, and the tests compare it with :class:`TrackedSource` to the bit.
 
-Covered: radar alone, one intruder, no false alarms, the EKF (``filter = "ekf"``), ``motion_model`` ``cv``
-(without adaptive process noise) or ``imm``, every ``bias_handling``, with or without range rate, 2D and
-3D; :func:`supported` says what else is refused.
+Covered: one intruder; the radar (no false alarms, the EKF (``filter = "ekf"``), ``motion_model`` ``cv``
+without adaptive process noise or ``imm``, every ``bias_handling``, with or without range rate), the ADS-B
+receiver (every option) or both; 2D and 3D; :func:`supported` says what else is refused.
 """
 
 from __future__ import annotations
