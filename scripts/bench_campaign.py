@@ -5,7 +5,7 @@ and 60 s after it). Each case flies its law and the unequipped ownship on the sa
 counted as one encounter flown: ``2d`` the 2D law, ``3d`` the 3D law (its cylinder of 1341 m and 151 m),
 ``mvp`` MVP in 2D (heading and speed), each on ``truth`` and on the default ``radar``; ``none radar`` the
 unequipped flight alone on radar (the kernel with the compiled radar source); ``2d adsb`` and ``3d adsb``
-the laws on the default ADS-B receiver's tracks. Both paths fly the
+the laws on the default ADS-B receiver's tracks; ``2d radar+adsb`` the 2D law on both sensors. Both paths fly the
 same encounters in this process, interleaved in rounds so that the machine's drift affects both alike; the
 ratio is of the rates. Drawing the encounters is not timed (it is the same for both paths); each kernel is
 compiled (or loaded from numba's cache) before timing. A case the compiled path does not fly (see
@@ -15,7 +15,8 @@ compiled (or loaded from numba's cache) before timing. A case the compiled path 
                                      [--rounds R] [--seed S] [--cases 2d-truth,mvp-truth,...]
 
 Prints, a line each, ``point-mass campaign encounters/s [2d truth]: X`` (and ``[3d truth]``, ``[mvp truth]``,
-``[2d radar]``, ``[3d radar]``, ``[mvp radar]``, ``[none radar]``, ``[2d adsb]``, ``[3d adsb]``) with the scalar
+``[2d radar]``, ``[3d radar]``, ``[mvp radar]``, ``[none radar]``, ``[2d adsb]``, ``[3d adsb]``,
+``[2d radar+adsb]``) with the scalar
 path's rate, the ratio and its spread over the rounds; ``jsbsim campaign encounters/s per worker: Z``; and
 ``mit-ll draws/s: W``: a whole draw of an MIT LL campaign's encounter (the two tracks from the model, their pairing,
 the scenario), with the dynamic network compiled (:mod:`pncag_fdm.encounters.sampling`), beside the same draws with
@@ -197,6 +198,7 @@ CASES = {
     "2d-adsb": ({}, "pncag", "adsb"),
     "3d-adsb": ({"law": "3d", "safety_half_height_m": 151.0, "altitude_min_m": 0.0, "altitude_max_m": 15000.0},
                 "pncag", "adsb"),
+    "2d-radar+adsb": ({}, "pncag", "radar+adsb"),  # both sensors, the tracker's choice between their tracks
 }  # fmt: skip
 
 
@@ -230,12 +232,19 @@ def bench_case(name: str, n_fast: int, n_slow: int, rounds: int, seed: int) -> N
                 for a in laws:  # each law on its own, as a campaign with only that law would
                     compiled.fly(sc, a, sensor=sensor)
             fast.append(len(laws) * n_fast / (time.perf_counter() - t0))
-        t0 = time.perf_counter()
-        for sc in scs[r * n_slow : (r + 1) * n_slow]:
-            for a in laws:
-                summary_row(run(sc, model="point-mass", avoidance=a, sensor=sensor, seed=seed))
-        slow.append(len(laws) * n_slow / (time.perf_counter() - t0))
+        if n_slow > 0:
+            t0 = time.perf_counter()
+            for sc in scs[r * n_slow : (r + 1) * n_slow]:
+                for a in laws:
+                    summary_row(run(sc, model="point-mass", avoidance=a, sensor=sensor, seed=seed))
+            slow.append(len(laws) * n_slow / (time.perf_counter() - t0))
     label = f"point-mass campaign encounters/s [{name.replace('-', ' ')}]"
+    if n_slow == 0:  # --scalar 0: the compiled rate alone
+        if why is not None:
+            print(f"{label}: not compiled ({why})")
+        else:
+            print(f"{label}: {statistics.median(fast):.0f} (rounds {', '.join(f'{v:.0f}' for v in fast)})")
+        return
     y = statistics.median(slow)
     scalar = f"scalar {y:.2f} (rounds {', '.join(f'{v:.2f}' for v in slow)})"
     if why is not None:
@@ -249,7 +258,7 @@ def bench_case(name: str, n_fast: int, n_slow: int, rounds: int, seed: int) -> N
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--encounters", type=int, default=200, help="encounters per round on the compiled path")
-    ap.add_argument("--scalar", type=int, default=3, help="encounters per round on the scalar path")
+    ap.add_argument("--scalar", type=int, default=3, help="encounters per round on the scalar path (0: none)")
     ap.add_argument("--jsbsim", type=int, default=4, help="JSBSim campaign encounters (one worker)")
     ap.add_argument("--draws", type=int, default=300, help="MIT LL draws per round (0: none)")
     ap.add_argument("--source", type=int, default=10, help="encounters of the radar source's line (0: none)")

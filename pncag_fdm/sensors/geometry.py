@@ -28,6 +28,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from pncag_fdm.core.frames import wrap_pi
 
@@ -35,6 +36,8 @@ __all__ = [
     "Attitude",
     "wrap_pi",
     "body_to_enu",
+    "enu_to_body",
+    "in_field_of_regard",
     "attitude_from_velocity",
     "line_of_sight",
     "polar_to_enu",
@@ -91,6 +94,28 @@ def body_to_enu(att: Attitude) -> np.ndarray:
     ry = np.array([[ct, 0.0, -st], [0.0, 1.0, 0.0], [st, 0.0, ct]])  # Ry(-theta)
     rx = np.array([[1.0, 0.0, 0.0], [0.0, cr, -sr], [0.0, sr, cr]])
     return rz @ ry @ rx
+
+
+@njit(cache=True)
+def enu_to_body(heading, pitch, roll, dx, dy, dz):
+    """The ENU vector ``(dx, dy, dz)`` in the FLU body axes: ``body_to_enu(att).T @ d``, as three rotations
+    (``Rx(phi)' Ry(-theta)' Rz(psi)' d``) on plain floats, for the radar's field of regard (scalar and compiled)."""
+    cp, sp = math.cos(heading), math.sin(heading)
+    ct, st = math.cos(pitch), math.sin(pitch)
+    cr, sr = math.cos(roll), math.sin(roll)
+    u0, u1 = cp * dx + sp * dy, -sp * dx + cp * dy
+    w0, w2 = ct * u0 + st * dz, -st * u0 + ct * dz
+    return w0, cr * u1 + sr * w2, -sr * u1 + cr * w2
+
+
+@njit(cache=True)
+def in_field_of_regard(heading, pitch, roll, dx, dy, dz, azimuth_rad, elevation_rad):
+    """Whether the line of sight ``d`` (ENU) lies within the body-axis field of regard of half-widths
+    ``azimuth_rad`` and ``elevation_rad`` about the nose."""
+    bx, by, bz = enu_to_body(heading, pitch, roll, dx, dy, dz)
+    azb = math.atan2(by, bx)
+    elb = math.atan2(bz, math.hypot(bx, by))
+    return abs(azb) <= azimuth_rad and abs(elb) <= elevation_rad
 
 
 def line_of_sight(d_m, dv_mps=None):

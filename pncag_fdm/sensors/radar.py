@@ -22,7 +22,14 @@ import numpy as np
 
 from pncag_fdm.core.state import AircraftState, Vec3
 from pncag_fdm.sensors.config import RadarConfig
-from pncag_fdm.sensors.geometry import Attitude, attitude_from_velocity, body_to_enu, line_of_sight, wrap_pi
+from pncag_fdm.sensors.geometry import (
+    Attitude,
+    attitude_from_velocity,
+    body_to_enu,
+    in_field_of_regard,
+    line_of_sight,
+    wrap_pi,
+)
 from pncag_fdm.sensors.truth import IntruderTruth
 
 __all__ = ["RadarDetection", "RadarScan", "Radar", "FALSE_ALARM_RANGE_RATE_MPS"]
@@ -146,7 +153,6 @@ class Radar:
         cfg = self.config
         rng = self._rng
         att = attitude if attitude is not None else attitude_from_velocity(ownship.velocity_mps)
-        c_be = body_to_enu(att)
         p_own = np.asarray(ownship.position_m, float)
         v_own = np.asarray(ownship.velocity_mps, float)
         sig = cfg.noise_sigma
@@ -156,7 +162,7 @@ class Radar:
             d = np.asarray(intr.state.position_m, float) - p_own
             dv = np.asarray(intr.state.velocity_mps, float) - v_own
             r, az, el, rr = line_of_sight(d, dv)
-            if not (0.0 < r <= cfg.max_range_m) or not self._in_fov(c_be.T @ d):
+            if not (0.0 < r <= cfg.max_range_m) or not self._in_fov(att, d):
                 continue
             if rng.random() >= cfg.detection_probability:
                 continue
@@ -171,6 +177,7 @@ class Radar:
                 )
             )
         n_fa = int(rng.poisson(cfg.false_alarm_rate)) if cfg.false_alarm_rate > 0 else 0
+        c_be = body_to_enu(att) if n_fa else None
         for _ in range(n_fa):
             azb = rng.uniform(-cfg.field_of_regard_azimuth_rad, cfg.field_of_regard_azimuth_rad)
             elb = rng.uniform(-cfg.field_of_regard_elevation_rad, cfg.field_of_regard_elevation_rad)
@@ -197,8 +204,8 @@ class Radar:
             bias_sigma=cfg.bias_sigma,
         )
 
-    def _in_fov(self, d_body: np.ndarray) -> bool:
-        azb = math.atan2(d_body[1], d_body[0])
-        elb = math.atan2(d_body[2], math.hypot(d_body[0], d_body[1]))
+    def _in_fov(self, att: Attitude, d) -> bool:
         cfg = self.config
-        return abs(azb) <= cfg.field_of_regard_azimuth_rad and abs(elb) <= cfg.field_of_regard_elevation_rad
+        return bool(in_field_of_regard(att.heading_rad, att.pitch_rad, att.roll_rad, float(d[0]), float(d[1]),
+                                       float(d[2]), cfg.field_of_regard_azimuth_rad,
+                                       cfg.field_of_regard_elevation_rad))  # fmt: skip

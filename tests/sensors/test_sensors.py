@@ -26,7 +26,7 @@ from pncag_fdm.sensors import (
     sensor_suite_from_mapping,
     wrap_pi,
 )
-from pncag_fdm.sensors.geometry import body_to_enu, line_of_sight, polar_to_enu, polar_to_enu_jacobian
+from pncag_fdm.sensors.geometry import body_to_enu, enu_to_body, line_of_sight, polar_to_enu, polar_to_enu_jacobian
 
 OWN = AircraftState(position_m=(0.0, 0.0, 1000.0), velocity_mps=(50.0, 0.0, 0.0))
 
@@ -144,6 +144,18 @@ def test_body_axes_orthonormal_and_forward(psi, theta, phi):
     assert np.allclose(c.T @ c, np.eye(3), atol=1e-12) and np.linalg.det(c) == pytest.approx(1.0)
     fwd = c[:, 0]
     assert fwd == pytest.approx([math.cos(theta) * math.cos(psi), math.cos(theta) * math.sin(psi), math.sin(theta)])
+
+
+@given(
+    st.floats(-math.pi, math.pi), st.floats(-1.5, 1.5), st.floats(-math.pi, math.pi),
+    st.lists(st.floats(-1e5, 1e5), min_size=3, max_size=3),
+)  # fmt: skip
+def test_enu_to_body_is_the_transposed_body_axes(psi, theta, phi, d):
+    """The field of regard's rotation on floats against the direction cosine matrix's transpose (1e-9 m
+    relative to the vector's size: the two differ in the order of their sums only)."""
+    want = body_to_enu(Attitude(psi, theta, phi)).T @ np.asarray(d)
+    got = enu_to_body(psi, theta, phi, *d)
+    assert np.allclose(got, want, rtol=0.0, atol=1e-9 * max(1.0, float(np.linalg.norm(d))))
 
 
 def test_polar_conversion_round_trip_and_jacobian():

@@ -34,6 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from ...sensors.geometry import in_field_of_regard
 from ...tracking.kernels import (
     cv_predict,
     ekf_update,
@@ -591,17 +592,6 @@ def _delete(cfg, run, info, mx, mp, mu, xs, ps, t):
 
 # ---------------------------------------------------------------------------------------------- the source
 @njit(cache=True)
-def _body_to_enu(heading, pitch, roll):
-    cp, sp = math.cos(heading), math.sin(heading)
-    ct, st = math.cos(pitch), math.sin(pitch)
-    cr, sr = math.cos(roll), math.sin(roll)
-    rz = np.array([[cp, -sp, 0.0], [sp, cp, 0.0], [0.0, 0.0, 1.0]])
-    ry = np.array([[ct, 0.0, -st], [0.0, 1.0, 0.0], [st, 0.0, ct]])
-    rx = np.array([[1.0, 0.0, 0.0], [0.0, cr, -sr], [0.0, sr, cr]])
-    return (rz @ ry) @ rx
-
-
-@njit(cache=True)
 def _scan(cfg, bias, rng, own_p, own_v, int_p, int_v, zdet):
     """:meth:`Radar.scan`'s detection of the one intruder (``zdet`` filled); whether there is one."""
     vx, vy, vz = own_v[0], own_v[1], own_v[2]
@@ -611,21 +601,16 @@ def _scan(cfg, bias, rng, own_p, own_v, int_p, int_v, zdet):
     else:
         heading = math.atan2(vy, vx) if vh > 0.0 else 0.0
         pitch = math.atan2(vz, vh)
-    c_be = _body_to_enu(heading, pitch, 0.0)
-    d = int_p - own_p
-    dv = int_v - own_v
-    dx, dy, dz = d[0], d[1], d[2]
+    dx, dy, dz = int_p[0] - own_p[0], int_p[1] - own_p[1], int_p[2] - own_p[2]
+    dvx, dvy, dvz = int_v[0] - own_v[0], int_v[1] - own_v[1], int_v[2] - own_v[2]
     rh = hypot(dx, dy)
     r = hypot(rh, dz)
     az = math.atan2(dy, dx)
     el = math.atan2(dz, rh)
-    rr = (dx * dv[0] + dy * dv[1] + dz * dv[2]) / r if r > 0 else 0.0
+    rr = (dx * dvx + dy * dvy + dz * dvz) / r if r > 0 else 0.0
     if not (0.0 < r <= cfg[C_MAX_RANGE]):
         return False
-    db = c_be.T @ d
-    azb = math.atan2(db[1], db[0])
-    elb = math.atan2(db[2], hypot(db[0], db[1]))
-    if not (abs(azb) <= cfg[C_FOV_AZ] and abs(elb) <= cfg[C_FOV_EL]):
+    if not in_field_of_regard(heading, pitch, 0.0, dx, dy, dz, cfg[C_FOV_AZ], cfg[C_FOV_EL]):
         return False
     if rng.random() >= cfg[C_PD]:
         return False
@@ -765,8 +750,9 @@ def source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_r
     scanned = False
     detected = False
     received = 0
-    zdet = np.zeros(4)
+    zdet = np.empty(0)
     if kind != ADSB and (math.isnan(run[R_T0]) or t >= run[R_T0] + run[R_K] / rate - 1e-9):  # Radar.due
+        zdet = np.zeros(4)
         if math.isnan(run[R_T0]):
             run[R_T0] = t
         while run[R_T0] + run[R_K] / rate <= t + 1e-9:
@@ -875,14 +861,22 @@ def source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_r
 @njit(cache=True)
 def carry_covariance(row, dt, out):
     """:func:`~pncag_fdm.guidance.types.constant_velocity_covariance` of an estimate row's covariance (its
-    entries 7 to 42) into ``out``'s: ``(F P) F'`` with ``F = [[I, dt I], [0, I]]``."""
-    fp = np.empty((6, 6))
+    entries 7 to 42) into ``out``'s: ``(F P) F'`` with ``F = [[I, dt I], [0, I]]``, each entry by the same
+    operations, without the intermediate ``F P``."""
     for a in range(6):
         for b in range(6):
-            fp[a, b] = row[7 + 6 * a + b] + dt * row[7 + 6 * (a + 3) + b] if a < 3 else row[7 + 6 * a + b]
-    for a in range(6):
-        for b in range(6):
-            out[7 + 6 * a + b] = fp[a, b] + dt * fp[a, b + 3] if b < 3 else fp[a, b]
+            pab = row[7 + 6 * a + b]
+            if a < 3:
+                fp = pab + dt * row[7 + 6 * (a + 3) + b]
+                if b < 3:
+                    fp3 = row[7 + 6 * a + b + 3] + dt * row[7 + 6 * (a + 3) + b + 3]
+                    out[7 + 6 * a + b] = fp + dt * fp3
+                else:
+                    out[7 + 6 * a + b] = fp
+            elif b < 3:
+                out[7 + 6 * a + b] = pab + dt * row[7 + 6 * a + b + 3]
+            else:
+                out[7 + 6 * a + b] = pab
 
 
 @njit(cache=True)
