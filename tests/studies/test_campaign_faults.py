@@ -123,6 +123,8 @@ def test_every_column_a_flight_writes_is_declared_with_its_kind(tmp_path):
         '[encounters]\nsource = "mit-ll-uncor"\nt_cpa_s = 60.0\nduration_s = 80.0\n[simulation]\ndt_s = 0.05\n'
     )
     texts.append(mitll)
+    # the scalar path's rows too (every sensor is compiled now): the same files with campaign.compiled off
+    texts += [t.replace('model = "point-mass"', 'model = "point-mass"\ncompiled = false') for t in texts[2:4]]
     engines = set()
     for n, text in enumerate(texts):
         cfg = _cfg(tmp_path, text, f"c{n}.toml")
