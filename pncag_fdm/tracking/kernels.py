@@ -132,8 +132,8 @@ def gaussian_loglik(s, y):
 
 
 @njit(cache=True)
-def innovation_cov(hj, p, r):
-    """``S = H P H' + R``, the predicted measurement's covariance (for gating and the IMM's NIS)."""
+def _p_ht(p, hj):
+    """``P H'`` for the ``(m, n)`` Jacobian ``hj``."""
     m, n = hj.shape[0], hj.shape[1]
     ph = np.zeros((n, m))
     for a in range(n):
@@ -142,6 +142,13 @@ def innovation_cov(hj, p, r):
             for b in range(n):
                 v += p[a, b] * hj[j, b]
             ph[a, j] = v
+    return ph
+
+
+@njit(cache=True)
+def _h_ph_plus_r(hj, ph, r):
+    """``H (P H') + R``."""
+    m, n = hj.shape[0], hj.shape[1]
     s = np.empty((m, m))
     for i in range(m):
         for j in range(m):
@@ -153,6 +160,12 @@ def innovation_cov(hj, p, r):
 
 
 @njit(cache=True)
+def innovation_cov(hj, p, r):
+    """``S = H P H' + R``, the predicted measurement's covariance (for gating and the IMM's NIS)."""
+    return _h_ph_plus_r(hj, _p_ht(p, hj), r)
+
+
+@njit(cache=True)
 def ekf_update(x, p, y, hj, r):
     """The EKF update of ``(x, P)`` with the residual ``y`` (measured minus predicted, wrapped), the Jacobian
     ``H`` and the noise ``R``: returns ``(x, P, S, S^-1)`` (Joseph form).
@@ -161,20 +174,8 @@ def ekf_update(x, p, y, hj, r):
     update costs ``O(n^2 m)`` for ``n`` states and ``m`` channels.
     """
     n, m = x.shape[0], y.shape[0]
-    pht = np.zeros((n, m))
-    for a in range(n):
-        for j in range(m):
-            v = 0.0
-            for b in range(n):
-                v += p[a, b] * hj[j, b]
-            pht[a, j] = v
-    s = np.empty((m, m))
-    for i in range(m):
-        for j in range(m):
-            v = 0.0
-            for b in range(n):
-                v += hj[i, b] * pht[b, j]
-            s[i, j] = v + r[i, j]
+    pht = _p_ht(p, hj)
+    s = _h_ph_plus_r(hj, pht, r)
     si = spd_inverse(s)
     k = np.zeros((n, m))
     for a in range(n):

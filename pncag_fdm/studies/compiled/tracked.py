@@ -357,22 +357,28 @@ def _range_rate_usable(mx, mp, i, dim, own_p, sigma_rr):
 
 
 @njit(cache=True)
-def _predict_kin(st_cfg, mx, mp, mu, info, i, t):
-    """A track's kinematic mean and covariance predicted to ``t`` (the filter untouched)."""
-    dim = int(st_cfg[C_DIM])
+def _predict_row(mx, mp, info, i, t, dim, q):
+    """Row ``i``'s kinematic mean and covariance predicted to ``t`` with the process noise ``q`` (the filter
+    untouched)."""
     k = 2 * dim
     x = mx[i, :k].copy()
     p = np.ascontiguousarray(mp[i, :k, :k])
     dt = t - info[i, T_T]
     if dt > 0.0:
-        if st_cfg[C_IMM] == 0.0:
-            q = st_cfg[C_Q] * 1.0
-        else:
-            qs = np.empty(2)
-            qs[0], qs[1] = st_cfg[C_Q], st_cfg[C_Q] * st_cfg[C_Q_RATIO]
-            q = np.dot(mu[i], qs)
         x, p = cv_predict(x, p, dim, 0, dt, q)
     return x, p
+
+
+@njit(cache=True)
+def _predict_kin(st_cfg, mx, mp, mu, info, i, t):
+    """A radar track's kinematic mean and covariance predicted to ``t`` (its filter's, or the IMM's
+    probability-weighted, process noise)."""
+    q = st_cfg[C_Q] * 1.0
+    if st_cfg[C_IMM] != 0.0 and t - info[i, T_T] > 0.0:
+        qs = np.empty(2)
+        qs[0], qs[1] = st_cfg[C_Q], st_cfg[C_Q] * st_cfg[C_Q_RATIO]
+        q = np.dot(mu[i], qs)
+    return _predict_row(mx, mp, info, i, t, int(st_cfg[C_DIM]), q)
 
 
 # ---------------------------------------------------------------------------------------------- the tracker
@@ -690,15 +696,7 @@ def _process_adsb(cfg, run, info, mx, mp, rep):
 @njit(cache=True)
 def _predict_adsb(cfg, mx, mp, info, t):
     """The ADS-B track's mean and covariance predicted to ``t`` (its Kalman filter's process noise)."""
-    dim = int(cfg[C_DIM])
-    a = int(cfg[C_A_ROW])
-    k = 2 * dim
-    x = mx[a, :k].copy()
-    p = np.ascontiguousarray(mp[a, :k, :k])
-    dt = t - info[a, T_T]
-    if dt > 0.0:
-        x, p = cv_predict(x, p, dim, 0, dt, cfg[C_Q] * 1.0)
-    return x, p
+    return _predict_row(mx, mp, info, int(cfg[C_A_ROW]), t, int(cfg[C_DIM]), cfg[C_Q] * 1.0)
 
 
 @njit(cache=True)
