@@ -38,7 +38,8 @@ is flown exactly as without this module, so a truth run does not move.
   from either side; outside the cone that means toward the intruder, which after an entry caused by the
   noise (or a track that improved) pulls the ownship in to the edge, where the gain is singular.
 * **The side** (2D) from the signed predicted miss ``m = R_T sin(delta)`` and its error ``sigma_m``: the
-  side of ``m``, but a tie when ``|m| <= z_p sigma_m``, broken to the right (14 CFR 91.113(e)).
+  side of ``m``, but a tie when ``|m| <= z_s sigma_m`` (``side_z_score``, 1.5), broken to the right (14 CFR
+  91.113(e)).
 * **The bound:** the command of an avoidance on a tracked threat is bounded by ``max_accel_mps2`` (the
   airframe's; the default, ``g sqrt(n^2 - 1)`` at a load factor ``n = 2``, the level turn at 60 deg of
   bank, stands for the point mass, which has no limit of its own). The terminal gain of Eq. (1) near the
@@ -56,6 +57,8 @@ from .types import AircraftState, ThreatEstimate
 
 #: what ``mode`` can name
 MODES = ("aware", "off")
+#: what the tracks' look-ahead (``lookahead_s``) counts to
+LOOKAHEAD_TO = ("cpa", "loss")
 #: 5 nmi, the distance of DAIDALUS's velocity z-score ramp (``h_vel_z_distance``), m
 FIVE_NMI_M = 5.0 * NMI
 #: the default bound on an avoidance of a tracked threat: g sqrt(n^2 - 1) at load factor n = 2, m/s^2
@@ -85,11 +88,17 @@ class UncertaintyParams:
     maturity_updates:
         A tracked intruder is taken only once its track has used this many measurements.
     lookahead_s:
-        A tracked conflict counts only when its time to the closest approach is within this, s.
+        A tracked conflict counts only when its time to the closest approach (or to the predicted loss, see
+        ``lookahead_to``) is within this, s.
+    lookahead_to:
+        What ``lookahead_s`` counts to: ``"cpa"``, the closest approach, or ``"loss"``, the predicted loss
+        of the protected region (:func:`time_to_loss_s`).
     urgent_time_s:
         Below this time to the closest approach the persistence and maturity gates are waived, s.
     release_s:
         A tracked threat is released after it has been past for this long, s.
+    side_z_score:
+        2D: a predicted miss within this many of its standard deviations of zero is a tie, turned right.
     one_sided:
         2D: the one-sided command (module docstring); ``False`` lets PN turn ``v_rel`` back to the latched
         cone's edge from outside, as the paper's law does. MVP's tracked conflicts too
@@ -110,17 +119,21 @@ class UncertaintyParams:
     persistence_s: float = 2.0
     maturity_updates: int = 5
     lookahead_s: float = 60.0
+    lookahead_to: str = "cpa"
     urgent_time_s: float = 25.0
     release_s: float = 5.0
+    side_z_score: float = 1.5
     one_sided: bool = True
     max_accel_mps2: float = DEFAULT_MAX_ACCEL_MPS2
 
     def __post_init__(self) -> None:
         if self.mode not in MODES:
             raise ValueError(f"mode must be one of {MODES}, got {self.mode!r}")
+        if self.lookahead_to not in LOOKAHEAD_TO:
+            raise ValueError(f"lookahead_to must be one of {LOOKAHEAD_TO}, got {self.lookahead_to!r}")
         for name in ("position_z_score", "velocity_z_score_min", "velocity_z_score_max", "vertical_position_z_score",
                      "vertical_velocity_z_score", "inflation_horizon_s", "max_inflation_m", "persistence_s",
-                     "urgent_time_s", "release_s"):  # fmt: skip
+                     "urgent_time_s", "release_s", "side_z_score"):  # fmt: skip
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0.0):
                 raise ValueError(f"{name} must be a non-negative finite number, got {v!r}")
@@ -209,6 +222,60 @@ def half_height_inflation_m(p: UncertaintyParams, own: AircraftState, entry: Air
     return min(grow, p.max_inflation_m / 3.0)
 
 
+def time_to_loss_s(
+    rx: float,
+    ry: float,
+    rz: float,
+    ux: float,
+    uy: float,
+    uz: float,
+    radius_m: float,
+    half_height_m: float,
+    horizon_s: float,
+    vertical: bool,
+) -> float:
+    r"""The time to the predicted loss of the protected region in straight relative motion, s (inf: none).
+
+    ``r`` is the intruder's position from the ownship, ``u`` the ownship's velocity less the intruder's,
+    so that the relative position is :math:`s(t) = r - u t`. Horizontally the region is lost when DO-365's
+    modified-tau test holds with the protected radius ``R`` as its DMOD and the law's horizon ``T`` (the
+    time by which the law must have reached the cone's edge) as its threshold:
+    :math:`|s|^2 - T\,(s \cdot u) \le R^2`, the circle itself when ``T = 0``. That is the convex quadratic
+    :math:`u^2 t^2 + (T u^2 - 2 r\cdot u)\,t + (r^2 - T\,r\cdot u - R^2) \le 0`, whose first root is the
+    time; it exists whenever the predicted miss is inside ``R`` (at the closest approach the quadratic is
+    ``miss^2 - R^2``). With ``vertical`` the altitude difference must also be within ``half_height_m``
+    (``|r_z - u_z t| <= h``) at the same time: the start of the two intervals' overlap. Plain floats, so
+    that the compiled campaign kernel compiles this one definition.
+    """
+    u2 = ux * ux + uy * uy
+    ru = rx * ux + ry * uy
+    c = rx * rx + ry * ry - horizon_s * ru - radius_m * radius_m
+    if u2 == 0.0:  # no horizontal relative motion: lost now and for ever, or never
+        if c > 0.0:
+            return math.inf
+        h0, h1 = 0.0, math.inf
+    else:
+        b = horizon_s * u2 - 2.0 * ru
+        disc = b * b - 4.0 * u2 * c
+        if disc < 0.0:
+            return math.inf
+        q = math.sqrt(disc)
+        h0, h1 = (-b - q) / (2.0 * u2), (-b + q) / (2.0 * u2)
+        if h1 < 0.0:  # behind: passed
+            return math.inf
+        h0 = max(h0, 0.0)
+    v0, v1 = 0.0, math.inf
+    if vertical:
+        if uz == 0.0:
+            if abs(rz) > half_height_m:
+                return math.inf
+        else:
+            ta, tb = (rz - half_height_m) / uz, (rz + half_height_m) / uz
+            v0, v1 = max(min(ta, tb), 0.0), max(ta, tb)
+    start = max(h0, v0)
+    return start if start <= min(h1, v1) else math.inf
+
+
 def gates_pass(
     p: UncertaintyParams, entry: ThreatEstimate, conflict_for_s: float, t_cpa_s: float, growth_m: float = 0.0
 ) -> bool:
@@ -232,11 +299,11 @@ def side_from_miss(
     """The avoidance side from the signed predicted miss and its error: +1 left, -1 right (a tie turns right).
 
     ``m = R_T sin(delta)``, ``delta`` the angle of ``v_rel`` from the line of sight (positive left); the
-    side is that of ``m`` unless ``|m| <= z_p sigma_m``, with ``sigma_m`` the miss's error from position
-    and velocity together (:func:`miss_sigmas`).
+    side is that of ``m`` unless ``|m| <= z_s sigma_m`` (``side_z_score``), with ``sigma_m`` the miss's error
+    from position and velocity together (:func:`miss_sigmas`).
     """
     s_p, s_v = miss_sigmas(p, own, entry)
     m = range_m * math.sin(relative_bearing_rad)
-    if abs(m) <= p.position_z_score * math.hypot(s_p, s_v) or m == 0.0:
+    if abs(m) <= p.side_z_score * math.hypot(s_p, s_v) or m == 0.0:
         return -1
     return 1 if m > 0.0 else -1

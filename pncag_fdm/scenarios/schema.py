@@ -354,9 +354,19 @@ KEYS: tuple[Key, ...] = (
         "lookahead_s",
         "float",
         60.0,
-        "`aware`, PNCAG: a tracked conflict counts only when its time to closest approach is within this, s "
-        "(MVP's look-ahead is `mvp.lookahead_s`).",
+        "`aware`, PNCAG: a tracked conflict counts only when its time to closest approach (or to the predicted "
+        "loss, `lookahead_to`) is within this, s (MVP's look-ahead is `mvp.lookahead_s`).",
         "positive",
+    ),
+    Key(
+        "uncertainty",
+        "lookahead_to",
+        "choice",
+        "cpa",
+        "`aware`, PNCAG: what `lookahead_s` counts to: `cpa`, the closest approach, or "
+        "`loss`, the predicted loss of the protected region (its modified-tau test with the grown radius as "
+        "DMOD and the law's horizon as threshold; 3D: and within the grown half height).",
+        choices=("cpa", "loss"),
     ),
     Key(
         "uncertainty",
@@ -372,6 +382,15 @@ KEYS: tuple[Key, ...] = (
         "float",
         5.0,
         "`aware`: a tracked threat is released after it has been past this long (DAIDALUS `hysteresis_time`), s.",
+        "nonnegative",
+    ),
+    Key(
+        "uncertainty",
+        "side_z_score",
+        "float",
+        1.5,
+        "`aware`, PNCAG 2D: a predicted miss within this many of its standard deviations of zero is a tie, "
+        "turned right (14 CFR 91.113(e)); 0: the side of the estimated miss.",
         "nonnegative",
     ),
     Key(

@@ -195,7 +195,7 @@ def test_a_miss_within_the_tracks_error_is_a_tie_broken_to_the_right():
     """The intruder's track 30 m east of the ownship's path, 12.5 km ahead: the relative velocity passes 30 m to
     its left, so the paper's law (by the sign of the bearing) turns left, across the intruder's path if the
     truth is the other side. sigma_m = hypot(50, 2 * 30) = 78 m (the lever arm capped at 30 s), z_p sigma_m =
-    117 m > 30 m: a tie, right."""
+    117 m > 30 m (``side_z_score`` 1.5): a tie, right."""
     tr = _track(30.0, 12500.0)
     _, m_off = _law(OFF).step(OWN, [tr], GuidanceMemory(), t_s=0.0)
     assert m_off.side == +1
@@ -208,6 +208,11 @@ def test_a_miss_within_the_tracks_error_is_a_tie_broken_to_the_right():
     _, mem = law.step(OWN, [wide], GuidanceMemory(), t_s=0.0)
     _, mem = law.step(OWN, [wide], mem, t_s=2.0)
     assert mem.side == +1
+    # the tie's width is side_z_score: at 0.3 (0.3 * 78 = 23 m < 30 m) the 30 m miss keeps its side, at 0.5 not
+    for z, side in ((0.3, +1), (0.5, -1)):
+        law = _law(dataclasses.replace(AWARE, side_z_score=z))
+        _, mem = law.step(OWN, [tr], GuidanceMemory(), t_s=0.0)
+        assert law.step(OWN, [tr], mem, t_s=2.0)[1].side == side
 
 
 def test_on_the_truth_the_aware_law_is_the_paper_law():
@@ -291,3 +296,101 @@ def test_a_conflict_the_track_cannot_tell_from_a_wide_miss_waits_for_a_better_tr
     urgent = _track(1500.0, 5000.0, cov=_cov(400.0, 40.0))
     cmd, m3 = law.step(OWN, [urgent], GuidanceMemory(), t_s=0.0)
     assert cmd.mode == Mode.AVOIDANCE and m3.radius_m == 1000.0 + AWARE.max_inflation_m
+
+
+def _first_loss_sampled(r, u, radius, half, horizon, dt, t_end):
+    """The first sample of straight relative motion ``r - u t`` at which metrics' own modified-tau test holds
+    with ``radius`` as DMOD (and no HMD test), ``horizon`` as TAUMOD and ``half`` as ZTHR (None: never)."""
+    from pncag_fdm.evaluation.metrics import WellClear, loss_of_well_clear
+
+    t = np.arange(0.0, t_end, dt)
+    s = np.asarray(r)[:, None] - np.asarray(u)[:, None] * t
+    sdot = -np.asarray(u)[:, None] * np.ones_like(t)
+    lost = loss_of_well_clear(s[0], s[1], sdot[0], sdot[1], s[2], WellClear("probe", radius, half, 1e12, horizon))
+    return float(t[np.argmax(lost)]) if lost.any() else None
+
+
+@pytest.mark.parametrize("vertical", [False, True])
+def test_the_time_to_loss_is_the_first_loss_of_the_modified_tau_test_on_random_straight_motion(vertical):
+    """time_to_loss_s against metrics.loss_of_well_clear (the campaign's DO-365 test, here with the protected
+    radius as DMOD, the horizon as TAUMOD, no HMD* test) sampled every 0.01 s along the straight motion, on
+    400 random states (relative speeds of 20 to 300 m/s, closest approaches from 20 s past to 150 s ahead,
+    misses to 3 km; 3D: vertical rates to 20 m/s, altitude differences at the closest approach to 400 m):
+    the sampled first loss is the first sample at or after the computed time (so within 0.01 s), none is
+    sampled where it says inf, and just after a finite time the test holds."""
+    from pncag_fdm.evaluation.metrics import WellClear, loss_of_well_clear
+
+    rng = np.random.default_rng(20261224)
+    dt, t_end, finite = 0.01, 400.0, 0
+    for _ in range(400):
+        # a relative velocity, a time to the closest approach (negative: passed) and a miss across the motion
+        speed, course, t_c = rng.uniform(20.0, 300.0), rng.uniform(-np.pi, np.pi), rng.uniform(-20.0, 150.0)
+        miss = rng.uniform(-3000.0, 3000.0)
+        uz = rng.uniform(-20.0, 20.0) if vertical else 0.0
+        u = [speed * math.cos(course), speed * math.sin(course), uz]
+        r = [u[0] * t_c - miss * math.sin(course), u[1] * t_c + miss * math.cos(course),
+             (rng.uniform(-400.0, 400.0) + uz * t_c) if vertical else 0.0]  # fmt: skip
+        radius, half, horizon = rng.uniform(500.0, 2500.0), rng.uniform(100.0, 300.0), rng.choice([0.0, 40.0])
+        t = unc.time_to_loss_s(*r, *u, radius, half, horizon, vertical)
+        sampled = _first_loss_sampled(r, u, radius, half if vertical else 1e12, horizon, dt, t_end)
+        if math.isinf(t) or t >= t_end:
+            assert sampled is None or t >= t_end
+            continue
+        finite += 1
+        s = np.asarray(r) - np.asarray(u) * (t + 1e-6)
+        assert loss_of_well_clear(s[0], s[1], -u[0], -u[1], s[2] if vertical else 0.0,
+                                  WellClear("probe", radius, half, 1e12, horizon))  # fmt: skip
+        if sampled is not None:  # an overlap shorter than a sample may fall between two
+            assert t - 1e-9 <= sampled < t + dt + 1e-9
+    assert finite > 50  # the draw holds losses to check, not only misses
+
+
+def test_the_time_to_loss_by_hand():
+    """Along a straight line closing at ``u`` the test ``s^2 - T u s <= R^2`` holds from the range
+    ``s* = T u / 2 + sqrt((T u / 2)^2 + R^2)``: 5 km ahead closing at 50 m/s, ``R`` 1341.12 m, ``T`` 40 s,
+    ``s*`` = 2672.9 m, 46.54 s; with ``T`` = 0 the circle's entry, (5000 - 1341.12) / 50 = 73.18 s. Above or
+    below by more than the half height and closing vertically, the later of the two entries; apart, inf."""
+    s_star = 1000.0 + math.sqrt(1000.0**2 + 1341.12**2)
+    assert unc.time_to_loss_s(0.0, 5000.0, 0.0, 0.0, 50.0, 0.0, 1341.12, 150.0, 40.0, False) == pytest.approx(
+        (5000.0 - s_star) / 50.0, rel=1e-12
+    )
+    assert unc.time_to_loss_s(0.0, 5000.0, 0.0, 0.0, 50.0, 0.0, 1341.12, 150.0, 0.0, False) == pytest.approx(
+        (5000.0 - 1341.12) / 50.0, rel=1e-12
+    )
+    # 600 m above, closing vertically at 5 m/s: inside the half height (150 m) from 90 s, after the circle
+    assert unc.time_to_loss_s(0.0, 5000.0, 600.0, 0.0, 50.0, 5.0, 1341.12, 150.0, 0.0, True) == pytest.approx(90.0)
+    assert unc.time_to_loss_s(0.0, 5000.0, 600.0, 0.0, 50.0, -5.0, 1341.12, 150.0, 0.0, True) == math.inf
+    # the vertical entry after the horizontal exit (the circle is crossed by 126.8 s): no loss
+    assert unc.time_to_loss_s(0.0, 5000.0, 1500.0, 0.0, 50.0, 10.0, 1341.12, 150.0, 0.0, True) == math.inf
+    assert unc.time_to_loss_s(0.0, -5000.0, 0.0, 0.0, 50.0, 0.0, 1341.12, 150.0, 40.0, False) == math.inf  # opening
+
+
+def test_the_tracks_look_ahead_may_count_to_the_predicted_loss():
+    """``lookahead_to = "loss"`` (look-ahead 20 s) in the ``do365`` region (R 1341.12 m, horizon 40 s): an
+    intruder overtaken at 50 m/s 3.5 km ahead is 70 s from the closest approach, beyond a look-ahead of 60 s
+    to it, but (3500 - 2672.9) / 50 = 16.5 s from the predicted loss: counted, and taken after its
+    persistence. 5 km ahead (46.5 s to the loss) it does not count. A head-on at 250 m/s 15 km ahead is 60 s
+    from the closest approach and (15000 - 10176.7) / 250 = 19.3 s from the loss: counted both ways. The
+    urgency still counts to the closest approach: a young track (2 updates) 16.5 s from the loss is not taken
+    at once, 1.2 km ahead (24 s from the closest approach) it is."""
+    loss = dataclasses.replace(AWARE, lookahead_to="loss", lookahead_s=20.0)
+    cpa = dataclasses.replace(AWARE, lookahead_s=60.0)
+    kw = {"region": "do365", "region_margin": 0.1}
+
+    def pending(u, tr):
+        return _law(u, **kw).step(OWN, [tr], GuidanceMemory(), t_s=0.0)[1].pending
+
+    slow = _track(0.0, 3500.0, vy=100.0, cov=_cov(5.0, 0.1))
+    assert pending(loss, slow) == ((0, 0.0),) and pending(cpa, slow) == ()
+    law = _law(loss, **kw)
+    _, mem = law.step(OWN, [slow], GuidanceMemory(), t_s=0.0)
+    assert law.step(OWN, [slow], mem, t_s=2.0)[0].mode == Mode.AVOIDANCE
+    assert pending(loss, _track(0.0, 5000.0, vy=100.0, cov=_cov(5.0, 0.1))) == ()
+    head_on = _track(0.0, 15000.0, cov=_cov(5.0, 0.1))
+    assert pending(loss, head_on) == ((0, 0.0),) and pending(cpa, head_on) == ((0, 0.0),)
+    young = _track(0.0, 3500.0, vy=100.0, cov=_cov(5.0, 0.1), updates=2)
+    assert law.step(OWN, [young], GuidanceMemory(), t_s=0.0)[0].mode == Mode.NAVIGATION
+    lost = dataclasses.replace(young, position_m=(0.0, 1200.0, 5000.0))
+    assert law.step(OWN, [lost], GuidanceMemory(), t_s=0.0)[0].mode == Mode.AVOIDANCE
+    with pytest.raises(ValueError, match="lookahead_to"):
+        unc.UncertaintyParams(lookahead_to="tcpa")

@@ -332,8 +332,10 @@ def test_the_2d_law_on_radar_is_the_scalar_row(guidance, seed):
         # a radar that misses half its scans: tracks lost and started again, the threat coasted
         ({}, {"detection_probability": 0.5}),
         ({"mode": "off"}, {"detection_probability": 0.4, "max_range_m": 6000.0}),
+        # the tracks' look-ahead and urgency counted to the predicted loss
+        ({"lookahead_to": "loss", "lookahead_s": 25.0, "side_z_score": 0.0}, {}),
     ],
-    ids=["off", "two-sided", "no-gates", "urgent", "coasting", "off-coasting"],
+    ids=["off", "two-sided", "no-gates", "urgent", "coasting", "off-coasting", "to-loss"],
 )
 def test_each_option_of_the_law_on_tracks_is_the_scalar_row(uncertainty, radar):
     bad = []
@@ -382,8 +384,9 @@ def test_the_3d_law_and_mvp_on_radar_are_the_scalar_rows(law, guidance, avoidanc
         ("2d", "mvp", {"mode": "off"}, {"detection_probability": 0.5}, {}),
         ("3d", "mvp", {}, {"detection_probability": 0.5}, {"directions": "both", "resume": "route"}),
         ("2d", "mvp", {"max_inflation_m": 300.0}, {}, {"speed": False, "lookahead_s": 90.0}),
+        ("3d", "pncag", {"lookahead_to": "loss", "lookahead_s": 25.0}, {}, {}),
     ],
-    ids=["3d-off-coasting", "3d-no-gates", "mvp-off-coasting", "mvp-both-coasting", "mvp-heading-only"],
+    ids=["3d-off-coasting", "3d-no-gates", "mvp-off-coasting", "mvp-both-coasting", "mvp-heading-only", "3d-to-loss"],
 )
 def test_each_option_of_the_baseline_laws_on_tracks_is_the_scalar_row(law, avoidance, uncertainty, radar, mvp):
     bad = []

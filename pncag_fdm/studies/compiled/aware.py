@@ -24,17 +24,20 @@ import numpy as np
 from numba import njit
 
 from ...guidance.pncag2d import HORIZON_FLOOR
-from ...guidance.uncertainty import UncertaintyParams
+from ...guidance.uncertainty import LOOKAHEAD_TO, UncertaintyParams, time_to_loss_s
 from . import mvp as mv
 from .common import hypot, slots, wrap
 from .pncag3d import command_3d, in_cylinder_conflict, time_to_cpa_3d
 from .tracked import carry_covariance
 
+_time_to_loss = njit(cache=True)(time_to_loss_s)
+
 #: the law's parameters on tracks, by name (the 2D kernel's ``PARAMS`` carries the rest)
 UPARAMS = (
     "aware", "position_z_score", "velocity_z_score_min", "velocity_z_score_max", "velocity_z_distance_m",
     "vertical_position_z_score", "vertical_velocity_z_score", "inflation_horizon_s", "max_inflation_m",
-    "persistence_s", "maturity_updates", "lookahead_s", "urgent_time_s", "release_s", "one_sided", "max_accel_mps2",
+    "persistence_s", "maturity_updates", "lookahead_s", "lookahead_to", "urgent_time_s", "release_s", "side_z_score",
+    "one_sided", "max_accel_mps2",
     "threat_coast_s", "preempt_ratio",
 )  # fmt: skip
 _U = slots(UPARAMS)
@@ -73,6 +76,7 @@ def uncertainty_params(u: UncertaintyParams, threat_coast_s: float, preempt_rati
     """The vector :data:`UPARAMS` of a law's ``[uncertainty]``, its coasting time and its pre-emption ratio."""
     values = {
         "aware": 1.0 if u.aware else 0.0, "one_sided": 1.0 if u.one_sided else 0.0,
+        "lookahead_to": float(LOOKAHEAD_TO.index(u.lookahead_to)),
         "maturity_updates": float(u.maturity_updates), "threat_coast_s": threat_coast_s,
         "preempt_ratio": preempt_ratio,
     }  # fmt: skip
@@ -195,7 +199,7 @@ def side_from_miss(up, e, rx, ry, ux, uy, relative_bearing_rad, range_m):
     """:func:`~pncag_fdm.guidance.uncertainty.side_from_miss`."""
     s_p, s_v = miss_sigmas(up, e, rx, ry, ux, uy)
     m = range_m * math.sin(relative_bearing_rad)
-    if abs(m) <= up[_U.position_z_score] * hypot(s_p, s_v) or m == 0.0:
+    if abs(m) <= up[_U.side_z_score] * hypot(s_p, s_v) or m == 0.0:
         return -1
     return 1 if m > 0.0 else -1
 
@@ -316,7 +320,11 @@ def step_pncag(up, lp, mem, seen, nslot, coast, t, x, y, z, vx, vy, vz):
                 else:
                     hit = abs(wrap(math.atan2(vry, vrx) - math.atan2(ry, rx))) < math.asin(r_c / rng)
         tc = _time_to_cpa(dim3, e, x, y, z, vx, vy, vz)
-        if not (hit and tc <= lp[_L.lookahead]) or (aware and tc > up[_U.lookahead_s]):
+        t_u = tc
+        if aware and hit and up[_U.lookahead_to] > 0.0:  # the tracks' times count to the predicted loss
+            h_u = rh if not dim3 or math.isnan(h_i) else h_i
+            t_u = _time_to_loss(rx, ry, e[3] - z, vrx, vry, vz - e[6], r_c, h_u, lp[_L.horizon], dim3)
+        if not (hit and tc <= lp[_L.lookahead]) or (aware and t_u > up[_U.lookahead_s]):
             mem[M_PENDING + i] = np.nan  # no conflict, or (a track) beyond the tracks' look-ahead
             continue
         if aware:  # a tracked conflict: taken once confirmed
