@@ -309,12 +309,7 @@ class PNCAG:
             return t_cpa_s
         dim3 = self.params.law == "3d"
         half = self.params.protected_half_height_m if math.isnan(half_height_m) else half_height_m
-        return unc.time_to_loss_s(
-            entry.position_m[0] - own.position_m[0], entry.position_m[1] - own.position_m[1],
-            entry.position_m[2] - own.position_m[2], own.velocity_mps[0] - entry.velocity_mps[0],
-            own.velocity_mps[1] - entry.velocity_mps[1], own.velocity_mps[2] - entry.velocity_mps[2],
-            radius_m, half, self.params.horizon_s, dim3,
-        )  # fmt: skip
+        return unc.time_to_loss_s(*unc.relative_state(own, entry), radius_m, half, self.params.horizon_s, dim3)
 
     def _latched_3d(self, radius_m: float, half_height_m: float):
         if self._p3d is None or math.isnan(radius_m):
@@ -402,10 +397,10 @@ class PNCAG:
             if not self._in_conflict(own, intr, g, r_i, region[2]):
                 continue
             t = time_to_cpa_s(own, intr, p.law == "3d")
-            t_u = self._tracked_time(own, intr, t, r_i, region[1]) if unc.tracked(u, intr) else t
-            if unc.tracked(u, intr) and t_u > u.lookahead_s:  # a track's prediction that far ahead does not count
-                continue
-            if unc.tracked(u, intr) and t_s is not None:  # a tracked conflict: taken once confirmed
+            tracked = unc.tracked(u, intr)
+            if tracked and self._tracked_time(own, intr, t, r_i, region[1]) > u.lookahead_s:
+                continue  # a track's prediction that far ahead does not count
+            if tracked and t_s is not None:  # a tracked conflict: taken once confirmed
                 since = began.get(i, t_s)
                 if not unc.gates_pass(u, intr, t_s - since, t, region[3]):
                     pending.append((i, since))

@@ -164,7 +164,8 @@ def velocity_z_score(p: UncertaintyParams, range_m: float) -> float:
     return p.velocity_z_score_min + f * (p.velocity_z_score_max - p.velocity_z_score_min)
 
 
-def _relative(own: AircraftState, entry: AircraftState) -> tuple[float, float, float, float, float, float]:
+def relative_state(own: AircraftState, entry: AircraftState) -> tuple[float, float, float, float, float, float]:
+    """``entry``'s position from the ownship and the ownship's velocity less ``entry``'s (x, y, z each), m and m/s."""
     rx = entry.position_m[0] - own.position_m[0]
     ry = entry.position_m[1] - own.position_m[1]
     rz = entry.position_m[2] - own.position_m[2]
@@ -176,7 +177,7 @@ def _relative(own: AircraftState, entry: AircraftState) -> tuple[float, float, f
 
 def lever_arm_s(p: UncertaintyParams, own: AircraftState, entry: AircraftState) -> float:
     """The time the velocity error acts over: the horizontal time to the closest approach, in ``[0, cap]``, s."""
-    rx, ry, _, ux, uy, _ = _relative(own, entry)
+    rx, ry, _, ux, uy, _ = relative_state(own, entry)
     u2 = ux * ux + uy * uy
     t = (rx * ux + ry * uy) / u2 if u2 > 0.0 else 0.0
     return min(max(t, 0.0), p.inflation_horizon_s)
@@ -188,7 +189,7 @@ def miss_sigmas(p: UncertaintyParams, own: AircraftState, entry: ThreatEstimate)
     Along the horizontal normal ``n`` of ``v_rel`` (the direction the miss is measured in): ``sqrt(n' P_pp n)``
     and ``t sqrt(n' P_vv n)`` with ``t`` the lever arm (:func:`lever_arm_s`).
     """
-    _, _, _, ux, uy, _ = _relative(own, entry)
+    _, _, _, ux, uy, _ = relative_state(own, entry)
     un = math.hypot(ux, uy)
     if un == 0.0:  # no relative motion: every direction is the miss's; take the larger axis
         c = entry.covariance
@@ -202,7 +203,7 @@ def radius_growth_m(p: UncertaintyParams, own: AircraftState, entry: AircraftSta
     if not tracked(p, entry):
         return 0.0
     s_p, s_v = miss_sigmas(p, own, entry)
-    rx, ry, *_ = _relative(own, entry)
+    rx, ry, *_ = relative_state(own, entry)
     return p.position_z_score * s_p + velocity_z_score(p, math.hypot(rx, ry)) * s_v
 
 
