@@ -437,6 +437,8 @@ class PNCAG:
                     side = unc.side_from_miss(u, own, intr, g.relative_bearing_rad, g.range_m)
                 else:
                     side = pncag2d.choose_side(g, p.tie_tolerance_rad)
+            elif is_tracked:
+                side = unc.reversed_side(u, own, intr, side, g.relative_bearing_rad, g.range_m)
             a_h = pncag2d.avoidance_accel(g, p.navigation_constant, r, side, p.horizon_s)
             one_sided = u.one_sided if is_tracked else p.one_sided_untracked
             if one_sided and g.range_m > r and side * a_h < 0.0:  # never back toward the intruder

@@ -39,7 +39,9 @@ is flown exactly as without this module, so a truth run does not move.
   noise (or a track that improved) pulls the ownship in to the edge, where the gain is singular.
 * **The side** (2D) from the signed predicted miss ``m = R_T sin(delta)`` and its error ``sigma_m``: the
   side of ``m``, but a tie when ``|m| <= z_s sigma_m`` (``side_z_score``, 1.5), broken to the right (14 CFR
-  91.113(e)).
+  91.113(e)). The side is latched for the avoidance, unless ``reversal`` is set: then a latched side is
+  reversed when the miss now lies on the other side by more than ``reversal_z_score sigma_m``
+  (:func:`reversed_side`), as TCAS reverses a sense that the intruder's motion has made wrong.
 * **The bound:** the command of an avoidance on a tracked threat is bounded by ``max_accel_mps2`` (the
   airframe's; the default, ``g sqrt(n^2 - 1)`` at a load factor ``n = 2``, the level turn at 60 deg of
   bank, stands for the point mass, which has no limit of its own). The terminal gain of Eq. (1) near the
@@ -99,6 +101,9 @@ class UncertaintyParams:
         A tracked threat is released after it has been past for this long, s.
     side_z_score:
         2D: a predicted miss within this many of its standard deviations of zero is a tie, turned right.
+    reversal, reversal_z_score:
+        2D: reverse a latched side when the predicted miss lies on the other side by more than
+        ``reversal_z_score`` of its standard deviations (:func:`reversed_side`); ``False`` keeps it latched.
     one_sided:
         2D: the one-sided command (module docstring); ``False`` lets PN turn ``v_rel`` back to the latched
         cone's edge from outside, as the paper's law does. MVP's tracked conflicts too
@@ -123,6 +128,8 @@ class UncertaintyParams:
     urgent_time_s: float = 25.0
     release_s: float = 5.0
     side_z_score: float = 1.5
+    reversal: bool = False
+    reversal_z_score: float = 2.0
     one_sided: bool = True
     max_accel_mps2: float = DEFAULT_MAX_ACCEL_MPS2
 
@@ -133,7 +140,7 @@ class UncertaintyParams:
             raise ValueError(f"lookahead_to must be one of {LOOKAHEAD_TO}, got {self.lookahead_to!r}")
         for name in ("position_z_score", "velocity_z_score_min", "velocity_z_score_max", "vertical_position_z_score",
                      "vertical_velocity_z_score", "inflation_horizon_s", "max_inflation_m", "persistence_s",
-                     "urgent_time_s", "release_s", "side_z_score"):  # fmt: skip
+                     "urgent_time_s", "release_s", "side_z_score", "reversal_z_score"):  # fmt: skip
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0.0):
                 raise ValueError(f"{name} must be a non-negative finite number, got {v!r}")
@@ -308,3 +315,21 @@ def side_from_miss(
     if abs(m) <= p.side_z_score * math.hypot(s_p, s_v) or m == 0.0:
         return -1
     return 1 if m > 0.0 else -1
+
+
+def reversed_side(
+    p: UncertaintyParams,
+    own: AircraftState,
+    entry: ThreatEstimate,
+    side: int,
+    relative_bearing_rad: float,
+    range_m: float,
+) -> int:
+    """The latched ``side``, or its reverse when ``p.reversal`` and the signed predicted miss ``m`` lies on the
+    other side by more than ``reversal_z_score sigma_m`` (the notation of :func:`side_from_miss`)."""
+    if not p.reversal:
+        return side
+    m = range_m * math.sin(relative_bearing_rad)
+    if side * m < 0.0 and abs(m) > p.reversal_z_score * math.hypot(*miss_sigmas(p, own, entry)):
+        return -side
+    return side

@@ -395,6 +395,23 @@ KEYS: tuple[Key, ...] = (
     ),
     Key(
         "uncertainty",
+        "reversal",
+        "bool",
+        False,
+        "`aware`, PNCAG 2D: reverse the latched side when the predicted miss lies on the other side by more than "
+        "`reversal_z_score` of its standard deviations (`false`: the side stays latched for the avoidance).",
+    ),
+    Key(
+        "uncertainty",
+        "reversal_z_score",
+        "float",
+        2.0,
+        "`aware`, PNCAG 2D, with `reversal`: how many of its standard deviations the miss must lie on the other "
+        "side for the side to be reversed.",
+        "nonnegative",
+    ),
+    Key(
+        "uncertainty",
         "one_sided",
         "bool",
         True,

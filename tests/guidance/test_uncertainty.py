@@ -215,6 +215,26 @@ def test_a_miss_within_the_tracks_error_is_a_tie_broken_to_the_right():
         assert law.step(OWN, [tr], mem, t_s=2.0)[1].side == side
 
 
+def test_a_latched_side_is_reversed_only_by_a_miss_beyond_the_reversal_threshold():
+    """The tie of the test above turns right (-1). The next update puts the track 400 m east: the miss is 400 m
+    on the left, beyond ``reversal_z_score`` (2) times sigma_m (78 m, as above): with ``reversal`` the side is
+    reversed to the left, without it the side stays latched; a miss 100 m on the left (under 2 * 78 = 156 m)
+    reverses nothing, nor does a miss on the kept side."""
+    for reversal, x, side in ((False, 400.0, -1), (True, 400.0, +1), (True, 100.0, -1), (True, -400.0, -1)):
+        law = _law(dataclasses.replace(AWARE, reversal=reversal))
+        _, mem = law.step(OWN, [_track(30.0, 12500.0)], GuidanceMemory(), t_s=0.0)
+        _, mem = law.step(OWN, [_track(30.0, 12500.0)], mem, t_s=2.0)
+        assert mem.side == -1
+        cmd, mem = law.step(OWN, [_track(x, 12250.0)], mem, t_s=3.0)
+        assert mem.threat == 0 and mem.side == side, (reversal, x)
+        assert cmd.side == side and cmd.a_h_mps2 * side > 0.0  # turning to the side flown
+    # the threshold is reversal_z_score: at 6 (6 * 78 = 468 m > 400 m) the 400 m miss reverses nothing
+    law = _law(dataclasses.replace(AWARE, reversal=True, reversal_z_score=6.0))
+    _, mem = law.step(OWN, [_track(30.0, 12500.0)], GuidanceMemory(), t_s=0.0)
+    _, mem = law.step(OWN, [_track(30.0, 12500.0)], mem, t_s=2.0)
+    assert law.step(OWN, [_track(400.0, 12250.0)], mem, t_s=3.0)[1].side == -1
+
+
 def test_on_the_truth_the_aware_law_is_the_paper_law():
     """The aware law on plain states (perfect information) gives the paper's law's commands and memories, on
     random conflicts and through whole avoidances (the bit-identity of the paper cases rests on it)."""

@@ -334,8 +334,10 @@ def test_the_2d_law_on_radar_is_the_scalar_row(guidance, seed):
         ({"mode": "off"}, {"detection_probability": 0.4, "max_range_m": 6000.0}),
         # the tracks' look-ahead and urgency counted to the predicted loss
         ({"lookahead_to": "loss", "lookahead_s": 25.0, "side_z_score": 0.0}, {}),
+        # a latched side reversed when the miss lies on the other side (a low threshold, so that it does)
+        ({"reversal": True, "reversal_z_score": 0.0, "side_z_score": 3.0}, {}),
     ],
-    ids=["off", "two-sided", "no-gates", "urgent", "coasting", "off-coasting", "to-loss"],
+    ids=["off", "two-sided", "no-gates", "urgent", "coasting", "off-coasting", "to-loss", "reversal"],
 )
 def test_each_option_of_the_law_on_tracks_is_the_scalar_row(uncertainty, radar):
     bad = []

@@ -37,7 +37,7 @@ UPARAMS = (
     "aware", "position_z_score", "velocity_z_score_min", "velocity_z_score_max", "velocity_z_distance_m",
     "vertical_position_z_score", "vertical_velocity_z_score", "inflation_horizon_s", "max_inflation_m",
     "persistence_s", "maturity_updates", "lookahead_s", "lookahead_to", "urgent_time_s", "release_s", "side_z_score",
-    "one_sided", "max_accel_mps2",
+    "reversal", "reversal_z_score", "one_sided", "max_accel_mps2",
     "threat_coast_s", "preempt_ratio",
 )  # fmt: skip
 _U = slots(UPARAMS)
@@ -76,6 +76,7 @@ def uncertainty_params(u: UncertaintyParams, threat_coast_s: float, preempt_rati
     """The vector :data:`UPARAMS` of a law's ``[uncertainty]``, its coasting time and its pre-emption ratio."""
     values = {
         "aware": 1.0 if u.aware else 0.0, "one_sided": 1.0 if u.one_sided else 0.0,
+        "reversal": 1.0 if u.reversal else 0.0,
         "lookahead_to": float(LOOKAHEAD_TO.index(u.lookahead_to)),
         "maturity_updates": float(u.maturity_updates), "threat_coast_s": threat_coast_s,
         "preempt_ratio": preempt_ratio,
@@ -202,6 +203,18 @@ def side_from_miss(up, e, rx, ry, ux, uy, relative_bearing_rad, range_m):
     if abs(m) <= up[_U.side_z_score] * hypot(s_p, s_v) or m == 0.0:
         return -1
     return 1 if m > 0.0 else -1
+
+
+@njit(cache=True)
+def reversed_side(up, e, rx, ry, ux, uy, side, relative_bearing_rad, range_m):
+    """:func:`~pncag_fdm.guidance.uncertainty.reversed_side`."""
+    if up[_U.reversal] <= 0.0:
+        return side
+    m = range_m * math.sin(relative_bearing_rad)
+    s_p, s_v = miss_sigmas(up, e, rx, ry, ux, uy)
+    if side * m < 0.0 and abs(m) > up[_U.reversal_z_score] * hypot(s_p, s_v):
+        return -side
+    return side
 
 
 # -------------------------------------------------------------------------------------- the law's step
@@ -381,6 +394,8 @@ def step_pncag(up, lp, mem, seen, nslot, coast, t, x, y, z, vx, vy, vz):
                 side = -1
             else:
                 side = 1 if rb > 0.0 else -1
+        elif aware:
+            side = reversed_side(up, e, rx, ry, vrx, vry, side, rb, rng)
         if rng > r:  # Eq. (1), the well-clear gain
             lx_u, ly_u = rx / rng, ry / rng
             los = (lx_u * -vry - ly_u * -vrx) / rng
