@@ -6,7 +6,8 @@ The few names most users need::
     summary = summarize(run(load_scenario("paper-2d-case1"), model="jsbsim"))
 
 Importing the package loads neither jsbsim nor matplotlib: the flight model is loaded
-by a JSBSim run, the plotting library by :mod:`pncag_fdm.outputs.plotting`.
+by a JSBSim run, the plotting library by :mod:`pncag_fdm.outputs.plotting`. Importing it checks
+numba's cache of the compiled functions against their sources (:mod:`pncag_fdm.core.jitcache`).
 """
 
 from .core.errors import EnvelopeExit, PncagError, ProfileError, ScenarioError, TrimError

@@ -42,7 +42,9 @@ def test_only_the_fdm_package_imports_jsbsim():
 # components' imports must not form a cycle.
 ROLE_FOLDERS = ("core", "sim", "evaluation", "outputs", "studies")
 LAYERS = (
-    {"core", "sim", "evaluation", "outputs", "studies"},  # the role folders' own __init__: they import nothing
+    # the role folders' own __init__: they import nothing, but core's runs numba's cache guard, which imports
+    # nothing of the package either
+    {"core", "sim", "evaluation", "outputs", "studies", "core.jitcache"},
     {"core.units", "core.errors", "core.version", "core.limits", "core.frames", "core.state", "core.randomness",
      "core.keys", "core.atomic", "core.progress", "core.geodesy", "core.toml", "core.standards"},
     {"guidance"},
