@@ -398,8 +398,12 @@ class PNCAG:
                 continue
             t = time_to_cpa_s(own, intr, p.law == "3d")
             tracked = unc.tracked(u, intr)
-            if tracked and self._tracked_time(own, intr, t, r_i, region[1]) > u.lookahead_s:
-                continue  # a track's prediction that far ahead does not count
+            if tracked:
+                t_u = self._tracked_time(own, intr, t, r_i, region[1])
+                if t_u > u.lookahead_s and not (
+                    t_u <= u.far_lookahead_s and self._in_conflict(own, intr, g, p.protected_radius_m, self._p3d)
+                ):
+                    continue  # a track's prediction that far ahead does not count (unless, far, the estimate's)
             if tracked and t_s is not None:  # a tracked conflict: taken once confirmed
                 since = began.get(i, t_s)
                 if not unc.gates_pass(u, intr, t_s - since, t, region[3]):

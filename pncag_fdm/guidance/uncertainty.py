@@ -22,6 +22,9 @@ is flown exactly as without this module, so a truth run does not move.
   prediction further ahead is a guess about an intruder that turns, climbs and changes speed (the MIT LL
   intruders do): on radar, taking such conflicts turned the ownship for intruders that passed kilometres
   away, and a one-sided avoidance then holds its offset heading until the intruder is past.
+  With ``far_lookahead_s`` beyond it, a conflict further ahead counts when the estimate itself, with the
+  region not grown by the track's error, is in conflict: the growth, which is what made far conflicts turn
+  the ownship for intruders passing kilometres away, then counts only within ``lookahead_s``.
 * **Entry on a confirmed threat** (:func:`gates_pass`): a tracked intruder becomes the threat only once
   its track has used ``maturity_updates`` measurements, its conflict has held for ``persistence_s``
   (DAIDALUS's alerting counts *M of N* over its updates for the same purpose) and the region's growth is
@@ -92,6 +95,10 @@ class UncertaintyParams:
     lookahead_s:
         A tracked conflict counts only when its time to the closest approach (or to the predicted loss, see
         ``lookahead_to``) is within this, s.
+    far_lookahead_s:
+        A tracked conflict beyond ``lookahead_s`` and within this counts too when the estimate alone is in
+        conflict, the region not grown by the track's error (:func:`far_conflict_counts`); at most
+        ``lookahead_s`` (the default, 0): none, s.
     lookahead_to:
         What ``lookahead_s`` counts to: ``"cpa"``, the closest approach, or ``"loss"``, the predicted loss
         of the protected region (:func:`time_to_loss_s`).
@@ -125,6 +132,7 @@ class UncertaintyParams:
     maturity_updates: int = 5
     lookahead_s: float = 60.0
     lookahead_to: str = "cpa"
+    far_lookahead_s: float = 0.0
     urgent_time_s: float = 25.0
     release_s: float = 5.0
     side_z_score: float = 1.5
@@ -140,7 +148,7 @@ class UncertaintyParams:
             raise ValueError(f"lookahead_to must be one of {LOOKAHEAD_TO}, got {self.lookahead_to!r}")
         for name in ("position_z_score", "velocity_z_score_min", "velocity_z_score_max", "vertical_position_z_score",
                      "vertical_velocity_z_score", "inflation_horizon_s", "max_inflation_m", "persistence_s",
-                     "urgent_time_s", "release_s", "side_z_score", "reversal_z_score"):  # fmt: skip
+                     "urgent_time_s", "release_s", "side_z_score", "reversal_z_score", "far_lookahead_s"):  # fmt: skip
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0.0):
                 raise ValueError(f"{name} must be a non-negative finite number, got {v!r}")

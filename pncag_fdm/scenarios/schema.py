@@ -370,6 +370,15 @@ KEYS: tuple[Key, ...] = (
     ),
     Key(
         "uncertainty",
+        "far_lookahead_s",
+        "float",
+        0.0,
+        "`aware`, PNCAG: a tracked conflict beyond `lookahead_s` and within this counts when the estimate alone "
+        "(the region not grown by the track's error) is in conflict; at most `lookahead_s` (0): none, s.",
+        "nonnegative",
+    ),
+    Key(
+        "uncertainty",
         "urgent_time_s",
         "float",
         25.0,

@@ -134,6 +134,27 @@ def test_a_tracked_conflict_beyond_the_look_ahead_does_not_count():
     assert m.pending == ((0, 0.0),) and wide.step(OWN, [far], m, t_s=2.0)[0].mode == Mode.AVOIDANCE
 
 
+def test_a_far_tracked_conflict_counts_only_on_the_estimate_alone():
+    """``far_lookahead_s`` 100 s: the head-on above, 20 km ahead (80 s, beyond the 60 s look-ahead), counts
+    when the estimate itself is in conflict (a miss of 0) and is taken after its persistence. A miss of 1100 m
+    is inside the grown radius (1000 + 1.5 * 50 + 1.0 * 2 * 30 = 1135 m) but outside the paper's 1000 m: it
+    does not count that far out (a look-ahead of 100 s counts it), and counts at 60 s (15 km) as before. A far
+    look-ahead of 70 s (< 80 s) counts nothing at 20 km."""
+    far = dataclasses.replace(AWARE, far_lookahead_s=100.0)
+    law = _law(far)
+    _, mem = law.step(OWN, [_track(0.0, 20000.0)], GuidanceMemory(), t_s=0.0)
+    assert mem.pending == ((0, 0.0),)
+    assert law.step(OWN, [_track(0.0, 20000.0)], mem, t_s=2.0)[0].mode == Mode.AVOIDANCE
+    grown_only = _track(1100.0, 20000.0)
+    assert unc.radius_inflation_m(AWARE, OWN, grown_only) == pytest.approx(135.0, rel=1e-9)
+    assert law.step(OWN, [grown_only], GuidanceMemory(), t_s=0.0)[1].pending == ()
+    wide = _law(dataclasses.replace(AWARE, lookahead_s=100.0))
+    assert wide.step(OWN, [grown_only], GuidanceMemory(), t_s=0.0)[1].pending == ((0, 0.0),)
+    assert law.step(OWN, [_track(1100.0, 15000.0)], GuidanceMemory(), t_s=0.0)[1].pending == ((0, 0.0),)
+    short = _law(dataclasses.replace(AWARE, far_lookahead_s=70.0))
+    assert short.step(OWN, [_track(0.0, 20000.0)], GuidanceMemory(), t_s=0.0)[1].pending == ()
+
+
 def test_a_tracked_threat_is_released_after_the_hysteresis_with_no_command_meanwhile():
     """Past (opening, outside the radius): the paper's law releases at once; the aware law holds the threat for
     release_s (5 s) flying straight (no avoidance command), releases it then, and a threat that closes again

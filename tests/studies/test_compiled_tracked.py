@@ -336,8 +336,10 @@ def test_the_2d_law_on_radar_is_the_scalar_row(guidance, seed):
         ({"lookahead_to": "loss", "lookahead_s": 25.0, "side_z_score": 0.0}, {}),
         # a latched side reversed when the miss lies on the other side (a low threshold, so that it does)
         ({"reversal": True, "reversal_z_score": 0.0, "side_z_score": 3.0}, {}),
+        # far conflicts counted on the estimate alone (a short look-ahead, so that the far one matters)
+        ({"lookahead_s": 20.0, "far_lookahead_s": 120.0}, {}),
     ],
-    ids=["off", "two-sided", "no-gates", "urgent", "coasting", "off-coasting", "to-loss", "reversal"],
+    ids=["off", "two-sided", "no-gates", "urgent", "coasting", "off-coasting", "to-loss", "reversal", "far"],
 )
 def test_each_option_of_the_law_on_tracks_is_the_scalar_row(uncertainty, radar):
     bad = []
@@ -387,8 +389,17 @@ def test_the_3d_law_and_mvp_on_radar_are_the_scalar_rows(law, guidance, avoidanc
         ("3d", "mvp", {}, {"detection_probability": 0.5}, {"directions": "both", "resume": "route"}),
         ("2d", "mvp", {"max_inflation_m": 300.0}, {}, {"speed": False, "lookahead_s": 90.0}),
         ("3d", "pncag", {"lookahead_to": "loss", "lookahead_s": 25.0}, {}, {}),
+        ("3d", "pncag", {"lookahead_s": 20.0, "far_lookahead_s": 120.0}, {}, {}),
     ],
-    ids=["3d-off-coasting", "3d-no-gates", "mvp-off-coasting", "mvp-both-coasting", "mvp-heading-only", "3d-to-loss"],
+    ids=[
+        "3d-off-coasting",
+        "3d-no-gates",
+        "mvp-off-coasting",
+        "mvp-both-coasting",
+        "mvp-heading-only",
+        "3d-to-loss",
+        "3d-far",
+    ],  # fmt: skip
 )
 def test_each_option_of_the_baseline_laws_on_tracks_is_the_scalar_row(law, avoidance, uncertainty, radar, mvp):
     bad = []

@@ -36,7 +36,8 @@ _time_to_loss = njit(cache=True)(time_to_loss_s)
 UPARAMS = (
     "aware", "position_z_score", "velocity_z_score_min", "velocity_z_score_max", "velocity_z_distance_m",
     "vertical_position_z_score", "vertical_velocity_z_score", "inflation_horizon_s", "max_inflation_m",
-    "persistence_s", "maturity_updates", "lookahead_s", "lookahead_to", "urgent_time_s", "release_s", "side_z_score",
+    "persistence_s", "maturity_updates", "lookahead_s", "lookahead_to", "far_lookahead_s",
+    "urgent_time_s", "release_s", "side_z_score",
     "reversal", "reversal_z_score", "one_sided", "max_accel_mps2",
     "threat_coast_s", "preempt_ratio",
 )  # fmt: skip
@@ -337,7 +338,13 @@ def step_pncag(up, lp, mem, seen, nslot, coast, t, x, y, z, vx, vy, vz):
         if aware and hit and up[_U.lookahead_to] > 0.0:  # the tracks' times count to the predicted loss
             h_u = rh if not dim3 or math.isnan(h_i) else h_i
             t_u = _time_to_loss(rx, ry, e[3] - z, vrx, vry, vz - e[6], r_c, h_u, lp[_L.horizon], dim3)
-        if not (hit and tc <= lp[_L.lookahead]) or (aware and t_u > up[_U.lookahead_s]):
+        far = False  # a track beyond the tracks' look-ahead, within the far one, whose estimate is in conflict
+        if aware and hit and t_u > up[_U.lookahead_s] and t_u <= up[_U.far_lookahead_s]:
+            if dim3:
+                far = in_cylinder_conflict(rx, ry, e[3] - z, vrx, vry, vz - e[6], rp, rh)
+            else:
+                far = rng <= rp or abs(wrap(math.atan2(vry, vrx) - math.atan2(ry, rx))) < math.asin(rp / rng)
+        if not (hit and tc <= lp[_L.lookahead]) or (aware and t_u > up[_U.lookahead_s] and not far):
             mem[M_PENDING + i] = np.nan  # no conflict, or (a track) beyond the tracks' look-ahead
             continue
         if aware:  # a tracked conflict: taken once confirmed
