@@ -57,27 +57,31 @@ def _imports(root: Path, path: Path, text: str) -> set[Path]:
     return out
 
 
-def compiled_sources(root: Path) -> list[Path]:
-    """The modules under ``root`` that use numba, and those they import from the package, transitively."""
+def _compiled_texts(root: Path) -> dict[Path, str]:
     texts = {p: p.read_text(encoding="utf-8") for p in root.rglob("*.py")}
     todo = [p for p, t in texts.items() if "numba" in t or "njit" in t]
-    seen: set[Path] = set()
+    seen: dict[Path, str] = {}
     while todo:
         p = todo.pop()
         if p in seen or p not in texts:
             continue
-        seen.add(p)
-        todo.extend(_imports(root, p, texts[p]) - seen)
-    return sorted(seen)
+        seen[p] = texts[p]
+        todo.extend(_imports(root, p, texts[p]) - seen.keys())
+    return seen
+
+
+def compiled_sources(root: Path) -> list[Path]:
+    """The modules under ``root`` that use numba, and those they import from the package, transitively."""
+    return sorted(_compiled_texts(root))
 
 
 def fingerprint(root: Path) -> str:
     """SHA-256 of the compiled sources' relative paths and contents."""
     h = hashlib.sha256()
-    for p in compiled_sources(root):
+    for p, text in sorted(_compiled_texts(root).items()):
         h.update(p.relative_to(root).as_posix().encode())
         h.update(b"\0")
-        h.update(p.read_bytes())
+        h.update(text.encode("utf-8"))
         h.update(b"\0")
     return h.hexdigest()
 

@@ -97,7 +97,7 @@ class UncertaintyParams:
         ``lookahead_to``) is within this, s.
     far_lookahead_s:
         A tracked conflict beyond ``lookahead_s`` and within this counts too when the estimate alone is in
-        conflict, the region not grown by the track's error (:func:`far_conflict_counts`); at most
+        conflict, the region not grown by the track's error; at most
         ``lookahead_s`` (the default, 0): none, s.
     lookahead_to:
         What ``lookahead_s`` counts to: ``"cpa"``, the closest approach, or ``"loss"``, the predicted loss

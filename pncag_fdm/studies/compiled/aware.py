@@ -220,6 +220,14 @@ def reversed_side(up, e, rx, ry, ux, uy, side, relative_bearing_rad, range_m):
 
 # -------------------------------------------------------------------------------------- the law's step
 @njit(cache=True)
+def _in_cone(rx, ry, vrx, vry, rng, r):
+    """:func:`~pncag_fdm.guidance.pncag2d.in_obstacle_cone` of the circle of radius ``r`` (``rng > 0``)."""
+    if -(rx * vrx + ry * vry) / rng >= 0.0:  # not closing
+        return False
+    return rng <= r or abs(wrap(math.atan2(vry, vrx) - math.atan2(ry, rx))) < math.asin(r / rng)
+
+
+@njit(cache=True)
 def coasted(last, last_t, t, out):
     """:func:`~pncag_fdm.guidance.types.coasted` of the estimate row ``last`` seen at ``last_t``, into ``out``."""
     dt = t - last_t
@@ -325,14 +333,8 @@ def step_pncag(up, lp, mem, seen, nslot, coast, t, x, y, z, vx, vy, vz):
         if dim3:  # in_conflict_3d with the region's cylinder
             h_c = rh if math.isnan(r_i) else h_i
             hit = in_cylinder_conflict(rx, ry, e[3] - z, vrx, vry, vz - e[6], r_c, h_c)
-        else:  # in_obstacle_cone
-            rdot = -(rx * vrx + ry * vry) / rng
-            hit = False
-            if rdot < 0.0:
-                if rng <= r_c:
-                    hit = True
-                else:
-                    hit = abs(wrap(math.atan2(vry, vrx) - math.atan2(ry, rx))) < math.asin(r_c / rng)
+        else:
+            hit = _in_cone(rx, ry, vrx, vry, rng, r_c)
         tc = _time_to_cpa(dim3, e, x, y, z, vx, vy, vz)
         t_u = tc
         if aware and hit and up[_U.lookahead_to] > 0.0:  # the tracks' times count to the predicted loss
@@ -343,7 +345,7 @@ def step_pncag(up, lp, mem, seen, nslot, coast, t, x, y, z, vx, vy, vz):
             if dim3:
                 far = in_cylinder_conflict(rx, ry, e[3] - z, vrx, vry, vz - e[6], rp, rh)
             else:
-                far = rng <= rp or abs(wrap(math.atan2(vry, vrx) - math.atan2(ry, rx))) < math.asin(rp / rng)
+                far = _in_cone(rx, ry, vrx, vry, rng, rp)
         if not (hit and tc <= lp[_L.lookahead]) or (aware and t_u > up[_U.lookahead_s] and not far):
             mem[M_PENDING + i] = np.nan  # no conflict, or (a track) beyond the tracks' look-ahead
             continue
@@ -401,7 +403,7 @@ def step_pncag(up, lp, mem, seen, nslot, coast, t, x, y, z, vx, vy, vz):
                 side = -1
             else:
                 side = 1 if rb > 0.0 else -1
-        elif aware:
+        elif aware and up[_U.reversal] > 0.0:
             side = reversed_side(up, e, rx, ry, vrx, vry, side, rb, rng)
         if rng > r:  # Eq. (1), the well-clear gain
             lx_u, ly_u = rx / rng, ry / rng
