@@ -521,3 +521,49 @@ def test_many_flights_of_the_laws_on_tracks_are_the_scalar_rows(law, avoidance, 
         sc = _fused(_scenario(law, 3200 + s, guidance=guidance), _SPARSE_ADSB if s % 2 else None)
         bad += [s] if _equipped_both_ways(sc, s, (s,), avoidance, "radar+adsb") else []
     assert bad == []
+
+
+@pytest.mark.parametrize(
+    "source, sensors",
+    [
+        ("radar", {}),
+        ("adsb", {"adsb": {"latency_s": 0.7, "update_rate_hz": 2.0, "dropout_probability": 0.3}}),
+        ("radar+adsb", {"radar": {"update_rate_hz": 0.7}, "adsb": {"latency_s": 0.3}}),
+    ],
+)
+def test_a_quiet_update_is_the_carry_alone(source, sensors):
+    """The kernels skip the source's step where :func:`source_quiet` says it would do nothing but carry its
+    estimates. Along a flight, at every update, the step and the carry on copies of the source's state: where
+    quiet, the same state after (no draw, no scan, no report, no refresh) and the same estimates; where not,
+    the step changes the state or draws. Quiet updates are most of them (20 Hz against 0.7-2 Hz reports)."""
+    from pncag_fdm.studies.compiled.tracked import MAX_SLOTS, carry_estimates, source_quiet, source_step
+
+    sc = _scenario("2d", 3)
+    sc = dataclasses.replace(sc, sensors=sensor_suite_from_mapping({"source": source, **sensors}, where="<test>"))
+    src = CompiledRadarSource(sc, sc.sensors, sc.tracker, RunSeeds(2))
+    own0, intr = sc.ownship, sc.intruders[0]
+    quiet = tracked = 0
+    for k in range(int(sc.duration_s * 20) + 1):
+        t = k * 0.05
+        own_p = np.array([0.0, own0.speed_mps * t, own0.position_m[2]])
+        own_v = np.array([0.0, own0.speed_mps, 0.0])
+        s = intr.state_at(t)
+        ip, iv = np.array(s.position_m, float), np.array(s.velocity_mps, float)
+        arrays, rngs = src.arrays()[:-1], src.arrays()[-1]
+        copies = [a.copy() for a in arrays]
+        draws = tuple(g.bit_generator.state for g in rngs)
+        seen_step, seen_carry = np.zeros((MAX_SLOTS, 45)), np.zeros((MAX_SLOTS, 45))
+        is_quiet = source_quiet(arrays[0], arrays[1], arrays[8], t)
+        n_carry = carry_estimates(copies[1], copies[10], seen_carry, t)
+        n_step = source_step(*arrays, rngs, t, own_p, own_v, ip, iv, seen_step)
+        changed = any(not np.array_equal(a, c, equal_nan=True) for a, c in zip(arrays, copies, strict=True))
+        drew = tuple(g.bit_generator.state for g in rngs) != draws
+        if is_quiet:
+            quiet += 1
+            assert not changed and not drew, t
+            assert n_carry == n_step and np.array_equal(seen_carry[:n_step], seen_step[:n_step]), t
+        else:
+            assert changed or drew, t
+        tracked += bool(n_step and seen_step[:n_step, 0].any())
+    updates = int(sc.duration_s * 20) + 1
+    assert quiet > 0.7 * updates and tracked > 0.5 * updates, (quiet, tracked)

@@ -203,20 +203,24 @@ def _tracked_figures(scenario, t, o: dict, rec_t, starts, slots, est) -> dict:
     """The alerting figures of a flight on tracks (:func:`pncag_fdm.evaluation.metrics.intruder_figures`'):
     from the evaluation's association at each guidance update (its time ``rec_t``, its sample ``starts``, the
     associated slot, -1 for none, and that slot's estimate), each update's slot held over its samples, and the
-    track's errors at the closest approach."""
+    track's errors at the closest approach.
+
+    Reckoned per update, not per sample: sample 0 and the samples after an update's own, up to the next
+    update's, hold that update's view, so the time tracked is the sum over the tracked updates of the time
+    their samples span (``intruder_figures`` sums the same steps one by one: equal to rounding)."""
     horizontal = scenario.guidance.law == "2d"
-    ts = t[: int(o["samples"])]
-    # sample 0 and the samples after each update's own, up to the next update's, hold that update's view:
-    # held[i] = (the updates whose sample is below i) - 1, at least 0
-    below = np.bincount(np.minimum(starts, ts.size) + 1, minlength=ts.size + 2)
-    held = np.maximum(np.cumsum(below)[: ts.size] - 1, 0)
-    slot = slots[held]
-    tracked = slot >= 0
-    w = np.zeros_like(ts)
-    w[1:] = np.diff(ts)
+    n = int(o["samples"])
+    ts = t[:n]
+    # update u holds the samples in (starts[u], starts[u + 1]] (update 0 sample 0 too), within the flight
+    first = np.minimum(starts, n - 1)
+    last = np.append(first[1:], n - 1)
+    holds = last > first
+    holds[:1] = True  # update 0 holds sample 0 (the kernels' first update is there)
+    tracked = holds & (slots >= 0)
+    spans = ts[last[tracked]] - ts[first[tracked]]
     k = int(np.argmax(ts == o["t_cpa"]))
     errors: tuple[float | None, float | None] = (None, None)
-    u = held[k]
+    u = max(int(np.searchsorted(starts, k, side="left")) - 1, 0)
     if slots[u] >= 0:
         truth_p, truth_v = scenario.intruders[0].track(ts[k : k + 1])
         e = est[u].copy()
@@ -227,10 +231,14 @@ def _tracked_figures(scenario, t, o: dict, rec_t, starts, slots, est) -> dict:
             if horizontal:
                 ep[2] = ev[2] = 0.0
             errors = (math.sqrt(sum(x * x for x in ep)), math.sqrt(sum(x * x for x in ev)))
+    first_track = None
+    if tracked.any():
+        u0 = int(np.argmax(tracked))
+        first_track = float(ts[0 if u0 == 0 else first[u0] + 1])
     return {
-        "tracks": [int(v) for v in np.unique(slots[held[np.flatnonzero(np.diff(held, prepend=-1))]]) if v >= 0],
-        "first_track_time_s": float(ts[np.argmax(tracked)]) if tracked.any() else None,
-        "time_tracked_s": float(w[tracked].sum()),
+        "tracks": sorted({int(v) for v in slots[tracked]}),
+        "first_track_time_s": first_track,
+        "time_tracked_s": float(spans.sum()),
         "track_errors": errors,
     }
 

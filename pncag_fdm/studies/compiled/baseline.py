@@ -207,6 +207,7 @@ def kernel(params, t, ip, iv, line, wc, up, lp, mp, mem, src, rngs, rec):  # com
         seen = np.zeros((MAX_SLOTS, 45))
     coast = np.zeros(45)
     own_p, own_v, int_p, int_v = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+    s_cfg, s_run, s_stubs, s_base = src[0], src[1], src[8], src[10]  # the source's quiet updates read these
     horizontal = lp[_LA.dim3] == 0.0  # the association's distance: horizontal for the 2D law
     update = 0
     while k < total:
@@ -233,7 +234,8 @@ def kernel(params, t, ip, iv, line, wc, up, lp, mp, mem, src, rngs, rec):  # com
             own_p[0], own_p[1], own_p[2] = x, y, z
             own_v[0], own_v[1], own_v[2] = vx, vy, vz
             rec[update, 1] = j
-            nslot = ask_and_associate(src, rngs, t[j], own_p, own_v, int_p, int_v, seen, rec[update], horizontal)
+            nslot = ask_and_associate(src, s_cfg, s_run, s_stubs, s_base, rngs, t[j], own_p, own_v, int_p, int_v,
+                                      seen, rec, update, horizontal)  # fmt: skip
             update += 1
             if pncag:
                 mode, a_h, a_v, rux, ruy, ruz, plane_now, limit = step_pncag(up, lp, mem, seen, nslot, coast, t[j], x,

@@ -837,22 +837,46 @@ def source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_r
                   dim)  # fmt: skip
             nbase += 1
         run[R_NBASE] = nbase
+    return carry_estimates(run, base, seen, t)
+
+
+@njit(cache=True)
+def source_quiet(cfg, run, stubs, t):
+    """Whether :func:`source_step` at ``t`` would neither scan, nor receive or draw an ADS-B report, nor
+    refresh the tracker, so that all it does is :func:`carry_estimates` (the same tests, in its order)."""
+    kind = cfg[C_KIND]
+    if kind != ADSB and (math.isnan(run[R_T0]) or t >= run[R_T0] + run[R_K] / cfg[C_RATE] - 1e-9):
+        return False
+    if kind != RADAR:
+        if math.isnan(run[R_A_T0]) or t >= run[R_A_T0] + run[R_A_K] / cfg[C_A_RATE] - 1e-9:
+            return False
+        # the queue is in time order (one latency): its first report is the first to arrive
+        if run[R_A_NQ] > 0.0 and stubs[int(cfg[C_A_Q0]), 1] <= t + 1e-9:
+            return False
+    return not t - run[R_BASE_T] >= cfg[C_REFRESH] - 1e-9
+
+
+@njit(cache=True)
+def carry_estimates(run, base, seen, t):
+    """The last refresh's estimates carried to ``t`` at constant velocity into ``seen`` by slot (the end of
+    :func:`source_step`); returns the number of slots opened so far."""
     dt = t - run[R_BASE_T]
     nslot = int(run[R_NEXT_SLOT])
-    seen[:nslot, 0] = 0.0
+    for s_ in range(nslot):
+        seen[s_, 0] = 0.0
     for e in range(int(run[R_NBASE])):
-        row = base[e]
-        out = seen[int(row[0])]
-        out[0] = 1.0
+        s_ = int(base[e, 0])
+        seen[s_, 0] = 1.0
         for c in range(3):
-            out[1 + c] = row[1 + c] + row[4 + c] * dt
-            out[4 + c] = row[4 + c]
+            seen[s_, 1 + c] = base[e, 1 + c] + base[e, 4 + c] * dt
+            seen[s_, 4 + c] = base[e, 4 + c]
         if dt > 0.0:
-            carry_covariance(row, dt, out)
+            carry_covariance(base[e], dt, seen[s_])
         else:
-            out[7:43] = row[7:43]
-        out[43] = row[43]
-        out[44] = row[44] + dt
+            for c in range(7, 43):
+                seen[s_, c] = base[e, c]
+        seen[s_, 43] = base[e, 43]
+        seen[s_, 44] = base[e, 44] + dt
     return nslot
 
 
@@ -878,24 +902,32 @@ def carry_covariance(row, dt, out):
 
 
 @njit(cache=True)
-def ask_and_associate(src, rngs, t, own_p, own_v, int_p, int_v, seen, rec_row, horizontal):
-    """A kernel's guidance update on tracks: :func:`source_step` at ``t`` (the source's arrays ``src``), and
-    the evaluation's association there (:func:`pncag_fdm.sim.loop.associate_tracks` with one intruder: of the
-    slots with an estimate, the nearest to the intruder, horizontally for the 2D law) written into
-    ``rec_row``: the associated slot (-1: none) and its estimate's position and velocity, after the time
-    (``rec_row[1]``, the sample, is the caller's). Returns the number of slots."""
-    nslot = source_step(src[0], src[1], src[2], src[3], src[4], src[5], src[6], src[7], src[8], src[9], src[10],
-                        src[11], rngs, t, own_p, own_v, int_p, int_v, seen)  # fmt: skip
+def ask_and_associate(src, s_cfg, s_run, s_stubs, s_base, rngs, t, own_p, own_v, int_p, int_v, seen, rec, row,
+                      horizontal):  # fmt: skip
+    """A kernel's guidance update on tracks: the source at ``t`` (the source's arrays ``src``, of which
+    ``s_cfg``, ``s_run``, ``s_stubs`` and ``s_base`` are the 0th, 1st, 8th and 10th, taken out once by the
+    kernel: on the quiet updates, most of them, only those are read, and a compiled call borrows its
+    arrays where taking one out of a tuple or a slice counts a reference, atomically), and the
+    evaluation's association there (:func:`pncag_fdm.sim.loop.associate_tracks` with one intruder: of the
+    slots with an estimate, the nearest to the intruder, horizontally for the 2D law) written into row ``row``
+    of ``rec``: the time, the associated slot (-1: none) and its estimate's position and velocity (``rec[row,
+    1]``, the sample, is the caller's). Returns the number of slots."""
+    if source_quiet(s_cfg, s_run, s_stubs, t):
+        nslot = carry_estimates(s_run, s_base, seen, t)
+    else:
+        nslot = source_step(src[0], src[1], src[2], src[3], src[4], src[5], src[6], src[7], src[8], src[9],
+                            src[10], src[11], rngs, t, own_p, own_v, int_p, int_v, seen)  # fmt: skip
     best_d2 = np.inf
-    rec_row[0], rec_row[2] = t, -1.0
+    rec[row, 0], rec[row, 2] = t, -1.0
     for slot in range(nslot):
         if seen[slot, 0] != 0.0:
             dx, dy, dz = seen[slot, 1] - int_p[0], seen[slot, 2] - int_p[1], seen[slot, 3] - int_p[2]
             d2 = dx * dx + dy * dy + (0.0 if horizontal else dz * dz)
             if d2 < best_d2:
                 best_d2 = d2
-                rec_row[2] = slot
-                rec_row[3:9] = seen[slot, 1:7]
+                rec[row, 2] = slot
+                for c in range(6):
+                    rec[row, 3 + c] = seen[slot, 1 + c]
     return nslot
 
 
