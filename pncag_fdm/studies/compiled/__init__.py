@@ -236,7 +236,7 @@ def _tracked_figures(scenario, t, o: dict, rec_t, starts, slots, est) -> dict:
         u0 = int(np.argmax(tracked))
         first_track = float(ts[0 if u0 == 0 else first[u0] + 1])
     return {
-        "tracks": sorted({int(v) for v in slots[tracked]}),
+        "tracks": [int(v) for v in np.unique(slots[tracked])],
         "first_track_time_s": first_track,
         "time_tracked_s": float(spans.sum()),
         "track_errors": errors,
