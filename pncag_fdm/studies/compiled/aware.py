@@ -358,8 +358,8 @@ def step_pncag(up, lp, mem, seen, nslot, coast, t, x, y, z, vx, vy, vz):
         mem[M_PENDING + i] = np.nan
         if tc < best_t:
             best, best_t, best_r, best_h = i, tc, r_i, h_i
-    for i in range(n, mem.shape[0] - M_PENDING):
-        mem[M_PENDING + i] = np.nan
+    # the slots from n on hold no pending conflict (GuidanceMemory's pending has the entries above only): n is
+    # the slots opened so far, which never falls, and a threat is always one of them, so none was ever set
     if best >= 0:
         take = threat == -1
         if not take:

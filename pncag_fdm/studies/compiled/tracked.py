@@ -940,8 +940,11 @@ def track_along(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_r
     seen = np.zeros((MAX_SLOTS, 45))
     out = np.zeros((t.shape[0], 45))
     for k in range(t.shape[0]):
-        nslot = source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_rows, rngs, t[k], own_p[k],
-                            own_v[k], int_p[k], int_v[k], seen)  # fmt: skip
+        if source_quiet(cfg, run, stubs, t[k]):  # as the kernels ask it (ask_and_associate)
+            nslot = carry_estimates(run, base, seen, t[k])
+        else:
+            nslot = source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_rows, rngs, t[k],
+                                own_p[k], own_v[k], int_p[k], int_v[k], seen)  # fmt: skip
         for slot in range(nslot):
             if seen[slot, 0] != 0.0:
                 out[k] = seen[slot]
