@@ -55,7 +55,10 @@ __all__ = [
     "CompiledRadarSource",
     "RadarSourceState",
     "ask_and_associate",
+    "carry_estimates",
     "sensors_on",
+    "source_ask",
+    "source_quiet",
     "source_step",
     "supported",
     "track_along",
@@ -629,14 +632,33 @@ def _scan(cfg, bias, rng, own_p, own_v, int_p, int_v, zdet):
 
 
 @njit(cache=True)
+def _radar_due(cfg, run, t):
+    """``Radar.due``: the first scan, or the next one's time reached."""
+    return math.isnan(run[R_T0]) or t >= run[R_T0] + run[R_K] / cfg[C_RATE] - 1e-9
+
+
+@njit(cache=True)
+def _adsb_due(cfg, run, t):
+    """The ADS-B receiver's first report, or the next one's time reached."""
+    return math.isnan(run[R_A_T0]) or t >= run[R_A_T0] + run[R_A_K] / cfg[C_A_RATE] - 1e-9
+
+
+@njit(cache=True)
+def _refresh_due(cfg, run, t):
+    """``TrackedSource``'s refresh without a measurement: ``REFRESH_S`` since the last."""
+    return t - run[R_BASE_T] >= cfg[C_REFRESH] - 1e-9
+
+
+@njit(cache=True)
 def _adsb_receive(cfg, run, stubs, rng, t, int_p, int_v):
     """:meth:`~pncag_fdm.sensors.adsb.AdsbReceiver.receive`: the report due at ``t`` queued (unless dropped),
     and the number of the queue's first rows received by ``t`` (the caller takes them off)."""
     rate = cfg[C_A_RATE]
     q0 = int(cfg[C_A_Q0])
+    due = _adsb_due(cfg, run, t)
     if math.isnan(run[R_A_T0]):
         run[R_A_T0] = t
-    if t >= run[R_A_T0] + run[R_A_K] / rate - 1e-9:
+    if due:
         while run[R_A_T0] + run[R_A_K] / rate <= t + 1e-9:
             run[R_A_K] += 1.0
         if cfg[C_A_COOPERATIVE] != 0.0 and not rng.random() < cfg[C_A_DROPOUT]:
@@ -749,7 +771,7 @@ def source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_r
     detected = False
     received = 0
     zdet = np.empty(0)
-    if kind != ADSB and (math.isnan(run[R_T0]) or t >= run[R_T0] + run[R_K] / rate - 1e-9):  # Radar.due
+    if kind != ADSB and _radar_due(cfg, run, t):
         zdet = np.zeros(4)
         if math.isnan(run[R_T0]):
             run[R_T0] = t
@@ -759,7 +781,7 @@ def source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_r
         scanned = True
     if kind != RADAR:
         received = _adsb_receive(cfg, run, stubs, rngs[1], t, int_p, int_v)
-    if scanned or received > 0 or t - run[R_BASE_T] >= cfg[C_REFRESH] - 1e-9:
+    if scanned or received > 0 or _refresh_due(cfg, run, t):
         # Tracker.process: the measurements in time order, the scan (at t) after the reports applicable before t
         q0 = int(cfg[C_A_Q0])
         q = 0
@@ -845,15 +867,15 @@ def source_quiet(cfg, run, stubs, t):
     """Whether :func:`source_step` at ``t`` would neither scan, nor receive or draw an ADS-B report, nor
     refresh the tracker, so that all it does is :func:`carry_estimates` (the same tests, in its order)."""
     kind = cfg[C_KIND]
-    if kind != ADSB and (math.isnan(run[R_T0]) or t >= run[R_T0] + run[R_K] / cfg[C_RATE] - 1e-9):
+    if kind != ADSB and _radar_due(cfg, run, t):
         return False
     if kind != RADAR:
-        if math.isnan(run[R_A_T0]) or t >= run[R_A_T0] + run[R_A_K] / cfg[C_A_RATE] - 1e-9:
+        if _adsb_due(cfg, run, t):
             return False
         # the queue is in time order (one latency): its first report is the first to arrive
         if run[R_A_NQ] > 0.0 and stubs[int(cfg[C_A_Q0]), 1] <= t + 1e-9:
             return False
-    return not t - run[R_BASE_T] >= cfg[C_REFRESH] - 1e-9
+    return not _refresh_due(cfg, run, t)
 
 
 @njit(cache=True)
@@ -902,6 +924,17 @@ def carry_covariance(row, dt, out):
 
 
 @njit(cache=True)
+def source_ask(src, s_cfg, s_run, s_stubs, s_base, rngs, t, own_p, own_v, int_p, int_v, seen):
+    """The source at ``t``: :func:`carry_estimates` where :func:`source_quiet`, else :func:`source_step` on
+    the arrays ``src`` (``s_cfg``, ``s_run``, ``s_stubs``, ``s_base``: its 0th, 1st, 8th and 10th, taken out
+    once by the caller); returns the number of slots."""
+    if source_quiet(s_cfg, s_run, s_stubs, t):
+        return carry_estimates(s_run, s_base, seen, t)
+    return source_step(src[0], src[1], src[2], src[3], src[4], src[5], src[6], src[7], src[8], src[9], src[10],
+                       src[11], rngs, t, own_p, own_v, int_p, int_v, seen)  # fmt: skip
+
+
+@njit(cache=True)
 def ask_and_associate(src, s_cfg, s_run, s_stubs, s_base, rngs, t, own_p, own_v, int_p, int_v, seen, rec, row,
                       horizontal):  # fmt: skip
     """A kernel's guidance update on tracks: the source at ``t`` (the source's arrays ``src``, of which
@@ -912,11 +945,7 @@ def ask_and_associate(src, s_cfg, s_run, s_stubs, s_base, rngs, t, own_p, own_v,
     slots with an estimate, the nearest to the intruder, horizontally for the 2D law) written into row ``row``
     of ``rec``: the time, the associated slot (-1: none) and its estimate's position and velocity (``rec[row,
     1]``, the sample, is the caller's). Returns the number of slots."""
-    if source_quiet(s_cfg, s_run, s_stubs, t):
-        nslot = carry_estimates(s_run, s_base, seen, t)
-    else:
-        nslot = source_step(src[0], src[1], src[2], src[3], src[4], src[5], src[6], src[7], src[8], src[9],
-                            src[10], src[11], rngs, t, own_p, own_v, int_p, int_v, seen)  # fmt: skip
+    nslot = source_ask(src, s_cfg, s_run, s_stubs, s_base, rngs, t, own_p, own_v, int_p, int_v, seen)
     best_d2 = np.inf
     rec[row, 0], rec[row, 2] = t, -1.0
     for slot in range(nslot):
@@ -939,12 +968,9 @@ def track_along(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_r
     all zeros where none has)."""
     seen = np.zeros((MAX_SLOTS, 45))
     out = np.zeros((t.shape[0], 45))
-    for k in range(t.shape[0]):
-        if source_quiet(cfg, run, stubs, t[k]):  # as the kernels ask it (ask_and_associate)
-            nslot = carry_estimates(run, base, seen, t[k])
-        else:
-            nslot = source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_rows, rngs, t[k],
-                                own_p[k], own_v[k], int_p[k], int_v[k], seen)  # fmt: skip
+    src = (cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_rows)
+    for k in range(t.shape[0]):  # as the kernels ask it
+        nslot = source_ask(src, cfg, run, stubs, base, rngs, t[k], own_p[k], own_v[k], int_p[k], int_v[k], seen)
         for slot in range(nslot):
             if seen[slot, 0] != 0.0:
                 out[k] = seen[slot]
