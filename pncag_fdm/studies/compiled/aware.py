@@ -308,7 +308,8 @@ def step_pncag(up, lp, mem, seen, nslot, coast, t, x, y, z, vx, vy, vz):
             else:
                 past = np.nan
         if threat == -1:
-            side, plane, vertical, radius, half, past = 0, mv.NONE, 0, np.nan, np.nan, np.nan
+            side, plane, vertical = np.int64(0), np.int64(mv.NONE), np.int64(0)  # typed int64 at once (see .tracked)
+            radius, half, past = np.nan, np.nan, np.nan
         elif not math.isnan(radius):  # the latched region may shrink as the track improves, never grow
             now_r, now_h, _ = _region(up, rp, rh, aware, dim3, e, x, y, vx, vy)
             radius = pymin(radius, now_r)
@@ -366,7 +367,8 @@ def step_pncag(up, lp, mem, seen, nslot, coast, t, x, y, z, vx, vy, vz):
             e = coast if threat == ci else seen[threat]
             take = best_t < up[_U.preempt_ratio] * _time_to_cpa(dim3, e, x, y, z, vx, vy, vz)
         if take:
-            threat, side, plane, vertical, past, radius, half = best, 0, mv.NONE, 0, np.nan, best_r, best_h
+            threat, side, plane, vertical = best, np.int64(0), np.int64(mv.NONE), np.int64(0)
+            past, radius, half = np.nan, best_r, best_h
     if threat == -1:  # navigation: GuidanceMemory(pending=...)
         mem[M_THREAT], mem[M_SIDE], mem[M_PLANE], mem[M_VERTICAL] = -1.0, 0.0, 0.0, 0.0
         mem[M_RADIUS], mem[M_HALF], mem[M_PAST], mem[M_HAS_LAST] = np.nan, np.nan, np.nan, 0.0

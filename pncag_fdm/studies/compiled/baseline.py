@@ -171,12 +171,12 @@ def kernel(params, t, ip, iv, line, wc, up, lp, mp, mem, src, rngs, rec):  # com
     nominal = np.nan
     sx0 = sy0 = sz0 = 0.0
     active = False
-    plane = _NONE
-    recovering = False
+    plane = np.int64(_NONE)  # np.int64, np.bool_: typed as the callees' arguments at once (see .tracked)
+    recovering = np.bool_(False)
     # the 3D law's memory
     threat = False
-    side = 0
-    vertical = 0
+    side = np.int64(0)
+    vertical = np.int64(0)
     # figures
     out = np.full(N_OUT + 2, np.nan)
     min_q = min_s2 = np.inf
@@ -209,7 +209,7 @@ def kernel(params, t, ip, iv, line, wc, up, lp, mp, mem, src, rngs, rec):  # com
     own_p, own_v, int_p, int_v = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
     s_cfg, s_run, s_stubs, s_base = src[0], src[1], src[8], src[10]  # the source's quiet updates read these
     horizontal = lp[_LA.dim3] == 0.0  # the association's distance: horizontal for the 2D law
-    update = 0
+    update = np.int64(0)
     while k < total:
         # ---- the law's view of the intruder (Intruder.state_at, or the track) ----
         if turning:
@@ -259,13 +259,13 @@ def kernel(params, t, ip, iv, line, wc, up, lp, mp, mem, src, rngs, rec):  # com
                 elif -(rx * wrx + ry * wry) / rng >= 0.0 and rng >= rp:
                     threat = False
                 if not threat:
-                    side, plane, vertical = 0, _NONE, 0
+                    side, plane, vertical = np.int64(0), np.int64(_NONE), np.int64(0)
             # PNCAG._in_conflict (the cylinder and the look-ahead), then taken if its time to CPA is finite
             if not threat and rng != 0.0 and in_cylinder_conflict(rx, ry, rz, wrx, wry, wrz, rp, rh):
                 tc3 = time_to_cpa_3d(rx, ry, rz, wrx, wry, wrz)
                 if tc3 <= conflict_lookahead and tc3 < np.inf:
                     threat = True
-                    side, plane, vertical = 0, _NONE, 0
+                    side, plane, vertical = np.int64(0), np.int64(_NONE), np.int64(0)
             if threat:
                 mode = 1
                 kept = plane if latch and plane != _NONE else _NONE
@@ -330,7 +330,7 @@ def kernel(params, t, ip, iv, line, wc, up, lp, mp, mem, src, rngs, rec):  # com
             if mvp and recovering:
                 err = nominal - hypot(vx, vy)
                 if abs(err) <= _SPEED_RECOVERED_MPS:
-                    recovering = False
+                    recovering = np.bool_(False)
                 else:
                     a_t = err / tau
         if bounded:  # bounded_command

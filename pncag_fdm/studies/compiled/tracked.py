@@ -69,6 +69,9 @@ MAX_TRACKS, MAX_STUBS, MAX_SLOTS = 8, 16, 256
 _BIG = 1e12
 _LOG_2PI = math.log(2.0 * math.pi)
 _EPS_T = 1e-9
+# A constant or a counter's first value handed to a compiled callee is written ``np.int64(0)``: numba types a
+# literal ``0`` (or ``-1``, ``True``) as a literal, compiles the callee for it, and then again for ``int64`` once
+# the counter's type is known; each such specialization is compiled, linked and optimised for nothing.
 
 # the run's scalars (``cfg``), by index
 (C_DIM, C_RR, C_RATE, C_MAX_RANGE, C_FOV_AZ, C_FOV_EL, C_PD, C_MEASURE_RR, C_S0, C_S1, C_S2, C_S3, C_B0, C_B1,
@@ -303,7 +306,7 @@ def _predict_track(st_cfg, xs, ps, mx, mp, mu, i, dt, nb):
     dim = int(st_cfg[C_DIM])
     q = st_cfg[C_Q]
     if st_cfg[C_IMM] == 0.0:
-        _predict_model(xs, ps, i, 0, dim, nb, dt, q * 1.0)
+        _predict_model(xs, ps, i, np.int64(0), dim, nb, dt, q * 1.0)
         mx[i] = xs[i, 0]
         mp[i] = ps[i, 0]
         return
@@ -356,7 +359,7 @@ def _update_track(st_cfg, xs, ps, mx, mp, mu, i, z, r, own_p, own_v, rr, bias_ro
 def _range_rate_usable(mx, mp, i, dim, own_p, sigma_rr):
     d = mx[i, :dim] - own_p[:dim]
     r = math.sqrt(d @ d)
-    return largest_sigma(mp[i], 0, dim) * largest_sigma(mp[i], dim, dim) <= 0.1 * sigma_rr * r
+    return largest_sigma(mp[i], np.int64(0), dim) * largest_sigma(mp[i], dim, dim) <= 0.1 * sigma_rr * r
 
 
 @njit(cache=True)
@@ -368,7 +371,7 @@ def _predict_row(mx, mp, info, i, t, dim, q):
     p = np.ascontiguousarray(mp[i, :k, :k])
     dt = t - info[i, T_T]
     if dt > 0.0:
-        x, p = cv_predict(x, p, dim, 0, dt, q)
+        x, p = cv_predict(x, p, dim, np.int64(0), dt, q)
     return x, p
 
 
@@ -485,7 +488,7 @@ def _process_scan(cfg, run, info, xs, ps, mx, mp, mu, stubs, bias_rows, t, own_p
     used = not (detected and np.all(np.isfinite(z)))
     assigned = -1
     if ntr > 0 and detected:
-        best, best_cost = -1, np.inf
+        best, best_cost = np.int64(-1), np.inf
         d2s = np.empty(ntr)
         gates = np.empty(ntr)
         use_rr = np.zeros(ntr, np.bool_)
@@ -521,7 +524,7 @@ def _process_scan(cfg, run, info, xs, ps, mx, mp, mu, stubs, bias_rows, t, own_p
             info[i, T_LEN] += 1.0
             if i == assigned:
                 info[i, T_HITS] += 1.0
-    i = 0
+    i = np.int64(0)
     while i < int(run[R_NTR]):  # M of N
         if info[i, T_CONFIRMED] == 0.0:
             if info[i, T_HITS] >= cfg[C_M]:
@@ -587,12 +590,12 @@ def _process_scan(cfg, run, info, xs, ps, mx, mp, mu, stubs, bias_rows, t, own_p
 def _delete(cfg, run, info, mx, mp, mu, xs, ps, t):
     """Tracks not updated for ``delete_after_s``, or too uncertain, are dropped."""
     dim = int(cfg[C_DIM])
-    i = 0
+    i = np.int64(0)
     while i < int(run[R_NTR]):
         alive = not (t - info[i, T_LAST] > cfg[C_DELETE])
         if alive:
             _, p = _predict_kin(cfg, mx, mp, mu, info, i, max(t, info[i, T_T]))
-            alive = largest_sigma(p, 0, dim) <= cfg[C_MAX_SIGMA]
+            alive = largest_sigma(p, np.int64(0), dim) <= cfg[C_MAX_SIGMA]
         if not alive:
             _remove_track(run, info, xs, ps, mx, mp, mu, i)
         else:
@@ -706,7 +709,7 @@ def _process_adsb(cfg, run, info, mx, mp, rep):
     p = np.ascontiguousarray(mp[a, :k, :k])
     dt = rep[0] - info[a, T_T]
     if dt > 0.0:
-        x, p = cv_predict(x, p, dim, 0, dt, cfg[C_Q] * 1.0)
+        x, p = cv_predict(x, p, dim, np.int64(0), dt, cfg[C_Q] * 1.0)
     x, p, _, _ = ekf_update(x, np.ascontiguousarray(p), z - x, np.eye(k), r)
     mx[a, :k] = x
     mp[a, :k, :k] = p
@@ -730,7 +733,7 @@ def _delete_adsb(cfg, run, info, mx, mp, t):
     alive = not (t - info[a, T_LAST] > cfg[C_DELETE])
     if alive:
         _, p = _predict_adsb(cfg, mx, mp, info, max(t, info[a, T_T]))
-        alive = largest_sigma(p, 0, int(cfg[C_DIM])) <= cfg[C_MAX_SIGMA]
+        alive = largest_sigma(p, np.int64(0), int(cfg[C_DIM])) <= cfg[C_MAX_SIGMA]
     if not alive:
         run[R_A_HAS] = 0.0
 
@@ -821,7 +824,7 @@ def source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_r
             xa, pa = _predict_adsb(cfg, mx, mp, info, t)
             pa = 0.5 * (pa + np.ascontiguousarray(pa.T))
             if nconf > 0:  # Tracker._choose with one ADS-B track: the radar track of least cost in the gate
-                best, best_cost = -1, _BIG
+                best, best_cost = np.int64(-1), _BIG
                 for i in range(ntr):
                     if keep[i]:
                         dp = xr[i, :dim] - xa[:dim]
@@ -834,7 +837,7 @@ def source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_r
                         keep[best] = False
                     else:
                         has_a = False
-        nbase = 0
+        nbase = np.int64(0)
         a_done = not has_a
         for i in range(ntr + 1):
             if not a_done and (i == ntr or info[i, T_ID] > info[a, T_ID]):
@@ -855,8 +858,8 @@ def source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_r
             if slot_of[tid] < 0:
                 slot_of[tid] = int(run[R_NEXT_SLOT])
                 run[R_NEXT_SLOT] += 1.0
-            _emit(base, nbase, slot_of[tid], xr[i], pr[i], info[i, T_UP], info[i, T_UPDATES], info[i, T_STARTED], t,
-                  dim)  # fmt: skip
+            _emit(base, nbase, float(slot_of[tid]), xr[i], pr[i], info[i, T_UP], info[i, T_UPDATES], info[i, T_STARTED],
+                  t, dim)  # fmt: skip
             nbase += 1
         run[R_NBASE] = nbase
     return carry_estimates(run, base, seen, t)
@@ -923,18 +926,22 @@ def carry_covariance(row, dt, out):
                 out[7 + 6 * a + b] = pab
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def source_ask(src, s_cfg, s_run, s_stubs, s_base, rngs, t, own_p, own_v, int_p, int_v, seen):
     """The source at ``t``: :func:`carry_estimates` where :func:`source_quiet`, else :func:`source_step` on
     the arrays ``src`` (``s_cfg``, ``s_run``, ``s_stubs``, ``s_base``: its 0th, 1st, 8th and 10th, taken out
-    once by the caller); returns the number of slots."""
+    once by the caller); returns the number of slots.
+
+    Inlined into its callers (``inline="always"``), as :func:`ask_and_associate` is: numba links a compiled
+    callee's code into each caller and optimises it there again, so a thin layer compiled on its own costs the
+    whole source's optimisation once more (about a tenth of the package's cold compile each)."""
     if source_quiet(s_cfg, s_run, s_stubs, t):
         return carry_estimates(s_run, s_base, seen, t)
     return source_step(src[0], src[1], src[2], src[3], src[4], src[5], src[6], src[7], src[8], src[9], src[10],
                        src[11], rngs, t, own_p, own_v, int_p, int_v, seen)  # fmt: skip
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ask_and_associate(src, s_cfg, s_run, s_stubs, s_base, rngs, t, own_p, own_v, int_p, int_v, seen, rec, row,
                       horizontal):  # fmt: skip
     """A kernel's guidance update on tracks: the source at ``t`` (the source's arrays ``src``, of which
