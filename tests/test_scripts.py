@@ -171,3 +171,37 @@ def test_compare_engines_flies_both_paths_and_finds_no_difference(capsys, monkey
     assert main(["docs/campaign/mitll-2d-jsbsim.toml"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "campaign.model" in err
+
+
+def test_bench_compile_counts_each_signature_and_the_time_of_each_function():
+    """The cold-compile benchmark's accounting on two functions compiled here: a callee handed a literal ``0``
+    and then a counter is compiled for two signatures (``Literal[int](0)`` and ``int64``), its caller for one,
+    and each function's time is its own (the caller's excludes the callee's: the sum is within the wall time)."""
+    from numba import njit
+
+    bench = runpy.run_path(str(ROOT / "scripts" / "bench_compile.py"))
+
+    @njit
+    def callee(i):
+        return i + 1
+
+    @njit
+    def caller(n):
+        s = callee(0)
+        i = 0
+        while i < n:
+            s += callee(i)
+            i += 1
+        return s
+
+    wall, exclusive, count = bench["compile_times"](lambda: caller(3))
+    name = f"{__name__}.test_bench_compile_counts_each_signature_and_the_time_of_each_function.<locals>."
+    assert count[name + "callee"] == 2 and count[name + "caller"] == 1
+    assert all(v > 0.0 for v in exclusive.values()) and sum(exclusive.values()) <= wall
+
+
+def test_bench_compile_refuses_an_unknown_case_in_one_line():
+    proc = subprocess.run([sys.executable, str(ROOT / "scripts" / "bench_compile.py"), "--cases", "lidar"],
+                          capture_output=True, text=True, timeout=120, cwd=ROOT)  # fmt: skip
+    assert proc.returncode == 2 and proc.stdout == ""
+    assert proc.stderr.strip() == "bench_compile.py: --cases: expected truth, radar, adsb or radar+adsb, not 'lidar'"
