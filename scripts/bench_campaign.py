@@ -11,13 +11,15 @@ ratio is of the rates. Drawing the encounters is not timed (it is the same for b
 compiled (or loaded from numba's cache) before timing. A case the compiled path does not fly (see
 :func:`pncag_fdm.studies.compiled.unsupported`) prints its scalar rate and why.
 
-    python scripts/bench_campaign.py [--encounters N] [--scalar M] [--jsbsim K] [--draws D] [--source E]
-                                     [--rounds R] [--seed S] [--cases 2d-truth,mvp-truth,...]
+    python scripts/bench_campaign.py [--encounters N] [--scalar M] [--jsbsim K] [--jsbsim-flights F] [--draws D]
+                                     [--source E] [--rounds R] [--seed S] [--cases 2d-truth,mvp-truth,...]
 
 Prints, a line each, ``point-mass campaign encounters/s [2d truth]: X`` (and ``[3d truth]``, ``[mvp truth]``,
 ``[2d radar]``, ``[3d radar]``, ``[mvp radar]``, ``[none radar]``, ``[2d adsb]``, ``[3d adsb]``,
 ``[2d radar+adsb]``) with the scalar
-path's rate, the ratio and its spread over the rounds; ``jsbsim campaign encounters/s per worker: Z``; and
+path's rate, the ratio and its spread over the rounds; ``jsbsim campaign encounters/s per worker: Z``;
+``jsbsim campaign flight/bare ratio: R`` (:func:`jsbsim_flight`: one campaign flight on JSBSim against bare JSBSim
+stepping the same simulated time) and the flight's parts; and
 ``mit-ll draws/s: W``: a whole draw of an MIT LL campaign's encounter (the two tracks from the model, their pairing,
 the scenario), with the dynamic network compiled (:mod:`pncag_fdm.encounters.sampling`), beside the same draws with
 the Python loop it replaces (``EncounterModel.compiled = False``), the same encounters in rounds; and ``radar source
@@ -184,6 +186,75 @@ def radar_source(n: int, rounds: int, seed: int) -> None:
           f"ratio {statistics.median(ratios):.0f} (spread [{min(ratios):.0f}, {max(ratios):.0f}])")  # fmt: skip
 
 
+def jsbsim_flight(n: int, rounds: int) -> None:
+    """Print one JSBSim campaign flight as a worker flies it (the 2D law on perfect information, the worker's one
+    aircraft warmed up as :func:`~pncag_fdm.studies.campaign.flying.worker_aircraft` warms it; the
+    ``jsbsim`` campaign's encounters) against bare JSBSim stepping the same simulated time in this process
+    (``bench_jsbsim.run_bare``: the same airframe trimmed at the flight's speed and altitude, ``run()`` alone),
+    and the flight's parts: the draw, the reset with its trim, the loop (the rest of ``run``), the metrics and
+    the row (``summary_row``). The ratio is of the rates, per flight: bare time over the flight's."""
+    import bench_jsbsim
+
+    from pncag_fdm.fdm.profile import load_profile
+    from pncag_fdm.studies.campaign import load_campaign
+    from pncag_fdm.studies.campaign.drawing import Unstartable, draw_encounter, draw_spawn_key, encounter_model
+    from pncag_fdm.studies.campaign.flying import worker_aircraft
+
+    with tempfile.TemporaryDirectory() as d:
+        path = Path(d) / "jsbsim.toml"
+        path.write_text(JSBSIM_CAMPAIGN.format(n=n))
+        cfg = load_campaign(path)
+    model = encounter_model(cfg)
+    aircraft = worker_aircraft(cfg, model)
+    reset, in_reset = aircraft.reset, [0.0]
+
+    def timed_reset(*args, **kwargs):
+        t0 = time.perf_counter()
+        try:
+            return reset(*args, **kwargs)
+        finally:
+            in_reset[0] += time.perf_counter() - t0
+
+    aircraft.reset = timed_reset  # the ownship model calls its aircraft's reset: timed here
+    parts: dict[str, list[float]] = {"draw": [], "reset and trim": [], "loop": [], "metrics and row": []}
+    ratios, bare_s, flight_s = [], [], []
+    for _ in range(rounds):
+        for i in range(n):
+            t0 = time.perf_counter()
+            for k in range(cfg.max_draws):
+                try:
+                    sc, _ = draw_encounter(cfg, i, model, k)
+                    break
+                except Unstartable:
+                    continue
+            else:
+                continue
+            t1 = time.perf_counter()
+            in_reset[0] = 0.0
+            result = run(sc, model="jsbsim", avoidance="pncag", sensor="truth", seed=cfg.seed,
+                         spawn_key=draw_spawn_key(i, k), aircraft=aircraft)  # fmt: skip
+            t2 = time.perf_counter()
+            summary_row(result)
+            t3 = time.perf_counter()
+            simulated = float(result.columns["t_s"][-1])
+            bare = bench_jsbsim.run_bare(load_profile(sc.ownship.airframe).jsbsim_model, simulated,
+                                         sc.ownship.speed_mps, sc.ownship.position_m[2])  # fmt: skip
+            for name, v in zip(parts, (t1 - t0, in_reset[0], t2 - t1 - in_reset[0], t3 - t2), strict=True):
+                parts[name].append(v)
+            flight_s.append(t3 - t0)
+            bare_s.append(bare)
+            ratios.append(bare / (t3 - t0))
+    if not ratios:
+        print("jsbsim campaign flight/bare ratio: no encounter could start")
+        return
+    print(f"jsbsim campaign flight/bare ratio: {statistics.median(ratios):.2f} "
+          f"(spread [{min(ratios):.2f}, {max(ratios):.2f}], {len(ratios)} flights)")  # fmt: skip
+    each = "; ".join(f"{name} {1e3 * statistics.median(v):.0f} ms" for name, v in parts.items())
+    whole, bare_ms = 1e3 * statistics.median(flight_s), 1e3 * statistics.median(bare_s)
+    print(f"jsbsim campaign flight parts (medians): {each}; the whole flight {whole:.0f} ms, "
+          f"bare JSBSim {bare_ms:.0f} ms")  # fmt: skip
+
+
 #: the cases, by name: (the guidance table's changes, the law flown beside the unequipped ownship, the sensor)
 CASES = {
     "2d-truth": ({}, "pncag", "truth"),
@@ -260,6 +331,8 @@ def main() -> None:
     ap.add_argument("--encounters", type=int, default=200, help="encounters per round on the compiled path")
     ap.add_argument("--scalar", type=int, default=3, help="encounters per round on the scalar path (0: none)")
     ap.add_argument("--jsbsim", type=int, default=4, help="JSBSim campaign encounters (one worker)")
+    ap.add_argument("--jsbsim-flights", type=int, default=3,
+                    help="JSBSim campaign flights of the flight/bare line, per round (0: none)")  # fmt: skip
     ap.add_argument("--draws", type=int, default=300, help="MIT LL draws per round (0: none)")
     ap.add_argument("--source", type=int, default=10, help="encounters of the radar source's line (0: none)")
     ap.add_argument("--rounds", type=int, default=3)
@@ -284,6 +357,8 @@ def main() -> None:
             wall = time.perf_counter() - t0
         assert stats["failed"] == 0, stats
         print(f"jsbsim campaign encounters/s per worker: {2 * args.jsbsim / wall:.2f} ({args.jsbsim} encounters x 2)")
+    if args.jsbsim_flights > 0:
+        jsbsim_flight(args.jsbsim_flights, args.rounds)
     if args.draws > 0:
         draws_per_s(args.draws, args.rounds)
     if args.source > 0:

@@ -205,3 +205,20 @@ def test_bench_compile_refuses_an_unknown_case_in_one_line():
                           capture_output=True, text=True, timeout=120, cwd=ROOT)  # fmt: skip
     assert proc.returncode == 2 and proc.stdout == ""
     assert proc.stderr.strip() == "bench_compile.py: --cases: expected truth, radar, adsb or radar+adsb, not 'lidar'"
+
+
+def test_bench_campaign_times_a_jsbsim_campaign_flight_against_bare_jsbsim_and_its_parts():
+    """One JSBSim campaign flight (2D law, truth, the worker's warmed aircraft) against bare JSBSim: the ratio
+    line, and the parts, the reset with its trim timed apart from the loop, summing to the whole flight (one
+    flight: the medians are its own times, each printed to the millisecond)."""
+    out = _script("bench_campaign.py", "--cases", "2d-truth", "--encounters", "1", "--scalar", "0", "--jsbsim", "0",
+                  "--jsbsim-flights", "1", "--draws", "0", "--source", "0", "--rounds", "1")  # fmt: skip
+    assert re.search(r"^jsbsim campaign flight/bare ratio: \d+\.\d\d \(spread \[\d+\.\d\d, \d+\.\d\d\], 1 flights\)$",
+                     out, flags=re.M), out  # fmt: skip
+    parts = (r"^jsbsim campaign flight parts \(medians\): draw (\d+) ms; reset and trim (\d+) ms; loop (\d+) ms; "
+             r"metrics and row (\d+) ms; the whole flight (\d+) ms, bare JSBSim (\d+) ms$")  # fmt: skip
+    m = re.search(parts, out, flags=re.M)
+    assert m, out
+    draw, reset, loop, row, whole, bare = (int(v) for v in m.groups())
+    assert reset > 0 and loop > bare > 0
+    assert abs(draw + reset + loop + row - whole) <= 2
