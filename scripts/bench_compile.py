@@ -11,7 +11,8 @@ again: the count column shows the first, the listed layers the second.
 
     python scripts/bench_compile.py [--top N] [--cases truth,radar,adsb,radar+adsb]
 
-Prints ``cold compile s [all cases]: X`` and then a line per function: seconds, ``xK`` signatures, name.
+Prints ``cold compile s [truth, radar, ...]: X`` (the sensors flown) and then a line per function: seconds, ``xK``
+signatures, name.
 """
 
 from __future__ import annotations
@@ -74,8 +75,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     with tempfile.TemporaryDirectory() as cache:
         os.environ["NUMBA_CACHE_DIR"] = cache
-        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-        import bench_campaign as bench
+        import bench_campaign as bench  # beside this script, on its path
 
         from pncag_fdm.studies import compiled
 

@@ -934,7 +934,7 @@ def source_ask(src, s_cfg, s_run, s_stubs, s_base, rngs, t, own_p, own_v, int_p,
 
     Inlined into its callers (``inline="always"``), as :func:`ask_and_associate` is: numba links a compiled
     callee's code into each caller and optimises it there again, so a thin layer compiled on its own costs the
-    whole source's optimisation once more (about a tenth of the package's cold compile each)."""
+    whole source's optimisation once more (12-14 s each of a cold compile of 260-370 s, `scripts/bench_compile.py`)."""
     if source_quiet(s_cfg, s_run, s_stubs, t):
         return carry_estimates(s_run, s_base, seen, t)
     return source_step(src[0], src[1], src[2], src[3], src[4], src[5], src[6], src[7], src[8], src[9], src[10],
