@@ -19,6 +19,7 @@ point-mass model has.
 
 from __future__ import annotations
 
+import functools
 import math
 
 from ..core.randomness import RunSeeds
@@ -145,18 +146,25 @@ def information_source(scenario, sensor: str | None = None, seed: int | RunSeeds
     return None if suite is None else TrackedSource(scenario, suite, scenario.tracker, seeds)
 
 
+@functools.cache
+def _default_suite(source: str):
+    """The default sensors with ``source`` (one of :data:`SENSOR_CHOICES`): a frozen value, built once per
+    source rather than parsed again for every flight (a campaign flies thousands)."""
+    from ..sensors import sensor_suite_from_mapping
+
+    return sensor_suite_from_mapping({"source": source}, where="the default sensors")
+
+
 def sensor_suite(scenario, sensor: str | None = None):
     """The sensors a run flies: the scenario's ``[sensors]`` (its defaults without one) with ``sensor``
     overriding its source; ``None`` for perfect information."""
-    from ..sensors import sensor_suite_from_mapping
-
     if sensor is not None and sensor not in SENSOR_CHOICES:
         raise ValueError(f"sensor must be one of {SENSOR_CHOICES}, got {sensor!r}")
     suite = scenario.sensors
     if suite is None:
         if sensor in (None, "truth"):
             return None
-        suite = sensor_suite_from_mapping({"source": sensor}, where=scenario.path)
+        suite = _default_suite(sensor)
     elif sensor is not None:
         from dataclasses import replace
 

@@ -196,6 +196,19 @@ def test_the_three_coordinate_hypot_is_pythons_to_the_bit():
     assert math.isinf(hypot3(1.0, math.inf, math.nan)) and math.isnan(hypot3(math.nan, 1.0, 2.0))
 
 
+def test_the_sample_times_are_the_models_sequential_sums_to_the_bit():
+    from pncag_fdm.studies.compiled.common import sample_times
+
+    for dt, total in ((0.01, 20000), (0.05, 4001), (1.0 / 120.0, 36000), (0.1, 0)):
+        t = 0.0  # the point-mass model's clock: t += dt at every step
+        expected = [t]
+        for _ in range(total):
+            t += dt
+            expected.append(t)
+        got = sample_times(dt, np.int64(total))
+        assert got.shape == (total + 1,) and got.tolist() == expected
+
+
 def test_every_named_parameter_of_the_kernel_is_read():
     import inspect
     import re

@@ -38,7 +38,7 @@ import numpy as np
 from ...core.randomness import RunSeeds
 from . import aware, pncag2d
 from . import baseline as baseline_kernel
-from .common import LINE, LINE_AT, N_OUT, OUT, STRAIGHT, TABLE, TURNING, WC
+from .common import LINE, LINE_AT, N_OUT, OUT, STRAIGHT, TABLE, TURNING, WC, sample_times
 from .pncag2d import PARAMS
 from .tracked import MAX_SLOTS, CompiledRadarSource, empty_arrays
 
@@ -103,9 +103,7 @@ def fly_laws(scenario, laws, *, seed: int = 0, spawn_key: tuple[int, ...] = (), 
     dt = float(scenario.dt_s)
     per_update = max(1, round(1.0 / (scenario.rate_hz * dt)))
     total = math.ceil(scenario.duration_s / dt - 1e-9)
-    steps = np.full(total + 1, dt)
-    steps[0] = 0.0
-    t = np.cumsum(steps)  # sequential sums: the model's t += dt, to the bit
+    t = sample_times(dt, np.int64(total))  # sequential sums: the model's t += dt, to the bit
     intr = scenario.intruders[0]
     if isinstance(intr, Intruder) and intr.turn_rate_rad_s == 0.0:
         # straight: the kernel computes Intruder.track's p + t v itself, the same operations
@@ -213,7 +211,8 @@ def _tracked_figures(scenario, t, o: dict, rec_t, starts, slots, est) -> dict:
     ts = t[:n]
     # update u holds the samples in (starts[u], starts[u + 1]] (update 0 sample 0 too), within the flight
     first = np.minimum(starts, n - 1)
-    last = np.append(first[1:], n - 1)
+    last = np.empty_like(first)
+    last[:-1], last[-1:] = first[1:], n - 1
     holds = last > first
     holds[:1] = True  # update 0 holds sample 0 (the kernels' first update is there)
     tracked = holds & (slots >= 0)
@@ -236,7 +235,7 @@ def _tracked_figures(scenario, t, o: dict, rec_t, starts, slots, est) -> dict:
         u0 = int(np.argmax(tracked))
         first_track = float(ts[0 if u0 == 0 else first[u0] + 1])
     return {
-        "tracks": [int(v) for v in np.unique(slots[tracked])],
+        "tracks": np.flatnonzero(np.bincount(slots[tracked])).tolist(),  # the slots tracked, in order
         "first_track_time_s": first_track,
         "time_tracked_s": float(spans.sum()),
         "track_errors": errors,

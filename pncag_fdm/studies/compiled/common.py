@@ -49,6 +49,18 @@ N_OUT = len(OUT)
 WC = np.array([DO365.dmod_m, DO365.zthr_m, DO365.hmd_star_m, DO365.taumod_s, F3442.dmod_m, F3442.zthr_m])
 
 
+@njit(cache=True)
+def sample_times(dt, total):
+    """The flight's sample times ``0, dt, 2 dt, ...`` (``total + 1`` of them) as sequential sums, each the
+    previous plus ``dt``: the point-mass model's ``t += dt``, to the bit (``numpy.cumsum`` of the steps
+    gives the same floats: it adds in order too)."""
+    t = np.empty(total + 1)
+    t[0] = 0.0
+    for i in range(1, total + 1):
+        t[i] = t[i - 1] + dt
+    return t
+
+
 @intrinsic
 def fma(typingctx, a, b, c):
     """``a * b + c`` with one rounding (LLVM's fma: the instruction, or the C library's exact one)."""

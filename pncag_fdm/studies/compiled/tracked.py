@@ -1000,14 +1000,19 @@ class CompiledRadarSource:
             raise ValueError(f"the compiled radar source does not fly {why}")
         self.intruder = scenario.intruders[0]
         dim = 3 if scenario.guidance.law == "3d" else 2
-        radar_rng, adsb_rng = seeds.generator("radar"), seeds.generator("adsb")
+        radar, adsb = sensors_on(sensors)
+        # each sensor that flies draws from its own stream; one that does not is never drawn from, so the
+        # other's generator holds its place in the tuple (the compiled functions take two generators)
+        radar_rng = seeds.generator("radar") if radar else None
+        adsb_rng = seeds.generator("adsb") if adsb else radar_rng
         cooperative = bool(self.intruder.cooperative)
-        if not sensors_on(sensors)[0]:
+        if not radar:
             self.state = RadarSourceState.of_adsb(sensors, tracker, dim, cooperative)
+            radar_rng = adsb_rng
         else:
             self.state = RadarSourceState.of(sensors, tracker, dim, radar_rng, cooperative)
         self._rngs = (radar_rng, adsb_rng)
-        self._seen = np.zeros((MAX_SLOTS, 45))
+        self._seen: np.ndarray | None = None  # the estimates by slot, for __call__ (made at its first call)
 
     def arrays(self) -> tuple:
         """The state's arrays and the generators (the radar's, the ADS-B receiver's), as the compiled functions
@@ -1031,6 +1036,8 @@ class CompiledRadarSource:
         from ...guidance.types import ThreatEstimate
 
         intr = self.intruder.state_at(t_s)
+        if self._seen is None:
+            self._seen = np.zeros((MAX_SLOTS, 45))
         nslot = source_step(
             *self.arrays(), float(t_s), np.array(own.position_m, float), np.array(own.velocity_mps, float),
             np.array(intr.position_m, float), np.array(intr.velocity_mps, float), self._seen,
