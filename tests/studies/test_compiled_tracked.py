@@ -554,8 +554,8 @@ def test_a_quiet_update_is_the_carry_alone(source, sensors):
         draws = tuple(g.bit_generator.state for g in rngs)
         seen_step, seen_carry = np.zeros((MAX_SLOTS, 45)), np.zeros((MAX_SLOTS, 45))
         is_quiet = source_quiet(arrays[0], arrays[1], arrays[8], t)
-        n_carry = carry_estimates(copies[1], copies[10], seen_carry, t)
-        n_step = source_step(*arrays, rngs, t, own_p, own_v, ip, iv, seen_step)
+        n_carry = carry_estimates(copies[1], copies[10], seen_carry, t, True)
+        n_step = source_step(*arrays, rngs, t, own_p, own_v, ip, iv, seen_step, True)
         changed = any(not np.array_equal(a, c, equal_nan=True) for a, c in zip(arrays, copies, strict=True))
         drew = tuple(g.bit_generator.state for g in rngs) != draws
         if is_quiet:
@@ -567,3 +567,40 @@ def test_a_quiet_update_is_the_carry_alone(source, sensors):
         tracked += bool(n_step and seen_step[:n_step, 0].any())
     updates = int(sc.duration_s * 20) + 1
     assert quiet > 0.7 * updates and tracked > 0.5 * updates, (quiet, tracked)
+
+
+def test_the_carry_without_covariances_carries_the_rest_alike():
+    """The unequipped flight's source carries its estimates without their covariances (no law reads them, its
+    evaluation associates by position): the same positions, velocities, update counts and ages as the full
+    carry, each slot's covariance entries as they were."""
+    from pncag_fdm.studies.compiled.tracked import MAX_SLOTS, R_BASE_T, R_NBASE, carry_estimates
+
+    sc = _scenario("3d", 4)
+    src = CompiledRadarSource(sc, sensor_suite_from_mapping({"source": "radar"}, where="<test>"), sc.tracker,
+                              RunSeeds(3))  # fmt: skip
+    t = np.arange(0.0, sc.duration_s, 0.05)
+    own0 = sc.ownship
+    own_p = np.column_stack([np.zeros_like(t), own0.speed_mps * t, np.full_like(t, own0.position_m[2])])
+    own_v = np.tile([0.0, own0.speed_mps, 0.0], (t.size, 1))
+    src.along(t[: t.size // 2], own_p[: t.size // 2], own_v[: t.size // 2])  # a state with tracks
+    arrays = src.arrays()
+    run, base = arrays[1], arrays[10]
+    assert run[R_NBASE] > 0
+    rng = np.random.default_rng(5)
+    carried = 0
+    for dt in (0.0, 0.05, 0.4, 0.95):
+        full = rng.normal(size=(MAX_SLOTS, 45))
+        lean = full.copy()
+        before = full.copy()
+        when = run[R_BASE_T] + dt
+        n_full = carry_estimates(run, base, full, when, True)
+        n_lean = carry_estimates(run, base, lean, when, False)
+        assert n_full == n_lean
+        rest = np.r_[0:7, 43:45]
+        assert np.array_equal(full[:n_full, rest], lean[:n_lean, rest])
+        assert np.array_equal(lean[:, 7:43], before[:, 7:43])
+        carried += int(np.count_nonzero(full[:n_full, 0]))
+        if dt > 0.0:  # the full carry moved the covariance of each estimate it carried
+            present = full[:n_full, 0] != 0.0
+            assert not np.array_equal(full[:n_full][present, 7:43], before[:n_full][present, 7:43])
+    assert carried > 0

@@ -315,6 +315,9 @@ def step_pncag(up, lp, mem, seen, nslot, coast, t, x, y, z, vx, vy, vz):
             radius = pymin(radius, now_r)
             half = half if math.isnan(half) else pymin(half, now_h)
     best, best_t, best_r, best_h = -1, np.inf, np.nan, np.nan
+    # the largest radius _region can give (rp plus the capped growth, rp where the growth is NaN), widened far
+    # beyond the rounding of the cylinder test's squares; a NaN cap: no track is skipped on it
+    r_out = (rp + pymax(up[_U.max_inflation_m], 0.0) if aware else rp) * (1.0 + 1e-6)
     for i in range(n):
         if i == threat:
             mem[M_PENDING + i] = np.nan
@@ -329,6 +332,12 @@ def step_pncag(up, lp, mem, seen, nslot, coast, t, x, y, z, vx, vy, vz):
         if rng == 0.0:  # no line of sight: geometry_2d refuses it
             mem[M_PENDING + i] = np.nan
             continue
+        if -(rx * vrx + ry * vry) / rng >= 0.0 and (not dim3 or rng > r_out):
+            # not closing: in 2D the cone's first test fails whatever the region (_in_cone's own expression);
+            # in 3D, outside the largest region the law can draw, the cylinder's span of times lies in the past
+            # (both roots negative); the answer the tests below would give, before the region is reckoned
+            mem[M_PENDING + i] = np.nan
+            continue
         r_i, h_i, growth = _region(up, rp, rh, aware, dim3, e, x, y, vx, vy)
         r_c = rp if math.isnan(r_i) else r_i
         if dim3:  # in_conflict_3d with the region's cylinder
@@ -336,6 +345,9 @@ def step_pncag(up, lp, mem, seen, nslot, coast, t, x, y, z, vx, vy, vz):
             hit = in_cylinder_conflict(rx, ry, e[3] - z, vrx, vry, vz - e[6], r_c, h_c)
         else:
             hit = _in_cone(rx, ry, vrx, vry, rng, r_c)
+        if not hit:  # no conflict (the test below, without the times it would not need)
+            mem[M_PENDING + i] = np.nan
+            continue
         tc = _time_to_cpa(dim3, e, x, y, z, vx, vy, vz)
         t_u = tc
         if aware and hit and up[_U.lookahead_to] > 0.0:  # the tracks' times count to the predicted loss

@@ -209,6 +209,7 @@ def kernel(params, t, ip, iv, line, wc, up, lp, mp, mem, src, rngs, rec):  # com
     own_p, own_v, int_p, int_v = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
     s_cfg, s_run, s_stubs, s_base = src[0], src[1], src[8], src[10]  # the source's quiet updates read these
     horizontal = lp[_LA.dim3] == 0.0  # the association's distance: horizontal for the 2D law
+    covariance = pncag or mvp  # a law reads the estimates' covariances; the unequipped flight does not
     update = np.int64(0)
     while k < total:
         # ---- the law's view of the intruder (Intruder.state_at, or the track) ----
@@ -235,7 +236,7 @@ def kernel(params, t, ip, iv, line, wc, up, lp, mp, mem, src, rngs, rec):  # com
             own_v[0], own_v[1], own_v[2] = vx, vy, vz
             rec[update, 1] = j
             nslot = ask_and_associate(src, s_cfg, s_run, s_stubs, s_base, rngs, t[j], own_p, own_v, int_p, int_v,
-                                      seen, rec, update, horizontal)  # fmt: skip
+                                      seen, rec, update, horizontal, covariance)  # fmt: skip
             update += 1
             if pncag:
                 mode, a_h, a_v, rux, ruy, ruz, plane_now, limit = step_pncag(up, lp, mem, seen, nslot, coast, t[j], x,

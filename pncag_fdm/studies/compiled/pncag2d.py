@@ -125,6 +125,7 @@ def kernel(params, t, ip, iv, line, wc, up, lp, mem, src, rngs, rec):  # compile
     s_cfg, s_run, s_stubs, s_base = src[0], src[1], src[8], src[10]  # the source's quiet updates read these
     n_up = np.int64(0)  # np.int64, np.bool_: typed as the callee's arguments at once (see .tracked)
     horizontal = np.bool_(True)  # the association's distance: horizontal, the 2D law's view
+    covariance = np.bool_(True)  # the law reads the estimates' covariances at every update
     while k < total:
         # ---- the law (PNCAG._step, 2D, one intruder on perfect information) ----
         # each figure is computed only where the scalar law uses it, by the same operations
@@ -152,7 +153,7 @@ def kernel(params, t, ip, iv, line, wc, up, lp, mem, src, rngs, rec):  # compile
             own_v[0], own_v[1], own_v[2] = vx, vy, vz
             rec[n_up, 1] = j  # the evaluation's association, horizontally (the 2D law's view)
             nslot = ask_and_associate(src, s_cfg, s_run, s_stubs, s_base, rngs, t[j], own_p, own_v, int_p, int_v,
-                                      seen, rec, n_up, horizontal)  # fmt: skip
+                                      seen, rec, n_up, horizontal, covariance)  # fmt: skip
             n_up += 1
             mode, a_h, _, ux, uy, uz, _, limit = step_pncag(up, lp, mem, seen, nslot, coast, t[j], x, y, z, vx, vy, vz)
         elif equipped or probe:

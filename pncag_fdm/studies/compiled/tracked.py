@@ -762,11 +762,12 @@ def _emit(base, nbase, slot, x, p, up, updates, started, t, dim):
 
 @njit(cache=True)
 def source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_rows, rngs, t, own_p, own_v, int_p,
-                int_v, seen):  # fmt: skip
+                int_v, seen, covariance):  # fmt: skip
     """Advance the source to ``t`` (the radar's scan if one is due, the ADS-B reports received by then; the
     tracker; the refresh) and write the estimates by slot into ``seen`` (one row per slot: present, p (3),
     v (3), covariance (36), updates, age); returns the number of slots opened so far. ``rngs``: the radar's
-    generator and the ADS-B receiver's (each run draws from a stream of its own for each)."""
+    generator and the ADS-B receiver's (each run draws from a stream of its own for each); ``covariance``:
+    whether ``seen`` gets the covariances too (:func:`carry_estimates`)."""
     dim = int(cfg[C_DIM])
     kind = cfg[C_KIND]
     rate = cfg[C_RATE]
@@ -862,7 +863,7 @@ def source_step(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_r
                   t, dim)  # fmt: skip
             nbase += 1
         run[R_NBASE] = nbase
-    return carry_estimates(run, base, seen, t)
+    return carry_estimates(run, base, seen, t, covariance)
 
 
 @njit(cache=True)
@@ -882,9 +883,11 @@ def source_quiet(cfg, run, stubs, t):
 
 
 @njit(cache=True)
-def carry_estimates(run, base, seen, t):
+def carry_estimates(run, base, seen, t, covariance):
     """The last refresh's estimates carried to ``t`` at constant velocity into ``seen`` by slot (the end of
-    :func:`source_step`); returns the number of slots opened so far."""
+    :func:`source_step`); returns the number of slots opened so far. With ``covariance`` false the rows'
+    covariances (entries 7 to 42) are left as they were: a flight whose law reads none of them (the unequipped
+    ownship, whose evaluation associates by position) does not pay their carry, most of a quiet update's cost."""
     dt = t - run[R_BASE_T]
     nslot = int(run[R_NEXT_SLOT])
     for s_ in range(nslot):
@@ -895,7 +898,9 @@ def carry_estimates(run, base, seen, t):
         for c in range(3):
             seen[s_, 1 + c] = base[e, 1 + c] + base[e, 4 + c] * dt
             seen[s_, 4 + c] = base[e, 4 + c]
-        if dt > 0.0:
+        if not covariance:
+            pass
+        elif dt > 0.0:
             carry_covariance(base[e], dt, seen[s_])
         else:
             for c in range(7, 43):
@@ -927,23 +932,24 @@ def carry_covariance(row, dt, out):
 
 
 @njit(cache=True, inline="always")
-def source_ask(src, s_cfg, s_run, s_stubs, s_base, rngs, t, own_p, own_v, int_p, int_v, seen):
+def source_ask(src, s_cfg, s_run, s_stubs, s_base, rngs, t, own_p, own_v, int_p, int_v, seen, covariance):
     """The source at ``t``: :func:`carry_estimates` where :func:`source_quiet`, else :func:`source_step` on
     the arrays ``src`` (``s_cfg``, ``s_run``, ``s_stubs``, ``s_base``: its 0th, 1st, 8th and 10th, taken out
-    once by the caller); returns the number of slots.
+    once by the caller); returns the number of slots. ``covariance``: whether ``seen`` gets the covariances
+    (:func:`carry_estimates`).
 
     Inlined into its callers (``inline="always"``), as :func:`ask_and_associate` is: numba links a compiled
     callee's code into each caller and optimises it there again, so a thin layer compiled on its own costs the
     whole source's optimisation once more (12-14 s each of a cold compile of 260-370 s, `scripts/bench_compile.py`)."""
     if source_quiet(s_cfg, s_run, s_stubs, t):
-        return carry_estimates(s_run, s_base, seen, t)
+        return carry_estimates(s_run, s_base, seen, t, covariance)
     return source_step(src[0], src[1], src[2], src[3], src[4], src[5], src[6], src[7], src[8], src[9], src[10],
-                       src[11], rngs, t, own_p, own_v, int_p, int_v, seen)  # fmt: skip
+                       src[11], rngs, t, own_p, own_v, int_p, int_v, seen, covariance)  # fmt: skip
 
 
 @njit(cache=True, inline="always")
 def ask_and_associate(src, s_cfg, s_run, s_stubs, s_base, rngs, t, own_p, own_v, int_p, int_v, seen, rec, row,
-                      horizontal):  # fmt: skip
+                      horizontal, covariance):  # fmt: skip
     """A kernel's guidance update on tracks: the source at ``t`` (the source's arrays ``src``, of which
     ``s_cfg``, ``s_run``, ``s_stubs`` and ``s_base`` are the 0th, 1st, 8th and 10th, taken out once by the
     kernel: on the quiet updates, most of them, only those are read, and a compiled call borrows its
@@ -952,7 +958,7 @@ def ask_and_associate(src, s_cfg, s_run, s_stubs, s_base, rngs, t, own_p, own_v,
     slots with an estimate, the nearest to the intruder, horizontally for the 2D law) written into row ``row``
     of ``rec``: the time, the associated slot (-1: none) and its estimate's position and velocity (``rec[row,
     1]``, the sample, is the caller's). Returns the number of slots."""
-    nslot = source_ask(src, s_cfg, s_run, s_stubs, s_base, rngs, t, own_p, own_v, int_p, int_v, seen)
+    nslot = source_ask(src, s_cfg, s_run, s_stubs, s_base, rngs, t, own_p, own_v, int_p, int_v, seen, covariance)
     best_d2 = np.inf
     rec[row, 0], rec[row, 2] = t, -1.0
     for slot in range(nslot):
@@ -976,8 +982,10 @@ def track_along(cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_r
     seen = np.zeros((MAX_SLOTS, 45))
     out = np.zeros((t.shape[0], 45))
     src = (cfg, run, info, xs, ps, mx, mp, mu, stubs, slot_of, base, bias_rows)
+    covariance = np.bool_(True)
     for k in range(t.shape[0]):  # as the kernels ask it
-        nslot = source_ask(src, cfg, run, stubs, base, rngs, t[k], own_p[k], own_v[k], int_p[k], int_v[k], seen)
+        nslot = source_ask(src, cfg, run, stubs, base, rngs, t[k], own_p[k], own_v[k], int_p[k], int_v[k], seen,
+                           covariance)  # fmt: skip
         for slot in range(nslot):
             if seen[slot, 0] != 0.0:
                 out[k] = seen[slot]
@@ -1040,7 +1048,7 @@ class CompiledRadarSource:
             self._seen = np.zeros((MAX_SLOTS, 45))
         nslot = source_step(
             *self.arrays(), float(t_s), np.array(own.position_m, float), np.array(own.velocity_mps, float),
-            np.array(intr.position_m, float), np.array(intr.velocity_mps, float), self._seen,
+            np.array(intr.position_m, float), np.array(intr.velocity_mps, float), self._seen, True,
         )  # fmt: skip
         out = []
         for row in self._seen[:nslot].tolist():
