@@ -66,10 +66,31 @@ def _sweep(law: str, count: int) -> list[dict]:
     return [fly_conflict(law, 0, i) for i in range(count)]
 
 
+def _compiled_sweep_3d(count: int) -> list[dict]:
+    """The 3D sweep's figures, each conflict flown by the compiled point-mass path (the scalar path's floats:
+    tests/studies/test_compiled_baseline.py; checked on these conflicts below)."""
+    from pncag_fdm.studies import compiled
+
+    rows = []
+    for i in range(count):
+        row = compiled.fly(conflict_scenario(draw_conflict("3d", 0, i)[0]), "pncag", sensor="truth")
+        rows.append({
+            "min_normalized_separation": row["min_normalized_separation"], "nmac": row["nmac"],
+            "resolved_vertically": row["time_avoiding_vertically_s"] > row["time_avoiding_horizontally_s"],
+        })  # fmt: skip
+    return rows
+
+
 @pytest.mark.slow
 def test_3d_law_keeps_the_cylinder_clear_on_random_vertical_and_horizontal_conflicts():
-    """300 random 3D conflicts (seed 0) on the point mass with truth: none below 0.99, both planes flown."""
-    rows = _sweep("3d", 300)
+    """300 random 3D conflicts (seed 0) on the point mass with truth: none below 0.99, both planes flown.
+
+    Flown by the compiled path, whose figures are the scalar path's: the first 20 flown both ways agree to the
+    bit."""
+    rows = _compiled_sweep_3d(300)
+    keys = ("min_normalized_separation", "nmac", "resolved_vertically")
+    for i, scalar in enumerate(_sweep("3d", 20)):
+        assert all(scalar[k] == rows[i][k] for k in keys), (i, scalar, rows[i])
     sep = np.array([r["min_normalized_separation"] for r in rows])
     vertical = np.array([r["resolved_vertically"] for r in rows])
     worst = int(np.argmin(sep))
