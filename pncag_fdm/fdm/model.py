@@ -86,6 +86,7 @@ def load_model(profile: AirframeProfile, dt_s: float):
     ap_file = find_aircraft_file(f"{AUTOPILOT_SYSTEM}.xml")
     fdm = jsbsim.FGFDMExec(str(root))
     fdm.set_debug_level(0)
+    fdm.set_dt(dt_s)  # before the load: JSBSim's components take their step from the executive when built
     with tempfile.TemporaryDirectory(prefix="pncag_jsbsim_") as tmp:
         dst = Path(tmp) / model
         dst.mkdir()

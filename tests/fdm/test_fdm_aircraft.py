@@ -156,6 +156,22 @@ UPSET_SPEEDS = {"f16": (100.0, 150.0, 200.0), "A4": (100.0, 150.0, 200.0), "mq9"
 UPSET_CASES = [(name, v) for name, speeds in UPSET_SPEEDS.items() for v in speeds]
 
 
+@pytest.mark.parametrize("rate_hz", [120.0, 60.0])
+def test_the_autopilot_integrates_at_the_frame_rate_it_flies(rate_hz):
+    """The along-track integrator (``ki`` = 1, JSBSim's second-order Adams-Bashforth) holds T + dt/2 after
+    T seconds of a 1 m/s^2 along-track command, at any JSBSim rate: the first step adds 1.5 dt, each next
+    one dt. JSBSim's components take their step from the executive when they are built, so a model loaded
+    at the default 1/120 s and flown at 1/60 s would integrate at half the rate. The tolerance, 1e-6
+    relative, covers the along-track share of a northward command while the heading stays within 1e-3 rad.
+    """
+    ac = _make(dt_s=1.0 / rate_hz, along_track="autothrottle")
+    _reset(ac)
+    ac.set_command(accel_enu_mps2=(0.0, 1.0, 0.0))
+    ac.run(int(round(2.0 * rate_hz)))
+    expected = 2.0 + 0.5 / rate_hz
+    assert ac._fdm.get_property_value("pncag/speed/along-int") == pytest.approx(expected, rel=1e-6)
+
+
 @pytest.mark.parametrize(("name", "speed"), UPSET_CASES, ids=[f"{n}-{v:g}" for n, v in UPSET_CASES])
 def test_altitude_held_after_upsets(name, speed):
     """Within 5 m after a 2 deg pitch kick and after a 5 m/s vertical gust, back within 1 m."""
