@@ -5,9 +5,19 @@
   Loaded by pncag_fdm.fdm.aircraft.JSBSimAircraft as <system file="pncag_autopilot"/>
   of a wrapper of the wheel's aircraft model. JSBSim loads every <system> before the
   <flight_control>, so these commands reach the airframe's FCS in the same frame.
+  pncag_fdm.fdm.model.autopilot_xml writes the copy JSBSim reads: the loops channel's execrate
+  from the profile's autopilot.rate_hz, and one <output> per engine on pncag/speed/throttle.
+
+  Two channels. "pncag sensors" runs every frame, during trim too: the velocity in m/s, the
+  envelope flag and the achieved-acceleration filters (which must not start from rest at
+  engagement). "pncag loops" runs while engaged, every execrate-th frame: every loop below, in
+  one channel, each intermediate signal a property only where a PID takes it as input, a flag
+  reads it or Python records it (other intermediates are inlined in the function that uses them,
+  the same operations in the same order, so that the loops fly the floats of the one-signal-per-
+  component layout this file replaced; tests/fdm/test_fdm_autopilot.py).
 
   Input: an acceleration command vector (local-geodetic ENU, m/s^2) held between guidance
-  updates. It is decomposed every frame along the inertial velocity u (along-track),
+  updates. It is decomposed at every run of the loops along the inertial velocity u (along-track),
   horizontally normal to it (n_h, positive left) and vertically normal to it (n_v, up);
   same definitions as pncag_fdm.guidance.types.normal_accel_enu.
 
@@ -78,12 +88,31 @@
   <property value="0">pncag/lim/ground-m</property>
 
   <channel name="pncag sensors">
-    <!-- always executed: the envelope flag and the velocity frame also during trim -->
+    <!-- always executed, also during trim: the envelope flag, and the achieved acceleration's filters
+         (the derivative of the inertial velocity at 0.05 s), which must not start from rest at engagement -->
     <pure_gain name="pncag/v/vn-mps"><input>velocities/v-north-fps</input><gain>0.3048</gain></pure_gain>
     <pure_gain name="pncag/v/ve-mps"><input>velocities/v-east-fps</input><gain>0.3048</gain></pure_gain>
     <pure_gain name="pncag/v/vd-mps"><input>velocities/v-down-fps</input><gain>0.3048</gain></pure_gain>
-    <pure_gain name="pncag/v/tas-mps"><input>velocities/vtrue-fps</input><gain>0.3048</gain></pure_gain>
-    <pure_gain name="pncag/v/h-m"><input>position/h-sl-ft</input><gain>0.3048</gain></pure_gain>
+    <fcs_function name="pncag/envelope-flag">
+      <function><sum>
+        <gt><property>aero/alpha-rad</property><property>pncag/lim/alpha-max-rad</property></gt>
+        <product><value>2</value><gt><product><property>velocities/vtrue-fps</property><value>0.3048</value></product><property>pncag/lim/overspeed-mps</property></gt></product>
+        <product><value>4</value><lt><product><value>0.3048</value><property>position/h-agl-ft</property></product><property>pncag/lim/ground-m</property></lt></product>
+        <product><value>0</value><sum>
+          <property>aero/alpha-rad</property><property>velocities/vtrue-fps</property><property>position/h-sl-ft</property>
+          <property>pncag/v/vn-mps</property><property>pncag/v/ve-mps</property><property>pncag/v/vd-mps</property>
+          <property>attitude/phi-rad</property><property>attitude/theta-rad</property>
+          <property>velocities/p-aero-rad_sec</property><property>velocities/q-aero-rad_sec</property>
+        </sum></product>
+      </sum></function>
+    </fcs_function>
+    <lead_lag_filter name="pncag/acc/east-mps2"><input>pncag/v/ve-mps</input><c1>1</c1><c2>0</c2><c3>0.05</c3><c4>1</c4></lead_lag_filter>
+    <lead_lag_filter name="pncag/acc/north-mps2"><input>pncag/v/vn-mps</input><c1>1</c1><c2>0</c2><c3>0.05</c3><c4>1</c4></lead_lag_filter>
+    <lead_lag_filter name="pncag/acc/down-mps2"><input>pncag/v/vd-mps</input><c1>1</c1><c2>0</c2><c3>0.05</c3><c4>1</c4></lead_lag_filter>
+  </channel>
+
+  <channel name="pncag loops" execute="pncag/engaged">
+    <!-- the velocity frame: horizontal speed and speed (at least 1 m/s, for the quotients) -->
     <fcs_function name="pncag/v/vh-mps">
       <function><max><value>1.0</value><pow><sum>
         <product><property>pncag/v/vn-mps</property><property>pncag/v/vn-mps</property></product>
@@ -96,27 +125,8 @@
         <product><property>pncag/v/vd-mps</property><property>pncag/v/vd-mps</property></product>
       </sum><value>0.5</value></pow></max></function>
     </fcs_function>
-    <fcs_function name="pncag/envelope-flag">
-      <function><sum>
-        <gt><property>aero/alpha-rad</property><property>pncag/lim/alpha-max-rad</property></gt>
-        <product><value>2</value><gt><property>pncag/v/tas-mps</property><property>pncag/lim/overspeed-mps</property></gt></product>
-        <product><value>4</value><lt><product><value>0.3048</value><property>position/h-agl-ft</property></product><property>pncag/lim/ground-m</property></lt></product>
-        <product><value>0</value><sum>
-          <property>aero/alpha-rad</property><property>pncag/v/tas-mps</property><property>position/h-agl-ft</property>
-          <property>pncag/v/vn-mps</property><property>pncag/v/ve-mps</property><property>pncag/v/vd-mps</property>
-          <property>attitude/phi-rad</property><property>attitude/theta-rad</property>
-          <property>velocities/p-aero-rad_sec</property><property>velocities/q-aero-rad_sec</property>
-        </sum></product>
-      </sum></function>
-    </fcs_function>
-    <!-- achieved inertial acceleration (local-geodetic ENU), derivative filtered at 0.05 s: telemetry only -->
-    <lead_lag_filter name="pncag/acc/east-mps2"><input>pncag/v/ve-mps</input><c1>1</c1><c2>0</c2><c3>0.05</c3><c4>1</c4></lead_lag_filter>
-    <lead_lag_filter name="pncag/acc/north-mps2"><input>pncag/v/vn-mps</input><c1>1</c1><c2>0</c2><c3>0.05</c3><c4>1</c4></lead_lag_filter>
-    <lead_lag_filter name="pncag/acc/down-mps2"><input>pncag/v/vd-mps</input><c1>1</c1><c2>0</c2><c3>0.05</c3><c4>1</c4></lead_lag_filter>
-  </channel>
 
-  <channel name="pncag command decomposition" execute="pncag/engaged">
-    <!-- a_h = (-vn aE + ve aN) / vh (left of the velocity) -->
+    <!-- command decomposition. a_h = (-vn aE + ve aN) / vh (left of the velocity) -->
     <fcs_function name="pncag/a/h-mps2">
       <function><quotient><sum>
         <product><value>-1</value><property>pncag/v/vn-mps</property><property>pncag/cmd/a-east-mps2</property></product>
@@ -139,19 +149,14 @@
         <product><value>-1</value><property>pncag/v/vd-mps</property><property>pncag/cmd/a-up-mps2</property></product>
       </sum><property>pncag/v/v-mps</property></quotient></product></function>
     </fcs_function>
-  </channel>
 
-  <channel name="pncag roll" execute="pncag/engaged">
-    <!-- achieved horizontal normal acceleration; its error is integrated onto the command -->
-    <fcs_function name="pncag/roll/ah-meas-mps2">
-      <function><quotient><sum>
+    <!-- roll. The horizontal-acceleration error (command less achieved) is integrated onto the command -->
+    <fcs_function name="pncag/roll/ah-err-mps2">
+      <function><difference><property>pncag/a/h-mps2</property><quotient><sum>
         <product><value>-1</value><property>pncag/v/vn-mps</property><property>pncag/acc/east-mps2</property></product>
         <product><property>pncag/v/ve-mps</property><property>pncag/acc/north-mps2</property></product>
-      </sum><property>pncag/v/vh-mps</property></quotient></function>
+      </sum><property>pncag/v/vh-mps</property></quotient></difference></function>
     </fcs_function>
-    <summer name="pncag/roll/ah-err-mps2">
-      <input>pncag/a/h-mps2</input><input>-pncag/roll/ah-meas-mps2</input>
-    </summer>
     <pid name="pncag/roll/ah-int-mps2">
       <input>pncag/roll/ah-err-mps2</input><kp>0</kp><ki>pncag/gain/ah-ki</ki><kd>0</kd>
       <trigger>pncag/sat/bank</trigger>
@@ -168,17 +173,16 @@
     <fcs_function name="pncag/sat/bank">
       <function><gt><abs><property>pncag/roll/bank-cmd-raw-rad</property></abs><property>pncag/lim/bank-rad</property></gt></function>
     </fcs_function>
-    <fcs_function name="pncag/roll/p-cmd-raw-rad_sec">
+    <fcs_function name="pncag/roll/p-cmd-rad_sec">
       <function><product><property>pncag/gain/k-phi</property><difference>
         <property>pncag/roll/bank-cmd-rad</property><property>attitude/phi-rad</property>
       </difference></product></function>
-    </fcs_function>
-    <pure_gain name="pncag/roll/p-cmd-rad_sec">
-      <input>pncag/roll/p-cmd-raw-rad_sec</input><gain>1</gain>
       <clipto><min>-pncag/lim/roll-rate-rad_sec</min><max>pncag/lim/roll-rate-rad_sec</max></clipto>
-    </pure_gain>
+    </fcs_function>
     <fcs_function name="pncag/sat/roll-rate">
-      <function><gt><abs><property>pncag/roll/p-cmd-raw-rad_sec</property></abs><property>pncag/lim/roll-rate-rad_sec</property></gt></function>
+      <function><gt><abs><product><property>pncag/gain/k-phi</property><difference>
+        <property>pncag/roll/bank-cmd-rad</property><property>attitude/phi-rad</property>
+      </difference></product></abs><property>pncag/lim/roll-rate-rad_sec</property></gt></function>
     </fcs_function>
     <summer name="pncag/roll/p-err-rad_sec">
       <input>pncag/roll/p-cmd-rad_sec</input><input>-velocities/p-aero-rad_sec</input>
@@ -188,45 +192,47 @@
       <kp>pncag/gain/roll-kp</kp><ki>pncag/gain/roll-ki</ki><kd>0</kd>
       <trigger>pncag/aw/aileron</trigger>
     </pid>
-    <fcs_function name="pncag/roll/aileron-raw">
+    <fcs_function name="pncag/roll/aileron">
       <function><sum>
         <property>pncag/trim/aileron</property>
         <product><property>pncag/gain/roll-ff</property><property>pncag/roll/p-cmd-rad_sec</property></product>
         <property>pncag/roll/pi</property>
       </sum></function>
-    </fcs_function>
-    <pure_gain name="pncag/roll/aileron">
-      <input>pncag/roll/aileron-raw</input><gain>1</gain>
       <clipto><min>-pncag/lim/aileron</min><max>pncag/lim/aileron</max></clipto>
       <output>fcs/aileron-cmd-norm</output>
-    </pure_gain>
+    </fcs_function>
     <fcs_function name="pncag/sat/aileron">
-      <function><gt><abs><property>pncag/roll/aileron-raw</property></abs><property>pncag/lim/aileron</property></gt></function>
+      <function><gt><abs><sum>
+        <property>pncag/trim/aileron</property>
+        <product><property>pncag/gain/roll-ff</property><property>pncag/roll/p-cmd-rad_sec</property></product>
+        <property>pncag/roll/pi</property>
+      </sum></abs><property>pncag/lim/aileron</property></gt></function>
     </fcs_function>
     <!-- conditional integration: hold only while integrating would push further into the limit -->
     <fcs_function name="pncag/aw/aileron">
       <function><and><property>pncag/sat/aileron</property><gt><product>
-        <property>pncag/roll/aileron-raw</property><property>pncag/gain/roll-ki</property><property>pncag/roll/p-err-rad_sec</property>
+        <sum>
+          <property>pncag/trim/aileron</property>
+          <product><property>pncag/gain/roll-ff</property><property>pncag/roll/p-cmd-rad_sec</property></product>
+          <property>pncag/roll/pi</property>
+        </sum>
+        <property>pncag/gain/roll-ki</property><property>pncag/roll/p-err-rad_sec</property>
       </product><value>0</value></gt></and></function>
     </fcs_function>
-  </channel>
 
-  <channel name="pncag pitch" execute="pncag/engaged">
-    <!-- reference model: gamma_ref = gamma0 + int(a_v / V), h_ref = h0 + int(V sin gamma_ref) -->
-    <!-- the reference turns no faster than the load-factor band allows ((n - 1) g / V), and its
+    <!-- pitch. Reference model: gamma_ref = gamma0 + int(a_v / V), h_ref = h0 + int(V sin gamma_ref).
+         The reference turns no faster than the load-factor band allows ((n - 1) g / V), and its
          integrator holds at the flight-path bound (anti-windup of the reference model): an impulsive
          or unbounded command cannot wind the reference away from what the airframe can follow -->
-    <fcs_function name="pncag/pitch/gamma-rate-min">
-      <function><quotient><product><difference><property>pncag/lim/n-min</property><value>1</value></difference>
-        <value>9.80665</value></product><property>pncag/v/v-mps</property></quotient></function>
-    </fcs_function>
-    <fcs_function name="pncag/pitch/gamma-rate-max">
-      <function><quotient><product><difference><property>pncag/lim/n-max</property><value>1</value></difference>
-        <value>9.80665</value></product><property>pncag/v/v-mps</property></quotient></function>
-    </fcs_function>
     <fcs_function name="pncag/pitch/gamma-rate-cmd">
-      <function><quotient><property>pncag/a/v-mps2</property><property>pncag/v/v-mps</property></quotient></function>
-      <clipto><min>pncag/pitch/gamma-rate-min</min><max>pncag/pitch/gamma-rate-max</max></clipto>
+      <function><max><min>
+        <quotient><property>pncag/a/v-mps2</property><property>pncag/v/v-mps</property></quotient>
+        <quotient><product><difference><property>pncag/lim/n-max</property><value>1</value></difference>
+          <value>9.80665</value></product><property>pncag/v/v-mps</property></quotient>
+      </min>
+        <quotient><product><difference><property>pncag/lim/n-min</property><value>1</value></difference>
+          <value>9.80665</value></product><property>pncag/v/v-mps</property></quotient>
+      </max></function>
     </fcs_function>
     <fcs_function name="pncag/aw/gamma-ref">
       <function><or>
@@ -252,28 +258,26 @@
     <summer name="pncag/pitch/h-ref-m">
       <input>pncag/ref/h0-m</input><input>pncag/pitch/h-int</input>
     </summer>
-    <summer name="pncag/pitch/h-err-m">
-      <input>pncag/pitch/h-ref-m</input><input>-pncag/v/h-m</input>
-    </summer>
-    <summer name="pncag/pitch/gamma-err-rad">
-      <input>pncag/pitch/gamma-ref-rad</input><input>-flight-path/gamma-rad</input>
-    </summer>
+    <fcs_function name="pncag/pitch/h-err-m">
+      <function><difference><property>pncag/pitch/h-ref-m</property>
+        <product><property>position/h-sl-ft</property><value>0.3048</value></product></difference></function>
+    </fcs_function>
     <pid name="pncag/pitch/h-err-int">
       <input>pncag/pitch/h-err-m</input><kp>0</kp><ki>pncag/gain/k-hi</ki><kd>0</kd>
       <trigger>pncag/aw/h</trigger>
     </pid>
-    <fcs_function name="pncag/pitch/a-des-mps2">
-      <function><sum>
-        <property>pncag/a/v-mps2</property>
-        <product><property>pncag/gain/k-h</property><property>pncag/pitch/h-err-m</property></product>
-        <product><property>pncag/gain/k-gamma</property><property>pncag/v/v-mps</property><property>pncag/pitch/gamma-err-rad</property></product>
-        <property>pncag/pitch/h-err-int</property>
-      </sum></function>
-    </fcs_function>
+    <!-- n_cmd = (cos gamma + a_des / g) / cos phi,
+         a_des = a_v + k_h e_h + k_gamma V (gamma_ref - gamma) + k_hi int(e_h) -->
     <fcs_function name="pncag/pitch/n-cmd-raw">
       <function><quotient><sum>
         <cos><property>flight-path/gamma-rad</property></cos>
-        <quotient><property>pncag/pitch/a-des-mps2</property><value>9.80665</value></quotient>
+        <quotient><sum>
+          <property>pncag/a/v-mps2</property>
+          <product><property>pncag/gain/k-h</property><property>pncag/pitch/h-err-m</property></product>
+          <product><property>pncag/gain/k-gamma</property><property>pncag/v/v-mps</property>
+            <difference><property>pncag/pitch/gamma-ref-rad</property><property>flight-path/gamma-rad</property></difference></product>
+          <property>pncag/pitch/h-err-int</property>
+        </sum><value>9.80665</value></quotient>
       </sum><cos><property>attitude/phi-rad</property></cos></quotient></function>
     </fcs_function>
     <pure_gain name="pncag/pitch/n-cmd">
@@ -300,7 +304,8 @@
       <kp>pncag/gain/q-kp</kp><ki>pncag/gain/q-ki</ki><kd>0</kd>
       <trigger>pncag/aw/elevator</trigger>
     </pid>
-    <fcs_function name="pncag/pitch/elevator-inc-raw">
+    <!-- the elevator increment on the trim: -(ff q_cmd + PI(q_cmd - q)) (nose up < 0), plus the disturbance -->
+    <fcs_function name="pncag/pitch/elevator-inc">
       <function><sum>
         <product><value>-1</value><sum>
           <product><property>pncag/gain/q-ff</property><property>pncag/pitch/q-cmd-rad_sec</property></product>
@@ -308,18 +313,28 @@
         </sum></product>
         <property>pncag/dist/elevator</property>
       </sum></function>
-    </fcs_function>
-    <pure_gain name="pncag/pitch/elevator-inc">
-      <input>pncag/pitch/elevator-inc-raw</input><gain>1</gain>
       <clipto><min>-pncag/lim/elevator-inc</min><max>pncag/lim/elevator-inc</max></clipto>
       <output>fcs/elevator-cmd-norm</output>
-    </pure_gain>
+    </fcs_function>
     <fcs_function name="pncag/sat/elevator">
-      <function><gt><abs><property>pncag/pitch/elevator-inc-raw</property></abs><property>pncag/lim/elevator-inc</property></gt></function>
+      <function><gt><abs><sum>
+        <product><value>-1</value><sum>
+          <product><property>pncag/gain/q-ff</property><property>pncag/pitch/q-cmd-rad_sec</property></product>
+          <property>pncag/pitch/pi</property>
+        </sum></product>
+        <property>pncag/dist/elevator</property>
+      </sum></abs><property>pncag/lim/elevator-inc</property></gt></function>
     </fcs_function>
     <fcs_function name="pncag/aw/elevator">
       <function><and><property>pncag/sat/elevator</property><lt><product>
-        <property>pncag/pitch/elevator-inc-raw</property><property>pncag/gain/q-ki</property><property>pncag/pitch/q-err-rad_sec</property>
+        <sum>
+          <product><value>-1</value><sum>
+            <product><property>pncag/gain/q-ff</property><property>pncag/pitch/q-cmd-rad_sec</property></product>
+            <property>pncag/pitch/pi</property>
+          </sum></product>
+          <property>pncag/dist/elevator</property>
+        </sum>
+        <property>pncag/gain/q-ki</property><property>pncag/pitch/q-err-rad_sec</property>
       </product><value>0</value></lt></and></function>
     </fcs_function>
     <fcs_function name="pncag/aw/h">
@@ -331,18 +346,13 @@
         <property>pncag/aw/elevator</property>
       </or></function>
     </fcs_function>
-  </channel>
 
-  <channel name="pncag yaw" execute="pncag/engaged">
+    <!-- sideslip: rudder = trim + PI(beta), the increment bounded -->
     <pid name="pncag/yaw/pi">
       <input>aero/beta-rad</input>
       <kp>pncag/gain/beta-kp</kp><ki>pncag/gain/beta-ki</ki><kd>0</kd>
       <trigger>pncag/aw/rudder</trigger>
     </pid>
-    <pure_gain name="pncag/yaw/rudder-inc">
-      <input>pncag/yaw/pi</input><gain>1</gain>
-      <clipto><min>-pncag/lim/rudder-inc</min><max>pncag/lim/rudder-inc</max></clipto>
-    </pure_gain>
     <fcs_function name="pncag/sat/rudder">
       <function><gt><abs><property>pncag/yaw/pi</property></abs><property>pncag/lim/rudder-inc</property></gt></function>
     </fcs_function>
@@ -351,44 +361,41 @@
         <property>pncag/yaw/pi</property><property>pncag/gain/beta-ki</property><property>aero/beta-rad</property>
       </product><value>0</value></gt></and></function>
     </fcs_function>
-    <summer name="pncag/yaw/rudder">
-      <input>pncag/trim/rudder</input><input>pncag/yaw/rudder-inc</input>
+    <fcs_function name="pncag/yaw/rudder">
+      <function><sum><property>pncag/trim/rudder</property>
+        <max><min><property>pncag/yaw/pi</property><property>pncag/lim/rudder-inc</property></min>
+          <product><value>-1</value><property>pncag/lim/rudder-inc</property></product></max>
+      </sum></function>
       <output>fcs/rudder-cmd-norm</output>
-    </summer>
-  </channel>
+    </fcs_function>
 
-  <channel name="pncag speed" execute="pncag/engaged">
+    <!-- speed: reference = base + int(a_along) (autothrottle) or base (drop); throttle = trim + PI(error) -->
     <pid name="pncag/speed/along-int">
       <input>pncag/a/along-mps2</input><kp>0</kp><ki>1</ki><kd>0</kd>
     </pid>
-    <summer name="pncag/speed/ref-raw-mps">
-      <input>pncag/ref/speed-base-mps</input><input>pncag/speed/along-int</input>
-    </summer>
-    <pure_gain name="pncag/speed/ref-mps">
-      <input>pncag/speed/ref-raw-mps</input><gain>1</gain>
+    <fcs_function name="pncag/speed/ref-mps">
+      <function><sum><property>pncag/ref/speed-base-mps</property><property>pncag/speed/along-int</property></sum></function>
       <clipto><min>pncag/lim/speed-ref-min-mps</min><max>pncag/lim/speed-ref-max-mps</max></clipto>
-    </pure_gain>
-    <summer name="pncag/speed/err-mps">
-      <input>pncag/speed/ref-mps</input><input>-pncag/v/tas-mps</input>
-    </summer>
+    </fcs_function>
+    <fcs_function name="pncag/speed/err-mps">
+      <function><difference><property>pncag/speed/ref-mps</property>
+        <product><property>velocities/vtrue-fps</property><value>0.3048</value></product></difference></function>
+    </fcs_function>
     <pid name="pncag/speed/pi">
       <input>pncag/speed/err-mps</input>
       <kp>pncag/gain/v-kp</kp><ki>pncag/gain/v-ki</ki><kd>0</kd>
       <trigger>pncag/sat/throttle</trigger>
     </pid>
-    <summer name="pncag/speed/throttle-raw">
-      <input>pncag/trim/throttle</input><input>pncag/speed/pi</input>
-    </summer>
-    <pure_gain name="pncag/speed/throttle">
-      <input>pncag/speed/throttle-raw</input><gain>1</gain>
+    <fcs_function name="pncag/speed/throttle">
+      <function><sum><property>pncag/trim/throttle</property><property>pncag/speed/pi</property></sum></function>
       <clipto><min>pncag/lim/throttle-min</min><max>pncag/lim/throttle-max</max></clipto>
-    </pure_gain>
+    </fcs_function>
     <!-- anti-windup: hold only while the error pushes further into the limit -->
     <fcs_function name="pncag/sat/throttle">
       <function><or>
-        <and><gt><property>pncag/speed/throttle-raw</property><property>pncag/lim/throttle-max</property></gt>
+        <and><gt><sum><property>pncag/trim/throttle</property><property>pncag/speed/pi</property></sum><property>pncag/lim/throttle-max</property></gt>
              <gt><property>pncag/speed/err-mps</property><value>0</value></gt></and>
-        <and><lt><property>pncag/speed/throttle-raw</property><property>pncag/lim/throttle-min</property></lt>
+        <and><lt><sum><property>pncag/trim/throttle</property><property>pncag/speed/pi</property></sum><property>pncag/lim/throttle-min</property></lt>
              <lt><property>pncag/speed/err-mps</property><value>0</value></lt></and>
       </or></function>
     </fcs_function>

@@ -7,11 +7,13 @@ JSBSim property names here.
 Design
 ------
 The inner loops (bank, vertical path, sideslip, airspeed) run inside JSBSim's own step as
-the ``<system>`` ``aircraft/pncag_autopilot.xml`` (C++, every frame). Python writes the
+the ``<system>`` ``aircraft/pncag_autopilot.xml`` (C++; every frame, or at the profile's
+``[autopilot] rate_hz``). Python writes the
 acceleration command (a held ENU vector) when the guidance updates and reads one envelope
 flag per step. That keeps the per-step Python cost to a ``run()`` call and one property
 read, which is what makes the closed loop nearly as fast as bare JSBSim; it also keeps
-the loops testable through properties (every loop signal is a ``pncag/...`` property).
+the loops testable through properties (every loop signal a PID integrates, a limit flags or
+Python records is a ``pncag/...`` property).
 
 The model is loaded by :func:`pncag_fdm.fdm.model.load_model` (the model with the pncag systems
 added).
@@ -27,8 +29,8 @@ from pncag_fdm.core.errors import EnvelopeExit, ProfileError, TrimError
 from pncag_fdm.core.geodesy import LocalFrame
 from pncag_fdm.core.state import AircraftState
 from pncag_fdm.core.units import FT
-from pncag_fdm.fdm.model import jsbsim_module, load_model
-from pncag_fdm.fdm.profile import AirframeProfile
+from pncag_fdm.fdm.model import AUTOPILOT_SYSTEM, autopilot_components, autopilot_execrate, jsbsim_module, load_model
+from pncag_fdm.fdm.profile import AirframeProfile, find_aircraft_file
 from pncag_fdm.fdm.trim import STATES as TRIM_STATES
 from pncag_fdm.fdm.trim import newton_trim
 from pncag_fdm.guidance.types import GuidanceCommand
@@ -211,7 +213,9 @@ class JSBSimAircraft:
     frame:
         The scenario's local frame; positions and velocities are given and returned in it.
     dt_s:
-        JSBSim step, s (default 1/120).
+        JSBSim step, s (default 1/120). The autopilot's loops run every ``autopilot_execrate``
+        frames (from the profile's ``[autopilot] rate_hz``; every frame without it), at
+        ``autopilot_rate_hz``.
     along_track:
         ``"drop"``: the along-track component of the command is ignored and the autothrottle
         holds the airspeed set at :meth:`reset` (or by ``speed_cmd_mps``); ``"autothrottle"``:
@@ -249,6 +253,9 @@ class JSBSimAircraft:
         self.profile = profile
         self.frame = frame
         self.dt_s = float(dt_s)
+        #: frames per run of the autopilot's loops, and the rate they run at (Hz)
+        self.autopilot_execrate = autopilot_execrate(profile.autopilot_rate_hz, self.dt_s)
+        self.autopilot_rate_hz = 1.0 / (self.autopilot_execrate * self.dt_s)
         self.along_track = along_track
         self.trim_fallback = bool(trim_fallback)
         self.trim_method: str | None = None
@@ -273,6 +280,13 @@ class JSBSimAircraft:
         self._ever_reset = False
         self._ic_touched = False
         self._set_gains()
+        pm = self._fdm.get_property_manager()
+        # the loops' signals, zeroed at every engagement: a fresh FDM's values, so that a reused one
+        # starts its loops as a fresh one does (the loops read their anti-windup flags and the reference
+        # of the frame before; at a rate below the frame rate, what they held until their first run)
+        self._loop_nodes = tuple(
+            pm.get_node(name, False) for name in autopilot_components(find_aircraft_file(f"{AUTOPILOT_SYSTEM}.xml"))
+        )
 
     # ------------------------------------------------------------------ construction
     def _check_properties(self, extra: tuple[str, ...]) -> dict:
@@ -509,6 +523,8 @@ class JSBSimAircraft:
             self._set("atmosphere/turb-type", _TURB_TYPE_TUSTIN)
             self._set("atmosphere/turbulence/milspec/severity", severity)
             self._set("atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps", _WIND20_FPS[severity])
+        for node in self._loop_nodes:
+            node.set_double_value(0.0)
         self._set("pncag/engaged", 1.0)
         self._trimmed = True
 

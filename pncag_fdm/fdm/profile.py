@@ -11,7 +11,9 @@ A profile is a TOML file ``<name>.toml`` in an aircraft folder. Search order of
 
 A name that contains a path separator or ends in ``.toml`` is taken as a path.
 Units in the file carry their suffix (``_deg``, ``_mps``, ``_m``); the dataclasses
-hold SI and radians. Every key is required and unknown keys are errors; a bad
+hold SI and radians. Every key is required and unknown keys are errors, but for the
+optional ``[autopilot]`` table (``rate_hz``: the rate of the autopilot's loops, run every
+``round(jsbsim_rate / rate_hz)`` frames, at least one; without the table, every frame); a bad
 file raises :class:`~pncag_fdm.core.errors.ProfileError` naming the file, the key and
 what was expected.
 """
@@ -36,7 +38,7 @@ def default_search_dirs() -> tuple[Path, ...]:
     """The aircraft folders searched for a bare profile name (see module docstring)."""
     dirs: list[Path] = []
     env = os.environ.get(ENV_VAR, "")
-    dirs.extend(Path(p) for p in env.split(os.pathsep) if p)
+    dirs.extend(Path(p).absolute() for p in env.split(os.pathsep) if p)  # JSBSim reads them from its own folder
     dirs.append(Path(__file__).resolve().parents[2] / "aircraft")
     dirs.append(Path(sys.prefix) / "share" / "pncag_fdm" / "aircraft")
     return tuple(dirs)
@@ -146,6 +148,8 @@ class AirframeProfile:
     limits: Limits
     gains: Gains
     trim_envelope: TrimEnvelope
+    #: the rate of the autopilot's loops (``[autopilot] rate_hz``); None: every JSBSim frame
+    autopilot_rate_hz: float | None = None
 
 
 # ----------------------------------------------------------------------------- parsing
@@ -186,11 +190,12 @@ class _Reader:
             raise self.fail(key, "a table")
         return value
 
-    def check_keys(self, data: dict, prefix: str, allowed: Sequence[str]) -> None:
+    def check_keys(self, data: dict, prefix: str, allowed: Sequence[str], optional: Sequence[str] = ()) -> None:
+        """Every key of ``allowed`` present, none but those and ``optional``."""
         for k in data:
-            if k not in allowed:
+            if k not in allowed and k not in optional:
                 name = f"{prefix}.{k}" if prefix else k
-                raise self.fail(name, f"no such key (allowed: {', '.join(allowed)})")
+                raise self.fail(name, f"no such key (allowed: {', '.join((*allowed, *optional))})")
         for k in allowed:
             if k not in data:
                 name = f"{prefix}.{k}" if prefix else k
@@ -215,7 +220,7 @@ class _Reader:
 def parse_profile(data: dict, path: Path) -> AirframeProfile:
     """Validate a profile's parsed TOML ``data`` (read from ``path``, used in messages)."""
     r = _Reader(path)
-    r.check_keys(data, "", ("airframe", "throttle", "limits", "gains", "trim_envelope"))
+    r.check_keys(data, "", ("airframe", "throttle", "limits", "gains", "trim_envelope"), optional=("autopilot",))
 
     af = r.table(data, "airframe")
     r.check_keys(af, "airframe", ("name", "jsbsim_model", "description"))
@@ -287,6 +292,12 @@ def parse_profile(data: dict, path: Path) -> AirframeProfile:
         raise r.fail("trim_envelope.altitude_max_m", "a value above altitude_min_m")
     envelope = TrimEnvelope(**env_vals)
 
+    rate_hz = None
+    if "autopilot" in data:
+        ap = r.table(data, "autopilot")
+        r.check_keys(ap, "autopilot", ("rate_hz",))
+        rate_hz = r.number(ap, "autopilot", "rate_hz", lo=1.0, hi=10000.0)
+
     return AirframeProfile(
         name=name,
         jsbsim_model=model,
@@ -296,6 +307,7 @@ def parse_profile(data: dict, path: Path) -> AirframeProfile:
         limits=limits,
         gains=gains,
         trim_envelope=envelope,
+        autopilot_rate_hz=rate_hz,
     )
 
 

@@ -156,19 +156,39 @@ UPSET_SPEEDS = {"f16": (100.0, 150.0, 200.0), "A4": (100.0, 150.0, 200.0), "mq9"
 UPSET_CASES = [(name, v) for name, speeds in UPSET_SPEEDS.items() for v in speeds]
 
 
+def test_a_relative_aircraft_path_loads(tmp_path, monkeypatch):
+    """JSBSim reads the autopilot and the model from its own folder: a relative $PNCAG_AIRCRAFT_PATH entry
+    is taken from the working directory (a copy of the autopilot there is the one loaded)."""
+    import shutil
+
+    from pncag_fdm.fdm.profile import find_aircraft_file
+
+    (tmp_path / "mine").mkdir()
+    shutil.copy(find_aircraft_file("pncag_autopilot.xml"), tmp_path / "mine" / "pncag_autopilot.xml")
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("PNCAG_AIRCRAFT_PATH", "mine")
+    assert find_aircraft_file("pncag_autopilot.xml") == tmp_path / "mine" / "pncag_autopilot.xml"
+    state = _reset(_make("mq9"), speed=100.0)
+    assert state.velocity_mps[1] == pytest.approx(100.0, abs=0.1)
+
+
 @pytest.mark.parametrize("rate_hz", [120.0, 60.0])
 def test_the_autopilot_integrates_at_the_frame_rate_it_flies(rate_hz):
-    """The along-track integrator (``ki`` = 1, JSBSim's second-order Adams-Bashforth) holds T + dt/2 after
-    T seconds of a 1 m/s^2 along-track command, at any JSBSim rate: the first step adds 1.5 dt, each next
-    one dt. JSBSim's components take their step from the executive when they are built, so a model loaded
-    at the default 1/120 s and flown at 1/60 s would integrate at half the rate. The tolerance, 1e-6
-    relative, covers the along-track share of a northward command while the heading stays within 1e-3 rad.
+    """The along-track integrator (``ki`` = 1, JSBSim's second-order Adams-Bashforth) holds (m + 1/2) dt_l
+    after m runs of the loops of step dt_l under a 1 m/s^2 along-track command, at any JSBSim rate: the
+    first run adds 1.5 dt_l, each next one dt_l; the loops run every ``autopilot_execrate`` frames, the
+    first time at that frame. JSBSim's components take their step from the executive when they are built,
+    so a model loaded at the default 1/120 s and flown at 1/60 s would integrate at half the rate. The
+    tolerance, 1e-6 relative, covers the along-track share of a northward command while the heading stays
+    within 1e-3 rad.
     """
     ac = _make(dt_s=1.0 / rate_hz, along_track="autothrottle")
     _reset(ac)
     ac.set_command(accel_enu_mps2=(0.0, 1.0, 0.0))
-    ac.run(int(round(2.0 * rate_hz)))
-    expected = 2.0 + 0.5 / rate_hz
+    frames = int(round(2.0 * rate_hz))
+    ac.run(frames)
+    runs = frames // ac.autopilot_execrate
+    expected = (runs + 0.5) * ac.autopilot_execrate / rate_hz
     assert ac._fdm.get_property_value("pncag/speed/along-int") == pytest.approx(expected, rel=1e-6)
 
 

@@ -111,8 +111,12 @@ def _f16_text():
         (lambda s: s.replace("engines = 1", 'engines = "one"'), "throttle.engines", "integer"),
         (lambda s: s.replace("cmd_max = 0.5 ", "cmd_max = 0.8 "), "throttle.cmd_max", "afterburner"),
         (lambda s: s.replace("bank_max_deg = 45.0", "bank_max_deg = 95.0"), "limits.bank_max_deg", "deg"),
+        (lambda s: s.replace("rate_hz = 60.0", "rate_hz = 0.0"), "autopilot.rate_hz", "a number in [1, 10000]"),
+        (lambda s: s.replace("rate_hz = 60.0", 'rate_hz = "fast"'), "autopilot.rate_hz", "a finite number"),
+        (lambda s: s.replace("rate_hz = 60.0", "rate = 60.0"), "autopilot.rate", "no such key"),
+        (lambda s: s.replace("[autopilot]", "[autopilots]"), "autopilots", "no such key (allowed: airframe,"),
     ],
-    ids=["unknown", "missing", "type", "afterburner", "range"],
+    ids=["unknown", "missing", "type", "afterburner", "range", "rate-range", "rate-type", "rate-key", "section"],
 )
 def test_bad_profile_names_file_key_and_expectation(tmp_path, edit, key, expected):
     path = _write(tmp_path, edit(_f16_text()))
@@ -121,6 +125,13 @@ def test_bad_profile_names_file_key_and_expectation(tmp_path, edit, key, expecte
     msg = str(info.value)
     assert str(path) in msg and f"'{key}'" in msg and expected in msg
     assert "\n" not in msg
+
+
+def test_the_autopilot_table_is_optional_and_without_it_the_loops_run_every_frame(tmp_path):
+    text = _f16_text()
+    assert load_profile("f16").autopilot_rate_hz == 60.0
+    path = _write(tmp_path, text[: text.index("[autopilot]")])
+    assert load_profile(path).autopilot_rate_hz is None
 
 
 def test_invalid_toml_and_missing_file(tmp_path):
