@@ -337,12 +337,19 @@ def main() -> None:
     ap.add_argument("--source", type=int, default=10, help="encounters of the radar source's line (0: none)")
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--cases", default=",".join(CASES), help=f"comma-separated, of {', '.join(CASES)}")
+    ap.add_argument("--cases", default=",".join(CASES), help=f"comma-separated, of {', '.join(CASES)} ('': none)")
     args = ap.parse_args()
     cases = [c for c in args.cases.split(",") if c]
     unknown = [c for c in cases if c not in CASES]
     if unknown:
         ap.error(f"--cases: unknown case {unknown[0]!r}; expected some of {', '.join(CASES)}")
+    if cases and args.encounters < 1:
+        ap.error(f"--encounters: at least 1 for the cases' lines, got {args.encounters} (--cases '' flies none)")
+    for flag in ("scalar", "jsbsim", "jsbsim_flights", "draws", "source"):
+        if getattr(args, flag) < 0:
+            ap.error(f"--{flag.replace('_', '-')}: 0 or more, got {getattr(args, flag)}")
+    if args.rounds < 1:
+        ap.error(f"--rounds: at least 1, got {args.rounds}")
     for name in cases:
         bench_case(name, args.encounters, args.scalar, args.rounds, args.seed)
     if args.jsbsim > 0:

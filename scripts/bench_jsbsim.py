@@ -17,9 +17,11 @@ In one process:
     (b) - (e) over the guidance updates the Python side's (state read, law, recording).
 The five are timed in turns, ``--repeat`` rounds of (a)-(e), so that a change of the
 machine's load cannot tilt a ratio; each ratio is the median over the rounds with its spread
-``[min, max]``. Then a real ``pncag run`` of a 3D paper case in a new process, end to end
-(interpreter start, imports, model load, trim, the flight and the writing of its folder). The
-last line is ``closed-loop/bare ratio: R`` (rate of (b) over rate of (a), the median).
+``[min, max]``. Then (b) again with its parts timed (:func:`python_parts`): the law, the information
+source, the command, the state and record reads, the loop, the result, and JSBSim's frames. Then a
+real ``pncag run`` of a 3D paper case in a new process, end to end (interpreter start, imports, model
+load, trim, the flight and the writing of its folder). The last line is ``closed-loop/bare ratio: R``
+(rate of (b) over rate of (a), the median).
 """
 
 from __future__ import annotations
@@ -128,6 +130,87 @@ def run_encounter(aircraft: JSBSimAircraft, name: str, sensor: str | None = None
     return time.perf_counter() - t0, float(result.t[-1])
 
 
+class _Proxy:
+    """``obj`` with some of its methods replaced by ``methods`` (``__call__`` among them, for a callable)."""
+
+    def __init__(self, obj, **methods) -> None:
+        self._obj = obj
+        self._methods = methods
+
+    def __call__(self, *args, **kwargs):
+        return self._methods["__call__"](*args, **kwargs)
+
+    def __getattr__(self, name):
+        return self._methods[name] if name in self._methods else getattr(self._obj, name)
+
+
+class _Parts:
+    """Exclusive wall time of selected functions (time in a part less the parts it calls)."""
+
+    def __init__(self) -> None:
+        self.total: dict[str, float] = {}
+        self._stack: list[float] = []
+
+    def wrap(self, part: str, fn):
+        def timed(*args, **kwargs):
+            t0 = time.perf_counter()
+            self._stack.append(0.0)
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                dt = time.perf_counter() - t0
+                inner = self._stack.pop()
+                self.total[part] = self.total.get(part, 0.0) + dt - inner
+                if self._stack:
+                    self._stack[-1] += dt
+
+        return timed
+
+
+def python_parts(aircraft: JSBSimAircraft, name: str, sensor: str | None = None) -> tuple[dict[str, float], int]:
+    """Where one closed-loop encounter's time goes: each part's exclusive wall time (s) and the guidance updates.
+
+    The parts: ``frames`` (JSBSim's steps with the envelope check, :meth:`JSBSimAircraft.run`), ``law`` (the
+    law's step), ``source`` (the information source), ``command`` (the command bounded, projected and
+    written), ``state and record`` (the state and the per-update sample read from JSBSim), ``result`` (the
+    arrays and columns built after the flight) and ``loop`` (the rest of :func:`pncag_fdm.sim.loop.simulate`).
+    Each timed call adds the timer's own cost (about a microsecond) to its part.
+    """
+    from unittest import mock
+
+    import pncag_fdm.sim.loop as loop
+    from pncag_fdm.core.randomness import RunSeeds
+    from pncag_fdm.fdm.ownship import JSBSimOwnship
+    from pncag_fdm.guidance.registry import build_law
+    from pncag_fdm.scenarios.loader import load_scenario
+    from pncag_fdm.sim.sources import information_source
+
+    sc = load_scenario(name)
+    parts = _Parts()
+    law = build_law(sc, None)
+    law = _Proxy(law, step=parts.wrap("law", law.step))
+    source = information_source(sc, sensor, RunSeeds(0, ())) or loop.truth_source(sc)
+    source = _Proxy(source, __call__=parts.wrap("source", source))
+    own = JSBSimOwnship(aircraft.profile, frame=aircraft.frame, along_track=sc.along_track, aircraft=aircraft)
+    patches = [
+        mock.patch.object(JSBSimAircraft, "run", parts.wrap("frames", JSBSimAircraft.run)),
+        mock.patch.object(JSBSimAircraft, "sample", parts.wrap("state and record", JSBSimAircraft.sample)),
+        mock.patch.object(JSBSimAircraft, "state", parts.wrap("state and record", JSBSimAircraft.state)),
+        mock.patch.object(JSBSimAircraft, "set_command", parts.wrap("command", JSBSimAircraft.set_command)),
+        mock.patch.object(JSBSimOwnship, "set_command", parts.wrap("command", JSBSimOwnship.set_command)),
+        mock.patch.object(loop, "build_result", parts.wrap("result", loop.build_result)),
+    ]
+    for p in patches:
+        p.start()
+    try:
+        simulate = parts.wrap("loop", loop.simulate)
+        result = simulate(sc, own, law=law, model_name="jsbsim", intruder_source=source)
+    finally:
+        for p in reversed(patches):
+            p.stop()
+    return parts.total, len(result.columns["t_s"]) - 1  # one row per guidance update, and the initial one
+
+
 def _ratio(num: list[float], den: list[float]) -> str:
     """Median and spread over the rounds of the rate ratio whose wall times are ``den`` / ``num``."""
     r = [d / n for n, d in zip(num, den, strict=True)]
@@ -200,6 +283,15 @@ def main(argv: list[str] | None = None) -> int:
         f"{statistics.median(py_us):.1f} us per guidance update [{min(py_us):.1f}, {max(py_us):.1f}]"
     )
     print(f"tracked/perfect-information closed loop: {_ratio(t_tr, t_cl)}")
+    runs = [python_parts(aircraft, args.scenario) for _ in range(args.repeat)]
+    names = ("law", "source", "command", "state and record", "loop", "result", "frames")
+    best = {k: min(total.get(k, 0.0) / n for total, n in runs) * 1e6 for k in names}
+    print(
+        "by part, us per guidance update (the least of the rounds; each timed call adds about 1 us): "
+        + ", ".join(f"{k} {best[k]:.1f}" for k in names[:-1])
+        + f"; JSBSim's {GUIDANCE_STEPS} frames with the envelope check {best['frames']:.1f}"
+    )
+    print(f"autopilot loops: every {aircraft.autopilot_execrate} frames ({aircraft.autopilot_rate_hz:.0f} Hz)")
     print(
         f"pncag run {args.scenario_3d} --out DIR, end to end in a new process: {t_e2e:.2f} s wall "
         f"(up to {sim_3d.duration_s:.0f} s simulated)"

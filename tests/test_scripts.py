@@ -30,6 +30,25 @@ def test_bench_jsbsim_prints_its_ratio():
     out = _script("bench_jsbsim.py", "--repeat", "1", "--scenario", "paper-2d-case3", "--scenario-3d", "paper-2d-case1")
     last = out.strip().splitlines()[-1]
     assert re.fullmatch(r"closed-loop/bare ratio: \d+\.\d\d \(spread \[\d+\.\d\d, \d+\.\d\d\]\)", last)
+    parts = r"law [\d.]+, source [\d.]+, command [\d.]+, state and record [\d.]+, loop [\d.]+, result [\d.]+"
+    assert re.search(rf"^by part, us per guidance update .*: {parts}; JSBSim's 6 frames .* [\d.]+$", out, flags=re.M)
+    assert re.search(r"^autopilot loops: every 2 frames \(60 Hz\)$", out, flags=re.M)
+
+
+def test_bench_jsbsim_parts_count_each_call_once(monkeypatch):
+    """The parts' accounting: a part's time is its own, less the parts it calls (a fake clock of 1 s a tick)."""
+    sys.path.insert(0, str(ROOT / "scripts"))
+    try:
+        import bench_jsbsim
+    finally:
+        sys.path.remove(str(ROOT / "scripts"))
+    ticks = iter(range(100))
+    monkeypatch.setattr(bench_jsbsim.time, "perf_counter", lambda: float(next(ticks)))
+    parts = bench_jsbsim._Parts()
+    inner = parts.wrap("inner", lambda: None)  # 1 tick
+    outer = parts.wrap("outer", lambda: (inner(), inner()))  # 5 ticks in all: two inner calls of 1 and its own 3
+    outer()
+    assert parts.total == {"inner": 2.0, "outer": 3.0}
 
 
 def test_tracker_consistency_script_small():
@@ -205,6 +224,22 @@ def test_bench_compile_refuses_an_unknown_case_in_one_line():
                           capture_output=True, text=True, timeout=120, cwd=ROOT)  # fmt: skip
     assert proc.returncode == 2 and proc.stdout == ""
     assert proc.stderr.strip() == "bench_compile.py: --cases: expected truth, radar, adsb or radar+adsb, not 'lidar'"
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (("--encounters", "0"), "--encounters: at least 1 for the cases' lines, got 0 (--cases '' flies none)"),
+        (("--cases", "", "--draws", "-1"), "--draws: 0 or more, got -1"),
+        (("--cases", "", "--rounds", "0"), "--rounds: at least 1, got 0"),
+    ],
+)
+def test_bench_campaign_refuses_counts_it_cannot_fly(args, message):
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / "bench_campaign.py"), *args], capture_output=True, text=True, cwd=ROOT
+    )
+    assert proc.returncode == 2 and proc.stdout == ""
+    assert proc.stderr.strip().splitlines()[-1] == f"bench_campaign.py: error: {message}"
 
 
 def test_bench_campaign_times_a_jsbsim_campaign_flight_against_bare_jsbsim_and_its_parts():
