@@ -182,6 +182,13 @@ def max_command_jump(result) -> float:
     return float(np.max(np.linalg.norm(np.diff(a, axis=0), axis=1)))
 
 
+def resolved_vertically(figures) -> bool:
+    """Whether a flown conflict was resolved in the vertical plane: more time avoiding vertically than
+    horizontally (``figures``: a summary or a campaign row, with ``time_avoiding_vertically_s`` and
+    ``time_avoiding_horizontally_s``)."""
+    return figures["time_avoiding_vertically_s"] > figures["time_avoiding_horizontally_s"]
+
+
 def conflict_figures(result) -> dict:
     """The figures a sweep reports for one flown conflict."""
     from ..evaluation.metrics import summarize
@@ -193,7 +200,7 @@ def conflict_figures(result) -> dict:
         "nmac": s["nmac"],
         "time_avoiding_vertically_s": s["time_avoiding_vertically_s"],
         "time_avoiding_horizontally_s": s["time_avoiding_horizontally_s"],
-        "resolved_vertically": s["time_avoiding_vertically_s"] > s["time_avoiding_horizontally_s"],
+        "resolved_vertically": resolved_vertically(s),
         "max_accel_cmd_avoidance_mps2": s["max_accel_cmd_avoidance_mps2"],
         "max_command_jump_mps2": max_command_jump(result),
         "mode_switches": s["mode_switches"],

@@ -18,6 +18,7 @@ from pathlib import Path
 
 from ..core.atomic import atomic_write_text
 from ..core.errors import PncagError, TrimError
+from .conflicts import resolved_vertically
 
 PAPER_CASES = (
     ("paper-2d-case1", "Fig. 4"),
@@ -87,8 +88,7 @@ def table_markdown(rows: list[dict]) -> str:
 def _main_figure(case: str, rows: list[dict]) -> str:
     """The figure that shows the case's avoidance: the altitude profile for a vertical one."""
     pm = next(r for r in rows if r["case"] == case and r["model"] == "point-mass")
-    vertical = pm["time_avoiding_vertically_s"] > pm["time_avoiding_horizontally_s"]
-    return "comparison_altitude.png" if vertical else "comparison_top_view.png"
+    return "comparison_altitude.png" if resolved_vertically(pm) else "comparison_top_view.png"
 
 
 def readme_section(rows: list[dict], out: Path, readme: Path) -> str:

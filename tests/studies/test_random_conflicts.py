@@ -19,6 +19,7 @@ from pncag_fdm.studies.conflicts import (
     conflict_scenario,
     draw_conflict,
     fly_conflict,
+    resolved_vertically,
     to_toml,
 )
 
@@ -76,7 +77,7 @@ def _compiled_sweep_3d(count: int) -> list[dict]:
         row = compiled.fly(conflict_scenario(draw_conflict("3d", 0, i)[0]), "pncag", sensor="truth")
         rows.append({
             "min_normalized_separation": row["min_normalized_separation"], "nmac": row["nmac"],
-            "resolved_vertically": row["time_avoiding_vertically_s"] > row["time_avoiding_horizontally_s"],
+            "resolved_vertically": resolved_vertically(row),
         })  # fmt: skip
     return rows
 
