@@ -36,7 +36,6 @@ AUTOPILOT_SYSTEM = "pncag_autopilot"
 ENGAGED = "pncag/engaged"
 #: the component whose output is the throttle command of every engine
 THROTTLE = "pncag/speed/throttle"
-_COMPONENTS = ("pure_gain", "fcs_function", "summer", "pid", "lead_lag_filter", "lag_filter", "switch", "integrator")
 
 
 def jsbsim_module():
@@ -111,7 +110,7 @@ def autopilot_components(autopilot_file: Path) -> tuple[str, ...]:
         for channel in root.iter("channel")
         if channel.get("execute") == ENGAGED
         for comp in channel
-        if comp.tag in _COMPONENTS
+        if comp.get("name")  # a component: every child of a channel is one, named by its output property
     )
 
 

@@ -345,21 +345,21 @@ def step_pncag(up, lp, mem, seen, nslot, coast, t, x, y, z, vx, vy, vz):
             hit = in_cylinder_conflict(rx, ry, e[3] - z, vrx, vry, vz - e[6], r_c, h_c)
         else:
             hit = _in_cone(rx, ry, vrx, vry, rng, r_c)
-        if not hit:  # no conflict (the test below, without the times it would not need)
+        if not hit:  # no conflict: nothing below is needed
             mem[M_PENDING + i] = np.nan
             continue
         tc = _time_to_cpa(dim3, e, x, y, z, vx, vy, vz)
         t_u = tc
-        if aware and hit and up[_U.lookahead_to] > 0.0:  # the tracks' times count to the predicted loss
+        if aware and up[_U.lookahead_to] > 0.0:  # the tracks' times count to the predicted loss
             h_u = rh if not dim3 or math.isnan(h_i) else h_i
             t_u = _time_to_loss(rx, ry, e[3] - z, vrx, vry, vz - e[6], r_c, h_u, lp[_L.horizon], dim3)
         far = False  # a track beyond the tracks' look-ahead, within the far one, whose estimate is in conflict
-        if aware and hit and t_u > up[_U.lookahead_s] and t_u <= up[_U.far_lookahead_s]:
+        if aware and t_u > up[_U.lookahead_s] and t_u <= up[_U.far_lookahead_s]:
             if dim3:
                 far = in_cylinder_conflict(rx, ry, e[3] - z, vrx, vry, vz - e[6], rp, rh)
             else:
                 far = _in_cone(rx, ry, vrx, vry, rng, rp)
-        if not (hit and tc <= lp[_L.lookahead]) or (aware and t_u > up[_U.lookahead_s] and not far):
+        if not tc <= lp[_L.lookahead] or (aware and t_u > up[_U.lookahead_s] and not far):
             mem[M_PENDING + i] = np.nan  # no conflict, or (a track) beyond the tracks' look-ahead
             continue
         if aware:  # a tracked conflict: taken once confirmed

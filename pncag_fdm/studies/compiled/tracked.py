@@ -898,11 +898,9 @@ def carry_estimates(run, base, seen, t, covariance):
         for c in range(3):
             seen[s_, 1 + c] = base[e, 1 + c] + base[e, 4 + c] * dt
             seen[s_, 4 + c] = base[e, 4 + c]
-        if not covariance:
-            pass
-        elif dt > 0.0:
+        if covariance and dt > 0.0:
             carry_covariance(base[e], dt, seen[s_])
-        else:
+        elif covariance:
             for c in range(7, 43):
                 seen[s_, c] = base[e, c]
         seen[s_, 43] = base[e, 43]
