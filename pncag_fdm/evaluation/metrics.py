@@ -337,6 +337,10 @@ def summarize(result) -> dict:
     return summary
 
 
+#: the value types :func:`flatten_summary` keeps as they are (exactly these types, not subclasses)
+_PLAIN = frozenset((float, int, bool, str, type(None)))
+
+
 def flatten_summary(summary: dict) -> dict:
     """A nested summary as one flat row of scalars (``str``, ``int``, ``float``, ``bool`` or ``None``).
 
@@ -348,6 +352,9 @@ def flatten_summary(summary: dict) -> dict:
     row: dict = {}
 
     def put(key, value):
+        if type(value) in _PLAIN:  # the common case first: a scalar, kept as it is
+            row[key] = value
+            return
         if isinstance(value, dict):
             raise TypeError(f"nested table under {key!r}")
         if isinstance(value, list | tuple):

@@ -58,7 +58,12 @@ IDENTITY = (
     Column("draw", "int", "which draw of the encounter was flown: 0 the first, k the k-th redraw"),
     Column("rejected", "bool", "no draw of the encounter could start: the row holds no flight (error says why)"),
     Column("error", "str", "why the flight has no figures (empty when it flew)"),
-    Column("engine", "str", "what flew it: compiled (pncag_fdm.studies.compiled) or scalar (pncag_fdm.sim.loop)"),
+    Column(
+        "engine",
+        "str",
+        "what flew it: compiled (pncag_fdm.studies.compiled), scalar (pncag_fdm.sim.loop) or "
+        "compiled-update (JSBSim, the law's update compiled: pncag_fdm.studies.compiled.jsbsim_loop)",
+    ),
 )
 
 #: the well-clear definitions' names (pncag_fdm.evaluation.metrics.WELL_CLEAR)

@@ -277,6 +277,7 @@ class JSBSimAircraft:
         # bound getters of the per-update reads (state and sample), in their order
         self._state_getters = tuple(g[name].get_double_value for name in _STATE_PROPS)
         self._sample_getters = tuple(g[name].get_double_value for name in _SAMPLE_PROPS)
+        self._cmd_setters = tuple(g[f"pncag/cmd/a-{axis}-mps2"].set_double_value for axis in ("east", "north", "up"))
         self._ever_reset = False
         self._ic_touched = False
         self._set_gains()
@@ -580,6 +581,24 @@ class JSBSimAircraft:
             if not math.isfinite(v) or v <= 0.0:
                 raise ValueError(f"speed_cmd_mps must be positive and finite, got {speed_cmd_mps!r}")
             self._set("pncag/ref/speed-base-mps", v - self._get("pncag/speed/along-int"))
+
+    def write_command(self, accel_enu_mps2: tuple[float, float, float], east: float, north: float, up: float) -> None:
+        """Write a command already checked and projected by the caller: ``accel_enu_mps2`` (finite) as
+        :meth:`set_command` would project it with :attr:`jacobian`, into the local geodetic ``east``, ``north``,
+        ``up`` the autopilot reads. For a loop that computes the projection itself (compiled,
+        :mod:`pncag_fdm.studies.compiled.jsbsim_loop`); no check here."""
+        self._cmd_enu = accel_enu_mps2
+        self._cmd_setters[0](east)
+        self._cmd_setters[1](north)
+        self._cmd_setters[2](up)
+
+    @property
+    def jacobian(self) -> tuple[float, float, float, float]:
+        """``(j00, j01, j10, j11)``: the projection's Jacobian at the last :meth:`state` (columns the image of a
+        1 m step east and north), what :meth:`set_command` projects a command with."""
+        if self._jac is None:
+            self.state()
+        return self._jac
 
     def set_wind(self, wind_enu_mps: Sequence[float]) -> None:
         """Change the constant wind (local ENU, m/s) from now on, e.g. for a gust."""

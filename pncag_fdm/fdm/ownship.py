@@ -47,6 +47,10 @@ class JSBSimOwnship:
         Environment applied at every :meth:`reset`.
     aircraft:
         An existing :class:`JSBSimAircraft` to reuse (one FDM per worker); built when ``None``.
+    telemetry:
+        Record the airframe's :data:`JSBSimAircraft.SAMPLE_COLUMNS` and ``sat_command`` at every sample
+        (default). Without, a sample reads the state alone and :meth:`telemetry_columns` is empty: what a
+        campaign flight that keeps no trajectory needs (its row reads the state and the commands only).
     """
 
     def __init__(
@@ -60,6 +64,7 @@ class JSBSimOwnship:
         turbulence_severity: int = 0,
         turbulence_seed: int = 0,
         aircraft: JSBSimAircraft | None = None,
+        telemetry: bool = True,
     ):
         if along_track not in ("drop", "autothrottle"):
             raise ValueError(f"along_track must be 'drop' or 'autothrottle', got {along_track!r}")
@@ -73,6 +78,7 @@ class JSBSimOwnship:
         self._samples: list[tuple[float, ...]] = []
         self._sat: list[float] = []
         self._sat_now = 0.0
+        self.telemetry = bool(telemetry)
         lim = self.aircraft.profile.limits
         self._a_h_max = G0 * math.tan(lim.bank_max_rad)
         self._a_v_band = ((lim.load_factor_min - 1.0) * G0, (lim.load_factor_max - 1.0) * G0)
@@ -82,12 +88,18 @@ class JSBSimOwnship:
         self.aircraft.reset(
             position_m=position_m, speed_mps=speed_mps, psi_rad=psi_rad, gamma_rad=gamma_rad, **self._env
         )
-        st, values = self.aircraft.sample()
+        st, values = self._sample()
         self._samples = [values]
         self._sat = [0.0]
         self._sat_now = 0.0
         self._state = st
         return st
+
+    def _sample(self) -> tuple[AircraftState, tuple[float, ...]]:
+        """The state and, with telemetry, the sample's values (without, an empty tuple)."""
+        if self.telemetry:
+            return self.aircraft.sample()
+        return self.aircraft.state(), ()
 
     def state(self) -> AircraftState:
         return self._state
@@ -118,6 +130,19 @@ class JSBSimOwnship:
         self._sat_now = 1.0 if sat else 0.0
         self.aircraft.set_command(accel_enu_mps2=a)
 
+    @property
+    def command_bounds(self) -> tuple[float, float, float]:
+        """The seam's bounds, m/s^2: the horizontal normal component's ``g tan(bank_max)`` and the vertical
+        component's band ``[(n_min - 1) g, (n_max - 1) g]`` (:meth:`bounded`)."""
+        return self._a_h_max, self._a_v_band[0], self._a_v_band[1]
+
+    def write_command(self, accel_enu, saturated: bool, east: float, north: float, up: float) -> None:
+        """:meth:`set_command` for a command already bounded and projected by the caller (``accel_enu`` the
+        bounded ENU vector, ``saturated`` whether the bound acted, ``east``, ``north``, ``up`` its projection):
+        :meth:`JSBSimAircraft.write_command`."""
+        self._sat_now = 1.0 if saturated else 0.0
+        self.aircraft.write_command(accel_enu, east, north, up)
+
     def advance(self, n_steps: int) -> list[tuple[float, ...]]:
         """Fly ``n_steps`` frames; one row ``(t, x, y, z, vx, vy, vz)`` at the end.
 
@@ -129,7 +154,7 @@ class JSBSimOwnship:
             ac.run(n_steps)
         except EnvelopeExit as exc:
             try:
-                st, values = ac.sample()
+                st, values = self._sample()
             except EnvelopeExit:
                 exc.rows = []
                 raise exc from None
@@ -137,14 +162,16 @@ class JSBSimOwnship:
             self._sat.append(self._sat_now)
             exc.rows = [(ac.time_s, *st.position_m, *st.velocity_mps)]
             raise
-        st, values = ac.sample()
+        st, values = self._sample()
         self._state = st
         self._samples.append(values)
         self._sat.append(self._sat_now)
         return [(ac.time_s, *st.position_m, *st.velocity_mps)]
 
     def telemetry_columns(self) -> dict[str, list[float]]:
-        """The recorded samples as columns, the initial sample first."""
+        """The recorded samples as columns, the initial sample first (none without telemetry)."""
+        if not self.telemetry:
+            return {}
         names = JSBSimAircraft.SAMPLE_COLUMNS
         cols = {name: [s[i] for s in self._samples] for i, name in enumerate(names)}
         cols["sat_command"] = list(self._sat)

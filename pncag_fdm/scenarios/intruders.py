@@ -9,6 +9,7 @@ radians; ``psi`` from east toward north.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 from typing import Protocol
@@ -54,9 +55,9 @@ class Intruder:
     cooperative: bool = True
     turn_rate_rad_s: float = 0.0
 
-    @property
+    @functools.cached_property
     def velocity_mps(self) -> Vec3:
-        """Initial velocity (the velocity throughout, without a turn)."""
+        """Initial velocity (the velocity throughout, without a turn); reckoned once (the fields are frozen)."""
         return velocity_from_angles(self.speed_mps, self.psi_rad, self.gamma_rad)
 
     def state_at(self, t_s: float) -> AircraftState:

@@ -91,18 +91,10 @@ def simulate(
     dt = model.dt_s
     per_update = max(1, round(1.0 / (scenario.rate_hz * dt)))
     total = math.ceil(scenario.duration_s / dt - 1e-9)
-    gx, gy, gz = own0.goal_m
-    goal_r2 = scenario.goal_radius_m**2
     rows = [(0.0, *own.position_m, *own.velocity_mps)]
     cmds: list[tuple] = []
     record = source.records_estimates
-    n_int = len(scenario.intruders)
-    nan6 = (math.nan,) * 6
-    seen_rows: list[tuple] = []
-    seen_t: list[float] = []
-    threat_owner: list[int] = []
-    slot_owner: dict[int, int] = {}
-    horizontal = scenario.guidance.law == "2d"
+    records = EstimateRecord(scenario)
     memory = law.initial_memory()
     end_reason = "duration"
     k = 0
@@ -111,16 +103,7 @@ def simulate(
         seen = source(t, own)
         command, memory = law.step(own, seen, memory, t_s=t)
         if record:
-            slots, owner = associate_tracks(seen, [intr.state_at(t) for intr in scenario.intruders], horizontal)
-            est = []
-            for i in range(n_int):
-                e = None if slots[i] < 0 else seen[slots[i]]
-                est.extend(nan6 if e is None else (*e.position_m, *e.velocity_mps))
-            seen_rows.append(tuple(est) + tuple(slots))
-            # a track keeps its intruder: the threat's owner also while the law coasts it (no entry now)
-            slot_owner.update((slot, i) for slot, i in enumerate(owner) if i >= 0)
-            threat_owner.append(-1 if command.threat is None else slot_owner.get(command.threat, -1))
-            seen_t.append(t)
+            records.add(t, seen, command.threat)
         crow = command_row(command, command.accel_enu())
         model.set_command(command)
         n = min(per_update, total - k)
@@ -129,28 +112,77 @@ def simulate(
         except EnvelopeExit as exc:
             block = list(exc.rows)
             end_reason = exc.reason
-        if block and not all(map(math.isfinite, block[-1])):  # a NaN or an infinity stays to the block's end
-            block = block[: next(j for j, r in enumerate(block) if not all(map(math.isfinite, r)))]
-            end_reason = "non-finite"
-        reached = None
-        # the goal can only be reached in this block if it is within the distance flown
-        r0 = rows[-1]
-        reach = scenario.goal_radius_m + n * dt * (abs(r0[4]) + abs(r0[5]) + abs(r0[6])) * 2.0
-        dx, dy, dz = r0[1] - gx, r0[2] - gy, r0[3] - gz
-        for j, r in enumerate(block if dx * dx + dy * dy + dz * dz <= reach * reach else ()):
-            dx, dy, dz = r[1] - gx, r[2] - gy, r[3] - gz
-            if dx * dx + dy * dy + dz * dz <= goal_r2:
-                reached = j
-                break
-        if reached is not None:
-            block = block[: reached + 1]
-            end_reason = "goal"
+        block, end_reason = settle_block(scenario, block, rows[-1], n * dt, end_reason)
         rows.extend(block)
         cmds.append((crow, len(block)))
         k += n
         if end_reason != "duration":
             break
         own = model.state()
+    return finish_result(scenario, model, model_name, law.name, rows, cmds, end_reason, records if record else None)
+
+
+def settle_block(scenario: Scenario, block: list, r0: tuple, span_s: float, end_reason: str) -> tuple[list, str]:
+    """A block of samples flown ``span_s`` after the sample ``r0``, cut at a non-finite sample or where the goal
+    is reached, with the flight's end reason then."""
+    if block and not all(map(math.isfinite, block[-1])):  # a NaN or an infinity stays to the block's end
+        block = block[: next(j for j, r in enumerate(block) if not all(map(math.isfinite, r)))]
+        end_reason = "non-finite"
+    gx, gy, gz = scenario.ownship.goal_m
+    goal_r2 = scenario.goal_radius_m**2
+    # the goal can only be reached in this block if it is within the distance flown
+    reach = scenario.goal_radius_m + span_s * (abs(r0[4]) + abs(r0[5]) + abs(r0[6])) * 2.0
+    dx, dy, dz = r0[1] - gx, r0[2] - gy, r0[3] - gz
+    for j, r in enumerate(block if dx * dx + dy * dy + dz * dz <= reach * reach else ()):
+        dx, dy, dz = r[1] - gx, r[2] - gy, r[3] - gz
+        if dx * dx + dy * dy + dz * dz <= goal_r2:
+            return block[: j + 1], "goal"
+    return block, end_reason
+
+
+class EstimateRecord:
+    """What a flight on tracks records at each guidance update beside the truth: each intruder's associated
+    entry (:func:`associate_tracks`) and its estimate, and the intruder of the law's threat."""
+
+    def __init__(self, scenario: Scenario) -> None:
+        self.scenario = scenario
+        self.n_int = len(scenario.intruders)
+        self.horizontal = scenario.guidance.law == "2d"
+        self.rows: list[tuple] = []
+        self.times: list[float] = []
+        self.threat_owner: list[int] = []
+        self._slot_owner: dict[int, int] = {}
+
+    def add(self, t: float, seen: Sequence[AircraftState | None], threat: int | None) -> None:
+        """The update at ``t``: the entries ``seen`` and the slot of the law's threat (``None``: none)."""
+        truths = [intr.state_at(t) for intr in self.scenario.intruders]
+        slots, owner = associate_tracks(seen, truths, self.horizontal)
+        est = []
+        for i in range(self.n_int):
+            e = None if slots[i] < 0 else seen[slots[i]]
+            est.extend(_NAN6 if e is None else (*e.position_m, *e.velocity_mps))
+        self.rows.append(tuple(est) + tuple(slots))
+        # a track keeps its intruder: the threat's owner also while the law coasts it (no entry now)
+        self._slot_owner.update((slot, i) for slot, i in enumerate(owner) if i >= 0)
+        self.threat_owner.append(-1 if threat is None else self._slot_owner.get(threat, -1))
+        self.times.append(t)
+
+
+_NAN6 = (math.nan,) * 6
+
+
+def finish_result(
+    scenario: Scenario,
+    model: OwnshipModel,
+    model_name: str,
+    law_name: str,
+    rows: list[tuple],
+    cmds: list[tuple],
+    end_reason: str,
+    records: EstimateRecord | None,
+) -> SimulationResult:
+    """The result of a flight from its samples ``rows`` and its commands ``cmds`` (``(row, samples held)`` per
+    guidance update), with the estimates ``records`` of a flight on tracks (``None``: none)."""
     # one command (and one view of the intruders) per guidance update, held over its steps;
     # the initial sample carries the first
     counts = np.array([c for _, c in cmds], dtype=int)
@@ -160,17 +192,18 @@ def simulate(
     result = build_result(
         scenario, model_name, rows, np.repeat(per_update, counts, axis=0), end_reason, model.telemetry_columns()
     )
-    result.info["avoidance"] = law.name
-    if record and seen_rows:
+    result.info["avoidance"] = law_name
+    if records is not None and records.rows:
+        n_int = records.n_int
         # the estimate the law saw at each update, carried to every sample of its hold by its own
         # velocity (the constant-velocity prediction), so that it compares with the truth at that time
-        per_update = np.asarray(seen_rows, dtype=float)
+        per_update = np.asarray(records.rows, dtype=float)
         slot_cols = np.repeat(per_update[:, 6 * n_int :], counts, axis=0)
         for i in range(n_int):
             result.columns[f"int{i}_track"] = slot_cols[:, i]
-        result.columns["threat_intruder"] = np.repeat(np.asarray(threat_owner, dtype=float), counts)
+        result.columns["threat_intruder"] = np.repeat(np.asarray(records.threat_owner, dtype=float), counts)
         est = np.repeat(per_update[:, : 6 * n_int], counts, axis=0).reshape(-1, n_int, 6)
-        age = result.columns["t_s"] - np.repeat(np.asarray(seen_t, dtype=float), counts)
+        age = result.columns["t_s"] - np.repeat(np.asarray(records.times, dtype=float), counts)
         est[:, :, :3] += est[:, :, 3:] * age[:, None, None]
         est = est.reshape(-1, 6 * n_int)
         names = [f"int{i}_est_{q}" for i in range(n_int) for q in ("x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps")]
@@ -189,6 +222,9 @@ def run(
     seed: int = 0,
     spawn_key: tuple[int, ...] = (),
     avoidance: str | None = None,
+    law: GuidanceLaw | None = None,
+    telemetry: bool = True,
+    flight=None,
     **options,
 ) -> SimulationResult:
     """Fly ``scenario`` on the named model with the named avoidance law.
@@ -216,12 +252,25 @@ def run(
     avoidance:
         The avoidance law (:data:`pncag_fdm.guidance.registry.AVOIDANCE_LAWS`), overriding the scenario's
         ``guidance.avoidance``.
+    law:
+        The law object to fly instead of the one ``avoidance`` names (e.g. the same law with its update
+        compiled, :func:`pncag_fdm.studies.compiled.steps.compiled_law`); not with ``avoidance``.
+    telemetry:
+        JSBSim: record the airframe's telemetry (attitude, air data, surfaces, the loops' commands and
+        saturation flags) beside the state; without, the result holds the state and the commands, which is
+        all its summary reads (:class:`~pncag_fdm.fdm.ownship.JSBSimOwnship`).
+    flight:
+        The loop that flies it, called as :func:`simulate` is (default :func:`simulate`; e.g. the JSBSim
+        loop with the law's update compiled, :func:`pncag_fdm.studies.compiled.jsbsim_loop.simulate_jsbsim`).
     options:
         Passed to :func:`simulate` (``intruder_source``, which overrides ``sensor``).
     """
     from ..guidance.registry import build_law
 
-    law = build_law(scenario, avoidance)
+    if law is None:
+        law = build_law(scenario, avoidance)
+    elif avoidance is not None:
+        raise ValueError("give either avoidance or law, not both")
     seeds = RunSeeds(seed, tuple(spawn_key))
     if "intruder_source" not in options:
         from .sources import information_source
@@ -236,7 +285,7 @@ def run(
         from ..dynamics.point_mass import PointMass
 
         pm = PointMass(scenario.dt_s, wind_enu_mps=scenario.wind_mps)
-        result = simulate(scenario, pm, law=law, model_name=model, **options)
+        result = (flight or simulate)(scenario, pm, law=law, model_name=model, **options)
         result.info.update(info)
         return result
     if model == "point-mass-continuous":
@@ -272,9 +321,10 @@ def run(
                 seeds.integer_seed("turbulence") if scenario.turbulence_seed is None else scenario.turbulence_seed
             ),
             aircraft=aircraft,
+            telemetry=telemetry,
         )
         try:
-            result = simulate(scenario, own, law=law, model_name=model, **options)
+            result = (flight or simulate)(scenario, own, law=law, model_name=model, **options)
         except TrimError as exc:  # the start state the scenario asks for cannot be trimmed
             raise TrimError(
                 f"{scenario.path}: keys 'ownship.speed_mps', 'ownship.position_m' (altitude), "

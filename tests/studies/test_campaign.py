@@ -279,6 +279,37 @@ def test_jsbsim_rows_do_not_depend_on_the_number_of_workers(tmp_path):
                 assert a == b, (k, c, a, b)
 
 
+@pytest.mark.slow
+def test_jsbsim_flights_with_the_update_compiled_are_the_scalar_flights(tmp_path):
+    """A JSBSim campaign flies the law's update compiled (engine compiled-update) unless ``campaign.compiled`` is
+    false (engine scalar): the same flights, every figure of every row to the bit."""
+    text = PARAMETRIC.replace('model = "point-mass"', 'model = "jsbsim"').replace("encounters = 12", "encounters = 2")
+    text = text.replace('avoidance = ["none", "pncag"]', 'avoidance = ["none", "pncag", "mvp"]')
+    text = text.replace("own_speed_mps = [60.0, 80.0]", "own_speed_mps = 150.0").replace(
+        "own_altitude_m = 1500.0", "own_altitude_m = 4000.0"
+    )
+    text = text.replace("t_cpa_s = [40.0, 60.0]", "t_cpa_s = 20.0").replace(
+        "intruder_speed_mps = [40.0, 60.0]", "intruder_speed_mps = 100.0"
+    )
+    text = text.replace("altitude_max_m = 4000.0", "altitude_max_m = 8000.0")
+    fast = _config(tmp_path, text)
+    slow = _config(tmp_path, text.replace("[campaign]", "[campaign]\ncompiled = false"), name="slow.toml")
+    run_campaign(fast, tmp_path / "fast", workers=1, progress=False, figures=False)
+    run_campaign(slow, tmp_path / "slow", workers=1, progress=False, figures=False)
+    a = {(r["encounter"], r["avoidance"]): r for r in read_rows(tmp_path / "fast")}
+    b = {(r["encounter"], r["avoidance"]): r for r in read_rows(tmp_path / "slow")}
+    assert set(a) == set(b) and len(a) == 6 and all(r["error"] == "" for r in a.values())
+    assert {r["engine"] for r in a.values()} == {"compiled-update"} and {r["engine"] for r in b.values()} == {"scalar"}
+    assert any(r["time_in_avoidance_s"] > 0.0 for r in a.values())
+
+    def same(x, y) -> bool:
+        return x == y or (isinstance(x, float) and isinstance(y, float) and math.isnan(x) and math.isnan(y))
+
+    for k, r in a.items():
+        assert r.keys() == b[k].keys()
+        assert [c for c in r if c != "engine" and not same(r[c], b[k][c])] == [], k
+
+
 def test_one_encounter_of_a_campaign_folder_flies_again_alone(tmp_path, capsys):
     """`pncag run DIR --encounter I` flies the row's flight again on the scalar path: the same figures (the
     campaign's row is the compiled path's, whose sums of sample weights are sequential where NumPy's are

@@ -75,7 +75,8 @@ def campaign_keys() -> tuple[Key, ...]:
         Key("campaign", "model", "choice", "point-mass", "The ownship model.", choices=MODELS),
         Key("campaign", "sensor", "choice", "truth", "What the law knows of the intruders.",
             choices=SENSOR_CHOICES),
-        Key("campaign", "compiled", "bool", True, "Point-mass flights the compiled path covers fly compiled."),
+        Key("campaign", "compiled", "bool", True, "Point-mass flights the compiled path covers fly compiled; JSBSim "
+            "flights fly the law's update compiled (the same flights, faster)."),
         Key("campaign", "unstartable", "choice", None, "A draw that cannot start is drawn again (redraw, the "
             "default for the random sources) or a rejected row (reject, the only choice for csv).",
             choices=UNSTARTABLE),
@@ -99,7 +100,9 @@ class CampaignConfig:
     source_keys: dict  #: the checked [encounters] keys (parametric ranges, or the model source's numbers)
     template: dict
     text: str  #: the file's text, which identifies the campaign in its folder
-    compiled: bool = True  #: point-mass flights that :mod:`pncag_fdm.studies.compiled` covers fly compiled
+    compiled: bool = (
+        True  #: point-mass flights that :mod:`pncag_fdm.studies.compiled` covers fly compiled (JSBSim: the update)
+    )
     unstartable: str = "redraw"  #: what a draw that cannot start becomes: redrawn, or a rejected row
     max_draws: int = 10  #: draws of one encounter tried before it is rejected (1 unless redrawn)
 

@@ -26,7 +26,10 @@ def fly_encounter(
     ``model`` is the campaign's encounter model (:func:`encounter_model`), parsed by the caller once;
     ``aircraft`` the worker's JSBSim aircraft (:func:`worker_aircraft`). On the point-mass model a flight
     that :mod:`pncag_fdm.studies.compiled` covers flies compiled (column ``engine``: ``compiled`` or ``scalar``),
-    unless ``campaign.compiled`` is false or its trajectory is kept: with ``trajectories`` (a folder)
+    unless ``campaign.compiled`` is false or its trajectory is kept; on JSBSim a flight flies the law's update
+    compiled (:mod:`pncag_fdm.studies.compiled.jsbsim_loop`, the same flight; ``engine`` ``compiled-update``)
+    unless ``campaign.compiled`` is false, its telemetry recorded only when its trajectory is kept. With
+    ``trajectories`` (a folder)
     each flight's ``trajectory.csv`` is written there as ``<encounter>-<avoidance>.csv``, one sample
     every ``every_s`` seconds (all without).
 
@@ -79,8 +82,11 @@ def _fly_laws(cfg, index, sc, drawn, k, aircraft, trajectories, every_s, hook) -
     from ...evaluation.metrics import summary_row
     from ...sim.loop import run
     from ..compiled import fly_laws, unsupported
+    from ..compiled.jsbsim_loop import simulate_jsbsim
+    from ..compiled.steps import compiled_law
 
     key = draw_spawn_key(index, k)
+    lean = cfg.compiled and cfg.model == "jsbsim"
     fast = set()
     if cfg.compiled and trajectories is None and cfg.model == "point-mass":
         fast = {a for a in cfg.avoidance if unsupported(sc, a, cfg.sensor) is None}
@@ -104,15 +110,17 @@ def _fly_laws(cfg, index, sc, drawn, k, aircraft, trajectories, every_s, hook) -
                 else:
                     summary = fly_laws(sc, [a], seed=cfg.seed, spawn_key=key, sensor=cfg.sensor)[0]
             else:
-                result = run(
-                    sc, model=cfg.model, avoidance=a, sensor=cfg.sensor, seed=cfg.seed, spawn_key=key,
-                    aircraft=aircraft,
-                )  # fmt: skip
+                if lean:  # JSBSim: the law's update compiled, the telemetry only for a trajectory kept
+                    how = {"law": compiled_law(sc, a), "telemetry": trajectories is not None, "flight": simulate_jsbsim}
+                else:
+                    how = {"avoidance": a}
+                result = run(sc, model=cfg.model, sensor=cfg.sensor, seed=cfg.seed, spawn_key=key, aircraft=aircraft,
+                             **how)  # fmt: skip
                 summary = summary_row(result)
                 if trajectories is not None:
                     _write_trajectory(result, trajectories / f"{index:09d}-{a}.csv", every_s)
             row.update({k2: v for k2, v in summary.items() if k2 not in ("avoidance", "model", "seed")})
-            row["engine"] = "compiled" if a in fast else "scalar"
+            row["engine"] = "compiled" if a in fast else ("compiled-update" if lean else "scalar")
             if row.get("end_reason") == "non-finite":
                 row["error"] = (
                     f"NonFiniteState: the model's state became non-finite at t = {row['flight_time_s']:.6g} s "
