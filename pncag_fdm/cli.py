@@ -116,6 +116,12 @@ def _parser() -> argparse.ArgumentParser:
         "guidance.avoidance, pncag)",
     )
     r.add_argument("--seed", type=_seed, help="seed of the sensor noise and biases (default 0; a campaign's seed)")
+    r.add_argument(
+        "--compiled-update",
+        action="store_true",
+        help="JSBSim: fly the law's guidance update compiled, as a campaign does (the same flight, less Python per "
+        "update; numba compiles it at its first use, about 20 s per law, then loads it from its cache)",
+    )
     r.add_argument("--out", metavar="DIR", type=_out_dir, help="write DIR/summary.json and DIR/trajectory.csv")
     r.add_argument("--json", action="store_true", help="print the whole summary as JSON")
     c = sub.add_parser("compare", help="fly a scenario on the point-mass model and on JSBSim, and compare")
@@ -299,6 +305,14 @@ def _cmd_run(args) -> int:
         raise PncagError(f"--airframe {args.airframe}: only the jsbsim model flies an airframe")
     if args.model == "point-mass-continuous" and args.sensor not in (None, "truth"):
         raise PncagError(f"--sensor {args.sensor}: the continuous law flies on perfect information only")
+    how: dict = {"avoidance": args.avoidance}
+    if args.compiled_update:
+        if args.model != "jsbsim":
+            raise PncagError(f"--compiled-update: only the jsbsim model flies it (--model {args.model})")
+        from .studies.compiled.jsbsim_loop import simulate_jsbsim
+        from .studies.compiled.steps import compiled_law
+
+        how = {"law": compiled_law(scenario, args.avoidance), "flight": simulate_jsbsim}
     result = run(
         scenario,
         model=args.model,
@@ -306,7 +320,7 @@ def _cmd_run(args) -> int:
         sensor=args.sensor,
         seed=args.seed,
         spawn_key=spawn_key,
-        avoidance=args.avoidance,
+        **how,
     )
     summary = summarize(result)
     if args.out:

@@ -17,9 +17,10 @@ compiled (or loaded from numba's cache) before timing. A case the compiled path 
 Prints, a line each, ``point-mass campaign encounters/s [2d truth]: X`` (and ``[3d truth]``, ``[mvp truth]``,
 ``[2d radar]``, ``[3d radar]``, ``[mvp radar]``, ``[none radar]``, ``[2d adsb]``, ``[3d adsb]``,
 ``[2d radar+adsb]``) with the scalar
-path's rate, the ratio and its spread over the rounds; ``jsbsim campaign encounters/s per worker: Z``;
-``jsbsim campaign flight/bare ratio: R`` (:func:`jsbsim_flight`: one campaign flight on JSBSim against bare JSBSim
-stepping the same simulated time) and the flight's parts; and
+path's rate, the ratio and its spread over the rounds; ``jsbsim campaign encounters/s per worker: Z`` (and on the
+scalar loop); ``jsbsim campaign flight/bare ratio: R`` (:func:`jsbsim_flight`: one campaign flight on JSBSim, the
+law's update compiled, against bare JSBSim stepping the same simulated time; and the same flights on the scalar
+loop) and the flight's parts; and
 ``mit-ll draws/s: W``: a whole draw of an MIT LL campaign's encounter (the two tracks from the model, their pairing,
 the scenario), with the dynamic network compiled (:mod:`pncag_fdm.encounters.sampling`), beside the same draws with
 the Python loop it replaces (``EncounterModel.compiled = False``), the same encounters in rounds; and ``radar source
@@ -186,19 +187,44 @@ def radar_source(n: int, rounds: int, seed: int) -> None:
           f"ratio {statistics.median(ratios):.0f} (spread [{min(ratios):.0f}, {max(ratios):.0f}])")  # fmt: skip
 
 
+def jsbsim_campaign(n: int) -> None:
+    """Print a JSBSim campaign's encounters per second on one worker, its flights with the law's update compiled
+    (``campaign.compiled``, the default) and on the scalar loop (``compiled = false``), one after the other."""
+    from pncag_fdm.studies.campaign import load_campaign, run_campaign
+
+    rates = {}
+    for fast in (True, False):
+        with tempfile.TemporaryDirectory() as d:
+            cfg_path = Path(d) / "jsbsim.toml"
+            text = JSBSIM_CAMPAIGN.format(n=n)
+            cfg_path.write_text(text.replace("compiled = false", "compiled = true") if fast else text)
+            cfg = load_campaign(cfg_path)
+            t0 = time.perf_counter()
+            stats = run_campaign(cfg, Path(d) / "out", workers=1, progress=False, chunk=n)
+            rates[fast] = 2 * n / (time.perf_counter() - t0)
+        assert stats["failed"] == 0, stats
+    print(f"jsbsim campaign encounters/s per worker: {rates[True]:.2f} ({n} encounters x 2); on the scalar loop "
+          f"{rates[False]:.2f}")  # fmt: skip
+
+
 def jsbsim_flight(n: int, rounds: int) -> None:
     """Print one JSBSim campaign flight as a worker flies it (the 2D law on perfect information, the worker's one
     aircraft warmed up as :func:`~pncag_fdm.studies.campaign.flying.worker_aircraft` warms it; the
-    ``jsbsim`` campaign's encounters) against bare JSBSim stepping the same simulated time in this process
-    (``bench_jsbsim.run_bare``: the same airframe trimmed at the flight's speed and altitude, ``run()`` alone),
-    and the flight's parts: the draw, the reset with its trim, the loop (the rest of ``run``), the metrics and
-    the row (``summary_row``). The ratio is of the rates, per flight: bare time over the flight's."""
+    ``jsbsim`` campaign's encounters; the law's update compiled, no telemetry:
+    :mod:`pncag_fdm.studies.compiled.jsbsim_loop`) against bare JSBSim stepping the same simulated time in this
+    process (``bench_jsbsim.run_bare``: the same airframe trimmed at the flight's speed and altitude, ``run()``
+    alone), and the flight's parts: the draw, the reset with its trim, the loop (the rest of ``run``), the metrics
+    and the row (``summary_row``). The ratio is of the rates, per flight: bare time over the flight's. The same
+    flights on the scalar loop (the law in Python, the telemetry recorded), in turns, give the line's second
+    ratio."""
     import bench_jsbsim
 
     from pncag_fdm.fdm.profile import load_profile
     from pncag_fdm.studies.campaign import load_campaign
     from pncag_fdm.studies.campaign.drawing import Unstartable, draw_encounter, draw_spawn_key, encounter_model
     from pncag_fdm.studies.campaign.flying import worker_aircraft
+    from pncag_fdm.studies.compiled.jsbsim_loop import simulate_jsbsim
+    from pncag_fdm.studies.compiled.steps import compiled_law
 
     with tempfile.TemporaryDirectory() as d:
         path = Path(d) / "jsbsim.toml"
@@ -217,7 +243,7 @@ def jsbsim_flight(n: int, rounds: int) -> None:
 
     aircraft.reset = timed_reset  # the ownship model calls its aircraft's reset: timed here
     parts: dict[str, list[float]] = {"draw": [], "reset and trim": [], "loop": [], "metrics and row": []}
-    ratios, bare_s, flight_s = [], [], []
+    ratios, scalar_ratios, bare_s, flight_s = [], [], [], []
     for _ in range(rounds):
         for i in range(n):
             t0 = time.perf_counter()
@@ -231,24 +257,32 @@ def jsbsim_flight(n: int, rounds: int) -> None:
                 continue
             t1 = time.perf_counter()
             in_reset[0] = 0.0
-            result = run(sc, model="jsbsim", avoidance="pncag", sensor="truth", seed=cfg.seed,
-                         spawn_key=draw_spawn_key(i, k), aircraft=aircraft)  # fmt: skip
+            result = run(sc, model="jsbsim", law=compiled_law(sc, "pncag"), sensor="truth", seed=cfg.seed,
+                         spawn_key=draw_spawn_key(i, k), aircraft=aircraft, telemetry=False,
+                         flight=simulate_jsbsim)  # fmt: skip
             t2 = time.perf_counter()
             summary_row(result)
             t3 = time.perf_counter()
             simulated = float(result.columns["t_s"][-1])
             bare = bench_jsbsim.run_bare(load_profile(sc.ownship.airframe).jsbsim_model, simulated,
                                          sc.ownship.speed_mps, sc.ownship.position_m[2])  # fmt: skip
+            t4 = time.perf_counter()
+            summary_row(run(sc, model="jsbsim", avoidance="pncag", sensor="truth", seed=cfg.seed,
+                            spawn_key=draw_spawn_key(i, k), aircraft=aircraft))  # fmt: skip
+            scalar_s = time.perf_counter() - t4 + (t1 - t0)
             for name, v in zip(parts, (t1 - t0, in_reset[0], t2 - t1 - in_reset[0], t3 - t2), strict=True):
                 parts[name].append(v)
             flight_s.append(t3 - t0)
             bare_s.append(bare)
             ratios.append(bare / (t3 - t0))
+            scalar_ratios.append(bare / scalar_s)
     if not ratios:
         print("jsbsim campaign flight/bare ratio: no encounter could start")
         return
     print(f"jsbsim campaign flight/bare ratio: {statistics.median(ratios):.2f} "
-          f"(spread [{min(ratios):.2f}, {max(ratios):.2f}], {len(ratios)} flights)")  # fmt: skip
+          f"(spread [{min(ratios):.2f}, {max(ratios):.2f}], {len(ratios)} flights); the same flights on the scalar "
+          f"loop {statistics.median(scalar_ratios):.2f} "
+          f"[{min(scalar_ratios):.2f}, {max(scalar_ratios):.2f}]")  # fmt: skip
     each = "; ".join(f"{name} {1e3 * statistics.median(v):.0f} ms" for name, v in parts.items())
     whole, bare_ms = 1e3 * statistics.median(flight_s), 1e3 * statistics.median(bare_s)
     print(f"jsbsim campaign flight parts (medians): {each}; the whole flight {whole:.0f} ms, "
@@ -353,17 +387,7 @@ def main() -> None:
     for name in cases:
         bench_case(name, args.encounters, args.scalar, args.rounds, args.seed)
     if args.jsbsim > 0:
-        from pncag_fdm.studies.campaign import load_campaign, run_campaign
-
-        with tempfile.TemporaryDirectory() as d:
-            cfg_path = Path(d) / "jsbsim.toml"
-            cfg_path.write_text(JSBSIM_CAMPAIGN.format(n=args.jsbsim))
-            cfg = load_campaign(cfg_path)
-            t0 = time.perf_counter()
-            stats = run_campaign(cfg, Path(d) / "out", workers=1, progress=False, chunk=args.jsbsim)
-            wall = time.perf_counter() - t0
-        assert stats["failed"] == 0, stats
-        print(f"jsbsim campaign encounters/s per worker: {2 * args.jsbsim / wall:.2f} ({args.jsbsim} encounters x 2)")
+        jsbsim_campaign(args.jsbsim)
     if args.jsbsim_flights > 0:
         jsbsim_flight(args.jsbsim_flights, args.rounds)
     if args.draws > 0:

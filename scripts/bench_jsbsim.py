@@ -7,7 +7,9 @@ In one process:
     ``FGFDMExec.run()`` for the encounter's simulated time;
 (b) the full closed-loop encounter (:func:`pncag_fdm.sim.loop.run`, model jsbsim: the
     PNCAG law at the guidance rate, the autopilot inside JSBSim, the recording), on a
-    reused FDM, best of ``--repeat``;
+    reused FDM, best of ``--repeat``: on the scalar loop (the law in Python, ``pncag run``), on the
+    JSBSim loop with the law's update compiled (``pncag run --compiled-update``: the same flight and
+    result), and on that loop without the airframe's telemetry (a campaign's flight);
 (c) the autopilot alone flying a scripted 20 Hz command for the same time
     (:func:`run_autopilot_only`), which separates the autopilot's cost from the loop's;
 (d) the encounter of (b) on tracks (``--sensor``, default radar, seed 0), for the cost of the
@@ -21,7 +23,8 @@ machine's load cannot tilt a ratio; each ratio is the median over the rounds wit
 source, the command, the state and record reads, the loop, the result, and JSBSim's frames. Then a
 real ``pncag run`` of a 3D paper case in a new process, end to end (interpreter start, imports, model
 load, trim, the flight and the writing of its folder). The last line is ``closed-loop/bare ratio: R``
-(rate of (b) over rate of (a), the median).
+(rate of (b) with the update compiled over rate of (a), the median); the lines before it give the scalar
+loop's and the campaign flight's.
 """
 
 from __future__ import annotations
@@ -119,14 +122,22 @@ def run_system_only(
     return time.perf_counter() - t0
 
 
-def run_encounter(aircraft: JSBSimAircraft, name: str, sensor: str | None = None) -> tuple[float, float]:
-    """Wall time and simulated time of one full closed-loop encounter on ``aircraft``."""
+def run_encounter(
+    aircraft: JSBSimAircraft, name: str, sensor: str | None = None, compiled: bool = False, telemetry: bool = True
+) -> tuple[float, float]:
+    """Wall time and simulated time of one full closed-loop encounter on ``aircraft``: the scalar loop with the law
+    in Python, or (``compiled``) the JSBSim loop with the law's update compiled
+    (:func:`pncag_fdm.studies.compiled.jsbsim_loop.simulate_jsbsim`, ``pncag run --compiled-update``), with or
+    without the airframe's telemetry (a campaign flight records none)."""
     from pncag_fdm.scenarios.loader import load_scenario
     from pncag_fdm.sim.loop import run
+    from pncag_fdm.studies.compiled.jsbsim_loop import simulate_jsbsim
+    from pncag_fdm.studies.compiled.steps import compiled_law
 
     sc = load_scenario(name)
+    how = {"law": compiled_law(sc), "flight": simulate_jsbsim} if compiled else {}
     t0 = time.perf_counter()
-    result = run(sc, model="jsbsim", aircraft=aircraft, sensor=sensor, seed=0)
+    result = run(sc, model="jsbsim", aircraft=aircraft, sensor=sensor, seed=0, telemetry=telemetry, **how)
     return time.perf_counter() - t0, float(result.t[-1])
 
 
@@ -167,28 +178,32 @@ class _Parts:
         return timed
 
 
-def python_parts(aircraft: JSBSimAircraft, name: str, sensor: str | None = None) -> tuple[dict[str, float], int]:
+def python_parts(
+    aircraft: JSBSimAircraft, name: str, sensor: str | None = None, compiled: bool = False
+) -> tuple[dict[str, float], int]:
     """Where one closed-loop encounter's time goes: each part's exclusive wall time (s) and the guidance updates.
 
     The parts: ``frames`` (JSBSim's steps with the envelope check, :meth:`JSBSimAircraft.run`), ``law`` (the
-    law's step), ``source`` (the information source), ``command`` (the command bounded, projected and
-    written), ``state and record`` (the state and the per-update sample read from JSBSim), ``result`` (the
-    arrays and columns built after the flight) and ``loop`` (the rest of :func:`pncag_fdm.sim.loop.simulate`).
-    Each timed call adds the timer's own cost (about a microsecond) to its part.
+    law's step; with ``compiled``, its compiled update with the command's bound and projection), ``source`` (the
+    information source), ``command`` (the command bounded, projected and written; with ``compiled``, written),
+    ``state and record`` (the state and the per-update sample read from JSBSim), ``result`` (the arrays and columns
+    built after the flight) and ``loop`` (the rest of :func:`pncag_fdm.sim.loop.simulate`, or of
+    :func:`~pncag_fdm.studies.compiled.jsbsim_loop.simulate_jsbsim`). Each timed call adds the timer's own cost
+    (about a microsecond) to its part.
     """
     from unittest import mock
 
     import pncag_fdm.sim.loop as loop
+    import pncag_fdm.studies.compiled.jsbsim_loop as lean
     from pncag_fdm.core.randomness import RunSeeds
     from pncag_fdm.fdm.ownship import JSBSimOwnship
     from pncag_fdm.guidance.registry import build_law
     from pncag_fdm.scenarios.loader import load_scenario
     from pncag_fdm.sim.sources import information_source
+    from pncag_fdm.studies.compiled.steps import compiled_law, update_into
 
     sc = load_scenario(name)
     parts = _Parts()
-    law = build_law(sc, None)
-    law = _Proxy(law, step=parts.wrap("law", law.step))
     source = information_source(sc, sensor, RunSeeds(0, ())) or loop.truth_source(sc)
     source = _Proxy(source, __call__=parts.wrap("source", source))
     own = JSBSimOwnship(aircraft.profile, frame=aircraft.frame, along_track=sc.along_track, aircraft=aircraft)
@@ -198,13 +213,21 @@ def python_parts(aircraft: JSBSimAircraft, name: str, sensor: str | None = None)
         mock.patch.object(JSBSimAircraft, "state", parts.wrap("state and record", JSBSimAircraft.state)),
         mock.patch.object(JSBSimAircraft, "set_command", parts.wrap("command", JSBSimAircraft.set_command)),
         mock.patch.object(JSBSimOwnship, "set_command", parts.wrap("command", JSBSimOwnship.set_command)),
+        mock.patch.object(JSBSimOwnship, "write_command", parts.wrap("command", JSBSimOwnship.write_command)),
         mock.patch.object(loop, "build_result", parts.wrap("result", loop.build_result)),
+        mock.patch.object(lean, "update_into", lambda law: parts.wrap("law", update_into(law))),
     ]
     for p in patches:
         p.start()
     try:
-        simulate = parts.wrap("loop", loop.simulate)
-        result = simulate(sc, own, law=law, model_name="jsbsim", intruder_source=source)
+        if compiled:
+            simulate = parts.wrap("loop", lean.simulate_jsbsim)
+            result = simulate(sc, own, law=compiled_law(sc), model_name="jsbsim", intruder_source=source)
+        else:
+            law = build_law(sc, None)
+            law = _Proxy(law, step=parts.wrap("law", law.step))
+            simulate = parts.wrap("loop", loop.simulate)
+            result = simulate(sc, own, law=law, model_name="jsbsim", intruder_source=source)
     finally:
         for p in reversed(patches):
             p.stop()
@@ -246,12 +269,15 @@ def main(argv: list[str] | None = None) -> int:
     sc = load_scenario(args.scenario)
     aircraft = JSBSimAircraft(profile, frame=LocalFrame(sc.origin_lat_deg, sc.origin_lon_deg), dt_s=DT_S)
     _, sim_s = run_encounter(aircraft, args.scenario)  # warm-up, and the simulated time
+    run_encounter(aircraft, args.scenario, compiled=True)  # compiled, or loaded from numba's cache
     steps = int(round(sim_s / DT_S))
-    t_bare, t_cl, t_ap, t_tr, t_sys = [], [], [], [], []
+    t_bare, t_cl, t_ap, t_tr, t_sys, t_cu, t_cf = [], [], [], [], [], [], []
     v0, h0 = sc.ownship.speed_mps, sc.ownship.position_m[2]
     for _ in range(args.repeat):
         t_bare.append(run_bare(profile.jsbsim_model, sim_s, v0, h0))
         t_cl.append(run_encounter(aircraft, args.scenario)[0])
+        t_cu.append(run_encounter(aircraft, args.scenario, compiled=True)[0])
+        t_cf.append(run_encounter(aircraft, args.scenario, compiled=True, telemetry=False)[0])
         t_ap.append(run_autopilot_only(aircraft, sim_s, v0, h0))
         wall, sim_tr = run_encounter(aircraft, args.scenario, args.sensor)
         t_tr.append(wall)
@@ -283,20 +309,28 @@ def main(argv: list[str] | None = None) -> int:
         f"{statistics.median(py_us):.1f} us per guidance update [{min(py_us):.1f}, {max(py_us):.1f}]"
     )
     print(f"tracked/perfect-information closed loop: {_ratio(t_tr, t_cl)}")
-    runs = [python_parts(aircraft, args.scenario) for _ in range(args.repeat)]
     names = ("law", "source", "command", "state and record", "loop", "result", "frames")
-    best = {k: min(total.get(k, 0.0) / n for total, n in runs) * 1e6 for k in names}
-    print(
-        "by part, us per guidance update (the least of the rounds; each timed call adds about 1 us): "
-        + ", ".join(f"{k} {best[k]:.1f}" for k in names[:-1])
-        + f"; JSBSim's {GUIDANCE_STEPS} frames with the envelope check {best['frames']:.1f}"
-    )
+    for compiled in (False, True):
+        runs = [python_parts(aircraft, args.scenario, compiled=compiled) for _ in range(args.repeat)]
+        best = {k: min(total.get(k, 0.0) / n for total, n in runs) * 1e6 for k in names}
+        which = "the update compiled" if compiled else "the scalar loop"
+        print(
+            f"by part, {which}, us per guidance update (the least of the rounds; each timed call adds about 1 us): "
+            + ", ".join(f"{k} {best[k]:.1f}" for k in names[:-1])
+            + f"; JSBSim's {GUIDANCE_STEPS} frames with the envelope check {best['frames']:.1f}"
+        )
     print(f"autopilot loops: every {aircraft.autopilot_execrate} frames ({aircraft.autopilot_rate_hz:.0f} Hz)")
     print(
         f"pncag run {args.scenario_3d} --out DIR, end to end in a new process: {t_e2e:.2f} s wall "
         f"(up to {sim_3d.duration_s:.0f} s simulated)"
     )
-    print(f"closed-loop/bare ratio: {_ratio(t_cl, t_bare).split()[0]} (spread {_ratio(t_cl, t_bare).split(' ', 1)[1]})")
+    print(f"closed-loop/bare ratio, the scalar loop (the law in Python, pncag run): {_ratio(t_cl, t_bare)}")
+    print(
+        f"closed-loop/bare ratio, the update compiled without telemetry (a campaign's flight): {_ratio(t_cf, t_bare)}"
+    )
+    r = _ratio(t_cu, t_bare)
+    print(f"closed-loop/bare ratio: {r.split()[0]} (spread {r.split(' ', 1)[1]}; the update compiled, the same flight "
+          "and result as the scalar loop's: pncag run --compiled-update)")  # fmt: skip
     return 0
 
 

@@ -107,6 +107,22 @@ def test_unknown_airframe_named_in_one_line(tmp_path, capsys):
     assert "only the jsbsim model" in capsys.readouterr().err
 
 
+@pytest.mark.slow
+def test_run_with_the_compiled_update_flies_the_same_flight(tmp_path, capsys):
+    """`pncag run --compiled-update` on JSBSim: the same trajectory file and summary as the scalar loop's."""
+    a, b = tmp_path / "a", tmp_path / "b"
+    assert main(["run", "paper-2d-case2", "--out", str(a)]) == 0
+    assert main(["run", "paper-2d-case2", "--compiled-update", "--out", str(b)]) == 0
+    assert (a / "trajectory.csv").read_bytes() == (b / "trajectory.csv").read_bytes()
+    assert json.loads((a / "summary.json").read_text()) == json.loads((b / "summary.json").read_text())
+
+
+def test_run_refuses_the_compiled_update_off_jsbsim(capsys):
+    assert main(["run", "paper-2d-case1", "--model", "point-mass", "--compiled-update"]) == 2
+    err = capsys.readouterr().err
+    assert "--compiled-update" in err and "jsbsim" in err and len(err.strip().splitlines()) == 1
+
+
 # ---------------------------------------------------------------------- plot, export, paper: bad input
 @pytest.fixture(scope="module")
 def run_folder(tmp_path_factory):

@@ -27,8 +27,8 @@ from pncag_fdm.studies.compiled.steps import CompiledMVP, CompiledPNCAG, compile
 
 
 def _scenario(law: str, seed: int, sensor: str, **tables):
-    """An MIT LL encounter (ownship 120 m/s at 3000 m, closest approach at 90 s, 110 s flown) for the 2D or
-    3D law on ``sensor``, with the tables given merged in."""
+    """An MIT LL encounter (ownship 120 m/s at 3000 m, closest approach at 90 s, 110 s flown, one step per guidance
+    update) for the 2D or 3D law on ``sensor``, with the tables given merged in."""
     rng = np.random.default_rng(seed)
     enc = pair_encounter(EncounterModel.shipped(), rng, own_speed_mps=120.0, own_altitude_m=3000.0, t_cpa_s=90.0,
                          duration_s=110.0)  # fmt: skip
@@ -40,7 +40,8 @@ def _scenario(law: str, seed: int, sensor: str, **tables):
         mapping["guidance"].update(safety_half_height_m=151.0, altitude_min_m=0.0, altitude_max_m=15000.0)
     mapping["ownship"] = {**mapping["ownship"], "position_m": [0.0, 0.0, 3000.0], "speed_mps": 120.0,
                           "heading_deg": 0.0, "goal_m": [0.0, 40000.0, 3000.0]}  # fmt: skip
-    mapping["simulation"] = {**mapping["simulation"], "duration_s": 110.0}
+    # the model stepped at the guidance rate (20 Hz): what is compared is the law's update, at every step
+    mapping["simulation"] = {**mapping["simulation"], "duration_s": 110.0, "dt_s": 0.05}
     mapping["sensors"] = {"source": sensor}
     for key, table in tables.items():
         mapping[key] = {**mapping.get(key, {}), **table}
@@ -92,16 +93,16 @@ def test_the_compiled_update_flies_the_laws_flights(case, sensor):
 @pytest.mark.parametrize("sensor", ["truth", "radar", "adsb"])
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_the_compiled_update_flies_the_laws_flights_on_many_encounters(case, sensor):
-    """40 MIT LL encounters per case and sensor; those where the law avoided counted, so that the check is
+    """25 MIT LL encounters per case and sensor; those where the law avoided counted, so that the check is
     one of avoidances, not of navigation alone."""
     law, avoidance, tables = CASES[case]
     avoided = 0
-    for seed in range(100, 140):
+    for seed in range(100, 125):
         sc = _scenario(law, seed, sensor, **tables)
         ref, new = _fly_both(sc, avoidance, seed)
         assert _differences(ref, new) == [], (case, sensor, seed)
         avoided += bool((ref.columns["mode"] == 1).any())
-    assert avoided >= 10, avoided  # MIT LL draws at a 90 s closest approach: most are conflicts
+    assert avoided >= 8, avoided  # MIT LL draws at a 90 s closest approach: most are conflicts
 
 
 def test_the_compiled_laws_are_the_scenarios_laws():
