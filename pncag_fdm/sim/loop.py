@@ -107,12 +107,7 @@ def simulate(
         crow = command_row(command, command.accel_enu())
         model.set_command(command)
         n = min(per_update, total - k)
-        try:
-            block = model.advance(n)
-        except EnvelopeExit as exc:
-            block = list(exc.rows)
-            end_reason = exc.reason
-        block, end_reason = settle_block(scenario, block, rows[-1], n * dt, end_reason)
+        block, end_reason = fly_block(scenario, model, rows[-1], n, dt)
         rows.extend(block)
         cmds.append((crow, len(block)))
         k += n
@@ -120,6 +115,18 @@ def simulate(
             break
         own = model.state()
     return finish_result(scenario, model, model_name, law.name, rows, cmds, end_reason, records if record else None)
+
+
+def fly_block(scenario: Scenario, model: OwnshipModel, r0: tuple, n: int, dt: float) -> tuple[list, str]:
+    """``n`` steps of ``model`` after the sample ``r0``: the samples flown (to an envelope exit, a non-finite
+    sample or the goal; :func:`settle_block`) and the flight's end reason then (``duration``: it goes on)."""
+    end_reason = "duration"
+    try:
+        block = model.advance(n)
+    except EnvelopeExit as exc:
+        block = list(exc.rows)
+        end_reason = exc.reason
+    return settle_block(scenario, block, r0, n * dt, end_reason)
 
 
 def settle_block(scenario: Scenario, block: list, r0: tuple, span_s: float, end_reason: str) -> tuple[list, str]:

@@ -251,18 +251,23 @@ def test_a_killed_campaign_resumes_without_losing_or_repeating_a_flight(tmp_path
     assert row_key(rows) == row_key(read_rows(full))
 
 
-@pytest.mark.slow
-def test_jsbsim_rows_do_not_depend_on_the_number_of_workers(tmp_path):
-    """One JSBSim FDM per worker, warmed up: the same rows on one worker and on two (events to the bit)."""
-    text = PARAMETRIC.replace('model = "point-mass"', 'model = "jsbsim"').replace("encounters = 12", "encounters = 4")
+def _jsbsim_campaign(encounters: int) -> str:
+    """The parametric template on JSBSim: the f16 at 150 m/s and 4000 m, 100 m/s intruders 20 s away."""
+    text = PARAMETRIC.replace('model = "point-mass"', 'model = "jsbsim"')
+    text = text.replace("encounters = 12", f"encounters = {encounters}")
     text = text.replace("own_speed_mps = [60.0, 80.0]", "own_speed_mps = 150.0").replace(
         "own_altitude_m = 1500.0", "own_altitude_m = 4000.0"
     )
     text = text.replace("t_cpa_s = [40.0, 60.0]", "t_cpa_s = 20.0").replace(
         "intruder_speed_mps = [40.0, 60.0]", "intruder_speed_mps = 100.0"
     )
-    text = text.replace("altitude_max_m = 4000.0", "altitude_max_m = 8000.0")
-    cfg = _config(tmp_path, text)
+    return text.replace("altitude_max_m = 4000.0", "altitude_max_m = 8000.0")
+
+
+@pytest.mark.slow
+def test_jsbsim_rows_do_not_depend_on_the_number_of_workers(tmp_path):
+    """One JSBSim FDM per worker, warmed up: the same rows on one worker and on two (events to the bit)."""
+    cfg = _config(tmp_path, _jsbsim_campaign(4))
     run_campaign(cfg, tmp_path / "one", workers=1, progress=False, chunk=1)
     run_campaign(cfg, tmp_path / "two", workers=2, progress=False, chunk=1)
     one = {(r["encounter"], r["avoidance"]): r for r in read_rows(tmp_path / "one")}
@@ -283,15 +288,7 @@ def test_jsbsim_rows_do_not_depend_on_the_number_of_workers(tmp_path):
 def test_jsbsim_flights_with_the_update_compiled_are_the_scalar_flights(tmp_path):
     """A JSBSim campaign flies the law's update compiled (engine compiled-update) unless ``campaign.compiled`` is
     false (engine scalar): the same flights, every figure of every row to the bit."""
-    text = PARAMETRIC.replace('model = "point-mass"', 'model = "jsbsim"').replace("encounters = 12", "encounters = 2")
-    text = text.replace('avoidance = ["none", "pncag"]', 'avoidance = ["none", "pncag", "mvp"]')
-    text = text.replace("own_speed_mps = [60.0, 80.0]", "own_speed_mps = 150.0").replace(
-        "own_altitude_m = 1500.0", "own_altitude_m = 4000.0"
-    )
-    text = text.replace("t_cpa_s = [40.0, 60.0]", "t_cpa_s = 20.0").replace(
-        "intruder_speed_mps = [40.0, 60.0]", "intruder_speed_mps = 100.0"
-    )
-    text = text.replace("altitude_max_m = 4000.0", "altitude_max_m = 8000.0")
+    text = _jsbsim_campaign(2).replace('avoidance = ["none", "pncag"]', 'avoidance = ["none", "pncag", "mvp"]')
     fast = _config(tmp_path, text)
     slow = _config(tmp_path, text.replace("[campaign]", "[campaign]\ncompiled = false"), name="slow.toml")
     run_campaign(fast, tmp_path / "fast", workers=1, progress=False, figures=False)

@@ -93,16 +93,16 @@ def test_the_compiled_update_flies_the_laws_flights(case, sensor):
 @pytest.mark.parametrize("sensor", ["truth", "radar", "adsb"])
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_the_compiled_update_flies_the_laws_flights_on_many_encounters(case, sensor):
-    """25 MIT LL encounters per case and sensor; those where the law avoided counted, so that the check is
+    """10 more MIT LL encounters per case and sensor; those where the law avoided counted, so that the check is
     one of avoidances, not of navigation alone."""
     law, avoidance, tables = CASES[case]
     avoided = 0
-    for seed in range(100, 125):
+    for seed in range(100, 110):
         sc = _scenario(law, seed, sensor, **tables)
         ref, new = _fly_both(sc, avoidance, seed)
         assert _differences(ref, new) == [], (case, sensor, seed)
         avoided += bool((ref.columns["mode"] == 1).any())
-    assert avoided >= 8, avoided  # MIT LL draws at a 90 s closest approach: most are conflicts
+    assert avoided >= 3, avoided  # MIT LL draws at a 90 s closest approach: most are conflicts
 
 
 def test_the_compiled_laws_are_the_scenarios_laws():

@@ -20,8 +20,7 @@ import math
 
 import numpy as np
 
-from ...core.errors import EnvelopeExit
-from ...sim.loop import EstimateRecord, finish_result, settle_block, truth_source
+from ...sim.loop import EstimateRecord, finish_result, fly_block, truth_source
 from .steps import N_OUT, entries_array, update_into
 
 __all__ = ["simulate_jsbsim"]
@@ -66,12 +65,7 @@ def simulate_jsbsim(scenario, model, *, law, model_name: str, intruder_source=No
             raise ValueError(f"acceleration command must be finite, got {a!r}")  # JSBSimAircraft.set_command's
         write(a, o[9] > 0.0, o[13], o[14], o[15])
         n = min(per_update, total - k)
-        try:
-            block = model.advance(n)
-        except EnvelopeExit as exc:
-            block = list(exc.rows)
-            end_reason = exc.reason
-        block, end_reason = settle_block(scenario, block, rows[-1], n * dt, end_reason)
+        block, end_reason = fly_block(scenario, model, rows[-1], n, dt)
         rows.extend(block)
         cmds.append((o[:9], len(block)))
         k += n
