@@ -29,9 +29,16 @@ def test_bench_point_mass_prints_its_figure():
 def test_bench_jsbsim_prints_its_ratio():
     out = _script("bench_jsbsim.py", "--repeat", "1", "--scenario", "paper-2d-case3", "--scenario-3d", "paper-2d-case1")
     last = out.strip().splitlines()[-1]
-    assert re.fullmatch(r"closed-loop/bare ratio: \d+\.\d\d \(spread \[\d+\.\d\d, \d+\.\d\d\]\)", last)
+    ratio = r"\d+\.\d\d \[\d+\.\d\d, \d+\.\d\d\]"
+    spread = r"\(spread \[\d+\.\d\d, \d+\.\d\d\]; the update compiled, .*\)"
+    assert re.fullmatch(rf"closed-loop/bare ratio: \d+\.\d\d {spread}", last)
+    assert re.search(rf"^closed-loop/bare ratio, the scalar loop \(.*\): {ratio}$", out, flags=re.M)
+    compiled = rf"^closed-loop/bare ratio, the update compiled without telemetry \(.*\): {ratio}$"
+    assert re.search(compiled, out, flags=re.M)
     parts = r"law [\d.]+, source [\d.]+, command [\d.]+, state and record [\d.]+, loop [\d.]+, result [\d.]+"
-    assert re.search(rf"^by part, us per guidance update .*: {parts}; JSBSim's 6 frames .* [\d.]+$", out, flags=re.M)
+    for which in ("the scalar loop", "the update compiled"):
+        assert re.search(rf"^by part, {which}, us per guidance update .*: {parts}; JSBSim's 6 frames .* [\d.]+$", out,
+                         flags=re.M), which  # fmt: skip
     assert re.search(r"^autopilot loops: every 2 frames \(60 Hz\)$", out, flags=re.M)
 
 
@@ -248,8 +255,9 @@ def test_bench_campaign_times_a_jsbsim_campaign_flight_against_bare_jsbsim_and_i
     flight: the medians are its own times, each printed to the millisecond)."""
     out = _script("bench_campaign.py", "--cases", "2d-truth", "--encounters", "1", "--scalar", "0", "--jsbsim", "0",
                   "--jsbsim-flights", "1", "--draws", "0", "--source", "0", "--rounds", "1")  # fmt: skip
-    assert re.search(r"^jsbsim campaign flight/bare ratio: \d+\.\d\d \(spread \[\d+\.\d\d, \d+\.\d\d\], 1 flights\)$",
-                     out, flags=re.M), out  # fmt: skip
+    line = (r"^jsbsim campaign flight/bare ratio: \d+\.\d\d \(spread \[\d+\.\d\d, \d+\.\d\d\], 1 flights\); "
+            r"the same flights on the scalar loop \d+\.\d\d \[\d+\.\d\d, \d+\.\d\d\]$")  # fmt: skip
+    assert re.search(line, out, flags=re.M), out
     parts = (r"^jsbsim campaign flight parts \(medians\): draw (\d+) ms; reset and trim (\d+) ms; loop (\d+) ms; "
              r"metrics and row (\d+) ms; the whole flight (\d+) ms, bare JSBSim (\d+) ms$")  # fmt: skip
     m = re.search(parts, out, flags=re.M)

@@ -286,9 +286,10 @@ def test_jsbsim_rows_do_not_depend_on_the_number_of_workers(tmp_path):
 
 @pytest.mark.slow
 def test_jsbsim_flights_with_the_update_compiled_are_the_scalar_flights(tmp_path):
-    """A JSBSim campaign flies the law's update compiled (engine compiled-update) unless ``campaign.compiled`` is
-    false (engine scalar): the same flights, every figure of every row to the bit."""
+    """A JSBSim campaign on radar flies the law's update compiled (engine compiled-update) unless
+    ``campaign.compiled`` is false (engine scalar): the same flights, every figure of every row to the bit."""
     text = _jsbsim_campaign(2).replace('avoidance = ["none", "pncag"]', 'avoidance = ["none", "pncag", "mvp"]')
+    text = text.replace("[campaign]", '[campaign]\nsensor = "radar"')
     fast = _config(tmp_path, text)
     slow = _config(tmp_path, text.replace("[campaign]", "[campaign]\ncompiled = false"), name="slow.toml")
     run_campaign(fast, tmp_path / "fast", workers=1, progress=False, figures=False)
