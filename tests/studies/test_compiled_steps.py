@@ -90,7 +90,7 @@ def test_the_compiled_update_flies_the_laws_flights(case, sensor):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("sensor", ["truth", "radar", "adsb"])
+@pytest.mark.parametrize("sensor", ["radar", "adsb"])  # on truth the fast run's encounters and the JSBSim cases
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_the_compiled_update_flies_the_laws_flights_on_many_encounters(case, sensor):
     """10 more MIT LL encounters per case and sensor; those where the law avoided counted, so that the check is

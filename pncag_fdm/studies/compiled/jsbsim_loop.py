@@ -11,7 +11,7 @@ demands every column the same floats.
 
 Its laws are those of :func:`.steps.compiled_law` (PNCAG and MVP compiled, the unequipped ownship's navigation);
 its model a :class:`~pncag_fdm.fdm.ownship.JSBSimOwnship`. A campaign's JSBSim flights fly it
-(:func:`pncag_fdm.studies.campaign.flying.fly_encounter`), as does ``pncag run --model jsbsim``.
+(:func:`pncag_fdm.studies.campaign.flying.fly_encounter`), as does ``pncag run --compiled-update``.
 """
 
 from __future__ import annotations
