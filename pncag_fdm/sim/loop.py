@@ -83,15 +83,8 @@ def simulate(
 
     ``intruder_source`` is what the law knows of the intruders (default: the truth).
     """
-    source = intruder_source if intruder_source is not None else truth_source(scenario)
-    own0 = scenario.ownship
-    own = model.reset(
-        position_m=own0.position_m, speed_mps=own0.speed_mps, psi_rad=own0.psi_rad, gamma_rad=own0.gamma_rad
-    )
+    source, own, per_update, total, rows = start_flight(scenario, model, intruder_source)
     dt = model.dt_s
-    per_update = max(1, round(1.0 / (scenario.rate_hz * dt)))
-    total = math.ceil(scenario.duration_s / dt - 1e-9)
-    rows = [(0.0, *own.position_m, *own.velocity_mps)]
     cmds: list[tuple] = []
     record = source.records_estimates
     records = EstimateRecord(scenario)
@@ -115,6 +108,20 @@ def simulate(
             break
         own = model.state()
     return finish_result(scenario, model, model_name, law.name, rows, cmds, end_reason, records if record else None)
+
+
+def start_flight(scenario: Scenario, model: OwnshipModel, intruder_source: IntruderSource | None):
+    """A flight's start: its information source (the truth by default), the ownship's state after ``model``'s
+    reset at the scenario's start, the model's steps per guidance update, the steps of the whole flight and
+    the samples so far (the first)."""
+    source = intruder_source if intruder_source is not None else truth_source(scenario)
+    own0 = scenario.ownship
+    own = model.reset(
+        position_m=own0.position_m, speed_mps=own0.speed_mps, psi_rad=own0.psi_rad, gamma_rad=own0.gamma_rad
+    )
+    per_update = max(1, round(1.0 / (scenario.rate_hz * model.dt_s)))
+    total = math.ceil(scenario.duration_s / model.dt_s - 1e-9)
+    return source, own, per_update, total, [(0.0, *own.position_m, *own.velocity_mps)]
 
 
 def fly_block(scenario: Scenario, model: OwnshipModel, r0: tuple, n: int, dt: float) -> tuple[list, str]:

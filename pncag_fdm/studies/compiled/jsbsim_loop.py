@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from ...sim.loop import EstimateRecord, finish_result, fly_block, truth_source
+from ...sim.loop import EstimateRecord, finish_result, fly_block, start_flight
 from .steps import N_OUT, entries_array, update_into
 
 __all__ = ["simulate_jsbsim"]
@@ -31,16 +31,9 @@ def simulate_jsbsim(scenario, model, *, law, model_name: str, intruder_source=No
     (:class:`~pncag_fdm.fdm.ownship.JSBSimOwnship`) with ``law`` (:func:`.steps.compiled_law`'s), the update
     compiled; the same result."""
     update = update_into(law)
-    source = intruder_source if intruder_source is not None else truth_source(scenario)
-    own0 = scenario.ownship
-    own = model.reset(
-        position_m=own0.position_m, speed_mps=own0.speed_mps, psi_rad=own0.psi_rad, gamma_rad=own0.gamma_rad
-    )
+    source, own, per_update, total, rows = start_flight(scenario, model, intruder_source)
     ac = model.aircraft
     dt = model.dt_s
-    per_update = max(1, round(1.0 / (scenario.rate_hz * dt)))
-    total = math.ceil(scenario.duration_s / dt - 1e-9)
-    rows = [(0.0, *own.position_m, *own.velocity_mps)]
     cmds: list[tuple] = []
     record = source.records_estimates
     records = EstimateRecord(scenario)

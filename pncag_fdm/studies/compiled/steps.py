@@ -254,6 +254,15 @@ def entries_array(intruders) -> tuple[np.ndarray, bool | None]:
     return seen, tracks
 
 
+def _kind_params(law, tracks: bool | None, flags: np.ndarray, i: int) -> np.ndarray:
+    """The law's track parameters for entries that are ``tracks`` (``None``: none present, the kind last seen,
+    which ``flags[i]`` keeps and is set to the kind now): ``law``'s own, or with the track treatment off."""
+    if tracks is None:
+        tracks = flags[i] > 0.0
+    flags[i] = 1.0 if tracks else 0.0
+    return law._up if tracks else law._up_truth
+
+
 def _truth_params(up: np.ndarray) -> np.ndarray:
     """``up`` with the track treatment off: what the scalar law does with an entry that is not a track."""
     off = up.copy()
@@ -286,17 +295,19 @@ class CompiledPNCAG:
             raise ValueError("the compiled law needs the time of its update (t_s)")
         seen, tracks = entries_array(intruders)
         mem = memory.copy()
-        if tracks is None:
-            tracks = mem[-1] > 0.0
-        mem[-1] = 1.0 if tracks else 0.0
+        up = _kind_params(self, tracks, mem, -1)
         (x, y, z), (vx, vy, vz) = own.position_m, own.velocity_mps
         mode, threat, plane, side, a_h, a_v, ux, uy, uz = pncag_update(
-            self._up if tracks else self._up_truth, self._lp, self._nav, mem, seen, len(intruders),
-            np.zeros(aware.ROW), float(t_s), x, y, z, vx, vy, vz,
-        )  # fmt: skip
+            up, self._lp, self._nav, mem, seen, len(intruders), np.zeros(aware.ROW), float(t_s), x, y, z, vx, vy, vz
+        )
         if mode == 0:
             return GuidanceCommand(Mode.NAVIGATION, None, a_h, a_v, own.velocity_mps), mem
         return GuidanceCommand(Mode.AVOIDANCE, threat, a_h, a_v, (ux, uy, uz), Plane(plane), side), mem
+
+    def into(self, memory, out, seen, nslot, tracks, coast, t, x, y, z, vx, vy, vz, seam, jac) -> None:
+        """The update written into ``out`` (:data:`OUT`, :func:`pncag_into`), ``memory`` updated in place."""
+        up = _kind_params(self, tracks, memory, -1)
+        pncag_into(out, up, self._lp, self._nav, memory, seen, nslot, coast, t, x, y, z, vx, vy, vz, seam, jac)
 
 
 class CompiledMVP:
@@ -323,48 +334,36 @@ class CompiledMVP:
             raise ValueError("the compiled law needs the time of its update (t_s)")
         seen, tracks = entries_array(intruders)
         mem, state = memory[0].copy(), memory[1].copy()
-        if tracks is None:
-            tracks = state[S_TRACKS] > 0.0
-        state[S_TRACKS] = 1.0 if tracks else 0.0
+        up = _kind_params(self, tracks, state, S_TRACKS)
         (x, y, z), (vx, vy, vz) = own.position_m, own.velocity_mps
         mode, threat, plane, a_h, a_v, a_t = mvp_update(
-            self._up if tracks else self._up_truth, self._mp, self._nav, mem, state, seen, len(intruders),
-            np.zeros(aware.ROW), float(t_s), x, y, z, vx, vy, vz,
+            up, self._mp, self._nav, mem, state, seen, len(intruders), np.zeros(aware.ROW), float(t_s), x, y, z, vx,
+            vy, vz,
         )  # fmt: skip
         v = own.velocity_mps
         if mode == 0:
             return GuidanceCommand(Mode.NAVIGATION, None, a_h, a_v, v, a_along_mps2=a_t), (mem, state)
         return GuidanceCommand(Mode.AVOIDANCE, threat, a_h, a_v, v, Plane(plane), 0, a_t), (mem, state)
 
+    def into(self, memory, out, seen, nslot, tracks, coast, t, x, y, z, vx, vy, vz, seam, jac) -> None:
+        """The update written into ``out`` (:data:`OUT`, :func:`mvp_into`), ``memory`` updated in place."""
+        mem, state = memory
+        up = _kind_params(self, tracks, state, S_TRACKS)
+        mvp_into(out, up, self._mp, self._nav, mem, state, seen, nslot, coast, t, x, y, z, vx, vy, vz, seam, jac)
+
 
 def update_into(law):
     """A function ``(out, seen, nslot, tracks, t, x, y, z, vx, vy, vz, seam, jac)`` that writes ``law``'s update
-    into ``out`` (:data:`.steps.OUT`), the law's memory held inside and updated in place."""
+    into ``out`` (:data:`OUT`): a compiled law's :meth:`~CompiledPNCAG.into` with its memory held inside and
+    updated in place (one flight's), or the unequipped ownship's navigation (:func:`none_into`)."""
     coast = np.zeros(aware.ROW)
-    if isinstance(law, CompiledPNCAG):
-        mem = law.initial_memory()
-        up, up_truth, lp, nav = law._up, law._up_truth, law._lp, law._nav
+    if isinstance(law, CompiledPNCAG | CompiledMVP):
+        memory = law.initial_memory()
 
-        def pncag(out, seen, nslot, tracks, t, x, y, z, vx, vy, vz, seam, jac):
-            if tracks is None:
-                tracks = mem[-1] > 0.0
-            mem[-1] = 1.0 if tracks else 0.0
-            pncag_into(out, up if tracks else up_truth, lp, nav, mem, seen, nslot, coast, t, x, y, z, vx, vy, vz,
-                       seam, jac)  # fmt: skip
+        def update(out, seen, nslot, tracks, t, x, y, z, vx, vy, vz, seam, jac):
+            law.into(memory, out, seen, nslot, tracks, coast, t, x, y, z, vx, vy, vz, seam, jac)
 
-        return pncag
-    if isinstance(law, CompiledMVP):
-        mem, state = law.initial_memory()
-        up, up_truth, mp, nav = law._up, law._up_truth, law._mp, law._nav
-
-        def mvp(out, seen, nslot, tracks, t, x, y, z, vx, vy, vz, seam, jac):
-            if tracks is None:
-                tracks = state[-1] > 0.0
-            state[-1] = 1.0 if tracks else 0.0
-            mvp_into(out, up if tracks else up_truth, mp, nav, mem, state, seen, nslot, coast, t, x, y, z, vx, vy, vz,
-                     seam, jac)  # fmt: skip
-
-        return mvp
+        return update
     if isinstance(law, Unequipped):
         g = law.goal_m
         nav = np.array([g[0], g[1], g[2], law.navigation_gain, float(law.vertical), 0.0, 0.0, 0.0, 0.0])
