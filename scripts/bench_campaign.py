@@ -192,17 +192,22 @@ def jsbsim_campaign(n: int) -> None:
     (``campaign.compiled``, the default) and on the scalar loop (``compiled = false``), one after the other."""
     from pncag_fdm.studies.campaign import load_campaign, run_campaign
 
-    rates = {}
-    for fast in (True, False):
+    def campaign_s(count: int, fast: bool) -> float:
         with tempfile.TemporaryDirectory() as d:
             cfg_path = Path(d) / "jsbsim.toml"
-            text = JSBSIM_CAMPAIGN.format(n=n)
+            text = JSBSIM_CAMPAIGN.format(n=count)
             cfg_path.write_text(text.replace("compiled = false", "compiled = true") if fast else text)
             cfg = load_campaign(cfg_path)
             t0 = time.perf_counter()
-            stats = run_campaign(cfg, Path(d) / "out", workers=1, progress=False, chunk=n)
-            rates[fast] = 2 * n / (time.perf_counter() - t0)
+            stats = run_campaign(cfg, Path(d) / "out", workers=1, progress=False, chunk=count)
+            elapsed = time.perf_counter() - t0
         assert stats["failed"] == 0, stats
+        return elapsed
+
+    rates = {}
+    for fast in (True, False):
+        campaign_s(1, fast)  # numba compiles the update here on a machine without its cache, untimed
+        rates[fast] = 2 * n / campaign_s(n, fast)
     print(f"jsbsim campaign encounters/s per worker: {rates[True]:.2f} ({n} encounters x 2); on the scalar loop "
           f"{rates[False]:.2f}")  # fmt: skip
 
