@@ -20,18 +20,18 @@ from numba import njit
 
 from ...core.standards import NMAC_HORIZONTAL_M, NMAC_VERTICAL_M
 from .aware import LAW_PARAMS, step_mvp, step_pncag
-from .common import GUARD, LINE_AT, N_OUT, OUT_AT, STRAIGHT, TURNING, WC_AT, exact_minima, hypot, hypot3, slots
+from .common import GUARD, LINE_AT, N_OUT, OUT_AT, STRAIGHT, TURNING, WC_AT, exact_minima, hypot, slots
 from .mvp import choose_plane, in_conflict, velocity_change
 from .mvp import command as mvp_command
 from .mvp import predict as _predict
+from .navigation import RESUMES, accel_enu, navigation_accel, route_point, speed_recovery
+from .navigation import bounded as bounded_command
 from .pncag3d import command_3d, in_cylinder_conflict, time_to_cpa_3d
 from .tracked import MAX_SLOTS, ask_and_associate
 
 __all__ = ["BASELINE_PARAMS", "baseline_params", "kernel"]
 
 _COS_FLOOR = 1e-9
-#: guidance.mvp.SPEED_RECOVERED_MPS
-_SPEED_RECOVERED_MPS = 0.05
 
 #: the kernel's parameters, by name (``law``: 0 unequipped, 1 MVP, 2 the 3D law; ``directions``: 0 horizontal,
 #: 1 vertical, 2 both; ``resume``: 0 direct, 1 route)
@@ -46,7 +46,6 @@ BASELINE_PARAMS = (
 _B = slots(BASELINE_PARAMS)
 _LA = slots(LAW_PARAMS)
 _DIRECTIONS = {"horizontal": 0.0, "vertical": 1.0, "both": 2.0}
-_RESUMES = {"direct": 0.0, "route": 1.0}
 #: the planes of guidance.types.Plane
 _NONE, _HORIZONTAL, _VERTICAL = 0, 1, 2
 
@@ -71,7 +70,7 @@ def baseline_params(scenario, avoidance: str, dt: float, total: int, per_update:
         "radius": m.safety_radius_m, "half_height": m.safety_half_height_m,
         "cylinder": float(m.cylinder), "lookahead": m.lookahead_s, "margin": m.margin,
         "directions": _DIRECTIONS[m.directions], "speed_change": float(m.speed), "time_constant": m.time_constant_s,
-        "max_speed_change_fraction": m.max_speed_change_fraction, "resume": _RESUMES[m.resume],
+        "max_speed_change_fraction": m.max_speed_change_fraction, "resume": RESUMES[m.resume],
         "route_lookahead": m.route_lookahead_s,
         # metrics.normalized_separation: the cylinder's with the 3D law
         "norm_3d": float(g.law == "3d"), "safety_half_height": g.safety_half_height_m,
@@ -307,52 +306,15 @@ def kernel(params, t, ip, iv, line, wc, up, lp, mp, mem, src, rngs, rec):  # com
         if mode == 0:
             # ---- navigation: MVP._navigate (direct or route), PNCAG's or Unequipped.step ----
             tx, ty, tz = gx, gy, gz
-            if mvp and route:  # MVP._route_point
-                ex_, ey_, ez_ = gx - sx0, gy - sy0, gz - sz0
-                rl = math.sqrt(ex_ * ex_ + ey_ * ey_ + ez_ * ez_)
-                if rl != 0.0:
-                    ex_, ey_, ez_ = ex_ / rl, ey_ / rl, ez_ / rl
-                    s_on = (x - sx0) * ex_ + (y - sy0) * ey_ + (z - sz0) * ez_
-                    sp = math.sqrt(vx * vx + vy * vy + vz * vz)
-                    s_aim = max(s_on, 0.0) + route_ahead * sp
-                    if s_aim < rl:
-                        tx, ty, tz = sx0 + s_aim * ex_, sy0 + s_aim * ey_, sz0 + s_aim * ez_
-            rx, ry, rz = tx - x, ty - y, tz - z
-            rxy2 = rx * rx + ry * ry
-            if rxy2 != 0.0:  # navigation_accel
-                sigma_dot = (rx * -vy - ry * -vx) / rxy2
-                vxy = hypot(vx, vy)
-                a_h = gain * vxy * sigma_dot
-                if vertical_nav:
-                    rxy = math.sqrt(rxy2)
-                    rxy_dot = -(rx * vx + ry * vy) / rxy
-                    eps_dot = (rxy * -vz - rz * rxy_dot) / (rxy2 + rz * rz)
-                    a_v = gain * hypot(vxy, vz) * eps_dot
+            if mvp and route:
+                tx, ty, tz = route_point(gx, gy, gz, sx0, sy0, sz0, x, y, z, vx, vy, vz, route_ahead)
+            a_h, a_v = navigation_accel(gain, vertical_nav, tx, ty, tz, x, y, z, vx, vy, vz)
             if mvp and recovering:
-                err = nominal - hypot(vx, vy)
-                if abs(err) <= _SPEED_RECOVERED_MPS:
-                    recovering = np.bool_(False)
-                else:
-                    a_t = err / tau
-        if bounded:  # bounded_command
-            mag = hypot3(a_h, a_v, a_t)
-            if not mag <= limit:
-                kb = limit / mag
-                a_h, a_v, a_t = a_h * kb, a_v * kb, a_t * kb
+                a_t, recovering = speed_recovery(nominal, vx, vy, tau)
+        if bounded:
+            a_h, a_v, a_t = bounded_command(a_h, a_v, a_t, limit)
         # ---- the command's ENU vector (accel_enu, reference u = the ownship's velocity): a figure ----
-        uxy_f = hypot(rux, ruy)
-        un_f = hypot(uxy_f, ruz)
-        if uxy_f <= 1e-12 * un_f or uxy_f == 0.0:
-            ax, ay, az = a_h, a_v, 0.0
-        else:
-            ccx, ccy = rux / uxy_f, ruy / uxy_f
-            sgf, cgf = ruz / un_f, uxy_f / un_f
-            ax, ay, az = -a_h * ccy - a_v * sgf * ccx, a_h * ccx - a_v * sgf * ccy, a_v * cgf
-        if a_t != 0.0:
-            un3 = math.sqrt(rux * rux + ruy * ruy + ruz * ruz)
-            if un3 != 0.0:
-                ka = a_t / un3
-                ax, ay, az = ax + ka * rux, ay + ka * ruy, az + ka * ruz
+        ax, ay, az = accel_enu(rux, ruy, ruz, a_h, a_v, a_t)
         a_mag = math.sqrt(ax * ax + ay * ay + az * az)
         # ---- PointMass.set_command: the reference frame moves at v - u ----
         vtx, vty, vtz = vx - rux, vy - ruy, vz - ruz

@@ -24,12 +24,13 @@ import numpy as np
 from numba import njit
 
 from ...guidance.law import PNCAG
-from ...guidance.mvp import MVP, SPEED_RECOVERED_MPS
+from ...guidance.mvp import MVP
 from ...guidance.types import GuidanceCommand, Mode, Plane, ThreatEstimate
 from ...guidance.unequipped import Unequipped
 from . import aware
 from . import mvp as mv
-from .common import hypot, hypot3
+from .common import hypot
+from .navigation import RESUMES, accel_enu, bounded, navigation_accel, route_point, speed_recovery
 from .tracked import MAX_SLOTS
 
 __all__ = ["CompiledMVP", "CompiledPNCAG", "compiled_law", "entries_array", "update_into"]
@@ -44,34 +45,6 @@ _N_GX, _N_GY, _N_GZ, _N_GAIN, _N_VERTICAL, _N_MAX, _N_RESUME, _N_ROUTE, _N_TAU =
 S_NOMINAL, S_X0, S_Y0, S_Z0, S_RECOVERING, S_TRACKS = range(6)
 
 
-@njit(cache=True, inline="always")
-def _navigation(nav, tx, ty, tz, x, y, z, vx, vy, vz):
-    """:func:`pncag_fdm.guidance.navigation.navigation_accel` toward ``(tx, ty, tz)``: ``(a_h, a_v)``."""
-    rx, ry, rz = tx - x, ty - y, tz - z
-    rxy2 = rx * rx + ry * ry
-    if rxy2 == 0.0:
-        return 0.0, 0.0
-    sigma_dot = (rx * -vy - ry * -vx) / rxy2
-    vxy = hypot(vx, vy)
-    a_h = nav[_N_GAIN] * vxy * sigma_dot
-    if not nav[_N_VERTICAL] > 0.0:
-        return a_h, 0.0
-    rxy = math.sqrt(rxy2)
-    rxy_dot = -(rx * vx + ry * vy) / rxy
-    eps_dot = (rxy * -vz - rz * rxy_dot) / (rxy2 + rz * rz)
-    return a_h, nav[_N_GAIN] * hypot(vxy, vz) * eps_dot
-
-
-@njit(cache=True, inline="always")
-def _bounded(a_h, a_v, a_t, limit):
-    """:func:`pncag_fdm.guidance.types.bounded_command`: the three parts scaled to the limit, direction kept."""
-    mag = hypot3(a_h, a_v, a_t)
-    if mag <= limit:
-        return a_h, a_v, a_t
-    k = limit / mag
-    return a_h * k, a_v * k, a_t * k
-
-
 @njit(cache=True)
 def pncag_update(up, lp, nav, mem, seen, nslot, coast, t, x, y, z, vx, vy, vz):
     """:meth:`PNCAG.step` at time ``t`` on ``seen[:nslot]`` (rows of :mod:`.aware`), ``mem`` updated in place.
@@ -80,11 +53,12 @@ def pncag_update(up, lp, nav, mem, seen, nslot, coast, t, x, y, z, vx, vy, vz):
                                                                    vy, vz)  # fmt: skip
     threat, side = -1, 0
     if mode == 0:
-        a_h, a_v = _navigation(nav, nav[_N_GX], nav[_N_GY], nav[_N_GZ], x, y, z, vx, vy, vz)
+        a_h, a_v = navigation_accel(nav[_N_GAIN], nav[_N_VERTICAL] > 0.0, nav[_N_GX], nav[_N_GY], nav[_N_GZ], x, y,
+                                    z, vx, vy, vz)  # fmt: skip
         plane = mv.NONE
     else:
         threat, side = int(mem[aware.M_THREAT]), int(mem[aware.M_SIDE])
-    a_h, a_v, _ = _bounded(a_h, a_v, 0.0, limit)
+    a_h, a_v, _ = bounded(a_h, a_v, 0.0, limit)
     return mode, threat, plane, side, a_h, a_v, rux, ruy, ruz
 
 
@@ -121,30 +95,18 @@ def mvp_update(up, mp, nav, mem, state, seen, nslot, coast, t, x, y, z, vx, vy, 
     threat = -1
     if mode == 0:  # MVP._navigate: direct, or the route's aim point
         tx, ty, tz = nav[_N_GX], nav[_N_GY], nav[_N_GZ]
-        if nav[_N_RESUME] > 0.0:  # MVP._route_point
-            sx0, sy0, sz0 = state[S_X0], state[S_Y0], state[S_Z0]
-            ex, ey, ez = tx - sx0, ty - sy0, tz - sz0
-            length = math.sqrt(ex * ex + ey * ey + ez * ez)
-            if length != 0.0:
-                ex, ey, ez = ex / length, ey / length, ez / length
-                s_on = (x - sx0) * ex + (y - sy0) * ey + (z - sz0) * ez
-                speed = math.sqrt(vx * vx + vy * vy + vz * vz)
-                s_aim = max(s_on, 0.0) + nav[_N_ROUTE] * speed
-                if s_aim < length:
-                    tx, ty, tz = sx0 + s_aim * ex, sy0 + s_aim * ey, sz0 + s_aim * ez
-        a_h, a_v = _navigation(nav, tx, ty, tz, x, y, z, vx, vy, vz)
+        if nav[_N_RESUME] > 0.0:
+            tx, ty, tz = route_point(tx, ty, tz, state[S_X0], state[S_Y0], state[S_Z0], x, y, z, vx, vy, vz,
+                                     nav[_N_ROUTE])  # fmt: skip
+        a_h, a_v = navigation_accel(nav[_N_GAIN], nav[_N_VERTICAL] > 0.0, tx, ty, tz, x, y, z, vx, vy, vz)
         a_t = 0.0
         plane = mv.NONE
         if recovering:
-            err = nominal - hypot(vx, vy)
-            if abs(err) <= SPEED_RECOVERED_MPS:
-                recovering = False
-            else:
-                a_t = err / nav[_N_TAU]
+            a_t, recovering = speed_recovery(nominal, vx, vy, nav[_N_TAU])
     else:
         threat = _urgent_slot(mem, seen, coast, t, x, y, z, vx, vy, vz)
     state[S_RECOVERING] = 1.0 if recovering else 0.0
-    a_h, a_v, a_t = _bounded(a_h, a_v, a_t, nav[_N_MAX])
+    a_h, a_v, a_t = bounded(a_h, a_v, a_t, nav[_N_MAX])
     return mode, threat, plane, a_h, a_v, a_t
 
 
@@ -157,32 +119,12 @@ OUT = ("mode", "threat", "plane", "side", "a_h", "a_v", "ax", "ay", "az", "satur
 N_OUT = len(OUT)
 
 
-@njit(cache=True, inline="always")
-def _accel_enu(ux, uy, uz, a_h, a_v, a_t):
-    """:meth:`GuidanceCommand.accel_enu`: the components normal to ``u`` (and along it) as one ENU vector."""
-    uxy = hypot(ux, uy)
-    un = hypot(uxy, uz)
-    if uxy <= 1e-12 * un or uxy == 0.0:
-        ax, ay, az = a_h, a_v, 0.0
-    else:
-        cx, cy = ux / uxy, uy / uxy
-        sg, cg = uz / un, uxy / un
-        ax, ay, az = -a_h * cy - a_v * sg * cx, a_h * cx - a_v * sg * cy, a_v * cg
-    if a_t == 0.0:
-        return ax, ay, az
-    un3 = math.sqrt(ux * ux + uy * uy + uz * uz)
-    if un3 == 0.0:
-        return ax, ay, az
-    k = a_t / un3
-    return ax + k * ux, ay + k * uy, az + k * uz
-
-
 @njit(cache=True)
 def _seam(out, mode, threat, plane, side, a_h, a_v, ux, uy, uz, a_t, vx, vy, seam, jac):
     """The command's row, then what the JSBSim ownship does with it: :meth:`JSBSimOwnship.bounded` (``seam``: its
     :attr:`~pncag_fdm.fdm.ownship.JSBSimOwnship.command_bounds`) and :meth:`JSBSimAircraft.set_command`'s
     projection by ``jac``, into ``out`` (:data:`OUT`)."""
-    ax, ay, az = _accel_enu(ux, uy, uz, a_h, a_v, a_t)
+    ax, ay, az = accel_enu(ux, uy, uz, a_h, a_v, a_t)
     out[0], out[1], out[2], out[3], out[4], out[5] = mode, threat, plane, side, a_h, a_v
     out[6], out[7], out[8] = ax, ay, az
     bx, by, bz, sat = ax, ay, az, False
@@ -226,7 +168,8 @@ def mvp_into(out, up, mp, nav, mem, state, seen, nslot, coast, t, x, y, z, vx, v
 @njit(cache=True)
 def none_into(out, nav, x, y, z, vx, vy, vz, seam, jac):
     """:class:`~pncag_fdm.guidance.unequipped.Unequipped`'s navigation (unbounded), then :func:`_seam`."""
-    a_h, a_v = _navigation(nav, nav[_N_GX], nav[_N_GY], nav[_N_GZ], x, y, z, vx, vy, vz)
+    a_h, a_v = navigation_accel(nav[_N_GAIN], nav[_N_VERTICAL] > 0.0, nav[_N_GX], nav[_N_GY], nav[_N_GZ], x, y, z,
+                                vx, vy, vz)  # fmt: skip
     _seam(out, 0, -1, mv.NONE, 0, a_h, a_v, vx, vy, vz, 0.0, vx, vy, seam, jac)
 
 
@@ -322,7 +265,7 @@ class CompiledMVP:
         self._up_truth = _truth_params(self._up)
         self._mp = aware.mvp_params(p)
         g = law.goal_m
-        resume = {"direct": 0.0, "route": 1.0}[p.resume]
+        resume = RESUMES[p.resume]
         self._nav = np.array([g[0], g[1], g[2], p.navigation_gain, float(p.vertical_navigation), p.max_accel_mps2,
                               resume, p.route_lookahead_s, p.time_constant_s])  # fmt: skip
 
