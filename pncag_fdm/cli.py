@@ -57,6 +57,134 @@ def _seconds(text: str) -> float:
     return value
 
 
+def _positive(text: str) -> float:
+    """argparse type of a traffic run's sizes and rates: a finite positive number."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"expected a finite positive number, got {text!r}")
+    return value
+
+
+def _aircraft(text: str) -> int:
+    """argparse type of ``--aircraft``: an integer of at least 2."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 2:
+        raise argparse.ArgumentTypeError(f"expected an integer of at least 2, got {text!r}")
+    return value
+
+
+def _traffic_parser(sub) -> None:
+    """``pncag traffic superconflict`` and ``pncag traffic random`` (:mod:`pncag_fdm.studies.traffic`)."""
+    from .studies.traffic import DEFAULTS
+
+    t = sub.add_parser("traffic", help="many aircraft in one sky, each flying its own law: a super-conflict or "
+                       "random traffic, with and without the laws")  # fmt: skip
+    cases = t.add_subparsers(dest="case", required=True, parser_class=_Parser)
+    sc = cases.add_parser("superconflict", help="N aircraft on a circle, all bound through its centre")
+    sc.add_argument("--aircraft", type=_aircraft, required=True, metavar="N", help="aircraft on the circle (>= 2)")
+    sc.add_argument("--radius-m", type=_positive, default=DEFAULTS["radius_m"],
+                    help=f"the circle's radius, m (default {DEFAULTS['radius_m']:.0f})")  # fmt: skip
+    rd = cases.add_parser("random", help="random traffic in a square at a density, aircraft entering at its edge")
+    rd.add_argument("--density", type=_positive, required=True, metavar="D",
+                    help="aircraft per 10,000 km^2 in the square (mean count: D x side^2 / 10,000 km^2)")  # fmt: skip
+    rd.add_argument("--duration-s", type=_positive, default=DEFAULTS["duration_s"],
+                    help=f"flight time, s (default {DEFAULTS['duration_s']:.0f})")  # fmt: skip
+    rd.add_argument("--side-m", type=_positive, default=DEFAULTS["side_m"],
+                    help=f"the square's side, m (default {DEFAULTS['side_m']:.0f})")  # fmt: skip
+    rd.add_argument("--seed", type=_seed, default=0, help="seed of the traffic's draw (default 0)")
+    for q in (sc, rd):
+        q.add_argument(
+            "--avoidance",
+            choices=AVOIDANCE_LAWS,
+            default="pncag",
+            help="every aircraft's law: pncag (the 2D law, the paper's region), mvp or none (default pncag)",
+        )
+        q.add_argument(
+            "--model",
+            choices=("point-mass", "jsbsim"),
+            default="point-mass",
+            help="the aircraft's model (default point-mass; traffic flies on the point mass only)",
+        )
+        q.add_argument(
+            "--speed-mps",
+            type=_positive,
+            default=DEFAULTS["speed_mps"],
+            help=f"every aircraft's speed, m/s (default {DEFAULTS['speed_mps']:.0f})",
+        )
+        q.add_argument(
+            "--altitude-m",
+            type=float,
+            default=DEFAULTS["altitude_m"],
+            help=f"every aircraft's altitude, m (default {DEFAULTS['altitude_m']:.0f})",
+        )
+        q.add_argument(
+            "--safety-radius-m",
+            type=_positive,
+            default=DEFAULTS["safety_radius_m"],
+            help=f"R_p of the laws and of a loss of separation, m (default {DEFAULTS['safety_radius_m']:.0f})",
+        )
+        q.add_argument(
+            "--dt-s", type=_positive, default=DEFAULTS["dt_s"], help=f"integration step, s (default {DEFAULTS['dt_s']})"
+        )
+        q.add_argument(
+            "--rate-hz",
+            type=_positive,
+            default=DEFAULTS["rate_hz"],
+            help=f"guidance rate, Hz (default {DEFAULTS['rate_hz']:.0f})",
+        )
+        q.add_argument(
+            "--lookahead-s",
+            type=_positive,
+            default=None,
+            help="look-ahead of the conflict figure, s (default 300, BlueSky's)",
+        )
+        q.add_argument(
+            "--scalar",
+            action="store_true",
+            help="fly the laws' Python updates (the same commands; default: compiled, numba compiles each "
+            "law at its first use, about 20 s, then loads it from its cache)",
+        )
+        q.add_argument("--no-figures", action="store_true", help="write no tracks.png")
+        q.add_argument("--out", metavar="DIR", type=_out_dir, required=True,
+                       help="write DIR/summary.json, DIR/trajectory.csv (every second) and DIR/tracks.png")  # fmt: skip
+
+
+def _cmd_traffic(args) -> int:
+    from .evaluation.traffic import CONFLICT_LOOKAHEAD_S
+    from .studies.traffic import fly_traffic, random_traffic, superconflict, traffic_summary, write_traffic
+
+    if args.model != "point-mass":
+        raise PncagError(f"--model {args.model}: traffic flies on the point mass only")
+    common = {"speed_mps": args.speed_mps, "altitude_m": args.altitude_m, "safety_radius_m": args.safety_radius_m,
+              "dt_s": args.dt_s, "rate_hz": args.rate_hz}  # fmt: skip
+    if args.case == "superconflict":
+        sky = superconflict(args.aircraft, args.avoidance, radius_m=args.radius_m, **common)
+        title = f"super-conflict: {args.aircraft} aircraft, {args.avoidance}"
+    else:
+        sky = random_traffic(args.density, args.duration_s, args.avoidance, seed=args.seed, side_m=args.side_m,
+                             **common)  # fmt: skip
+        title = f"random traffic: {args.density:g} per 10,000 km^2, {args.avoidance}, seed {args.seed}"
+    result, bare = fly_traffic(sky, compiled=not args.scalar)
+    summary = traffic_summary(result, bare, lookahead_s=args.lookahead_s or CONFLICT_LOOKAHEAD_S)
+    summary["case"] = args.case
+    files = write_traffic(Path(args.out), result, bare, summary, title=title, figures=not args.no_figures)
+    for k in ("aircraft", "pairs", "los_pairs", "nmac_pairs", "lowc_do365_pairs", "min_pair_range_m",
+              "conflict_pairs", "domino_pairs", "extra_path_fraction", "reached_goal"):  # fmt: skip
+        v, u = summary[k], summary["unequipped"].get(k, "")
+        cell = f"{v:.6g}" if isinstance(v, float) else f"{v}"
+        other = f"{u:.6g}" if isinstance(u, float) else f"{u}"
+        print(f"{k:24s} {cell:>12s}   unequipped {other}")
+    for f in files:
+        print(f)
+    return 0
+
+
 def _tls_options(p: argparse.ArgumentParser) -> None:
     """``--tls-ca-file``, ``--tls-cert`` and ``--tls-key``: the client's files for a ``tls://`` scheduler."""
     p.add_argument(
@@ -244,6 +372,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     pp.add_argument("--case", action="append", metavar="NAME", help="only this paper case; repeat for several")
     pp.add_argument("--quiet", action="store_true", help="no progress bar")
+    _traffic_parser(sub)
     s = sub.add_parser("scenarios", help="list the shipped scenarios, one per line, name first")
     s.add_argument("--long", action="store_true", help="add each scenario's source")
     return p
@@ -544,6 +673,7 @@ def main(argv: list[str] | None = None) -> int:
             "paper": _cmd_paper,
             "campaign": _cmd_campaign,
             "sweep": _cmd_sweep,
+            "traffic": _cmd_traffic,
             "scenarios": _cmd_scenarios,
         }
         return commands[args.command](args)

@@ -14,8 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: the components with a stream of their own, in the order of their child index
-COMPONENTS = ("radar", "adsb", "turbulence")
+#: the components with a stream of their own, in the order of their child index (``traffic``: the draw of a
+#: random traffic sky, :func:`pncag_fdm.studies.traffic.random_traffic`)
+COMPONENTS = ("radar", "adsb", "turbulence", "traffic")
 
 
 @dataclass(frozen=True)

@@ -21,11 +21,16 @@ AVOIDANCE_LAWS = ("pncag", "mvp", "none")
 def build_law(scenario, avoidance: str | None = None) -> GuidanceLaw:
     """The guidance law of ``scenario``: its ``guidance.avoidance``, or ``avoidance`` when given."""
     name = scenario.avoidance if avoidance is None else avoidance
+    return law_for(name, scenario.guidance, scenario.mvp, scenario.ownship.goal_m)
+
+
+def law_for(name: str, guidance, mvp, goal_m) -> GuidanceLaw:
+    """The law ``name`` (:data:`AVOIDANCE_LAWS`) of an aircraft bound for ``goal_m``: PNCAG with the parameters
+    ``guidance``, MVP with ``mvp``, or the unequipped navigation (vertical with the 3D law)."""
     if name not in AVOIDANCE_LAWS:
         raise ValueError(f"avoidance must be one of {', '.join(AVOIDANCE_LAWS)}, got {name!r}")
-    p = scenario.guidance
     if name == "none":
-        return Unequipped(scenario.ownship.goal_m, p.navigation_gain, vertical=p.law == "3d")
+        return Unequipped(goal_m, guidance.navigation_gain, vertical=guidance.law == "3d")
     if name == "mvp":
-        return MVP(scenario.mvp, scenario.ownship.goal_m)
-    return PNCAG(p, scenario.ownship.goal_m)
+        return MVP(mvp, goal_m)
+    return PNCAG(guidance, goal_m)

@@ -139,13 +139,20 @@ def fly_block(scenario: Scenario, model: OwnshipModel, r0: tuple, n: int, dt: fl
 def settle_block(scenario: Scenario, block: list, r0: tuple, span_s: float, end_reason: str) -> tuple[list, str]:
     """A block of samples flown ``span_s`` after the sample ``r0``, cut at a non-finite sample or where the goal
     is reached, with the flight's end reason then."""
+    return settle_at(scenario.ownship.goal_m, scenario.goal_radius_m, block, r0, span_s, end_reason)
+
+
+def settle_at(
+    goal_m: tuple, goal_radius_m: float, block: list, r0: tuple, span_s: float, end_reason: str
+) -> tuple[list, str]:
+    """:func:`settle_block` for an aircraft bound for ``goal_m`` (reached within ``goal_radius_m``)."""
     if block and not all(map(math.isfinite, block[-1])):  # a NaN or an infinity stays to the block's end
         block = block[: next(j for j, r in enumerate(block) if not all(map(math.isfinite, r)))]
         end_reason = "non-finite"
-    gx, gy, gz = scenario.ownship.goal_m
-    goal_r2 = scenario.goal_radius_m**2
+    gx, gy, gz = goal_m
+    goal_r2 = goal_radius_m**2
     # the goal can only be reached in this block if it is within the distance flown
-    reach = scenario.goal_radius_m + span_s * (abs(r0[4]) + abs(r0[5]) + abs(r0[6])) * 2.0
+    reach = goal_radius_m + span_s * (abs(r0[4]) + abs(r0[5]) + abs(r0[6])) * 2.0
     dx, dy, dz = r0[1] - gx, r0[2] - gy, r0[3] - gz
     for j, r in enumerate(block if dx * dx + dy * dy + dz * dz <= reach * reach else ()):
         dx, dy, dz = r[1] - gx, r[2] - gy, r[3] - gz

@@ -1,0 +1,140 @@
+"""Figures of a traffic run (:class:`pncag_fdm.sim.traffic.TrafficResult`), per pair of aircraft.
+
+A pair counts once (``i < j``, flyers and paths alike) if both were in the sky at some sample together. Per
+pair, over the samples both are in the sky:
+
+* **loss of separation** (``los``): the normalized separation
+  (:func:`~pncag_fdm.evaluation.metrics.normalized_separation`, the law's safety region: the circle of
+  ``safety_radius_m`` for the 2D law, the cylinder with ``safety_half_height_m`` for the 3D one) below 1;
+* **NMAC**: horizontal under 500 ft and vertical under 100 ft at once;
+* **loss of DO-365 well clear** (:func:`~pncag_fdm.evaluation.metrics.loss_of_well_clear`);
+* **conflict**: at some guidance update, the straight-line prediction of the two loses separation within
+  ``lookahead_s`` (state-based conflict detection as BlueSky's: the interval in which the horizontal
+  separation is below ``safety_radius_m``, overlapping the one in which the vertical separation is below
+  ``safety_half_height_m`` for the 3D law, meets ``[0, lookahead_s]``; a pair already inside is in conflict).
+
+Path length: each flyer's flown distance against its straight progress, the distance from its start to its
+goal less the distance left at its end; ``extra_path_fraction`` is the flyers' sum of the one over the sum of
+the other, less one.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..core.standards import DO365, NMAC_HORIZONTAL_M, NMAC_VERTICAL_M
+from .metrics import loss_of_well_clear, normalized_separation
+
+__all__ = ["CONFLICT_LOOKAHEAD_S", "conflict_pairs", "pair_figures", "path_figures"]
+
+#: the look-ahead of the conflict figure, s (BlueSky's default ``dtlookahead``: 300 s)
+CONFLICT_LOOKAHEAD_S = 300.0
+
+
+def _region(sky) -> tuple[str, float, float]:
+    g = sky.guidance
+    return g.law, g.safety_radius_m, g.safety_half_height_m
+
+
+def pair_figures(result) -> dict:
+    """Per pair: whether it shared the sky, lost separation, had an NMAC, lost DO-365 well clear, and its
+    minimum range and normalized separation; as ``(A, A)`` arrays (upper triangle) and the minimum over pairs."""
+    law, r_p, r_h = _region(result.sky)
+    x = result.states
+    n_s, n_a, _ = x.shape
+    together = np.zeros((n_a, n_a), dtype=bool)
+    los = np.zeros((n_a, n_a), dtype=bool)
+    nmac = np.zeros((n_a, n_a), dtype=bool)
+    lowc = np.zeros((n_a, n_a), dtype=bool)
+    min_range = np.full((n_a, n_a), np.inf)
+    min_norm = np.full((n_a, n_a), np.inf)
+    present = result.present()
+    for i in range(n_a - 1):
+        rel = x[:, i + 1 :, :] - x[:, i : i + 1, :]  # (S, A-i-1, 6): the others relative to aircraft i
+        both = present[:, i + 1 :] & present[:, i : i + 1]
+        dh = np.hypot(rel[:, :, 0], rel[:, :, 1])
+        dz = rel[:, :, 2]
+        rng = np.sqrt(dh * dh + dz * dz)
+        norm = normalized_separation(dh, dz, law, r_p, r_h)
+        with np.errstate(invalid="ignore"):
+            wc = loss_of_well_clear(rel[:, :, 0], rel[:, :, 1], rel[:, :, 3], rel[:, :, 4], dz, DO365)
+            near = (dh < NMAC_HORIZONTAL_M) & (np.abs(dz) < NMAC_VERTICAL_M)
+        together[i, i + 1 :] = both.any(axis=0)
+        los[i, i + 1 :] = (both & (norm < 1.0)).any(axis=0)
+        nmac[i, i + 1 :] = (both & near).any(axis=0)
+        lowc[i, i + 1 :] = (both & wc).any(axis=0)
+        min_range[i, i + 1 :] = np.where(both, rng, np.inf).min(axis=0)
+        min_norm[i, i + 1 :] = np.where(both, norm, np.inf).min(axis=0)
+    shared = together.sum()
+    return {
+        "together": together, "los": los, "nmac": nmac, "lowc": lowc, "min_range": min_range, "min_norm": min_norm,
+        "pairs": int(shared),
+        "min_pair_range_m": float(min_range[together].min()) if shared else None,
+        "min_normalized_separation": float(min_norm[together].min()) if shared else None,
+    }  # fmt: skip
+
+
+def _entry_interval(p, v, radius):
+    """Times ``(t_in, t_out)`` in which ``|p + v t| < radius`` (arrays over the pairs; empty: ``t_in > t_out``)."""
+    a = (v * v).sum(axis=-1)
+    b = 2.0 * (p * v).sum(axis=-1)
+    c = (p * p).sum(axis=-1) - radius * radius
+    disc = b * b - 4.0 * a * c
+    with np.errstate(divide="ignore", invalid="ignore"):
+        root = np.sqrt(np.maximum(disc, 0.0))
+        t_in = np.where(a > 0.0, (-b - root) / (2.0 * a), np.where(c < 0.0, -np.inf, np.inf))
+        t_out = np.where(a > 0.0, (-b + root) / (2.0 * a), np.where(c < 0.0, np.inf, -np.inf))
+    none = (a > 0.0) & (disc <= 0.0)
+    return np.where(none, np.inf, t_in), np.where(none, -np.inf, t_out)
+
+
+def conflict_pairs(result, lookahead_s: float = CONFLICT_LOOKAHEAD_S) -> np.ndarray:
+    """``(A, A)`` (upper triangle): the pairs in conflict at some guidance update (see the module)."""
+    if not (math.isfinite(lookahead_s) and lookahead_s > 0.0):
+        raise ValueError(f"lookahead_s must be a positive finite number, got {lookahead_s!r}")
+    law, r_p, r_h = _region(result.sky)
+    n_a = result.states.shape[1]
+    out = np.zeros((n_a, n_a), dtype=bool)
+    iu = np.triu_indices(n_a, 1)
+    for s in result.update_samples:
+        x = result.states[s]
+        ok = np.isfinite(x[:, 0])
+        rel = x[None, :, :] - x[:, None, :]  # (A, A, 6): j relative to i
+        p, v = rel[iu][:, :3], rel[iu][:, 3:]
+        t_in, t_out = _entry_interval(p[:, :2], v[:, :2], r_p)
+        if law == "3d":  # the vertical interval: |dz + dvz t| < R_h
+            dz, dvz = p[:, 2], v[:, 2]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                ta, tb = (-r_h - dz) / dvz, (r_h - dz) / dvz
+            inside = np.abs(dz) < r_h
+            z_in = np.where(dvz != 0.0, np.minimum(ta, tb), np.where(inside, -np.inf, np.inf))
+            z_out = np.where(dvz != 0.0, np.maximum(ta, tb), np.where(inside, np.inf, -np.inf))
+            t_in, t_out = np.maximum(t_in, z_in), np.minimum(t_out, z_out)
+        hit = (t_in < t_out) & (t_out > 0.0) & (t_in <= lookahead_s) & ok[iu[0]] & ok[iu[1]]
+        out[iu[0][hit], iu[1][hit]] = True
+    return out
+
+
+def path_figures(result) -> dict:
+    """Per flyer: the distance flown and its straight progress (see the module), m; and
+    ``extra_path_fraction`` over the flyers that entered the sky (``None`` if none progressed)."""
+    n_f = len(result.sky.flyers)
+    flown, progress = [], []
+    for i, a in enumerate(result.sky.flyers):
+        xi = result.states[:, i, :3]
+        xi = xi[np.isfinite(xi[:, 0])]
+        if len(xi) == 0:
+            flown.append(0.0)
+            progress.append(0.0)
+            continue
+        flown.append(float(np.sqrt((np.diff(xi, axis=0) ** 2).sum(axis=1)).sum()))
+        goal = np.asarray(a.goal_m)
+        progress.append(float(np.linalg.norm(goal - xi[0]) - np.linalg.norm(goal - xi[-1])))
+    total = sum(progress)
+    return {
+        "flown_m": flown,
+        "progress_m": progress,
+        "extra_path_fraction": (sum(flown) / total - 1.0) if total > 0.0 and n_f else None,
+    }
