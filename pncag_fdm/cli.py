@@ -139,6 +139,14 @@ def _traffic_parser(sub) -> None:
             help=f"guidance rate, Hz (default {DEFAULTS['rate_hz']:.0f})",
         )
         q.add_argument(
+            "--along-track",
+            choices=("fly", "drop"),
+            default="fly",
+            help="what the point mass flies of a command: fly, all of it (the paper's model: PNCAG's command normal "
+            "to v_rel changes the speed, Eq. 37), or drop its part along the aircraft's velocity, holding its speed "
+            "(default fly)",
+        )
+        q.add_argument(
             "--lookahead-s",
             type=_positive,
             default=None,
@@ -162,7 +170,7 @@ def _cmd_traffic(args) -> int:
     if args.model != "point-mass":
         raise PncagError(f"--model {args.model}: traffic flies on the point mass only")
     common = {"speed_mps": args.speed_mps, "altitude_m": args.altitude_m, "safety_radius_m": args.safety_radius_m,
-              "dt_s": args.dt_s, "rate_hz": args.rate_hz}  # fmt: skip
+              "dt_s": args.dt_s, "rate_hz": args.rate_hz, "along_track": args.along_track}  # fmt: skip
     if args.case == "superconflict":
         sky = superconflict(args.aircraft, args.avoidance, radius_m=args.radius_m, **common)
         title = f"super-conflict: {args.aircraft} aircraft, {args.avoidance}"
@@ -174,8 +182,9 @@ def _cmd_traffic(args) -> int:
     summary = traffic_summary(result, bare, lookahead_s=args.lookahead_s or CONFLICT_LOOKAHEAD_S)
     summary["case"] = args.case
     files = write_traffic(Path(args.out), result, bare, summary, title=title, figures=not args.no_figures)
-    for k in ("aircraft", "pairs", "los_pairs", "nmac_pairs", "lowc_do365_pairs", "min_pair_range_m",
-              "conflict_pairs", "domino_pairs", "extra_path_fraction", "reached_goal"):  # fmt: skip
+    keys = ("aircraft", "pairs", "los_pairs", "nmac_pairs", "lowc_do365_pairs", "min_pair_range_m", "conflict_pairs",
+            "domino_pairs", "extra_path_fraction", "extra_time_fraction", "reached_goal")  # fmt: skip
+    for k in keys:
         v, u = summary[k], summary["unequipped"].get(k, "")
         cell = f"{v:.6g}" if isinstance(v, float) else f"{v}"
         other = f"{u:.6g}" if isinstance(u, float) else f"{u}"
@@ -414,7 +423,6 @@ def _print_summary(summary: dict) -> None:
 
 def _cmd_run(args) -> int:
     from .evaluation.metrics import summarize
-    from .outputs.runio import write_run_files
     from .scenarios.loader import load_scenario
     from .sim.loop import run
 
@@ -428,12 +436,28 @@ def _cmd_run(args) -> int:
         args.seed = cfg.seed if args.seed is None else args.seed
     else:
         scenario = load_scenario(args.scenario)
+    model_given = args.model is not None
     args.model = args.model or DEFAULT_MODEL
     args.seed = 0 if args.seed is None else args.seed
     if args.airframe and args.model != "jsbsim":
         raise PncagError(f"--airframe {args.airframe}: only the jsbsim model flies an airframe")
     if args.model == "point-mass-continuous" and args.sensor not in (None, "truth"):
         raise PncagError(f"--sensor {args.sensor}: the continuous law flies on perfect information only")
+    from .sim.traffic import equipped_intruders
+
+    flying = equipped_intruders(scenario)
+    if flying:  # intruders that fly a law: a traffic run of the ownship and them, on the point mass
+        key = f"{scenario.path}: key 'intruder[{flying[0]}].avoidance'"
+        if model_given and args.model != "point-mass":
+            raise PncagError(f"{key}: an intruder that flies a law flies on the point mass only (--model point-mass)")
+        args.model = "point-mass"  # the default model of such a scenario
+        if args.sensor not in (None, "truth") or args.compiled_update:
+            raise PncagError(f"{key}: an intruder that flies a law flies on perfect information only, without "
+                             "--compiled-update")  # fmt: skip
+        from .sim.traffic import simulate_scenario
+
+        result = simulate_scenario(scenario, args.avoidance)
+        return _finish_run(args, result, summarize(result))
     how: dict = {"avoidance": args.avoidance}
     if args.compiled_update:
         if args.model != "jsbsim":
@@ -451,7 +475,13 @@ def _cmd_run(args) -> int:
         spawn_key=spawn_key,
         **how,
     )
-    summary = summarize(result)
+    return _finish_run(args, result, summarize(result))
+
+
+def _finish_run(args, result, summary: dict) -> int:
+    """``pncag run``'s outputs: the run folder (``--out``) and the summary printed."""
+    from .outputs.runio import write_run_files
+
     if args.out:
 
         def write(folder: Path) -> None:

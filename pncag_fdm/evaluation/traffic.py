@@ -13,9 +13,10 @@ pair, over the samples both are in the sky:
   separation is below ``safety_radius_m``, overlapping the one in which the vertical separation is below
   ``safety_half_height_m`` for the 3D law, meets ``[0, lookahead_s]``; a pair already inside is in conflict).
 
-Path length: each flyer's flown distance against its straight progress, the distance from its start to its
-goal less the distance left at its end; ``extra_path_fraction`` is the flyers' sum of the one over the sum of
-the other, less one.
+Path length and time, over the flyers that reached their goal: ``extra_path_fraction`` is the sum of the
+distances they flew over the sum of their straight distances from start to goal, less one;
+``extra_time_fraction`` the sum of their flight times over the sum of the straight distances at their start
+speeds, less one. A flyer that did not reach its goal counts in neither (the summary counts them).
 """
 
 from __future__ import annotations
@@ -118,23 +119,32 @@ def conflict_pairs(result, lookahead_s: float = CONFLICT_LOOKAHEAD_S) -> np.ndar
 
 
 def path_figures(result) -> dict:
-    """Per flyer: the distance flown and its straight progress (see the module), m; and
-    ``extra_path_fraction`` over the flyers that entered the sky (``None`` if none progressed)."""
-    n_f = len(result.sky.flyers)
-    flown, progress = [], []
+    """Per flyer: the distance flown, its straight progress (see the module), m, its time in the sky, s, and
+    whether it reached its goal; and, over the flyers that reached it, ``extra_path_fraction`` (the distance
+    flown over the straight distance from start to goal, less one) and ``extra_time_fraction`` (the time in the
+    sky over the straight distance at the flyer's start speed, less one); ``None`` if none reached it."""
+    flown, progress, times = [], [], []
     for i, a in enumerate(result.sky.flyers):
-        xi = result.states[:, i, :3]
-        xi = xi[np.isfinite(xi[:, 0])]
-        if len(xi) == 0:
+        live = np.flatnonzero(np.isfinite(result.states[:, i, 0]))
+        if len(live) == 0:
             flown.append(0.0)
             progress.append(0.0)
+            times.append(0.0)
             continue
+        xi = result.states[live, i, :3]
         flown.append(float(np.sqrt((np.diff(xi, axis=0) ** 2).sum(axis=1)).sum()))
         goal = np.asarray(a.goal_m)
         progress.append(float(np.linalg.norm(goal - xi[0]) - np.linalg.norm(goal - xi[-1])))
-    total = sum(progress)
+        times.append(float(result.t_s[live[-1]] - result.t_s[live[0]]))
+    reached = [r == "goal" for r in result.end_reasons]
+    done = [i for i, ok in enumerate(reached) if ok]
+    straight = sum(progress[i] for i in done)
+    nominal = sum(progress[i] / result.sky.flyers[i].speed_mps for i in done)
     return {
         "flown_m": flown,
         "progress_m": progress,
-        "extra_path_fraction": (sum(flown) / total - 1.0) if total > 0.0 and n_f else None,
+        "time_s": times,
+        "reached": reached,
+        "extra_path_fraction": sum(flown[i] for i in done) / straight - 1.0 if straight > 0.0 else None,
+        "extra_time_fraction": sum(times[i] for i in done) / nominal - 1.0 if nominal > 0.0 else None,
     }

@@ -54,6 +54,8 @@ class Intruder:
     gamma_rad: float
     cooperative: bool = True
     turn_rate_rad_s: float = 0.0
+    #: its own law (``none``: it holds its path; ``pncag``, ``mvp``: it flies the law, :mod:`pncag_fdm.sim.traffic`)
+    avoidance: str = "none"
 
     @functools.cached_property
     def velocity_mps(self) -> Vec3:

@@ -212,6 +212,9 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
                 raise _fail(
                     where, f"intruder[{i}].{clash[0]}", "no steady-motion key beside trajectory_csv", t[clash[0]]
                 )
+            if it["avoidance"] != "none":
+                raise _fail(where, f"intruder[{i}].avoidance", "'none' for an intruder of trajectory_csv (a law flies "
+                            "a straight intruder)", it["avoidance"])  # fmt: skip
             from .trajectory import load_trajectory_csv
 
             csv = Path(it["trajectory_csv"])
@@ -242,8 +245,12 @@ def from_mapping(data: dict, *, where: str) -> Scenario:
                 gamma_rad=it["flight_path_deg"] * DEG,
                 cooperative=it["cooperative"],
                 turn_rate_rad_s=-it["turn_rate_deg_s"] * DEG,
+                avoidance=it["avoidance"],
             )
         )
+        if it["avoidance"] != "none" and it["turn_rate_deg_s"] != 0.0:
+            raise _fail(where, f"intruder[{i}].avoidance", "'none' for a turning intruder (a law flies a straight "
+                        "intruder)", it["avoidance"])  # fmt: skip
     law = g["law"]
     alt_min, alt_max = g["altitude_min_m"], g["altitude_max_m"]
     if law == "3d":

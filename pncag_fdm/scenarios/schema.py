@@ -473,6 +473,17 @@ KEYS: tuple[Key, ...] = (
     Key("intruder", "cooperative", "bool", True, "Broadcasts ADS-B (seen by an ADS-B receiver)."),
     Key(
         "intruder",
+        "avoidance",
+        "choice",
+        "none",
+        "The intruder's own law: `none` (it holds its path, as always) or `pncag` / `mvp`: it flies that law "
+        "too, on the point mass, against the ownship and every other aircraft, from its start state, bound for "
+        "where its straight path would be at `simulation.duration_s` (a straight intruder; the ownship's "
+        "`guidance` and `[mvp]` parameters; perfect information; `pncag_fdm.sim.traffic`).",
+        choices=("pncag", "mvp", "none"),
+    ),
+    Key(
+        "intruder",
         "turn_rate_deg_s",
         "float",
         0.0,

@@ -288,6 +288,10 @@ def run(
     """
     from ..guidance.registry import build_law
 
+    flying = [i.name for i in scenario.intruders if getattr(i, "avoidance", "none") != "none"]
+    if flying:  # an intruder that flies a law is an aircraft of a traffic run, not a path
+        raise ValueError(f"{scenario.path}: intruder {flying[0]!r} flies a law (its avoidance key): fly the scenario "
+                         "with pncag_fdm.sim.traffic.simulate_scenario (pncag run does)")  # fmt: skip
     if law is None:
         law = build_law(scenario, avoidance)
     elif avoidance is not None:

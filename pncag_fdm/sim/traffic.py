@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -31,10 +31,38 @@ from ..guidance.law import PNCAGParams
 from ..guidance.mvp import MVPParams
 from ..guidance.protocol import GuidanceLaw
 from ..guidance.registry import AVOIDANCE_LAWS, law_for
+from ..guidance.types import GuidanceCommand
 from .loop import finish_result, settle_at
 from .result import COMMAND_COLUMNS, SimulationResult, command_row
 
-__all__ = ["Flyer", "Sky", "TrafficResult", "simulate_scenario", "simulate_traffic", "sky_of_scenario"]
+__all__ = [
+    "Flyer", "Sky", "TrafficResult", "equipped_intruders", "simulate_scenario", "simulate_traffic", "sky_of_scenario",
+]  # fmt: skip
+
+
+#: what the point mass flies of a command: ``fly``, all of it, as the paper's model does (a command normal to a
+#: reference velocity other than the aircraft's own, PNCAG's ``v_rel``, changes its speed: Eq. 37); ``drop``, the
+#: part normal to the aircraft's own velocity, so that its speed is held (an airframe with a speed hold; MVP's
+#: speed change is dropped too)
+ALONG_TRACK = ("fly", "drop")
+
+
+def speed_held(command: GuidanceCommand, velocity_mps: Vec3) -> GuidanceCommand:
+    """``command``'s ENU acceleration without its component along ``velocity_mps``: the same vector's components
+    normal to the aircraft's own velocity (:func:`~pncag_fdm.guidance.types.normal_accel_enu`'s frame), which the
+    point mass flies at constant speed."""
+    ax, ay, az = command.accel_enu()
+    vx, vy, vz = velocity_mps
+    vxy = math.hypot(vx, vy)
+    vn = math.hypot(vxy, vz)
+    if vxy <= 1e-12 * vn or vxy == 0.0:
+        a_h, a_v = ax, ay
+    else:
+        cx, cy = vx / vxy, vy / vxy
+        sg, cg = vz / vn, vxy / vn
+        a_h = -ax * cy + ay * cx
+        a_v = -ax * sg * cx - ay * sg * cy + az * cg
+    return replace(command, a_h_mps2=a_h, a_v_mps2=a_v, reference_velocity_mps=tuple(velocity_mps), a_along_mps2=0.0)
 
 
 @dataclass(frozen=True)
@@ -67,7 +95,8 @@ class Flyer:
 @dataclass(frozen=True)
 class Sky:
     """The aircraft of one traffic run and what they share: the laws' parameters (PNCAG's ``guidance``, MVP's
-    ``mvp``), the integration step, the guidance rate, the longest flight time, the goal radius and the wind."""
+    ``mvp``), the integration step, the guidance rate, the longest flight time, the goal radius, the wind and what
+    the point mass flies of a command (:data:`ALONG_TRACK`)."""
 
     flyers: tuple[Flyer, ...]
     guidance: PNCAGParams
@@ -78,10 +107,13 @@ class Sky:
     duration_s: float = 600.0
     goal_radius_m: float = 500.0
     wind_mps: Vec3 = (0.0, 0.0, 0.0)
+    along_track: str = "fly"
 
     def __post_init__(self) -> None:
         if not self.flyers:
             raise ValueError("a sky needs at least one flyer")
+        if self.along_track not in ALONG_TRACK:
+            raise ValueError(f"along_track must be one of {', '.join(ALONG_TRACK)}, got {self.along_track!r}")
         names = [a.name for a in self.flyers] + [p.name for p in self.paths]
         if len(set(names)) != len(names):
             raise ValueError("the aircraft of a sky need distinct names")
@@ -136,25 +168,40 @@ class TrafficResult:
 
 
 def sky_of_scenario(scenario, avoidance: str | None = None, intruder_avoidance: str | None = None) -> Sky:
-    """The scenario as a sky: its ownship a flyer (flying ``avoidance``, default the scenario's), its intruders
-    the paths; or, with ``intruder_avoidance``, its intruders flyers too, each flying that law from its start
-    state, bound for where its straight path would be at the scenario's end (straight intruders only)."""
+    """The scenario as a sky: its ownship a flyer (flying ``avoidance``, default the scenario's); each intruder a
+    path, or a flyer if its ``avoidance`` key names a law. With ``intruder_avoidance`` every intruder is a flyer
+    flying that law. A flying intruder starts from its start state, bound for where its straight path would be at
+    the scenario's end (a straight intruder only)."""
+    return _sky_and_order(scenario, avoidance, intruder_avoidance)[0]
+
+
+def _sky_and_order(scenario, avoidance, intruder_avoidance) -> tuple[Sky, list[int]]:
+    """:func:`sky_of_scenario`'s sky, and the scenario's intruder in each of the ownship's slots."""
     from ..scenarios.intruders import Intruder
 
     own = scenario.ownship
     name = scenario.avoidance if avoidance is None else avoidance
     flyers = [Flyer("ownship", own.position_m, own.speed_mps, own.psi_rad, own.goal_m, name, own.gamma_rad)]
-    paths = tuple(scenario.intruders)
-    if intruder_avoidance is not None:
-        for intr in scenario.intruders:
-            if not isinstance(intr, Intruder) or intr.turn_rate_rad_s != 0.0:
-                raise ValueError(f"{scenario.path}: intruder {intr.name!r}: only a straight intruder can fly a law")
-            goal = intr.state_at(scenario.duration_s).position_m
-            flyers.append(Flyer(intr.name, intr.position_m, intr.speed_mps, intr.psi_rad, goal, intruder_avoidance,
-                                intr.gamma_rad))  # fmt: skip
-        paths = ()
-    return Sky(tuple(flyers), scenario.guidance, scenario.mvp, paths, scenario.dt_s, scenario.rate_hz,
-               scenario.duration_s, scenario.goal_radius_m, scenario.wind_mps)  # fmt: skip
+    paths, flying, still = [], [], []
+    for k, intr in enumerate(scenario.intruders):
+        law = getattr(intr, "avoidance", "none") if intruder_avoidance is None else intruder_avoidance
+        if intruder_avoidance is None and law == "none":
+            paths.append(intr)
+            still.append(k)
+            continue
+        if not isinstance(intr, Intruder) or intr.turn_rate_rad_s != 0.0:
+            raise ValueError(f"{scenario.path}: intruder {intr.name!r}: only a straight intruder can fly a law")
+        goal = intr.state_at(scenario.duration_s).position_m
+        flyers.append(Flyer(intr.name, intr.position_m, intr.speed_mps, intr.psi_rad, goal, law, intr.gamma_rad))
+        flying.append(k)
+    sky = Sky(tuple(flyers), scenario.guidance, scenario.mvp, tuple(paths), scenario.dt_s, scenario.rate_hz,
+              scenario.duration_s, scenario.goal_radius_m, scenario.wind_mps)  # fmt: skip
+    return sky, flying + still
+
+
+def equipped_intruders(scenario) -> list[int]:
+    """The intruders of ``scenario`` whose ``avoidance`` key names a law (they fly it: :func:`simulate_scenario`)."""
+    return [k for k, intr in enumerate(scenario.intruders) if getattr(intr, "avoidance", "none") != "none"]
 
 
 def _laws(sky: Sky) -> list[GuidanceLaw]:
@@ -201,7 +248,7 @@ def _fly(sky: Sky, laws: Sequence[GuidanceLaw]):
             seen = view[:i] + view[i + 1 :] + paths
             command, memories[i] = laws[i].step(states[i], seen, memories[i], t_s=t)
             crow = command_row(command, command.accel_enu())
-            models[i].set_command(command)
+            models[i].set_command(command if sky.along_track == "fly" else speed_held(command, states[i].velocity_mps))
             cmds[i].append([crow, u])
         n = min(per_update, total - k)
         for i in flying:
@@ -251,15 +298,37 @@ def simulate_traffic(sky: Sky, laws: Sequence[GuidanceLaw] | None = None) -> Tra
     return TrafficResult(sky, t, states, updates, commands, reasons)
 
 
-def simulate_scenario(scenario, avoidance: str | None = None, law: GuidanceLaw | None = None) -> SimulationResult:
-    """The scenario's ownship flown in the traffic loop with its intruders on their paths: its result, as
-    :func:`pncag_fdm.sim.loop.run` gives it on the point mass (``law`` instead of the one ``avoidance`` names)."""
-    sky = sky_of_scenario(scenario, avoidance)
-    laws = None if law is None else [law]
-    rows, cmds, _, reasons, _, _, _ = _fly(sky, _laws(sky) if laws is None else laws)
-    law_name = (laws or _laws(sky))[0].name
+def simulate_scenario(
+    scenario, avoidance: str | None = None, law: GuidanceLaw | None = None, intruder_avoidance: str | None = None
+) -> SimulationResult:
+    """The scenario's ownship flown in the traffic loop: its result, as :func:`pncag_fdm.sim.loop.run` gives it on
+    the point mass on perfect information (``law`` instead of the one ``avoidance`` names). Intruders that fly a
+    law (their ``avoidance`` key, or ``intruder_avoidance`` for all: :func:`sky_of_scenario`) are in the result as
+    the trajectories they flew (each a :class:`~pncag_fdm.scenarios.intruders.TrajectoryIntruder` through its
+    samples, straight after it leaves the sky), so the figures and plots of a run read them as any intruder."""
+    from dataclasses import replace
+
+    from ..scenarios.intruders import TrajectoryIntruder
+
+    sky, order = _sky_and_order(scenario, avoidance, intruder_avoidance)
+    laws = _laws(sky)
+    if law is not None:
+        laws[0] = law
+    rows, cmds, _, reasons, _, _, _ = _fly(sky, laws)
     model = PointMass(sky.dt_s, wind_enu_mps=sky.wind_mps)
-    held = [(crow, count) for crow, _, count in cmds[0]]
-    result = finish_result(scenario, model, "point-mass", law_name, rows[0], held, reasons[0], None)
+    held = []
+    for crow, _, count in cmds[0]:  # the threat as the scenario's intruder (the slots put flying intruders first)
+        held.append(((crow[0], order[crow[1]], *crow[2:]) if crow[1] >= 0 else crow, count))
+    flown = scenario
+    if len(sky.flyers) > 1:
+        intruders = list(scenario.intruders)
+        for j, k in enumerate(order[: len(sky.flyers) - 1]):
+            r = np.asarray(rows[j + 1], dtype=float)
+            intruders[k] = TrajectoryIntruder(scenario.intruders[k].name, r[:, 0], r[:, 1:4], r[:, 4:7],
+                                              cooperative=scenario.intruders[k].cooperative)  # fmt: skip
+        flown = replace(scenario, intruders=tuple(intruders))
+    result = finish_result(flown, model, "point-mass", laws[0].name, rows[0], held, reasons[0], None)
     result.info.update(information="truth", seed=0, spawn_key=[])  # perfect information draws nothing
+    if len(sky.flyers) > 1:
+        result.info["intruder_avoidance"] = [a.avoidance for a in sky.flyers[1:]]
     return result

@@ -75,6 +75,7 @@ def superconflict(
     safety_radius_m: float = DEFAULTS["safety_radius_m"],
     dt_s: float = DEFAULTS["dt_s"],
     rate_hz: float = DEFAULTS["rate_hz"],
+    along_track: str = "fly",
 ) -> Sky:
     """The super-conflict (see the module): aircraft ``k`` at the angle ``2 pi k / N`` from east on the circle,
     bound for the opposite point; flown for twice the crossing time."""
@@ -90,7 +91,7 @@ def superconflict(
                             (-r * c, -r * s, altitude_m), avoidance))  # fmt: skip
     g, m = _params(safety_radius_m)
     return Sky(tuple(flyers), g, m, dt_s=dt_s, rate_hz=rate_hz, duration_s=2.0 * (2.0 * r / v),
-               goal_radius_m=DEFAULTS["goal_radius_m"])  # fmt: skip
+               goal_radius_m=DEFAULTS["goal_radius_m"], along_track=along_track)  # fmt: skip
 
 
 def _edge_point(rng, side: float, not_side: int | None = None) -> tuple[int, np.ndarray]:
@@ -116,6 +117,7 @@ def random_traffic(
     safety_radius_m: float = DEFAULTS["safety_radius_m"],
     dt_s: float = DEFAULTS["dt_s"],
     rate_hz: float = DEFAULTS["rate_hz"],
+    along_track: str = "fly",
 ) -> Sky:
     """Random traffic (see the module) at ``density`` aircraft per 10,000 km^2 in a square of ``side_m`` (its
     south-west corner at the origin), drawn from the stream ``traffic`` of ``seed``."""
@@ -166,7 +168,16 @@ def random_traffic(
         for i, (t0, a, b) in enumerate(legs)
     )  # fmt: skip
     g, m = _params(safety_radius_m)
-    return Sky(flyers, g, m, dt_s=dt_s, rate_hz=rate_hz, duration_s=dur, goal_radius_m=DEFAULTS["goal_radius_m"])
+    return Sky(
+        flyers,
+        g,
+        m,
+        dt_s=dt_s,
+        rate_hz=rate_hz,
+        duration_s=dur,
+        goal_radius_m=DEFAULTS["goal_radius_m"],
+        along_track=along_track,
+    )
 
 
 def traffic_laws(sky: Sky, compiled: bool = True) -> list:
@@ -203,7 +214,10 @@ def traffic_summary(result: TrafficResult, unequipped: TrafficResult, *,
     for key, res in (("equipped", result), ("unequipped", unequipped)):
         pf = pair_figures(res)
         conflicts = conflict_pairs(res, lookahead_s)
-        out[key] = {"pf": pf, "conflicts": conflicts, "paths": path_figures(res)}
+        v = res.states[:, : len(sky.flyers), 3:]
+        speed = np.sqrt((v * v).sum(axis=2))
+        out[key] = {"pf": pf, "conflicts": conflicts, "paths": path_figures(res),
+                    "max_speed": float(np.nanmax(speed)) if np.isfinite(speed).any() else None}  # fmt: skip
     eq, un = out["equipped"], out["unequipped"]
     domino = eq["conflicts"] & ~un["conflicts"]
     laws = sorted({a.avoidance for a in sky.flyers})
@@ -215,6 +229,7 @@ def traffic_summary(result: TrafficResult, unequipped: TrafficResult, *,
         flyers.append({
             "name": a.name, "avoidance": a.avoidance, "end_reason": result.end_reasons[i],
             "entered_s": a.start_s, "flown_m": eq["paths"]["flown_m"][i], "progress_m": eq["paths"]["progress_m"][i],
+            "time_in_sky_s": eq["paths"]["time_s"][i],
             "time_in_avoidance_s": float(avoid.sum() / sky.rate_hz),
             "max_accel_cmd_mps2": float(np.hypot(c[live, 4], c[live, 5]).max()) if live.any() else None,
         })  # fmt: skip
@@ -226,6 +241,9 @@ def traffic_summary(result: TrafficResult, unequipped: TrafficResult, *,
             "lowc_do365_pairs": int(pf["lowc"].sum()), "min_pair_range_m": pf["min_pair_range_m"],
             "min_normalized_separation": pf["min_normalized_separation"], "conflict_pairs": int(o["conflicts"].sum()),
             "extra_path_fraction": o["paths"]["extra_path_fraction"],
+            "extra_time_fraction": o["paths"]["extra_time_fraction"],
+            "reached_goal": int(sum(o["paths"]["reached"])),
+            "max_ground_speed_mps": o["max_speed"],
         }  # fmt: skip
 
     summary = {
@@ -235,17 +253,15 @@ def traffic_summary(result: TrafficResult, unequipped: TrafficResult, *,
         "pairs": eq["pf"]["pairs"],
         **counts(eq),
         "domino_pairs": int(domino.sum()),
-        "reached_goal": sum(r == "goal" for r in result.end_reasons),
-        "unequipped": {
-            "pairs": un["pf"]["pairs"],
-            **counts(un),
-            "reached_goal": sum(r == "goal" for r in unequipped.end_reasons),
-        },  # fmt: skip
+        # the flyers that reach their goal unequipped and not with the laws (in the run's time)
+        "goal_lost": sum(b and not a for a, b in zip(eq["paths"]["reached"], un["paths"]["reached"], strict=True)),
+        "unequipped": {"pairs": un["pf"]["pairs"], **counts(un)},
         "conflict_lookahead_s": lookahead_s,
         "safety_radius_m": sky.guidance.safety_radius_m,
         "duration_s": sky.duration_s,
         "dt_s": sky.dt_s,
         "rate_hz": sky.rate_hz,
+        "along_track": sky.along_track,
         "information": "truth",
         "model": "point-mass",
         "los": _pair_names(eq["pf"]["los"], names),

@@ -85,8 +85,16 @@ def test_a_conflict_is_a_predicted_loss_within_the_look_ahead():
         conflict_pairs(r, 0.0)
 
 
-def test_straight_flights_have_no_extra_path():
-    r = _head_on(40_000.0, 60.0, offset_m=3000.0)
+def test_straight_flights_have_no_extra_path_or_time():
+    """Two aircraft 3 km apart flying straight to goals 6 km ahead: each flies until it is within the goal radius
+    (500 m), its path its straight progress and its time that at its speed, to rounding; an aircraft that does
+    not reach its goal counts in neither."""
+    g = PNCAGParams(law="2d", safety_radius_m=1000.0)
+    a = Flyer("a", (0.0, 0.0, 3000.0), 100.0, 0.0, (6000.0, 0.0, 3000.0))
+    b = Flyer("b", (0.0, 3000.0, 3000.0), 100.0, 0.0, (6000.0, 3000.0, 3000.0))
+    c = Flyer("c", (0.0, 9000.0, 3000.0), 100.0, 0.0, (60_000.0, 9000.0, 3000.0))  # too far for the run
+    r = simulate_traffic(Sky((a, b, c), g, duration_s=100.0, dt_s=0.1))
     p = path_figures(r)
-    assert p["flown_m"][0] == pytest.approx(6000.0, rel=1e-9)  # 60 s at 100 m/s
-    assert abs(p["extra_path_fraction"]) < 1e-9
+    assert p["reached"] == [True, True, False]
+    assert p["flown_m"][0] == pytest.approx(5500.0, abs=10.0)  # within one step of the goal radius
+    assert abs(p["extra_path_fraction"]) < 1e-9 and abs(p["extra_time_fraction"]) < 1e-9

@@ -137,3 +137,55 @@ def test_bad_skies_are_refused_with_the_key():
         Sky((a,), g, dt_s=0.0)
     with pytest.raises(ValueError, match="only a straight intruder"):
         sky_of_scenario(load_scenario("turning-intruder-2d"), "pncag", "pncag")
+
+
+def _equipped_case(tmp_path, name: str, law: str, extra: str = ""):
+    """The shipped scenario ``name`` with its intruder flying ``law`` (its ``avoidance`` key)."""
+    from importlib import resources
+
+    text = (resources.files("pncag_fdm.scenarios") / "data" / f"{name}.toml").read_text()
+    head, tail = text.split("[[intruder]]\n", 1)
+    path = tmp_path / f"{name}-{law}.toml"
+    path.write_text(f'{head}[[intruder]]\navoidance = "{law}"\n{extra}{tail}')
+    return path
+
+
+def test_an_intruder_of_the_avoidance_key_flies_its_law_and_the_run_reads_its_flown_track(tmp_path):
+    """paper-2d-case1 with the intruder on PNCAG: the ownship's result is the sky's flyer 0, and the intruder's
+    columns are the track it flew (the sky's flyer 1, at every sample), on which the summary is reckoned."""
+    sc = load_scenario(_equipped_case(tmp_path, "paper-2d-case1", "pncag"))
+    assert sc.intruders[0].avoidance == "pncag"
+    with pytest.raises(ValueError, match="flies a law"):
+        run(sc, model="point-mass")
+    res = simulate_scenario(sc)
+    sky = simulate_traffic(sky_of_scenario(sc))
+    n = len(res.columns["t_s"])
+    assert np.array_equal(res.columns["own_x_m"], sky.states[:n, 0, 0])
+    assert np.allclose(res.columns["int0_x_m"], sky.states[:n, 1, 0], rtol=0.0, atol=1e-6)
+    assert np.allclose(res.columns["int0_y_m"], sky.states[:n, 1, 1], rtol=0.0, atol=1e-6)
+    s = summary_row(res)
+    assert s["min_range_m"] == pytest.approx(pair_figures(sky)["min_pair_range_m"], abs=1e-6)
+    assert res.info["intruder_avoidance"] == ["pncag"]
+    assert (res.columns["threat"][res.columns["mode"] > 0] == 0).all()  # the scenario's intruder 0
+
+
+def test_the_avoidance_key_of_an_intruder_is_checked(tmp_path):
+    with pytest.raises(ScenarioError, match=r"key 'intruder\[0\].avoidance': expected one of"):
+        load_scenario(_equipped_case(tmp_path, "paper-2d-case1", "tcas"))
+    with pytest.raises(ScenarioError, match=r"key 'intruder\[0\].avoidance': expected 'none' for a turning"):
+        load_scenario(_equipped_case(tmp_path, "paper-2d-case2", "mvp", "turn_rate_deg_s = 1.0\n"))
+
+
+def test_pncag_run_flies_an_equipped_intruder_on_the_point_mass_and_refuses_jsbsim(tmp_path, capsys):
+    from pncag_fdm.cli import main
+
+    path = _equipped_case(tmp_path, "paper-2d-case1", "mvp")
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out)]) == 0  # the point mass is the default of such a scenario
+    assert (out / "summary.json").exists() and (out / "trajectory.csv").exists()
+    assert "point-mass" in capsys.readouterr().out
+    for extra in (["--model", "jsbsim"], ["--sensor", "radar"]):
+        assert main(["run", str(path), *extra, "--out", str(tmp_path / "no")]) == 2
+        err = capsys.readouterr().err.strip()
+        assert "key 'intruder[0].avoidance'" in err and len(err.splitlines()) == 1
+        assert not (tmp_path / "no").exists()

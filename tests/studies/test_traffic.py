@@ -153,3 +153,24 @@ def test_bad_traffic_arguments_are_one_line_and_exit_2(tmp_path, capsys, argv, m
     err = capsys.readouterr().err.strip()
     assert message in err and len(err.splitlines()) == 1
     assert not out.exists()
+
+
+def test_dropping_the_along_track_part_holds_every_speed():
+    """PNCAG commands an acceleration normal to v_rel, which the paper's point mass flies in the relative frame
+    (Eq. 37): in the super-conflict of four, where every aircraft is both ownship and intruder, the speeds
+    leave 150 m/s (from 24 to 153 m/s measured on the 20 km circle). With ``along_track = "drop"`` only the part
+    normal to each aircraft's own velocity is flown: every speed stays 150 m/s to rounding."""
+    flown, _ = fly_traffic(superconflict(4, "pncag", radius_m=20_000.0), compiled=False)
+    held, _ = fly_traffic(superconflict(4, "pncag", radius_m=20_000.0, along_track="drop"), compiled=False)
+
+    def speeds(r):
+        v = r.states[:, :, 3:]
+        s = np.sqrt((v * v).sum(axis=2))
+        return s[np.isfinite(s)]
+
+    assert np.abs(speeds(flown) - 150.0).max() > 50.0
+    assert np.abs(speeds(held) - 150.0).max() < 1e-9
+    s = traffic_summary(held, held)
+    assert s["along_track"] == "drop" and s["reached_goal"] == 4
+    with pytest.raises(ValueError, match="along_track"):
+        superconflict(4, along_track="hold")
