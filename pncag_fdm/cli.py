@@ -178,6 +178,11 @@ def _cmd_traffic(args) -> int:
         sky = random_traffic(args.density, args.duration_s, args.avoidance, seed=args.seed, side_m=args.side_m,
                              **common)  # fmt: skip
         title = f"random traffic: {args.density:g} per 10,000 km^2, {args.avoidance}, seed {args.seed}"
+    from .studies.compiled.tracked import MAX_SLOTS
+
+    if not args.scalar and len(sky.flyers) - 1 > MAX_SLOTS:
+        raise PncagError(f"the compiled laws see at most {MAX_SLOTS} other aircraft and this traffic has "
+                         f"{len(sky.flyers)}: fly it with --scalar")  # fmt: skip
     result, bare = fly_traffic(sky, compiled=not args.scalar)
     summary = traffic_summary(result, bare, lookahead_s=args.lookahead_s or CONFLICT_LOOKAHEAD_S)
     summary["case"] = args.case

@@ -265,3 +265,16 @@ def test_bench_campaign_times_a_jsbsim_campaign_flight_against_bare_jsbsim_and_i
     draw, reset, loop, row, whole, bare = (int(v) for v in m.groups())
     assert reset > 0 and loop > bare > 0
     assert abs(draw + reset + loop + row - whole) <= 2
+
+
+def test_the_traffic_scripts_print_their_tables_and_figure(tmp_path):
+    out = _script("traffic_table.py", "--aircraft", "3", "--densities", "", "--laws", "mvp,pncag:drop",
+                  "--figures", str(tmp_path), "--json", str(tmp_path / "t.json"))  # fmt: skip
+    rows = [ln for ln in out.splitlines() if ln.startswith("| superconflict-3 |")]
+    assert [r.split(" | ")[1] for r in rows] == ["mvp", "pncag, speed held"]
+    assert (tmp_path / "superconflict-3-mvp.png").exists() and (tmp_path / "t.json").exists()
+    rc = _script("reciprocal_conflicts.py", "--count", "2", "--pairs", "mvp-mvp,pncag-none")
+    assert re.search(r"^\| mvp - mvp \| \d\.\d{6} \| .* \| \d+ \| \d+ s \|$", rc, flags=re.M)
+    bench = _script("bench_traffic.py", "--aircraft", "3", "--duration-s", "2", "--rounds", "1", "--laws", "mvp")
+    line = r"traffic real-time factor \[3 aircraft, mvp\]: [\d.]+ \(rounds [\d., ]+\); Python laws [\d.]+; "
+    assert re.fullmatch(line + r"ratio [\d.]+; \d+ us per aircraft and update", bench.strip())

@@ -52,9 +52,19 @@ def pair_figures(result) -> dict:
     min_range = np.full((n_a, n_a), np.inf)
     min_norm = np.full((n_a, n_a), np.inf)
     present = result.present()
+    seen = present.any(axis=0)
+    first = np.where(seen, np.argmax(present, axis=0), n_s)
+    last = np.where(seen, n_s - 1 - np.argmax(present[::-1], axis=0), -1)
     for i in range(n_a - 1):
-        rel = x[:, i + 1 :, :] - x[:, i : i + 1, :]  # (S, A-i-1, 6): the others relative to aircraft i
-        both = present[:, i + 1 :] & present[:, i : i + 1]
+        if not seen[i]:
+            continue
+        # the others whose time in the sky meets aircraft i's, over i's samples
+        js = i + 1 + np.flatnonzero((first[i + 1 :] <= last[i]) & (last[i + 1 :] >= first[i]))
+        if len(js) == 0:
+            continue
+        s0, s1 = first[i], last[i] + 1
+        rel = x[s0:s1, js, :] - x[s0:s1, i : i + 1, :]  # (samples, others, 6): the others relative to aircraft i
+        both = present[s0:s1, js] & present[s0:s1, i : i + 1]
         dh = np.hypot(rel[:, :, 0], rel[:, :, 1])
         dz = rel[:, :, 2]
         rng = np.sqrt(dh * dh + dz * dz)
@@ -62,12 +72,12 @@ def pair_figures(result) -> dict:
         with np.errstate(invalid="ignore"):
             wc = loss_of_well_clear(rel[:, :, 0], rel[:, :, 1], rel[:, :, 3], rel[:, :, 4], dz, DO365)
             near = (dh < NMAC_HORIZONTAL_M) & (np.abs(dz) < NMAC_VERTICAL_M)
-        together[i, i + 1 :] = both.any(axis=0)
-        los[i, i + 1 :] = (both & (norm < 1.0)).any(axis=0)
-        nmac[i, i + 1 :] = (both & near).any(axis=0)
-        lowc[i, i + 1 :] = (both & wc).any(axis=0)
-        min_range[i, i + 1 :] = np.where(both, rng, np.inf).min(axis=0)
-        min_norm[i, i + 1 :] = np.where(both, norm, np.inf).min(axis=0)
+        together[i, js] = both.any(axis=0)
+        los[i, js] = (both & (norm < 1.0)).any(axis=0)
+        nmac[i, js] = (both & near).any(axis=0)
+        lowc[i, js] = (both & wc).any(axis=0)
+        min_range[i, js] = np.where(both, rng, np.inf).min(axis=0)
+        min_norm[i, js] = np.where(both, norm, np.inf).min(axis=0)
     shared = together.sum()
     return {
         "together": together, "los": los, "nmac": nmac, "lowc": lowc, "min_range": min_range, "min_norm": min_norm,
@@ -98,11 +108,13 @@ def conflict_pairs(result, lookahead_s: float = CONFLICT_LOOKAHEAD_S) -> np.ndar
     law, r_p, r_h = _region(result.sky)
     n_a = result.states.shape[1]
     out = np.zeros((n_a, n_a), dtype=bool)
-    iu = np.triu_indices(n_a, 1)
     for s in result.update_samples:
-        x = result.states[s]
-        ok = np.isfinite(x[:, 0])
-        rel = x[None, :, :] - x[:, None, :]  # (A, A, 6): j relative to i
+        on = np.flatnonzero(np.isfinite(result.states[s, :, 0]))  # the aircraft in the sky then
+        if len(on) < 2:
+            continue
+        x = result.states[s, on]
+        iu = np.triu_indices(len(on), 1)
+        rel = x[None, :, :] - x[:, None, :]  # j relative to i
         p, v = rel[iu][:, :3], rel[iu][:, 3:]
         t_in, t_out = _entry_interval(p[:, :2], v[:, :2], r_p)
         if law == "3d":  # the vertical interval: |dz + dvz t| < R_h
@@ -113,8 +125,8 @@ def conflict_pairs(result, lookahead_s: float = CONFLICT_LOOKAHEAD_S) -> np.ndar
             z_in = np.where(dvz != 0.0, np.minimum(ta, tb), np.where(inside, -np.inf, np.inf))
             z_out = np.where(dvz != 0.0, np.maximum(ta, tb), np.where(inside, np.inf, -np.inf))
             t_in, t_out = np.maximum(t_in, z_in), np.minimum(t_out, z_out)
-        hit = (t_in < t_out) & (t_out > 0.0) & (t_in <= lookahead_s) & ok[iu[0]] & ok[iu[1]]
-        out[iu[0][hit], iu[1][hit]] = True
+        hit = (t_in < t_out) & (t_out > 0.0) & (t_in <= lookahead_s)
+        out[on[iu[0][hit]], on[iu[1][hit]]] = True
     return out
 
 

@@ -189,6 +189,12 @@ def traffic_laws(sky: Sky, compiled: bool = True) -> list:
     from ..guidance.law import PNCAG
     from ..guidance.mvp import MVP
     from .compiled.steps import CompiledMVP, CompiledPNCAG
+    from .compiled.tracked import MAX_SLOTS
+
+    others = len(sky.flyers) + len(sky.paths) - 1
+    if others > MAX_SLOTS:
+        raise ValueError(f"the compiled laws see at most {MAX_SLOTS} other aircraft, this sky has {others + 1} "
+                         "(fly the laws' Python updates: compiled = False, --scalar)")  # fmt: skip
 
     return [CompiledPNCAG(w) if isinstance(w, PNCAG) else CompiledMVP(w) if isinstance(w, MVP) else w for w in laws]
 

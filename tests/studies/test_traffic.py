@@ -142,6 +142,7 @@ def test_the_traffic_command_writes_its_summary_tracks_and_trajectory(tmp_path, 
         (["superconflict", "--aircraft", "4", "--model", "jsbsim"], "--model jsbsim: traffic flies on the point mass"),
         (["random", "--density", "-3"], "--density: expected a finite positive number"),
         (["random", "--density", "3", "--seed", "x"], "--seed"),
+        (["random", "--density", "60"], "the compiled laws see at most 256 other aircraft"),  # about 400 in the hour
     ],
 )
 def test_bad_traffic_arguments_are_one_line_and_exit_2(tmp_path, capsys, argv, message):

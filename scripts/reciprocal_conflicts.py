@@ -1,0 +1,76 @@
+"""Random reciprocal conflicts: both aircraft equipped, each pair of laws, on the point mass.
+
+    python scripts/reciprocal_conflicts.py [--count N] [--seed S] [--pairs pncag-pncag,pncag-mvp,...]
+                                           [--along-track fly|drop] [--worst K]
+
+Draws the 2D in-cone conflicts of ``scripts/random_conflicts.py`` (:func:`pncag_fdm.studies.conflicts.draw_conflict`:
+conflict ``i`` of seed ``S`` is the same for every pair of laws) and flies each with the ownship on the first law and
+the intruder on the second (:func:`pncag_fdm.sim.traffic.sky_of_scenario`: the intruder from its start state, bound
+for where its straight path would be at the end), perfect information, the laws' updates compiled. ``pncag-none`` is
+the one-ownship case (the intruder holds its path). Prints, per pair, the minimum normalized separation of the pair
+(the paper's circle, ``R_p``): its minimum, 1 % and median, the share resolved (at least 0.999: within the law's
+discretization, one guidance update of closing at the boundary), the NMACs and the worst conflicts.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+from dataclasses import replace
+
+import numpy as np
+
+from pncag_fdm.evaluation.traffic import pair_figures
+from pncag_fdm.sim.traffic import simulate_traffic, sky_of_scenario
+from pncag_fdm.studies.conflicts import conflict_scenario, draw_conflict
+from pncag_fdm.studies.traffic import traffic_laws
+
+PAIRS = ("pncag-none", "pncag-pncag", "pncag-mvp", "mvp-pncag", "mvp-mvp")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--count", type=int, default=300, help="conflicts per pair of laws (default 300)")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--pairs", default=",".join(PAIRS), help=f"OWN-INTRUDER laws, comma-separated (default {PAIRS})")
+    ap.add_argument("--along-track", choices=("fly", "drop"), default="fly",
+                    help="drop: the point mass holds each aircraft's speed (Sky.along_track)")  # fmt: skip
+    ap.add_argument("--worst", type=int, default=3)
+    args = ap.parse_args()
+    if args.count < 1 or args.seed < 0:
+        ap.error("--count at least 1, --seed non-negative")
+    pairs = [p for p in args.pairs.split(",") if p]
+    for p in pairs:
+        a, _, b = p.partition("-")
+        if a not in ("pncag", "mvp") or b not in ("pncag", "mvp", "none"):
+            ap.error(f"--pairs: {p!r} is not OWN-INTRUDER of pncag, mvp (and none for the intruder)")
+    scenarios = [conflict_scenario(draw_conflict("2d", args.seed, i)[0]) for i in range(args.count)]
+    print(f"{args.count} random 2D conflicts of seed {args.seed}, along_track {args.along_track}")
+    print("| own - intruder | min | 1 % | median | resolved (>= 0.999) | NMAC | wall |")
+    print("| --- | --- | --- | --- | --- | --- | --- |")
+    worst_lines = []
+    for p in pairs:
+        own, _, intr = p.partition("-")
+        t0 = time.perf_counter()
+        norms, nmacs = [], 0
+        for sc in scenarios:
+            sky = sky_of_scenario(sc, own, None if intr == "none" else intr)
+            sky = replace(sky, along_track=args.along_track)
+            r = simulate_traffic(sky, traffic_laws(sky))
+            pf = pair_figures(r)
+            norms.append(pf["min_normalized_separation"])
+            nmacs += int(pf["nmac"][0, 1])
+        wall = time.perf_counter() - t0
+        x = np.asarray(norms)
+        print(f"| {own} - {intr} | {x.min():.6f} | {np.quantile(x, 0.01):.6f} | {statistics.median(x):.6f} | "
+              f"{np.mean(x >= 0.999):.1%} | {nmacs} | {wall:.0f} s |", flush=True)  # fmt: skip
+        for i in np.argsort(x)[: args.worst]:
+            worst_lines.append(f"{own} - {intr}: conflict {i} (seed {args.seed}) min normalized separation {x[i]:.6f}")
+    print()
+    for line in worst_lines:
+        print(line)
+
+
+if __name__ == "__main__":
+    main()
