@@ -46,26 +46,25 @@ def _out_dir(text: str) -> str:
     return text
 
 
-def _seconds(text: str) -> float:
-    """argparse type of ``--every``: a finite positive number of seconds."""
+def _finite_positive(text: str, what: str) -> float:
+    """``text`` as a finite positive number, or argparse's error naming ``what`` was expected."""
     try:
         value = float(text)
     except ValueError:
         value = math.nan
     if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"expected a finite positive number of seconds, got {text!r}")
+        raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}")
     return value
+
+
+def _seconds(text: str) -> float:
+    """argparse type of ``--every``: a finite positive number of seconds."""
+    return _finite_positive(text, "a finite positive number of seconds")
 
 
 def _positive(text: str) -> float:
     """argparse type of a traffic run's sizes and rates: a finite positive number."""
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"expected a finite positive number, got {text!r}")
-    return value
+    return _finite_positive(text, "a finite positive number")
 
 
 def _aircraft(text: str) -> int:
