@@ -182,7 +182,8 @@ def random_traffic(
 
 def traffic_laws(sky: Sky, compiled: bool = True) -> list:
     """The flyers' laws: each its ``avoidance`` with the sky's parameters, PNCAG's and MVP's updates compiled
-    (:class:`~pncag_fdm.studies.compiled.steps.CompiledPNCAG`, ``CompiledMVP``) unless ``compiled`` is false."""
+    (:class:`~pncag_fdm.studies.compiled.steps.CompiledPNCAG`, ``CompiledMVP``) unless ``compiled`` is false; MVP's
+    only in a sky of at most 17 aircraft (the compiled MVP's room for active conflicts, 16)."""
     laws = [law_for(a.avoidance, sky.guidance, sky.mvp, a.goal_m) for a in sky.flyers]
     if not compiled:
         return laws
@@ -196,7 +197,13 @@ def traffic_laws(sky: Sky, compiled: bool = True) -> list:
         raise ValueError(f"the compiled laws see at most {MAX_SLOTS} other aircraft, this sky has {others + 1} "
                          "(fly the laws' Python updates: compiled = False, --scalar)")  # fmt: skip
 
-    return [CompiledPNCAG(w) if isinstance(w, PNCAG) else CompiledMVP(w) if isinstance(w, MVP) else w for w in laws]
+    from .compiled.aware import MAX_CONFLICTS
+
+    # the compiled MVP holds at most MAX_CONFLICTS active conflicts: in a sky of more aircraft, MVP flies its Python
+    # update (the same commands)
+    mvp_fits = others <= MAX_CONFLICTS
+    return [CompiledPNCAG(w) if isinstance(w, PNCAG) else CompiledMVP(w) if isinstance(w, MVP) and mvp_fits else w
+            for w in laws]  # fmt: skip
 
 
 def fly_traffic(sky: Sky, *, compiled: bool = True) -> tuple[TrafficResult, TrafficResult]:

@@ -175,3 +175,17 @@ def test_dropping_the_along_track_part_holds_every_speed():
     assert s["along_track"] == "drop" and s["reached_goal"] == 4
     with pytest.raises(ValueError, match="along_track"):
         superconflict(4, along_track="hold")
+
+
+def test_a_sky_with_more_conflicts_than_the_compiled_mvp_holds_flies_mvp_in_python():
+    """The compiled MVP keeps at most 16 active conflicts: the super-conflict of 64 at 1 Hz has more at once, and
+    the compiled update stops there; in a sky of more than 17 aircraft MVP flies its Python update instead."""
+    from pncag_fdm.guidance.mvp import MVP
+    from pncag_fdm.guidance.registry import law_for
+    from pncag_fdm.studies.compiled.steps import CompiledMVP
+
+    sky = superconflict(64, "mvp", rate_hz=1.0)  # the 50 km circle
+    with pytest.raises(ValueError, match="ran out of room"):
+        simulate_traffic(sky, [CompiledMVP(law_for("mvp", sky.guidance, sky.mvp, a.goal_m)) for a in sky.flyers])
+    assert all(type(w) is MVP for w in traffic_laws(sky))
+    assert all(isinstance(w, CompiledMVP) for w in traffic_laws(superconflict(17, "mvp")))
