@@ -29,7 +29,7 @@ import numpy as np
 from pncag_fdm.evaluation.traffic import pair_figures
 from pncag_fdm.sim.traffic import simulate_traffic, sky_of_scenario
 from pncag_fdm.studies.conflicts import conflict_scenario, draw_conflict
-from pncag_fdm.studies.traffic import traffic_laws
+from pncag_fdm.studies.traffic import fly_traffic, traffic_laws
 
 PAIRS = ("pncag-none", "pncag-pncag", "pncag-mvp", "mvp-pncag", "mvp-mvp")
 
@@ -50,7 +50,7 @@ def paper_cases(args) -> None:
         for p in pairs:
             own, _, intr = p.partition("-")
             sky = replace(sky_of_scenario(sc, own, None if intr == "none" else intr), along_track=args.along_track)
-            r = simulate_traffic(sky, traffic_laws(sky))
+            r, bare = fly_traffic(sky)  # and unequipped, for the figure
             pf, paths = pair_figures(r), path_figures(r)
             n_f = len(sky.flyers)
             sides, avoid, extra = [], [], []
@@ -68,7 +68,6 @@ def paper_cases(args) -> None:
                 from pncag_fdm.outputs.plotting.traffic import make_traffic_figures
 
                 Path(args.figures).mkdir(parents=True, exist_ok=True)
-                bare = simulate_traffic(replace(sky, flyers=tuple(replace(a, avoidance="none") for a in sky.flyers)))
                 fig = make_traffic_figures(r, bare, title=f"paper 2D case {k}, both on {own}")["tracks"]
                 fig.savefig(Path(args.figures) / f"paper-2d-case{k}-{own}.png", dpi=60, format="png")
 

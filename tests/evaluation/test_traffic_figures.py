@@ -3,15 +3,12 @@ test on constructed geometries."""
 
 import math
 
-import numpy as np
 import pytest
+from parametric_draws import parametric_scenarios
 
-from pncag_fdm.core.errors import ScenarioError
-from pncag_fdm.encounters.parametric import check_parametric, parametric_encounter
 from pncag_fdm.evaluation.metrics import summarize
 from pncag_fdm.evaluation.traffic import conflict_pairs, pair_figures, path_figures
 from pncag_fdm.guidance.law import PNCAGParams
-from pncag_fdm.scenarios.loader import from_mapping
 from pncag_fdm.sim.traffic import Flyer, Sky, simulate_scenario, simulate_traffic, sky_of_scenario
 
 RANGES = {
@@ -28,18 +25,7 @@ TEMPLATE = {
 
 
 def _encounters(count, seed):
-    ranges = check_parametric(RANGES, where="test")
-    out, i = [], 0
-    while len(out) < count:
-        rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(i,)))
-        i += 1
-        try:
-            out.append(from_mapping(parametric_encounter(rng, ranges, TEMPLATE, name=f"e{i}")[0], where="test"))
-        except ScenarioError as exc:  # drawn inside the safety region: not an encounter of the law
-            if "outside the ownship" not in str(exc):
-                raise
-            continue
-    return out
+    return parametric_scenarios(count, seed, RANGES, TEMPLATE)
 
 
 def test_the_pair_figures_of_a_one_ownship_sky_are_the_flights_own():

@@ -5,14 +5,13 @@ import math
 
 import numpy as np
 import pytest
+from parametric_draws import parametric_scenarios
 
 from pncag_fdm import load_scenario
 from pncag_fdm.core.errors import ScenarioError
-from pncag_fdm.encounters.parametric import check_parametric, parametric_encounter
 from pncag_fdm.evaluation.metrics import summary_row
 from pncag_fdm.evaluation.traffic import pair_figures
 from pncag_fdm.guidance.law import PNCAGParams
-from pncag_fdm.scenarios.loader import from_mapping
 from pncag_fdm.sim.loop import run
 from pncag_fdm.sim.traffic import Flyer, Sky, simulate_scenario, simulate_traffic, sky_of_scenario
 
@@ -38,18 +37,7 @@ THREE_D = {
 
 
 def _encounters(count, seed, template):
-    ranges = check_parametric(RANGES, where="test")
-    out, i = [], 0
-    while len(out) < count:
-        rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(i,)))
-        i += 1
-        try:
-            out.append(from_mapping(parametric_encounter(rng, ranges, template, name=f"e{i}")[0], where="test"))
-        except ScenarioError as exc:  # drawn inside the safety region: not an encounter of the law
-            if "outside the ownship" not in str(exc):
-                raise
-            continue
-    return out
+    return parametric_scenarios(count, seed, RANGES, template)
 
 
 def _same_flight(a, b):

@@ -7,14 +7,12 @@ its flower. Series carry ``gid`` names (``track:NAME``, ``unequipped:NAME``, ``p
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 from matplotlib.figure import Figure
 
-from .common import KM, new_figure, save_figures
+from .common import KM, new_figure
 
-__all__ = ["make_traffic_figures", "plot_traffic"]
+__all__ = ["make_traffic_figures"]
 
 #: the longest track drawn, samples (every k-th sample kept beyond it, with the last)
 MAX_TRACK_POINTS = 2000
@@ -62,8 +60,3 @@ def make_traffic_figures(result, unequipped=None, *, title: str = "") -> dict[st
     ax.set_aspect("equal", adjustable="datalim")
     ax.grid(True, alpha=0.3)
     return {"tracks": fig}
-
-
-def plot_traffic(result, out_dir, unequipped=None, *, title: str = "") -> list[Path]:
-    """Draw :func:`make_traffic_figures` as PNG files in ``out_dir`` (all or none)."""
-    return save_figures(make_traffic_figures(result, unequipped, title=title), out_dir)
